@@ -1,0 +1,3 @@
+//! Type checking of parsed rule programs into the IR.
+
+pub mod ir;

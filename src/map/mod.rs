@@ -1,0 +1,9 @@
+//! The map model: cell states, mass functions and grids.
+
+pub mod grid;
+pub mod mass;
+pub mod state;
+
+pub use grid::{CategoricalMap, Cell, Fractions, Grid, MassMap};
+pub use mass::{Mass, MassError};
+pub use state::{State, StateSet};
