@@ -12,8 +12,12 @@
 //! Beside it: the map model (`map`) and its file formats (`format`).
 
 pub mod check;
+pub mod ground;
+pub mod lower;
 pub mod map;
 pub mod output;
+pub mod pipeline;
+pub mod solve;
 pub mod span;
 
 /// The paper's four rules, used whenever no `--rules` file is given.

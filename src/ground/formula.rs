@@ -1,0 +1,286 @@
+//! Ground formulas: a hash-consed DAG in negation normal form over CNF literals.
+//!
+//! Every node is built through [`Formulas`], which folds constants, flattens
+//! nested connectives and shares identical sub-formulas, so that for instance a
+//! wall window's "all occupied" conjunction is one node for every cell of the
+//! window. Negation is pushed to the literals (`And` ↔ `Or`,
+//! `AtLeast(k, xs)` ↔ `AtLeast(n−k+1, ¬xs)`), so lowering only ever needs the
+//! positive-polarity half of the Tseitin definitions.
+
+use rustsat::types::Lit;
+use std::collections::HashMap;
+
+/// A node of the formula DAG; `TRUE` and `FALSE` are the first two.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(pub u32);
+
+impl NodeId {
+    pub const FALSE: NodeId = NodeId(0);
+    pub const TRUE: NodeId = NodeId(1);
+
+    pub fn constant(self) -> Option<bool> {
+        match self {
+            NodeId::FALSE => Some(false),
+            NodeId::TRUE => Some(true),
+            _ => None,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    Const(bool),
+    Lit(Lit),
+    /// All children hold (at least two, sorted, distinct).
+    And(Vec<NodeId>),
+    /// Some child holds (at least two, sorted, distinct).
+    Or(Vec<NodeId>),
+    /// At least `k` of the children hold, 1 < k < n (children sorted; repeats count twice).
+    AtLeast(u32, Vec<NodeId>),
+}
+
+/// The store of all ground formulas of one map.
+#[derive(Debug)]
+pub struct Formulas {
+    nodes: Vec<Node>,
+    index: HashMap<Node, NodeId>,
+    negations: HashMap<NodeId, NodeId>,
+}
+
+impl Default for Formulas {
+    fn default() -> Self {
+        Formulas::new()
+    }
+}
+
+impl Formulas {
+    pub fn new() -> Formulas {
+        let mut f = Formulas {
+            nodes: Vec::new(),
+            index: HashMap::new(),
+            negations: HashMap::new(),
+        };
+        f.intern(Node::Const(false));
+        f.intern(Node::Const(true));
+        f
+    }
+
+    pub fn node(&self, id: NodeId) -> &Node {
+        &self.nodes[id.0 as usize]
+    }
+
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.nodes.len() <= 2
+    }
+
+    fn intern(&mut self, node: Node) -> NodeId {
+        if let Some(id) = self.index.get(&node) {
+            return *id;
+        }
+        let id = NodeId(self.nodes.len() as u32);
+        self.nodes.push(node.clone());
+        self.index.insert(node, id);
+        id
+    }
+
+    pub fn constant(&self, value: bool) -> NodeId {
+        if value {
+            NodeId::TRUE
+        } else {
+            NodeId::FALSE
+        }
+    }
+
+    pub fn lit(&mut self, lit: Lit) -> NodeId {
+        self.intern(Node::Lit(lit))
+    }
+
+    pub fn and(&mut self, children: impl IntoIterator<Item = NodeId>) -> NodeId {
+        self.junction(children, true)
+    }
+
+    pub fn or(&mut self, children: impl IntoIterator<Item = NodeId>) -> NodeId {
+        self.junction(children, false)
+    }
+
+    /// `And` when `conjunction`, else `Or`: flattened, folded, sorted, deduplicated.
+    fn junction(
+        &mut self,
+        children: impl IntoIterator<Item = NodeId>,
+        conjunction: bool,
+    ) -> NodeId {
+        let (absorbing, neutral) = if conjunction {
+            (NodeId::FALSE, NodeId::TRUE)
+        } else {
+            (NodeId::TRUE, NodeId::FALSE)
+        };
+        let mut flat = Vec::new();
+        for c in children {
+            if c == absorbing {
+                return absorbing;
+            }
+            if c == neutral {
+                continue;
+            }
+            match self.node(c) {
+                Node::And(cs) if conjunction => flat.extend_from_slice(cs),
+                Node::Or(cs) if !conjunction => flat.extend_from_slice(cs),
+                _ => flat.push(c),
+            }
+        }
+        flat.sort_unstable();
+        flat.dedup();
+        // x and ¬x together: a literal and its complement.
+        for pair in flat.windows(2) {
+            if let (Node::Lit(a), Node::Lit(b)) = (self.node(pair[0]), self.node(pair[1])) {
+                if *a == !*b {
+                    return absorbing;
+                }
+            }
+        }
+        match flat.len() {
+            0 => neutral,
+            1 => flat[0],
+            _ if conjunction => self.intern(Node::And(flat)),
+            _ => self.intern(Node::Or(flat)),
+        }
+    }
+
+    /// At least `k` of `children` hold (a multiset: a repeated child counts each time).
+    pub fn at_least(&mut self, k: i64, children: impl IntoIterator<Item = NodeId>) -> NodeId {
+        let mut k = k;
+        let mut rest = Vec::new();
+        for c in children {
+            match c.constant() {
+                Some(true) => k -= 1,
+                Some(false) => {}
+                None => rest.push(c),
+            }
+        }
+        let n = rest.len() as i64;
+        if k <= 0 {
+            return NodeId::TRUE;
+        }
+        if k > n {
+            return NodeId::FALSE;
+        }
+        if k == n {
+            return self.and(rest);
+        }
+        if k == 1 {
+            return self.or(rest);
+        }
+        rest.sort_unstable();
+        self.intern(Node::AtLeast(k as u32, rest))
+    }
+
+    /// At most `k` of `children` hold.
+    pub fn at_most(&mut self, k: i64, children: Vec<NodeId>) -> NodeId {
+        let n = children.len() as i64;
+        let negated: Vec<NodeId> = children.into_iter().map(|c| self.not(c)).collect();
+        self.at_least(n - k, negated)
+    }
+
+    /// The negation, in negation normal form.
+    pub fn not(&mut self, id: NodeId) -> NodeId {
+        if let Some(n) = self.negations.get(&id) {
+            return *n;
+        }
+        let negated = match self.node(id).clone() {
+            Node::Const(v) => self.constant(!v),
+            Node::Lit(l) => self.lit(!l),
+            Node::And(cs) => {
+                let ns: Vec<NodeId> = cs.into_iter().map(|c| self.not(c)).collect();
+                self.or(ns)
+            }
+            Node::Or(cs) => {
+                let ns: Vec<NodeId> = cs.into_iter().map(|c| self.not(c)).collect();
+                self.and(ns)
+            }
+            Node::AtLeast(k, cs) => {
+                let n = cs.len() as i64;
+                let ns: Vec<NodeId> = cs.into_iter().map(|c| self.not(c)).collect();
+                self.at_least(n - k as i64 + 1, ns)
+            }
+        };
+        self.negations.insert(id, negated);
+        self.negations.insert(negated, id);
+        negated
+    }
+
+    /// Evaluates a node under an assignment of the literals' variables.
+    pub fn eval(&self, id: NodeId, value: &impl Fn(Lit) -> bool) -> bool {
+        match self.node(id) {
+            Node::Const(v) => *v,
+            Node::Lit(l) => value(*l),
+            Node::And(cs) => cs.iter().all(|c| self.eval(*c, value)),
+            Node::Or(cs) => cs.iter().any(|c| self.eval(*c, value)),
+            Node::AtLeast(k, cs) => {
+                cs.iter().filter(|c| self.eval(**c, value)).count() >= *k as usize
+            }
+        }
+    }
+
+    /// The literals a node depends on, each once, sorted.
+    pub fn support(&self, id: NodeId) -> Vec<Lit> {
+        let mut seen = std::collections::HashSet::new();
+        let mut lits = Vec::new();
+        let mut stack = vec![id];
+        while let Some(n) = stack.pop() {
+            if !seen.insert(n) {
+                continue;
+            }
+            match self.node(n) {
+                Node::Const(_) => {}
+                Node::Lit(l) => lits.push(*l),
+                Node::And(cs) | Node::Or(cs) | Node::AtLeast(_, cs) => stack.extend_from_slice(cs),
+            }
+        }
+        lits.sort_unstable();
+        lits.dedup();
+        lits
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rustsat::lit;
+
+    #[test]
+    fn folding_and_sharing() {
+        let mut f = Formulas::new();
+        let a = f.lit(lit![0]);
+        let b = f.lit(lit![1]);
+        assert_eq!(f.and([a, NodeId::TRUE]), a);
+        assert_eq!(f.and([a, NodeId::FALSE]), NodeId::FALSE);
+        assert_eq!(f.and([a, b]), f.and([b, a, a]));
+        let na = f.not(a);
+        assert_eq!(f.and([a, na]), NodeId::FALSE);
+        assert_eq!(f.or([a, na]), NodeId::TRUE);
+        assert_eq!(f.at_least(2, [a, b]), f.and([a, b]));
+        assert_eq!(f.at_least(1, [a, b, NodeId::FALSE]), f.or([a, b]));
+        assert_eq!(f.at_least(3, [a, b, NodeId::TRUE]), f.and([a, b]));
+    }
+
+    #[test]
+    fn negation_matches_evaluation() {
+        let mut f = Formulas::new();
+        let xs: Vec<NodeId> = (0..4).map(|v| f.lit(lit![v])).collect();
+        let ab = f.and([xs[0], xs[1]]);
+        let count = f.at_least(2, [ab, xs[2], xs[3], xs[1]]);
+        let neg = f.not(count);
+        for bits in 0u32..16 {
+            let value = |l: Lit| ((bits >> l.var().idx()) & 1 == 1) != l.is_neg();
+            assert_eq!(
+                f.eval(count, &value),
+                !f.eval(neg, &value),
+                "bits {bits:04b}"
+            );
+        }
+    }
+}

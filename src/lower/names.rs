@@ -1,0 +1,87 @@
+//! Readable names for CNF variables and a readable listing of a weighted CNF:
+//! how an expert sees what a rule compiles to, and what snapshot tests pin down.
+
+use super::{Definition, WeightedCnf};
+use crate::check::ir::{Program, RuleWeight};
+use crate::ground::cells::CellVars;
+use crate::ground::formula::{Formulas, Node, NodeId};
+use crate::ground::Grounding;
+use rustsat::types::{Lit, Var};
+use std::fmt::Write;
+
+/// `e(x,y)` / `o(x,y)` for cell variables ("empty possible", "occupied possible"),
+/// `t<n>` for definitions, `s<n>` for counter registers (n = 1-based DIMACS index).
+pub fn var_name(g: &Grounding, cnf: &WeightedCnf, v: Var) -> String {
+    if v.idx32() < g.cells.n_vars() {
+        let (d, occupied) = CellVars::decode(v);
+        let c = g.cells.uncertain()[d as usize];
+        format!("{}({},{})", if occupied { 'o' } else { 'e' }, c.x, c.y)
+    } else {
+        match cnf.definitions.get(&v) {
+            Some(Definition::Counter(_)) => format!("s{}", v.idx32() + 1),
+            _ => format!("t{}", v.idx32() + 1),
+        }
+    }
+}
+
+pub fn lit_name(g: &Grounding, cnf: &WeightedCnf, l: Lit) -> String {
+    let name = var_name(g, cnf, l.var());
+    if l.is_neg() {
+        format!("¬{name}")
+    } else {
+        name
+    }
+}
+
+/// A formula node written with cell-variable names.
+pub fn formula_text(g: &Grounding, cnf: &WeightedCnf, f: &Formulas, id: NodeId) -> String {
+    let join = |cs: &[NodeId], sep: &str| {
+        cs.iter()
+            .map(|c| formula_text(g, cnf, f, *c))
+            .collect::<Vec<_>>()
+            .join(sep)
+    };
+    match f.node(id) {
+        Node::Const(v) => v.to_string(),
+        Node::Lit(l) => lit_name(g, cnf, *l),
+        Node::And(cs) => format!("({})", join(cs, " ∧ ")),
+        Node::Or(cs) => format!("({})", join(cs, " ∨ ")),
+        Node::AtLeast(k, cs) => format!("atleast {k} of [{}]", join(cs, ", ")),
+    }
+}
+
+/// A listing of the instances (which rule, which cell, body, literal) and all clauses.
+pub fn listing(program: &Program, g: &Grounding, cnf: &WeightedCnf) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "instances:");
+    for (i, inst) in g.instances.iter().enumerate() {
+        let rule = &program.rules[inst.rule as usize];
+        let weight = match rule.weight {
+            RuleWeight::Soft(w) => format!("weight {w}"),
+            RuleWeight::Hard => "hard".to_owned(),
+        };
+        let lit = match cnf.instance_lits[i] {
+            Some(l) => lit_name(g, cnf, l),
+            None => "constant".to_owned(),
+        };
+        let _ = writeln!(
+            out,
+            "  {} at ({},{}) {weight}: {} ↦ {lit}",
+            rule.name,
+            inst.cell.x,
+            inst.cell.y,
+            formula_text(g, cnf, &g.formulas, inst.body)
+        );
+    }
+    let _ = writeln!(out, "offset: {}", cnf.offset);
+    let _ = writeln!(out, "soft:");
+    for (l, w) in &cnf.soft {
+        let _ = writeln!(out, "  {w}: {}", lit_name(g, cnf, *l));
+    }
+    let _ = writeln!(out, "hard:");
+    for clause in cnf.hard.iter() {
+        let lits: Vec<String> = clause.iter().map(|l| lit_name(g, cnf, *l)).collect();
+        let _ = writeln!(out, "  {}", lits.join(" ∨ "));
+    }
+    out
+}

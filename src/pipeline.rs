@@ -1,0 +1,175 @@
+//! The whole job on one map: ground → lower → solve → derived map, with the
+//! figures a user asks for (weights kept and given up per rule, sizes, seconds).
+
+use crate::check::ir::{Program, RuleWeight};
+use crate::ground::cells::CellVars;
+use crate::ground::{ground, GroundError, Grounding};
+use crate::lower::card::CardEncoding;
+use crate::lower::{lower, WeightedCnf};
+use crate::map::{CategoricalMap, State};
+use crate::solve::{solve, SolveError, SolveOptions};
+use rustsat::types::Lit;
+use std::time::Instant;
+
+#[derive(Clone, Debug, Default)]
+pub struct DeriveOptions {
+    pub solve: SolveOptions,
+    pub encoding: CardEncoding,
+}
+
+/// What the rules did to one map.
+#[derive(Clone, Debug)]
+pub struct Derivation {
+    pub derived: CategoricalMap,
+    /// True when the falsified weight is proven minimal.
+    pub optimal: bool,
+    pub satisfied_weight: u64,
+    pub falsified_weight: u64,
+    /// Proven lower bound on the falsified weight.
+    pub lower_bound: u64,
+    pub per_rule: Vec<RuleOutcome>,
+    pub stats: Stats,
+}
+
+/// One rule's share of the result.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RuleOutcome {
+    pub rule: String,
+    pub instances: usize,
+    pub satisfied: usize,
+    pub falsified: usize,
+    pub falsified_weight: u64,
+}
+
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Stats {
+    pub instances: usize,
+    pub variables: u32,
+    pub hard_clauses: usize,
+    pub soft_literals: usize,
+    pub components: usize,
+    pub seconds: StageSeconds,
+}
+
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct StageSeconds {
+    pub ground: f64,
+    pub lower: f64,
+    pub solve: f64,
+}
+
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum DeriveError {
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Ground(#[from] GroundError),
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Solve(#[from] SolveError),
+}
+
+/// Grounds and lowers: the weighted CNF of a program over a map.
+pub fn compile(
+    program: &Program,
+    map: &CategoricalMap,
+    encoding: CardEncoding,
+) -> Result<(Grounding, WeightedCnf), GroundError> {
+    let g = ground(program, map)?;
+    let cnf = lower(program, &g, encoding);
+    Ok((g, cnf))
+}
+
+/// Derives the map: the assumed states of an optimal (or, after a timeout, the best found) assignment.
+pub fn derive(
+    program: &Program,
+    map: &CategoricalMap,
+    options: &DeriveOptions,
+) -> Result<Derivation, DeriveError> {
+    let t0 = Instant::now();
+    let g = ground(program, map)?;
+    let t1 = Instant::now();
+    let cnf = lower(program, &g, options.encoding);
+    let t2 = Instant::now();
+    let fallback = keep_fused(&g, map);
+    let sol = solve(&cnf, &fallback, &options.solve)?;
+    let t3 = Instant::now();
+
+    let derived = derived_map(&g, map, &sol.model);
+    let value = |l: Lit| sol.model[l.var().idx()] != l.is_neg();
+    let mut per_rule: Vec<RuleOutcome> = program
+        .rules
+        .iter()
+        .map(|r| RuleOutcome {
+            rule: r.name.clone(),
+            instances: 0,
+            satisfied: 0,
+            falsified: 0,
+            falsified_weight: 0,
+        })
+        .collect();
+    let (mut satisfied_weight, mut falsified_weight) = (0, 0);
+    for inst in &g.instances {
+        let out = &mut per_rule[inst.rule as usize];
+        out.instances += 1;
+        let w = match program.rules[inst.rule as usize].weight {
+            RuleWeight::Soft(w) => w,
+            RuleWeight::Hard => 0,
+        };
+        if g.formulas.eval(inst.body, &value) {
+            out.satisfied += 1;
+            satisfied_weight += w;
+        } else {
+            out.falsified += 1;
+            out.falsified_weight += w;
+            falsified_weight += w;
+        }
+    }
+    let stats = Stats {
+        instances: g.instances.len(),
+        variables: cnf.n_vars,
+        hard_clauses: cnf.hard.len(),
+        soft_literals: cnf.soft.len(),
+        components: sol.components,
+        seconds: StageSeconds {
+            ground: (t1 - t0).as_secs_f64(),
+            lower: (t2 - t1).as_secs_f64(),
+            solve: (t3 - t2).as_secs_f64(),
+        },
+    };
+    Ok(Derivation {
+        derived,
+        optimal: sol.optimal && falsified_weight == sol.cost,
+        satisfied_weight,
+        falsified_weight,
+        lower_bound: sol.lower_bound.min(falsified_weight),
+        per_rule,
+        stats,
+    })
+}
+
+/// The assignment in which every uncertain cell keeps its fused state (auxiliary variables false).
+pub fn keep_fused(g: &Grounding, map: &CategoricalMap) -> Vec<bool> {
+    let mut model = vec![false; g.cells.n_vars() as usize];
+    for (d, c) in g.cells.uncertain().iter().enumerate() {
+        let m = map.get(*c).mask();
+        model[CellVars::empty_var(d as u32).idx()] = m & 1 == 1;
+        model[CellVars::occupied_var(d as u32).idx()] = m & 2 == 2;
+    }
+    model
+}
+
+/// The map with every uncertain cell set to its assumed state in `model`.
+pub fn derived_map(g: &Grounding, map: &CategoricalMap, model: &[bool]) -> CategoricalMap {
+    let mut derived = map.clone();
+    for (d, c) in g.cells.uncertain().iter().enumerate() {
+        let e = model[CellVars::empty_var(d as u32).idx()];
+        let o = model[CellVars::occupied_var(d as u32).idx()];
+        *derived.get_mut(*c) = CellVars::state_of(e, o);
+    }
+    debug_assert!(derived
+        .cells()
+        .iter()
+        .zip(map.cells())
+        .all(|(d, y)| *d != State::Conflict || *y == State::Conflict));
+    derived
+}

@@ -1,0 +1,147 @@
+//! Solving: the exact MaxSAT optimum of a weighted CNF.
+//!
+//! The problem is split into independent components ([`components`]); tiny
+//! components are enumerated ([`exhaustive`]), the others solved by OLL
+//! ([`oll`]) on CaDiCaL, in parallel. The sum of the component optima is the
+//! optimum of the whole, exactly.
+
+pub mod components;
+pub mod exhaustive;
+pub mod oll;
+
+use crate::lower::WeightedCnf;
+use rayon::prelude::*;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Debug)]
+pub struct SolveOptions {
+    /// Worker threads; 0 means one per core.
+    pub threads: usize,
+    /// Stop after this long and return the best solution found.
+    pub timeout: Option<Duration>,
+    /// Solve independent components separately (exact either way).
+    pub decompose: bool,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions {
+            threads: 0,
+            timeout: None,
+            decompose: true,
+        }
+    }
+}
+
+/// A point in time after which solving stops.
+#[derive(Clone, Debug)]
+pub struct Deadline(Option<Arc<Instant>>);
+
+impl Deadline {
+    pub fn after(timeout: Option<Duration>) -> Deadline {
+        Deadline(timeout.map(|t| Arc::new(Instant::now() + t)))
+    }
+
+    pub fn passed(&self) -> bool {
+        self.0.as_ref().is_some_and(|t| Instant::now() >= **t)
+    }
+}
+
+/// The solution of a weighted CNF.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// Value of every variable.
+    pub model: Vec<bool>,
+    /// Cost of the model, the offset included.
+    pub cost: u64,
+    /// Proven lower bound on the optimum, the offset included.
+    pub lower_bound: u64,
+    /// True when `cost` is proven optimal.
+    pub optimal: bool,
+    /// Number of independent components solved.
+    pub components: usize,
+}
+
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum SolveError {
+    #[error(
+        "the hard rules contradict each other on this map: no assignment satisfies all of them"
+    )]
+    #[diagnostic(
+        code(gridlore::solve::infeasible),
+        help("make one of the hard rules soft (give it a weight), or check its guard")
+    )]
+    Infeasible,
+    #[error("could not start {0} worker threads")]
+    Threads(usize),
+}
+
+/// Solves `cnf` to optimality, or until the timeout. `fallback` gives the
+/// value of every variable of a component the deadline cut off before its
+/// first model (it must satisfy the hard clauses that do not involve rules:
+/// the caller passes "every cell keeps its fused state").
+pub fn solve(
+    cnf: &WeightedCnf,
+    fallback: &[bool],
+    options: &SolveOptions,
+) -> Result<Solution, SolveError> {
+    let deadline = Deadline::after(options.timeout);
+    let hard = cnf.hard.iter().map(|c| &c[..]);
+    let comps = if options.decompose {
+        components::split(cnf.n_vars, hard, &cnf.soft)
+    } else {
+        let all = components::Component {
+            vars: (0..cnf.n_vars).collect(),
+            hard: cnf
+                .hard
+                .iter()
+                .map(|c| c.iter().copied().collect())
+                .collect(),
+            soft: cnf.soft.clone(),
+        };
+        vec![all]
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|_| SolveError::Threads(options.threads))?;
+    let results: Vec<Result<oll::Outcome, oll::Infeasible>> = pool.install(|| {
+        comps
+            .par_iter()
+            .map(|c| {
+                if c.vars.len() <= exhaustive::MAX_VARS && options.decompose {
+                    exhaustive::solve(c)
+                        .map(|(model, cost)| oll::Outcome {
+                            model: Some(model),
+                            cost,
+                            lower_bound: cost,
+                        })
+                        .ok_or(oll::Infeasible)
+                } else {
+                    oll::solve(c, &deadline)
+                }
+            })
+            .collect()
+    });
+    let mut model = fallback.to_vec();
+    model.resize(cnf.n_vars as usize, false);
+    let mut lower_bound = cnf.offset;
+    for (c, r) in comps.iter().zip(results) {
+        let r = r.map_err(|_| SolveError::Infeasible)?;
+        if let Some(m) = r.model {
+            for (local, global) in c.vars.iter().enumerate() {
+                model[*global as usize] = m[local];
+            }
+        }
+        lower_bound += r.lower_bound;
+    }
+    let cost = cnf.cost(&|l: rustsat::types::Lit| model[l.var().idx()] != l.is_neg());
+    Ok(Solution {
+        optimal: cost == lower_bound,
+        model,
+        cost,
+        lower_bound: lower_bound.min(cost),
+        components: comps.len(),
+    })
+}

@@ -1,0 +1,92 @@
+//! The compiled optimum equals the optimum of the rule semantics found by
+//! enumeration, on many random tiny maps with random weights.
+
+mod support;
+
+use gridlore::lower::card::CardEncoding;
+use gridlore::map::{CategoricalMap, Grid, State};
+use gridlore::pipeline::{derive, DeriveOptions};
+use support::office::{brute_force_optimum, falsified_weight, office_program, OfficeParams};
+use support::rng::Rng;
+
+/// A random map of at most 6 × 6 cells with 1..=max_uncertain uncertain cells, office-like
+/// enough that every rule has instances somewhere.
+fn random_map(rng: &mut Rng, max_uncertain: u64) -> CategoricalMap {
+    let w = rng.range(2, 6) as u32;
+    let h = rng.range(2, 6) as u32;
+    let n = (w * h) as usize;
+    let mut cells: Vec<State> = (0..n)
+        .map(|_| {
+            if rng.chance(0.35) {
+                State::Occupied
+            } else {
+                State::Empty
+            }
+        })
+        .collect();
+    let uncertain = rng.range(1, max_uncertain.min(n as u64));
+    for _ in 0..uncertain {
+        let i = rng.range(0, n as u64 - 1) as usize;
+        cells[i] = if rng.chance(0.5) {
+            State::Unknown
+        } else {
+            State::Conflict
+        };
+    }
+    Grid::from_cells(w, h, cells).expect("shape")
+}
+
+fn random_params(rng: &mut Rng) -> OfficeParams {
+    let ratios = [(1, 2), (7, 10), (1, 1), (3, 8)];
+    OfficeParams {
+        w_default: rng.range(1, 20),
+        w_empty: rng.range(1, 20),
+        w_wall: rng.range(1, 20),
+        w_unexplored: rng.range(1, 100),
+        wall_len: rng.range(2, 5) as u32,
+        wall_ratio: ratios[rng.range(0, 3) as usize],
+    }
+}
+
+/// Decomposed (tiny components enumerated), monolithic (everything through OLL),
+/// and with the totalizer instead of the sequential counter.
+fn variants() -> Vec<DeriveOptions> {
+    let mut monolithic = DeriveOptions::default();
+    monolithic.solve.decompose = false;
+    let mut totalizer = monolithic.clone();
+    totalizer.encoding = CardEncoding::Totalizer;
+    vec![DeriveOptions::default(), monolithic, totalizer]
+}
+
+fn check_many(seed: u64, maps: usize, max_uncertain: u64) {
+    let mut rng = Rng::new(seed);
+    for i in 0..maps {
+        let map = random_map(&mut rng, max_uncertain);
+        let p = random_params(&mut rng);
+        let expected = brute_force_optimum(&map, &p);
+        for options in variants() {
+            let d = derive(&office_program(&p), &map, &options).expect("derive");
+            assert!(d.optimal, "map {i} not proven optimal with {options:?}");
+            assert_eq!(
+                d.falsified_weight, expected,
+                "map {i}: {map:?} {p:?} {options:?}"
+            );
+            // The derived map itself attains the optimum under the independent semantics.
+            assert_eq!(
+                falsified_weight(&map, &d.derived, &p),
+                expected,
+                "map {i}: derived map is not optimal"
+            );
+        }
+    }
+}
+
+#[test]
+fn office_rules_match_brute_force_on_small_maps() {
+    check_many(1, 1000, 7);
+}
+
+#[test]
+fn office_rules_match_brute_force_up_to_ten_uncertain_cells() {
+    check_many(2, 40, 10);
+}
