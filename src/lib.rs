@@ -17,8 +17,10 @@ pub mod lower;
 pub mod map;
 pub mod output;
 pub mod pipeline;
+pub mod rng;
 pub mod solve;
 pub mod span;
+pub mod synth;
 
 /// The paper's four rules, used whenever no `--rules` file is given.
 pub const OFFICE_RULES: &str = include_str!("../rules/office.rules");

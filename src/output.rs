@@ -28,10 +28,7 @@ where
 
 /// `dir/.name.gridlore-<pid>.tmp`: hidden, unique per process, same file system as `path`.
 fn temporary_sibling(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp_name = format!(".{name}.gridlore-{}.tmp", std::process::id());
     match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir.join(tmp_name),
@@ -44,9 +41,7 @@ pub fn is_same_file(output: &Path, inputs: &[&Path]) -> bool {
     let Ok(out) = fs::canonicalize(output) else {
         return false;
     };
-    inputs
-        .iter()
-        .any(|i| fs::canonicalize(i).is_ok_and(|i| i == out))
+    inputs.iter().any(|i| fs::canonicalize(i).is_ok_and(|i| i == out))
 }
 
 #[cfg(test)]

@@ -80,11 +80,7 @@ pub fn compile(
 }
 
 /// Derives the map: the assumed states of an optimal (or, after a timeout, the best found) assignment.
-pub fn derive(
-    program: &Program,
-    map: &CategoricalMap,
-    options: &DeriveOptions,
-) -> Result<Derivation, DeriveError> {
+pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Derivation, DeriveError> {
     let t0 = Instant::now();
     let g = ground(program, map)?;
     let t1 = Instant::now();
@@ -99,13 +95,7 @@ pub fn derive(
     let mut per_rule: Vec<RuleOutcome> = program
         .rules
         .iter()
-        .map(|r| RuleOutcome {
-            rule: r.name.clone(),
-            instances: 0,
-            satisfied: 0,
-            falsified: 0,
-            falsified_weight: 0,
-        })
+        .map(|r| RuleOutcome { rule: r.name.clone(), instances: 0, satisfied: 0, falsified: 0, falsified_weight: 0 })
         .collect();
     let (mut satisfied_weight, mut falsified_weight) = (0, 0);
     for inst in &g.instances {
@@ -166,10 +156,6 @@ pub fn derived_map(g: &Grounding, map: &CategoricalMap, model: &[bool]) -> Categ
         let o = model[CellVars::occupied_var(d as u32).idx()];
         *derived.get_mut(*c) = CellVars::state_of(e, o);
     }
-    debug_assert!(derived
-        .cells()
-        .iter()
-        .zip(map.cells())
-        .all(|(d, y)| *d != State::Conflict || *y == State::Conflict));
+    debug_assert!(derived.cells().iter().zip(map.cells()).all(|(d, y)| *d != State::Conflict || *y == State::Conflict));
     derived
 }

@@ -15,23 +15,11 @@ fn random_map(rng: &mut Rng, max_uncertain: u64) -> CategoricalMap {
     let w = rng.range(2, 6) as u32;
     let h = rng.range(2, 6) as u32;
     let n = (w * h) as usize;
-    let mut cells: Vec<State> = (0..n)
-        .map(|_| {
-            if rng.chance(0.35) {
-                State::Occupied
-            } else {
-                State::Empty
-            }
-        })
-        .collect();
+    let mut cells: Vec<State> = (0..n).map(|_| if rng.chance(0.35) { State::Occupied } else { State::Empty }).collect();
     let uncertain = rng.range(1, max_uncertain.min(n as u64));
     for _ in 0..uncertain {
         let i = rng.range(0, n as u64 - 1) as usize;
-        cells[i] = if rng.chance(0.5) {
-            State::Unknown
-        } else {
-            State::Conflict
-        };
+        cells[i] = if rng.chance(0.5) { State::Unknown } else { State::Conflict };
     }
     Grid::from_cells(w, h, cells).expect("shape")
 }
@@ -67,16 +55,9 @@ fn check_many(seed: u64, maps: usize, max_uncertain: u64) {
         for options in variants() {
             let d = derive(&office_program(&p), &map, &options).expect("derive");
             assert!(d.optimal, "map {i} not proven optimal with {options:?}");
-            assert_eq!(
-                d.falsified_weight, expected,
-                "map {i}: {map:?} {p:?} {options:?}"
-            );
+            assert_eq!(d.falsified_weight, expected, "map {i}: {map:?} {p:?} {options:?}");
             // The derived map itself attains the optimum under the independent semantics.
-            assert_eq!(
-                falsified_weight(&map, &d.derived, &p),
-                expected,
-                "map {i}: derived map is not optimal"
-            );
+            assert_eq!(falsified_weight(&map, &d.derived, &p), expected, "map {i}: derived map is not optimal");
         }
     }
 }

@@ -48,10 +48,7 @@ impl Ratio {
             return None;
         }
         let g = gcd(num, den);
-        Some(Ratio {
-            num: num / g,
-            den: den / g,
-        })
+        Some(Ratio { num: num / g, den: den / g })
     }
 
     /// ⌈self · k⌉, exactly.
@@ -249,10 +246,7 @@ pub enum Family {
     Rects { w: u32, h: u32 },
     /// `placements(S)` / `placements(S on G)`: every translation of the stencil
     /// that puts one of its cells (of group G) on the instance's cell.
-    Placements {
-        stencil: StencilId,
-        on: Option<GroupId>,
-    },
+    Placements { stencil: StencilId, on: Option<GroupId> },
 }
 
 /// A line direction, in this order everywhere (grounding enumerates windows in it).
@@ -269,12 +263,8 @@ pub enum Direction {
 }
 
 impl Direction {
-    pub const ALL: [Direction; 4] = [
-        Direction::Horizontal,
-        Direction::Vertical,
-        Direction::Diagonal,
-        Direction::AntiDiagonal,
-    ];
+    pub const ALL: [Direction; 4] =
+        [Direction::Horizontal, Direction::Vertical, Direction::Diagonal, Direction::AntiDiagonal];
 
     pub const fn step(self) -> (i32, i32) {
         match self {

@@ -38,11 +38,7 @@ impl CellVars {
                 dense.push(FIXED);
             }
         }
-        CellVars {
-            dense,
-            uncertain,
-            unknown,
-        }
+        CellVars { dense, uncertain, unknown }
     }
 
     /// The uncertain cells, in the order of their variables.
@@ -82,13 +78,7 @@ impl CellVars {
     }
 
     /// The formula "the assumed state of `c` is in `states`".
-    pub fn is_in(
-        &self,
-        f: &mut Formulas,
-        map: &CategoricalMap,
-        c: Cell,
-        states: StateSet,
-    ) -> NodeId {
+    pub fn is_in(&self, f: &mut Formulas, map: &CategoricalMap, c: Cell, states: StateSet) -> NodeId {
         let fused = *map.get(c);
         match self.dense_index(map, c) {
             None => f.constant(states.contains(fused)),
@@ -99,13 +89,7 @@ impl CellVars {
                 } else {
                     StateSet::ALL
                 };
-                state_formula(
-                    f,
-                    Self::empty_var(d).pos_lit(),
-                    Self::occupied_var(d).pos_lit(),
-                    states,
-                    possible,
-                )
+                state_formula(f, Self::empty_var(d).pos_lit(), Self::occupied_var(d).pos_lit(), states, possible)
             }
         }
     }
@@ -197,18 +181,10 @@ mod tests {
                     }
                     let m = assumed.mask();
                     let value = |l: Lit| {
-                        let bit = if l.var() == CellVars::empty_var(0) {
-                            m & 1
-                        } else {
-                            (m >> 1) & 1
-                        };
+                        let bit = if l.var() == CellVars::empty_var(0) { m & 1 } else { (m >> 1) & 1 };
                         (bit == 1) != l.is_neg()
                     };
-                    assert_eq!(
-                        f.eval(node, &value),
-                        states.contains(assumed),
-                        "{fused} {states} {assumed}"
-                    );
+                    assert_eq!(f.eval(node, &value), states.contains(assumed), "{fused} {states} {assumed}");
                 }
             }
         }
@@ -219,12 +195,7 @@ mod tests {
         let map = Grid::filled(1, 1, State::Unknown);
         let vars = CellVars::new(&map);
         let mut f = Formulas::new();
-        let e = vars.is_in(
-            &mut f,
-            &map,
-            Cell::new(0, 0),
-            StateSet::single(State::Empty),
-        );
+        let e = vars.is_in(&mut f, &map, Cell::new(0, 0), StateSet::single(State::Empty));
         assert!(matches!(f.node(e), super::super::formula::Node::Lit(_)));
     }
 }

@@ -7,8 +7,9 @@
 //! `AtLeast(k, xs)` ↔ `AtLeast(n−k+1, ¬xs)`), so lowering only ever needs the
 //! positive-polarity half of the Tseitin definitions.
 
+use indexmap::IndexSet;
+use rustc_hash::{FxBuildHasher, FxHashMap};
 use rustsat::types::Lit;
-use std::collections::HashMap;
 
 /// A node of the formula DAG; `TRUE` and `FALSE` are the first two.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -39,13 +40,17 @@ pub enum Node {
     AtLeast(u32, Vec<NodeId>),
 }
 
-/// The store of all ground formulas of one map.
+/// The store of all ground formulas of one map. Nodes are interned in an
+/// insertion-ordered set (the index is the id); literal nodes, the most
+/// frequent, are found through a table by literal instead of by hashing.
 #[derive(Debug)]
 pub struct Formulas {
-    nodes: Vec<Node>,
-    index: HashMap<Node, NodeId>,
-    negations: HashMap<NodeId, NodeId>,
+    nodes: IndexSet<Node, FxBuildHasher>,
+    lits: Vec<u32>,
+    negations: FxHashMap<NodeId, NodeId>,
 }
+
+const NO_NODE: u32 = u32::MAX;
 
 impl Default for Formulas {
     fn default() -> Self {
@@ -55,11 +60,7 @@ impl Default for Formulas {
 
 impl Formulas {
     pub fn new() -> Formulas {
-        let mut f = Formulas {
-            nodes: Vec::new(),
-            index: HashMap::new(),
-            negations: HashMap::new(),
-        };
+        let mut f = Formulas { nodes: IndexSet::default(), lits: Vec::new(), negations: FxHashMap::default() };
         f.intern(Node::Const(false));
         f.intern(Node::Const(true));
         f
@@ -78,13 +79,7 @@ impl Formulas {
     }
 
     fn intern(&mut self, node: Node) -> NodeId {
-        if let Some(id) = self.index.get(&node) {
-            return *id;
-        }
-        let id = NodeId(self.nodes.len() as u32);
-        self.nodes.push(node.clone());
-        self.index.insert(node, id);
-        id
+        NodeId(self.nodes.insert_full(node).0 as u32)
     }
 
     pub fn constant(&self, value: bool) -> NodeId {
@@ -96,7 +91,14 @@ impl Formulas {
     }
 
     pub fn lit(&mut self, lit: Lit) -> NodeId {
-        self.intern(Node::Lit(lit))
+        let code = lit.lidx();
+        if code >= self.lits.len() {
+            self.lits.resize(code + 1, NO_NODE);
+        }
+        if self.lits[code] == NO_NODE {
+            self.lits[code] = self.intern(Node::Lit(lit)).0;
+        }
+        NodeId(self.lits[code])
     }
 
     pub fn and(&mut self, children: impl IntoIterator<Item = NodeId>) -> NodeId {
@@ -108,16 +110,9 @@ impl Formulas {
     }
 
     /// `And` when `conjunction`, else `Or`: flattened, folded, sorted, deduplicated.
-    fn junction(
-        &mut self,
-        children: impl IntoIterator<Item = NodeId>,
-        conjunction: bool,
-    ) -> NodeId {
-        let (absorbing, neutral) = if conjunction {
-            (NodeId::FALSE, NodeId::TRUE)
-        } else {
-            (NodeId::TRUE, NodeId::FALSE)
-        };
+    fn junction(&mut self, children: impl IntoIterator<Item = NodeId>, conjunction: bool) -> NodeId {
+        let (absorbing, neutral) =
+            if conjunction { (NodeId::FALSE, NodeId::TRUE) } else { (NodeId::TRUE, NodeId::FALSE) };
         let mut flat = Vec::new();
         for c in children {
             if c == absorbing {
@@ -219,15 +214,13 @@ impl Formulas {
             Node::Lit(l) => value(*l),
             Node::And(cs) => cs.iter().all(|c| self.eval(*c, value)),
             Node::Or(cs) => cs.iter().any(|c| self.eval(*c, value)),
-            Node::AtLeast(k, cs) => {
-                cs.iter().filter(|c| self.eval(**c, value)).count() >= *k as usize
-            }
+            Node::AtLeast(k, cs) => cs.iter().filter(|c| self.eval(**c, value)).count() >= *k as usize,
         }
     }
 
     /// The literals a node depends on, each once, sorted.
     pub fn support(&self, id: NodeId) -> Vec<Lit> {
-        let mut seen = std::collections::HashSet::new();
+        let mut seen = rustc_hash::FxHashSet::default();
         let mut lits = Vec::new();
         let mut stack = vec![id];
         while let Some(n) = stack.pop() {
@@ -276,11 +269,7 @@ mod tests {
         let neg = f.not(count);
         for bits in 0u32..16 {
             let value = |l: Lit| ((bits >> l.var().idx()) & 1 == 1) != l.is_neg();
-            assert_eq!(
-                f.eval(count, &value),
-                !f.eval(neg, &value),
-                "bits {bits:04b}"
-            );
+            assert_eq!(f.eval(count, &value), !f.eval(neg, &value), "bits {bits:04b}");
         }
     }
 }

@@ -7,6 +7,7 @@
 pub mod cells;
 pub mod eval;
 pub mod formula;
+pub mod line_counts;
 pub mod patterns;
 
 use crate::check::ir::{Program, Rule, RuleWeight};
@@ -51,33 +52,18 @@ pub fn ground(program: &Program, map: &CategoricalMap) -> Result<Grounding, Grou
     let cells = CellVars::new(map);
     let mut formulas = Formulas::new();
     let mut instances = Vec::new();
-    let eval = Evaluator {
-        program,
-        map,
-        vars: &cells,
-    };
+    let eval = Evaluator::new(program, map, &cells);
     for c in map.positions() {
         for (r, rule) in program.rules.iter().enumerate() {
             if let Some(body) = instance_at(&eval, &mut formulas, rule, c) {
                 if rule.weight == RuleWeight::Hard && body == NodeId::FALSE {
-                    return Err(GroundError {
-                        rule: rule.name.clone(),
-                        cell: c,
-                    });
+                    return Err(GroundError { rule: rule.name.clone(), cell: c });
                 }
-                instances.push(Instance {
-                    rule: r as u32,
-                    cell: c,
-                    body,
-                });
+                instances.push(Instance { rule: r as u32, cell: c, body });
             }
         }
     }
-    Ok(Grounding {
-        formulas,
-        cells,
-        instances,
-    })
+    Ok(Grounding { formulas, cells, instances })
 }
 
 /// The body of `rule`'s instance at `c`, or `None` when the rule is not instantiated there.
@@ -87,16 +73,13 @@ pub fn instance_at(eval: &Evaluator<'_>, f: &mut Formulas, rule: &Rule, c: Cell)
     }
     let mut env = Env::new(c, rule.vars.len());
     match &rule.binder {
-        None => {
-            let guard = eval.expr(f, &mut env, &rule.guard);
-            (guard == NodeId::TRUE).then(|| eval.expr(f, &mut env, &rule.body))
-        }
+        None => eval.decide(&mut env, &rule.guard).then(|| eval.expr(f, &mut env, &rule.body)),
         Some(binder) => {
             let slot = binder.var.0 as usize;
             let mut bodies = Vec::new();
             for w in family_windows(eval.program, eval.map, c, &binder.family) {
                 env.windows[slot] = Some(w);
-                if eval.expr(f, &mut env, &rule.guard) == NodeId::TRUE {
+                if eval.decide(&mut env, &rule.guard) {
                     bodies.push(eval.expr(f, &mut env, &rule.body));
                 }
             }

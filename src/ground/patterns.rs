@@ -1,13 +1,43 @@
 //! Patterns and window families at a cell: which grid cells they cover.
+//!
+//! Windows are kept as shapes (a line, a rectangle, a stencil placement) and
+//! expanded into cells only where a rule looks inside them: a wall rule with
+//! 23-cell windows has 92 windows per cell, most of which are rejected by the
+//! guard after a count.
 
 use crate::check::ir::{Direction, Family, Pattern, Program, StencilId, VarId};
 use crate::map::{CategoricalMap, Cell};
 
-/// One window of a family: its cells and, for stencil placements, where the stencil lies.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Window {
-    pub cells: Vec<Cell>,
-    pub placement: Option<(StencilId, i64, i64)>,
+/// One window of a family, fully inside the grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Window {
+    /// `len` cells from (x, y) in steps of (sx, sy).
+    Line { x: i64, y: i64, sx: i64, sy: i64, len: u32 },
+    /// A `w × h` rectangle with bottom-left cell (x, y).
+    Rect { x: i64, y: i64, w: u32, h: u32 },
+    /// A stencil whose bottom-left corner lies at (x, y).
+    Placement { stencil: StencilId, x: i64, y: i64 },
+}
+
+impl Window {
+    /// Appends the window's cells (distinct) to `out`.
+    pub fn cells_into(&self, program: &Program, out: &mut Vec<Cell>) {
+        let cell = |x: i64, y: i64| Cell::new(x as u32, y as u32);
+        match *self {
+            Window::Line { x, y, sx, sy, len } => out.extend((0..len as i64).map(|i| cell(x + i * sx, y + i * sy))),
+            Window::Rect { x, y, w, h } => {
+                for dy in 0..h as i64 {
+                    out.extend((0..w as i64).map(|dx| cell(x + dx, y + dy)));
+                }
+            }
+            Window::Placement { stencil, x, y } => {
+                let s = &program.stencils[stencil.0 as usize];
+                for g in &s.groups {
+                    out.extend(g.cells.iter().map(|(dx, dy)| cell(x + *dx as i64, y + *dy as i64)));
+                }
+            }
+        }
+    }
 }
 
 /// What the variables of a rule are bound to while one instance is grounded.
@@ -20,19 +50,11 @@ pub struct Env {
 
 impl Env {
     pub fn new(here: Cell, n_vars: usize) -> Env {
-        Env {
-            here,
-            cells: vec![None; n_vars],
-            windows: vec![None; n_vars],
-        }
+        Env { here, cells: vec![None; n_vars], windows: vec![None; n_vars] }
     }
 
     pub fn cell(&self, var: VarId) -> Cell {
         self.cells[var.0 as usize].unwrap_or(self.here)
-    }
-
-    fn window(&self, var: VarId) -> Option<&Window> {
-        self.windows[var.0 as usize].as_ref()
     }
 }
 
@@ -41,10 +63,15 @@ fn offset(map: &CategoricalMap, c: Cell, dx: i64, dy: i64) -> Option<Cell> {
     map.contains(x, y).then(|| Cell::new(x as u32, y as u32))
 }
 
-/// The in-grid cells of a pattern, sorted and distinct.
+/// The in-grid cells of a pattern, distinct, in a fixed order.
 pub fn pattern_cells(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern) -> Vec<Cell> {
-    let here = env.here;
     let mut cells = Vec::new();
+    collect(program, map, env, p, &mut cells);
+    cells
+}
+
+fn collect(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cells: &mut Vec<Cell>) {
+    let here = env.here;
     match p {
         Pattern::Here => cells.push(here),
         Pattern::Moore(r) => {
@@ -76,61 +103,52 @@ pub fn pattern_cells(program: &Program, map: &CategoricalMap, env: &Env, p: &Pat
             }
         }
         Pattern::Window(v) => {
-            if let Some(w) = env.window(*v) {
-                cells.extend_from_slice(&w.cells);
+            if let Some(w) = &env.windows[v.0 as usize] {
+                w.cells_into(program, cells);
             }
         }
         Pattern::Group(v, g) => {
-            if let Some(Window {
-                placement: Some((s, x0, y0)),
-                ..
-            }) = env.window(*v)
-            {
-                let group = &program.stencils[s.0 as usize].groups[g.0 as usize];
+            if let Some(Window::Placement { stencil, x, y }) = &env.windows[v.0 as usize] {
+                let group = &program.stencils[stencil.0 as usize].groups[g.0 as usize];
                 for (dx, dy) in &group.cells {
-                    let (x, y) = (x0 + *dx as i64, y0 + *dy as i64);
-                    if map.contains(x, y) {
-                        cells.push(Cell::new(x as u32, y as u32));
-                    }
+                    cells.extend(offset(map, Cell::new(0, 0), x + *dx as i64, y + *dy as i64));
                 }
             }
         }
         Pattern::Except(a, b) => {
-            let minus = pattern_cells(program, map, env, b);
-            cells = pattern_cells(program, map, env, a);
-            cells.retain(|c| minus.binary_search(c).is_err());
+            let start = cells.len();
+            collect(program, map, env, a, cells);
+            let mut minus = Vec::new();
+            collect(program, map, env, b, &mut minus);
+            let mut i = start;
+            while i < cells.len() {
+                if minus.contains(&cells[i]) {
+                    cells.swap_remove(i);
+                } else {
+                    i += 1;
+                }
+            }
+            cells[start..].sort_unstable();
         }
     }
-    cells.sort_unstable();
-    cells.dedup();
-    cells
 }
 
 /// The windows of a family through `here` that lie fully inside the grid, in a fixed order.
-pub fn family_windows(
-    program: &Program,
-    map: &CategoricalMap,
-    here: Cell,
-    family: &Family,
-) -> Vec<Window> {
+pub fn family_windows(program: &Program, map: &CategoricalMap, here: Cell, family: &Family) -> Vec<Window> {
+    let (hx, hy) = (here.x as i64, here.y as i64);
     let mut windows = Vec::new();
     match family {
         Family::Lines { len, dirs } => {
-            let len = *len as i64;
+            let n = *len as i64;
             for d in Direction::ALL.into_iter().filter(|d| dirs.contains(d)) {
                 let (sx, sy) = d.step();
                 let (sx, sy) = (sx as i64, sy as i64);
                 // Start offsets from the farthest back to the cell itself.
-                for k in (0..len).rev() {
-                    let cells: Option<Vec<Cell>> = (0..len)
-                        .map(|i| offset(map, here, (i - k) * sx, (i - k) * sy))
-                        .collect();
-                    if let Some(mut cells) = cells {
-                        cells.sort_unstable();
-                        windows.push(Window {
-                            cells,
-                            placement: None,
-                        });
+                for k in (0..n).rev() {
+                    let (x, y) = (hx - k * sx, hy - k * sy);
+                    let (ex, ey) = (x + (n - 1) * sx, y + (n - 1) * sy);
+                    if map.contains(x, y) && map.contains(ex, ey) {
+                        windows.push(Window::Line { x, y, sx, sy, len: *len });
                     }
                 }
             }
@@ -138,16 +156,9 @@ pub fn family_windows(
         Family::Rects { w, h } => {
             for oy in 0..*h as i64 {
                 for ox in 0..*w as i64 {
-                    let cells: Option<Vec<Cell>> = (0..*h as i64)
-                        .flat_map(|y| (0..*w as i64).map(move |x| (x, y)))
-                        .map(|(x, y)| offset(map, here, x - ox, y - oy))
-                        .collect();
-                    if let Some(mut cells) = cells {
-                        cells.sort_unstable();
-                        windows.push(Window {
-                            cells,
-                            placement: None,
-                        });
+                    let (x, y) = (hx - ox, hy - oy);
+                    if map.contains(x, y) && map.contains(x + *w as i64 - 1, y + *h as i64 - 1) {
+                        windows.push(Window::Rect { x, y, w: *w, h: *h });
                     }
                 }
             }
@@ -156,32 +167,19 @@ pub fn family_windows(
             let s = &program.stencils[stencil.0 as usize];
             let mut anchors: Vec<(i32, i32)> = match on {
                 Some(g) => s.groups[g.0 as usize].cells.clone(),
-                None => s
-                    .groups
-                    .iter()
-                    .flat_map(|g| g.cells.iter().copied())
-                    .collect(),
+                None => s.groups.iter().flat_map(|g| g.cells.iter().copied()).collect(),
             };
             anchors.sort_unstable_by_key(|(dx, dy)| (*dy, *dx));
             anchors.dedup();
             for (ax, ay) in anchors {
-                let (x0, y0) = (here.x as i64 - ax as i64, here.y as i64 - ay as i64);
-                let cells: Option<Vec<Cell>> = s
+                let (x, y) = (hx - ax as i64, hy - ay as i64);
+                let inside = s
                     .groups
                     .iter()
                     .flat_map(|g| g.cells.iter())
-                    .map(|(dx, dy)| {
-                        let (x, y) = (x0 + *dx as i64, y0 + *dy as i64);
-                        map.contains(x, y).then(|| Cell::new(x as u32, y as u32))
-                    })
-                    .collect();
-                if let Some(mut cells) = cells {
-                    cells.sort_unstable();
-                    cells.dedup();
-                    windows.push(Window {
-                        cells,
-                        placement: Some((*stencil, x0, y0)),
-                    });
+                    .all(|(dx, dy)| map.contains(x + *dx as i64, y + *dy as i64));
+                if inside {
+                    windows.push(Window::Placement { stencil: *stencil, x, y });
                 }
             }
         }

@@ -43,13 +43,7 @@ pub enum CardEncoding {
 
 /// `cond → (at most `bound` of `lits`)` for any bound, handing the non-trivial
 /// cases to `enc`.
-pub fn at_most(
-    enc: &dyn CardinalityEncoding,
-    lits: &[Lit],
-    bound: usize,
-    cond: Lit,
-    sink: &mut Sink<'_>,
-) {
+pub fn at_most(enc: &dyn CardinalityEncoding, lits: &[Lit], bound: usize, cond: Lit, sink: &mut Sink<'_>) {
     if bound >= lits.len() {
         return;
     }

@@ -58,14 +58,7 @@ pub fn lower(program: &Program, g: &Grounding, encoding: CardEncoding) -> Weight
     };
     // No new conflicts: a cell fused as Θ is never assumed ∅.
     for d in (0..g.cells.uncertain().len() as u32).filter(|d| g.cells.is_fused_unknown(*d)) {
-        l.cnf.add_clause(
-            [
-                CellVars::empty_var(d).pos_lit(),
-                CellVars::occupied_var(d).pos_lit(),
-            ]
-            .into_iter()
-            .collect(),
-        );
+        l.cnf.add_clause([CellVars::empty_var(d).pos_lit(), CellVars::occupied_var(d).pos_lit()].into_iter().collect());
     }
     let mut soft: BTreeMap<Lit, u64> = BTreeMap::new();
     let mut offset = 0;
@@ -142,20 +135,10 @@ impl Lowering<'_> {
                 let t = self.fresh(Definition::Node(id));
                 let first_register = self.vars.n_used();
                 // Σ x ≥ k  ⟺  Σ ¬x ≤ n − k
-                let mut sink = Sink {
-                    cnf: &mut self.cnf,
-                    vars: &mut self.vars,
-                };
-                card::at_most(
-                    self.encoding.encoder(),
-                    &negated,
-                    negated.len() - k,
-                    t,
-                    &mut sink,
-                );
+                let mut sink = Sink { cnf: &mut self.cnf, vars: &mut self.vars };
+                card::at_most(self.encoding.encoder(), &negated, negated.len() - k, t, &mut sink);
                 for v in first_register..self.vars.n_used() {
-                    self.definitions
-                        .insert(Var::new(v), Definition::Counter(id));
+                    self.definitions.insert(Var::new(v), Definition::Counter(id));
                 }
                 t
             }
@@ -174,13 +157,7 @@ impl Lowering<'_> {
 impl WeightedCnf {
     /// The cost of an assignment: weight of the falsified soft literals plus the offset.
     pub fn cost(&self, value: &impl Fn(Lit) -> bool) -> u64 {
-        self.offset
-            + self
-                .soft
-                .iter()
-                .filter(|(l, _)| !value(*l))
-                .map(|(_, w)| w)
-                .sum::<u64>()
+        self.offset + self.soft.iter().filter(|(l, _)| !value(*l)).map(|(_, w)| w).sum::<u64>()
     }
 
     /// Total weight of all soft literals and the offset.

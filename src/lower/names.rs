@@ -35,12 +35,7 @@ pub fn lit_name(g: &Grounding, cnf: &WeightedCnf, l: Lit) -> String {
 
 /// A formula node written with cell-variable names.
 pub fn formula_text(g: &Grounding, cnf: &WeightedCnf, f: &Formulas, id: NodeId) -> String {
-    let join = |cs: &[NodeId], sep: &str| {
-        cs.iter()
-            .map(|c| formula_text(g, cnf, f, *c))
-            .collect::<Vec<_>>()
-            .join(sep)
-    };
+    let join = |cs: &[NodeId], sep: &str| cs.iter().map(|c| formula_text(g, cnf, f, *c)).collect::<Vec<_>>().join(sep);
     match f.node(id) {
         Node::Const(v) => v.to_string(),
         Node::Lit(l) => lit_name(g, cnf, *l),

@@ -16,9 +16,7 @@ impl CardinalityEncoding for SequentialCounter {
         let n = x.len();
         debug_assert!(k > 0 && k < n);
         // s[i] holds the k registers after reading x_0..=x_i, for i < n−1.
-        let s: Vec<Vec<Lit>> = (0..n - 1)
-            .map(|_| (0..k).map(|_| sink.fresh()).collect())
-            .collect();
+        let s: Vec<Vec<Lit>> = (0..n - 1).map(|_| (0..k).map(|_| sink.fresh()).collect()).collect();
         // x_0 → s[0][0]
         sink.clause(&[!x[0], s[0][0]]);
         for i in 1..n - 1 {
@@ -60,38 +58,18 @@ mod tests {
                 let x: Vec<Lit> = (0..n).map(|_| vars.new_var().pos_lit()).collect();
                 let cond = vars.new_var().pos_lit();
                 let mut cnf = Cnf::new();
-                at_most(
-                    enc.encoder(),
-                    &x,
-                    k,
-                    cond,
-                    &mut Sink {
-                        cnf: &mut cnf,
-                        vars: &mut vars,
-                    },
-                );
+                at_most(enc.encoder(), &x, k, cond, &mut Sink { cnf: &mut cnf, vars: &mut vars });
                 let mut solver = CaDiCaL::default();
                 solver.add_cnf(cnf).expect("add clauses");
                 for bits in 0u32..(1 << n) {
-                    let mut assumps: Vec<Lit> = x
-                        .iter()
-                        .enumerate()
-                        .map(|(i, l)| if bits >> i & 1 == 1 { *l } else { !*l })
-                        .collect();
+                    let mut assumps: Vec<Lit> =
+                        x.iter().enumerate().map(|(i, l)| if bits >> i & 1 == 1 { *l } else { !*l }).collect();
                     assumps.push(cond);
                     let expect = bits.count_ones() as usize <= k;
                     let got = solver.solve_assumps(&assumps).expect("solve") == SolverResult::Sat;
-                    assert_eq!(
-                        got,
-                        expect,
-                        "{} n={n} k={k} inputs={bits:b}",
-                        enc.encoder().name()
-                    );
+                    assert_eq!(got, expect, "{} n={n} k={k} inputs={bits:b}", enc.encoder().name());
                     *assumps.last_mut().expect("cond") = !cond;
-                    assert_eq!(
-                        solver.solve_assumps(&assumps).expect("solve"),
-                        SolverResult::Sat
-                    );
+                    assert_eq!(solver.solve_assumps(&assumps).expect("solve"), SolverResult::Sat);
                 }
             }
         }
@@ -114,15 +92,7 @@ mod tests {
         let cond = vars.new_var().pos_lit();
         let before = vars.n_used();
         let mut cnf = Cnf::new();
-        CardEncoding::SeqCounter.encoder().at_most(
-            &x,
-            3,
-            cond,
-            &mut Sink {
-                cnf: &mut cnf,
-                vars: &mut vars,
-            },
-        );
+        CardEncoding::SeqCounter.encoder().at_most(&x, 3, cond, &mut Sink { cnf: &mut cnf, vars: &mut vars });
         assert_eq!(vars.n_used() - before, 9 * 3);
         // 1 + per middle input (1 + k + (k−1) + 1) + 1 = 2 + 8·(2k+1)
         assert_eq!(cnf.len(), 2 + 8 * 7);

@@ -47,12 +47,7 @@ pub fn write_wcnf(
     format: WcnfFormat,
     mut names: Names<'_>,
 ) -> io::Result<()> {
-    writeln!(
-        out,
-        "c gridlore weighted CNF: {} rules, {} instances",
-        program.rules.len(),
-        g.instances.len()
-    )?;
+    writeln!(out, "c gridlore weighted CNF: {} rules, {} instances", program.rules.len(), g.instances.len())?;
     writeln!(out, "c e(x,y) / o(x,y): the assumed state of cell (x,y) may be empty / occupied (x right, y up)")?;
     writeln!(out, "c offset {}", cnf.offset)?;
     for v in 0..cnf.n_vars {
@@ -67,13 +62,7 @@ pub fn write_wcnf(
     let hard_prefix = match format {
         WcnfFormat::Wcnf => "h".to_owned(),
         WcnfFormat::WcnfOld => {
-            writeln!(
-                out,
-                "p wcnf {} {} {}",
-                cnf.n_vars,
-                cnf.hard.len() + cnf.soft.len(),
-                top
-            )?;
+            writeln!(out, "p wcnf {} {} {}", cnf.n_vars, cnf.hard.len() + cnf.soft.len(), top)?;
             top.to_string()
         }
     };

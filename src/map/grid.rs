@@ -40,22 +40,14 @@ pub type MassMap = Grid<Mass>;
 impl<T: Clone> Grid<T> {
     /// A grid with every cell set to `value`.
     pub fn filled(width: u32, height: u32, value: T) -> Grid<T> {
-        Grid {
-            width,
-            height,
-            cells: vec![value; width as usize * height as usize],
-        }
+        Grid { width, height, cells: vec![value; width as usize * height as usize] }
     }
 }
 
 impl<T> Grid<T> {
     /// Builds a grid from cells stored bottom row first; `None` when the length is wrong.
     pub fn from_cells(width: u32, height: u32, cells: Vec<T>) -> Option<Grid<T>> {
-        (cells.len() == width as usize * height as usize).then_some(Grid {
-            width,
-            height,
-            cells,
-        })
+        (cells.len() == width as usize * height as usize).then_some(Grid { width, height, cells })
     }
 
     pub fn width(&self) -> u32 {
@@ -100,8 +92,7 @@ impl<T> Grid<T> {
 
     /// The cell at signed coordinates, if inside the grid.
     pub fn at(&self, x: i64, y: i64) -> Option<&T> {
-        self.contains(x, y)
-            .then(|| self.get(Cell::new(x as u32, y as u32)))
+        self.contains(x, y).then(|| self.get(Cell::new(x as u32, y as u32)))
     }
 
     pub fn cells(&self) -> &[T] {
@@ -125,11 +116,7 @@ impl<T> Grid<T> {
 
     /// A new grid of the same shape with `f` applied to every cell.
     pub fn map<U>(&self, f: impl Fn(&T) -> U) -> Grid<U> {
-        Grid {
-            width: self.width,
-            height: self.height,
-            cells: self.cells.iter().map(f).collect(),
-        }
+        Grid { width: self.width, height: self.height, cells: self.cells.iter().map(f).collect() }
     }
 }
 

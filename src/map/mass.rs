@@ -43,12 +43,7 @@ impl Mass {
     /// Categorical conversion (Eq. 8): the subset with the largest mass;
     /// ties go to the first of ∅, o, e, Θ (SEMANTICS §1).
     pub fn categorize(&self) -> State {
-        const TIE_ORDER: [State; 4] = [
-            State::Conflict,
-            State::Occupied,
-            State::Empty,
-            State::Unknown,
-        ];
+        const TIE_ORDER: [State; 4] = [State::Conflict, State::Occupied, State::Empty, State::Unknown];
         let mut best = TIE_ORDER[0];
         for s in &TIE_ORDER[1..] {
             if self.get(*s) > self.get(best) {
@@ -113,10 +108,7 @@ mod tests {
 
     #[test]
     fn ties_prefer_conflict_then_occupied() {
-        assert_eq!(
-            Mass::new(0.25, 0.25, 0.25, 0.25).categorize(),
-            State::Conflict
-        );
+        assert_eq!(Mass::new(0.25, 0.25, 0.25, 0.25).categorize(), State::Conflict);
         assert_eq!(Mass::new(0.0, 0.5, 0.5, 0.0).categorize(), State::Occupied);
         assert_eq!(Mass::new(0.0, 0.5, 0.0, 0.5).categorize(), State::Empty);
     }

@@ -20,12 +20,7 @@ pub enum State {
 
 impl State {
     /// All states in mask order ∅, e, o, Θ.
-    pub const ALL: [State; 4] = [
-        State::Conflict,
-        State::Empty,
-        State::Occupied,
-        State::Unknown,
-    ];
+    pub const ALL: [State; 4] = [State::Conflict, State::Empty, State::Occupied, State::Unknown];
 
     /// The 2-bit subset mask.
     pub const fn mask(self) -> u8 {
@@ -172,14 +167,8 @@ mod tests {
 
     #[test]
     fn masks_intersect_like_sets() {
-        assert_eq!(
-            State::Empty.mask() & State::Occupied.mask(),
-            State::Conflict.mask()
-        );
-        assert_eq!(
-            State::Unknown.mask() & State::Empty.mask(),
-            State::Empty.mask()
-        );
+        assert_eq!(State::Empty.mask() & State::Occupied.mask(), State::Conflict.mask());
+        assert_eq!(State::Unknown.mask() & State::Empty.mask(), State::Empty.mask());
         for s in State::ALL {
             assert_eq!(State::from_mask(s.mask()), s);
             assert_eq!(State::from_char(s.to_char()), Some(s));

@@ -19,9 +19,7 @@ struct UnionFind {
 
 impl UnionFind {
     fn new(n: usize) -> UnionFind {
-        UnionFind {
-            parent: (0..n as u32).collect(),
-        }
+        UnionFind { parent: (0..n as u32).collect() }
     }
 
     fn find(&mut self, mut x: u32) -> u32 {
@@ -46,11 +44,7 @@ impl UnionFind {
 /// Splits a problem into components, ordered by their smallest variable;
 /// each component's clauses keep their original order. Variables in no clause
 /// belong to no component.
-pub fn split<'a>(
-    n_vars: u32,
-    hard: impl Iterator<Item = &'a [Lit]> + Clone,
-    soft: &[(Lit, u64)],
-) -> Vec<Component> {
+pub fn split<'a>(n_vars: u32, hard: impl Iterator<Item = &'a [Lit]> + Clone, soft: &[(Lit, u64)]) -> Vec<Component> {
     let mut uf = UnionFind::new(n_vars as usize);
     let mut used = vec![false; n_vars as usize];
     for clause in hard.clone() {
@@ -92,9 +86,7 @@ pub fn split<'a>(
     for clause in hard {
         if let Some(first) = clause.first() {
             let c = comp_of_root[uf.find(first.var().idx32()) as usize] as usize;
-            comps[c]
-                .hard
-                .push(clause.iter().map(|l| localize(*l, &local)).collect());
+            comps[c].hard.push(clause.iter().map(|l| localize(*l, &local)).collect());
         }
     }
     for (l, w) in soft {

@@ -26,21 +26,13 @@ pub fn solve(c: &Component) -> Option<(Vec<bool>, u64)> {
             })
         })
         .collect();
-    let softs: Vec<(u32, bool, u64)> = c
-        .soft
-        .iter()
-        .map(|(l, w)| (1u32 << l.var().idx(), l.is_neg(), *w))
-        .collect();
+    let softs: Vec<(u32, bool, u64)> = c.soft.iter().map(|(l, w)| (1u32 << l.var().idx(), l.is_neg(), *w)).collect();
     let mut best: Option<(u32, u64)> = None;
     for a in 0u32..(1 << n) {
         if !masks.iter().all(|(p, q)| a & p != 0 || !a & q != 0) {
             continue;
         }
-        let cost: u64 = softs
-            .iter()
-            .filter(|(bit, neg, _)| (a & bit != 0) == *neg)
-            .map(|(_, _, w)| w)
-            .sum();
+        let cost: u64 = softs.iter().filter(|(bit, neg, _)| (a & bit != 0) == *neg).map(|(_, _, w)| w).sum();
         if best.is_none_or(|(_, b)| cost < b) {
             best = Some((a, cost));
         }

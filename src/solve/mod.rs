@@ -26,11 +26,7 @@ pub struct SolveOptions {
 
 impl Default for SolveOptions {
     fn default() -> Self {
-        SolveOptions {
-            threads: 0,
-            timeout: None,
-            decompose: true,
-        }
+        SolveOptions { threads: 0, timeout: None, decompose: true }
     }
 }
 
@@ -65,9 +61,7 @@ pub struct Solution {
 
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum SolveError {
-    #[error(
-        "the hard rules contradict each other on this map: no assignment satisfies all of them"
-    )]
+    #[error("the hard rules contradict each other on this map: no assignment satisfies all of them")]
     #[diagnostic(
         code(gridlore::solve::infeasible),
         help("make one of the hard rules soft (give it a weight), or check its guard")
@@ -81,11 +75,7 @@ pub enum SolveError {
 /// value of every variable of a component the deadline cut off before its
 /// first model (it must satisfy the hard clauses that do not involve rules:
 /// the caller passes "every cell keeps its fused state").
-pub fn solve(
-    cnf: &WeightedCnf,
-    fallback: &[bool],
-    options: &SolveOptions,
-) -> Result<Solution, SolveError> {
+pub fn solve(cnf: &WeightedCnf, fallback: &[bool], options: &SolveOptions) -> Result<Solution, SolveError> {
     let deadline = Deadline::after(options.timeout);
     let hard = cnf.hard.iter().map(|c| &c[..]);
     let comps = if options.decompose {
@@ -93,11 +83,7 @@ pub fn solve(
     } else {
         let all = components::Component {
             vars: (0..cnf.n_vars).collect(),
-            hard: cnf
-                .hard
-                .iter()
-                .map(|c| c.iter().copied().collect())
-                .collect(),
+            hard: cnf.hard.iter().map(|c| c.iter().copied().collect()).collect(),
             soft: cnf.soft.clone(),
         };
         vec![all]
@@ -112,11 +98,7 @@ pub fn solve(
             .map(|c| {
                 if c.vars.len() <= exhaustive::MAX_VARS && options.decompose {
                     exhaustive::solve(c)
-                        .map(|(model, cost)| oll::Outcome {
-                            model: Some(model),
-                            cost,
-                            lower_bound: cost,
-                        })
+                        .map(|(model, cost)| oll::Outcome { model: Some(model), cost, lower_bound: cost })
                         .ok_or(oll::Infeasible)
                 } else {
                     oll::solve(c, &deadline)

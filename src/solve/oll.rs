@@ -51,36 +51,25 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
     let n = c.vars.len() as u32;
     let mut solver = CaDiCaL::default();
     let deadline_at = deadline.clone();
-    solver.attach_terminator(move || {
-        if deadline_at.passed() {
-            ControlSignal::Terminate
-        } else {
-            ControlSignal::Continue
-        }
-    });
+    solver.attach_terminator(
+        move || {
+            if deadline_at.passed() {
+                ControlSignal::Terminate
+            } else {
+                ControlSignal::Continue
+            }
+        },
+    );
     for clause in &c.hard {
         // Adding clauses only fails when memory runs out.
-        solver
-            .add_clause(clause.iter().copied().collect())
-            .map_err(|_| Infeasible)?;
+        solver.add_clause(clause.iter().copied().collect()).map_err(|_| Infeasible)?;
     }
     let mut vars = BasicVarManager::from_next_free(Var::new(n));
     let model_of = |s: &CaDiCaL| -> Vec<bool> {
-        (0..n)
-            .map(|v| {
-                s.var_val(Var::new(v))
-                    .map(|t| t == TernaryVal::True)
-                    .unwrap_or(false)
-            })
-            .collect()
+        (0..n).map(|v| s.var_val(Var::new(v)).map(|t| t == TernaryVal::True).unwrap_or(false)).collect()
     };
-    let cost_of = |m: &[bool]| -> u64 {
-        c.soft
-            .iter()
-            .filter(|(l, _)| m[l.var().idx()] == l.is_neg())
-            .map(|(_, w)| w)
-            .sum()
-    };
+    let cost_of =
+        |m: &[bool]| -> u64 { c.soft.iter().filter(|(l, _)| m[l.var().idx()] == l.is_neg()).map(|(_, w)| w).sum() };
 
     // A first model gives an upper bound and proves the hard clauses satisfiable.
     let mut best = match solver.solve() {
@@ -88,11 +77,7 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
         Ok(SolverResult::Unsat) => return Err(Infeasible),
         _ => {
             // Timed out before any model: every soft counts as falsified.
-            return Ok(Outcome {
-                model: None,
-                cost: u64::MAX,
-                lower_bound: 0,
-            });
+            return Ok(Outcome { model: None, cost: u64::MAX, lower_bound: 0 });
         }
     };
     let mut ub = cost_of(&best);
@@ -111,11 +96,7 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
     let mut threshold = next_threshold(&weights, u64::MAX);
 
     while lb < ub {
-        let assumps: Vec<Lit> = weights
-            .iter()
-            .filter(|(_, w)| **w >= threshold)
-            .map(|(l, _)| *l)
-            .collect();
+        let assumps: Vec<Lit> = weights.iter().filter(|(_, w)| **w >= threshold).map(|(l, _)| *l).collect();
         match solver.solve_assumps(&assumps) {
             Ok(SolverResult::Sat) => {
                 let m = model_of(&solver);
@@ -132,19 +113,13 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
                         };
                         card_of.insert(out, cards.len());
                         *weights.entry(out).or_insert(0) += w;
-                        cards.push(Card {
-                            tot,
-                            bound: 1,
-                            weight: w,
-                        });
+                        cards.push(Card { tot, bound: 1, weight: w });
                     }
                     for (idx, w) in pending_bumps.drain(..) {
                         let card = &mut cards[idx];
                         card.bound += 1;
                         card.weight = w;
-                        if let Some(out) =
-                            encode_bound(&mut card.tot, card.bound, &mut solver, &mut vars)
-                        {
+                        if let Some(out) = encode_bound(&mut card.tot, card.bound, &mut solver, &mut vars) {
                             card_of.insert(out, idx);
                             *weights.entry(out).or_insert(0) += w;
                         }
@@ -167,11 +142,7 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
                 if core.is_empty() {
                     return Err(Infeasible);
                 }
-                let wmin = core
-                    .iter()
-                    .map(|a| weights.get(a).copied().unwrap_or(0))
-                    .min()
-                    .unwrap_or(0);
+                let wmin = core.iter().map(|a| weights.get(a).copied().unwrap_or(0)).min().unwrap_or(0);
                 lb += wmin;
                 for a in &core {
                     if let Some(w) = weights.get_mut(a) {
@@ -194,21 +165,12 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
             _ => break, // interrupted by the deadline
         }
     }
-    Ok(Outcome {
-        model: Some(best),
-        cost: ub,
-        lower_bound: lb.min(ub),
-    })
+    Ok(Outcome { model: Some(best), cost: ub, lower_bound: lb.min(ub) })
 }
 
 /// Encodes "at most `bound`" on the totalizer and returns its assumption
 /// literal, or `None` when the bound is trivially true.
-fn encode_bound(
-    tot: &mut Totalizer,
-    bound: usize,
-    solver: &mut CaDiCaL,
-    vars: &mut BasicVarManager,
-) -> Option<Lit> {
+fn encode_bound(tot: &mut Totalizer, bound: usize, solver: &mut CaDiCaL, vars: &mut BasicVarManager) -> Option<Lit> {
     if tot.encode_ub_change(bound..=bound, solver, vars).is_err() {
         return None;
     }
@@ -222,10 +184,5 @@ fn encode_bound(
 /// (0 when there is none). Solving the heavy softs first finds their cores
 /// before the many light ones dilute the search.
 fn next_threshold(weights: &BTreeMap<Lit, u64>, above: u64) -> u64 {
-    weights
-        .values()
-        .copied()
-        .filter(|w| *w < above)
-        .max()
-        .unwrap_or(0)
+    weights.values().copied().filter(|w| *w < above).max().unwrap_or(0)
 }

@@ -15,10 +15,7 @@ pub fn map_from_rows(rows: &[&str]) -> CategoricalMap {
     let mut cells = Vec::new();
     for row in rows.iter().rev() {
         assert_eq!(row.len() as u32, w, "ragged test map");
-        cells.extend(
-            row.chars()
-                .map(|c| State::from_char(c).expect("map character")),
-        );
+        cells.extend(row.chars().map(|c| State::from_char(c).expect("map character")));
     }
     Grid::from_cells(w, h, cells).expect("shape")
 }

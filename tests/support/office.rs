@@ -18,14 +18,7 @@ pub struct OfficeParams {
 
 impl Default for OfficeParams {
     fn default() -> Self {
-        OfficeParams {
-            w_default: 1,
-            w_empty: 5,
-            w_wall: 10,
-            w_unexplored: 100,
-            wall_len: 5,
-            wall_ratio: (7, 10),
-        }
+        OfficeParams { w_default: 1, w_empty: 5, w_wall: 10, w_unexplored: 100, wall_len: 5, wall_ratio: (7, 10) }
     }
 }
 
@@ -92,25 +85,13 @@ pub fn falsified_weight(y: &CategoricalMap, a: &CategoricalMap, p: &OfficeParams
         let need = ceil_div(p.wall_ratio.0 * (p.wall_len as u64 - 1), p.wall_ratio.1);
         let eligible: Vec<Vec<Cell>> = windows(y, c, p.wall_len)
             .into_iter()
-            .filter(|w| {
-                w.iter()
-                    .filter(|n| **n != c && *y.get(**n) == State::Occupied)
-                    .count() as u64
-                    >= need
-            })
+            .filter(|w| w.iter().filter(|n| **n != c && *y.get(**n) == State::Occupied).count() as u64 >= need)
             .collect();
-        if !eligible.is_empty()
-            && !eligible
-                .iter()
-                .any(|w| w.iter().all(|n| *a.get(*n) == State::Occupied))
-        {
+        if !eligible.is_empty() && !eligible.iter().any(|w| w.iter().all(|n| *a.get(*n) == State::Occupied)) {
             cost += p.w_wall;
         }
         // unexplored
-        if fused == State::Unknown
-            && nb.iter().all(|n| *y.get(*n) == State::Unknown)
-            && assumed != State::Unknown
-        {
+        if fused == State::Unknown && nb.iter().all(|n| *y.get(*n) == State::Unknown) && assumed != State::Unknown {
             cost += p.w_unexplored;
         }
     }
@@ -156,20 +137,11 @@ pub fn brute_force_optimum(y: &CategoricalMap, p: &OfficeParams) -> u64 {
 }
 
 fn is(view: View, at: Pos, s: State) -> Expr {
-    Expr::Is {
-        view,
-        at,
-        states: StateSet::single(s),
-        span: Span::default(),
-    }
+    Expr::Is { view, at, states: StateSet::single(s), span: Span::default() }
 }
 
 fn var(name: &str, kind: VarKind) -> VarInfo {
-    VarInfo {
-        name: name.to_owned(),
-        kind,
-        span: Span::default(),
-    }
+    VarInfo { name: name.to_owned(), kind, span: Span::default() }
 }
 
 /// The IR that `rules/office.rules` should check to, built by hand.
@@ -184,11 +156,7 @@ pub fn office_program(p: &OfficeParams) -> Program {
             scope: StateSet::UNCERTAIN,
             binder: None,
             guard: Expr::Bool(true),
-            body: Expr::IsFused {
-                at: Pos::Here,
-                of: Pos::Here,
-                span: s,
-            },
+            body: Expr::IsFused { at: Pos::Here, of: Pos::Here, span: s },
             vars: vec![],
         },
         Rule {
@@ -225,10 +193,7 @@ pub fn office_program(p: &OfficeParams) -> Program {
             scope: StateSet::UNCERTAIN,
             binder: Some(Binder {
                 var: VarId(0),
-                family: Family::Lines {
-                    len: p.wall_len,
-                    dirs: Direction::ALL.to_vec(),
-                },
+                family: Family::Lines { len: p.wall_len, dirs: Direction::ALL.to_vec() },
                 span: s,
             }),
             guard: Expr::Count {
@@ -245,11 +210,7 @@ pub fn office_program(p: &OfficeParams) -> Program {
                 cond: Box::new(is(View::Assumed, Pos::Var(VarId(2)), State::Occupied)),
                 span: s,
             },
-            vars: vec![
-                var("w", VarKind::Window),
-                var("n", VarKind::Cell),
-                var("n", VarKind::Cell),
-            ],
+            vars: vec![var("w", VarKind::Window), var("n", VarKind::Cell), var("n", VarKind::Cell)],
         },
         Rule {
             name: "unexplored".into(),
@@ -270,9 +231,5 @@ pub fn office_program(p: &OfficeParams) -> Program {
             vars: vec![var("n", VarKind::Cell)],
         },
     ];
-    Program {
-        params: vec![],
-        stencils: vec![],
-        rules,
-    }
+    Program { params: vec![], stencils: vec![], rules }
 }
