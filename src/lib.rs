@@ -12,6 +12,7 @@
 //! Beside it: the map model (`map`) and its file formats (`format`).
 
 pub mod check;
+pub mod explain;
 pub mod ground;
 pub mod lower;
 pub mod map;

@@ -79,8 +79,22 @@ pub fn compile(
     Ok((g, cnf))
 }
 
+/// Everything one run produced, for explanations and exports.
+pub struct Run {
+    pub grounding: Grounding,
+    pub cnf: WeightedCnf,
+    /// The value of every CNF variable in the solution.
+    pub model: Vec<bool>,
+    pub derivation: Derivation,
+}
+
 /// Derives the map: the assumed states of an optimal (or, after a timeout, the best found) assignment.
 pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Derivation, DeriveError> {
+    run(program, map, options).map(|r| r.derivation)
+}
+
+/// [`derive`], keeping the grounding, the CNF and the model.
+pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Run, DeriveError> {
     let t0 = Instant::now();
     let g = ground(program, map)?;
     let t1 = Instant::now();
@@ -126,7 +140,7 @@ pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) 
             solve: (t3 - t2).as_secs_f64(),
         },
     };
-    Ok(Derivation {
+    let derivation = Derivation {
         derived,
         optimal: sol.optimal && falsified_weight == sol.cost,
         satisfied_weight,
@@ -134,7 +148,8 @@ pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) 
         lower_bound: sol.lower_bound.min(falsified_weight),
         per_rule,
         stats,
-    })
+    };
+    Ok(Run { grounding: g, cnf, model: sol.model, derivation })
 }
 
 /// The assignment in which every uncertain cell keeps its fused state (auxiliary variables false).

@@ -3,6 +3,7 @@
 
 mod support;
 
+use gridlore::explain::reasons::Reasoner;
 use gridlore::lower::card::CardEncoding;
 use gridlore::map::{CategoricalMap, Grid, State};
 use gridlore::pipeline::{derive, DeriveOptions};
@@ -59,6 +60,36 @@ fn check_many(seed: u64, maps: usize, max_uncertain: u64) {
             // The derived map itself attains the optimum under the independent semantics.
             assert_eq!(falsified_weight(&map, &d.derived, &p), expected, "map {i}: derived map is not optimal");
         }
+    }
+}
+
+/// The explainer's direct reading of the IR agrees with the ground formulas on
+/// every instance, and finds exactly the instances grounding made.
+#[test]
+fn explanations_agree_with_formulas() {
+    let mut rng = Rng::new(3);
+    for _ in 0..300 {
+        let map = random_map(&mut rng, 12);
+        let p = random_params(&mut rng);
+        let program = office_program(&p);
+        let r = gridlore::pipeline::run(&program, &map, &DeriveOptions::default()).expect("derive");
+        let reasoner = Reasoner { program: &program, fused: &map, assumed: &r.derivation.derived };
+        let value = |l: rustsat::types::Lit| r.model[l.var().idx()] != l.is_neg();
+        let mut judged = 0;
+        for c in map.positions() {
+            for (ri, rule) in program.rules.iter().enumerate() {
+                let inst = r.grounding.instances.iter().find(|i| i.cell == c && i.rule == ri as u32);
+                match (reasoner.judge(rule, c), inst) {
+                    (Some(j), Some(i)) => {
+                        assert_eq!(j.satisfied, r.grounding.formulas.eval(i.body, &value), "{} at {c}", rule.name);
+                        judged += 1;
+                    }
+                    (None, None) => {}
+                    (j, i) => panic!("{} at {c}: judged {j:?}, grounded {i:?}", rule.name),
+                }
+            }
+        }
+        assert_eq!(judged, r.grounding.instances.len());
     }
 }
 

@@ -44,6 +44,17 @@ impl Deadline {
     }
 }
 
+/// Solves one component: by enumeration when it is tiny, else by OLL.
+pub fn solve_component(c: &components::Component, deadline: &Deadline) -> Result<oll::Outcome, oll::Infeasible> {
+    if c.vars.len() <= exhaustive::MAX_VARS {
+        exhaustive::solve(c)
+            .map(|(model, cost)| oll::Outcome { model: Some(model), cost, lower_bound: cost })
+            .ok_or(oll::Infeasible)
+    } else {
+        oll::solve(c, deadline)
+    }
+}
+
 /// The solution of a weighted CNF.
 #[derive(Clone, Debug)]
 pub struct Solution {
@@ -95,15 +106,7 @@ pub fn solve(cnf: &WeightedCnf, fallback: &[bool], options: &SolveOptions) -> Re
     let results: Vec<Result<oll::Outcome, oll::Infeasible>> = pool.install(|| {
         comps
             .par_iter()
-            .map(|c| {
-                if c.vars.len() <= exhaustive::MAX_VARS && options.decompose {
-                    exhaustive::solve(c)
-                        .map(|(model, cost)| oll::Outcome { model: Some(model), cost, lower_bound: cost })
-                        .ok_or(oll::Infeasible)
-                } else {
-                    oll::solve(c, &deadline)
-                }
-            })
+            .map(|c| if options.decompose { solve_component(c, &deadline) } else { oll::solve(c, &deadline) })
             .collect()
     });
     let mut model = fallback.to_vec();

@@ -1,0 +1,241 @@
+//! Explaining a derived map: which rule instances touch a cell and why they
+//! hold or fail, what forcing another state would cost, and which rule
+//! decided each changed cell.
+
+pub mod reasons;
+
+use crate::check::ir::{Expr, Family, Pattern, Program, RuleWeight};
+use crate::ground::cells::CellVars;
+use crate::map::{CategoricalMap, Cell, State};
+use crate::pipeline::Run;
+use crate::solve::{components, solve_component, Deadline};
+use reasons::Reasoner;
+use rustsat::types::{Lit, Var};
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct CellReport {
+    pub cell: (u32, u32),
+    pub fused: State,
+    pub derived: State,
+    pub instances: Vec<InstanceReport>,
+    pub counterfactuals: Vec<Counterfactual>,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct InstanceReport {
+    pub rule: String,
+    pub at: (u32, u32),
+    /// `None` for a hard rule.
+    pub weight: Option<u64>,
+    pub satisfied: bool,
+    pub reasons: Vec<String>,
+}
+
+/// What it would cost to force the cell into another state.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Counterfactual {
+    pub state: State,
+    /// Extra falsified weight over the optimum; `None` when the state is not allowed.
+    pub extra_cost: Option<u64>,
+}
+
+/// Which rule decided a changed cell.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Decision {
+    pub cell: (u32, u32),
+    pub fused: State,
+    pub derived: State,
+    /// The heaviest satisfied rule instance that would fail if the cell kept
+    /// its fused state; `None` when no single instance needs the change.
+    pub rule: Option<String>,
+}
+
+/// How far (in cells, Chebyshev) an instance can look from its cell.
+pub fn reach(program: &Program) -> u32 {
+    fn pattern(p: &Pattern) -> u32 {
+        match p {
+            Pattern::Here | Pattern::Window(_) | Pattern::Group(..) => 0,
+            Pattern::Moore(r) | Pattern::VonNeumann(r) => *r,
+            Pattern::Rect { w, h, dx, dy } => {
+                let xs = dx.unsigned_abs().max((dx + *w as i32 - 1).unsigned_abs());
+                let ys = dy.unsigned_abs().max((dy + *h as i32 - 1).unsigned_abs());
+                xs.max(ys)
+            }
+            Pattern::Except(a, _) => pattern(a),
+        }
+    }
+    fn family(program: &Program, f: &Family) -> u32 {
+        match f {
+            Family::Lines { len, .. } => len.saturating_sub(1),
+            Family::Rects { w, h } => w.max(h).saturating_sub(1),
+            Family::Placements { stencil, .. } => {
+                let s = &program.stencils[stencil.0 as usize];
+                s.width.max(s.height).saturating_sub(1)
+            }
+        }
+    }
+    fn expr(program: &Program, e: &Expr) -> u32 {
+        match e {
+            Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } => 0,
+            Expr::Not(e) => expr(program, e),
+            Expr::And(es) | Expr::Or(es) => es.iter().map(|e| expr(program, e)).max().unwrap_or(0),
+            Expr::Count { over, cond, .. } | Expr::All { over, cond, .. } | Expr::Any { over, cond, .. } => {
+                pattern(over) + expr(program, cond)
+            }
+            Expr::Some { over, cond, .. } => family(program, over) + expr(program, cond),
+        }
+    }
+    program
+        .rules
+        .iter()
+        .map(|r| {
+            r.binder.as_ref().map_or(0, |b| family(program, &b.family))
+                + expr(program, &r.guard).max(expr(program, &r.body))
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+fn cell_vars(run: &Run, fused: &CategoricalMap, c: Cell) -> Option<(Var, Var)> {
+    let d = run.grounding.cells.dense_index(fused, c)?;
+    Some((CellVars::empty_var(d), CellVars::occupied_var(d)))
+}
+
+/// The full explanation of one cell.
+pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cell) -> CellReport {
+    let derived = &run.derivation.derived;
+    let reasoner = Reasoner { program, fused, assumed: derived };
+    let r = reach(program) as i64;
+    let vars = cell_vars(run, fused, c);
+    let mut touching: Vec<(i64, usize)> = Vec::new();
+    for (i, inst) in run.grounding.instances.iter().enumerate() {
+        let (dx, dy) = (inst.cell.x as i64 - c.x as i64, inst.cell.y as i64 - c.y as i64);
+        if dx.abs().max(dy.abs()) > r {
+            continue;
+        }
+        let reads_cell = inst.cell == c
+            || vars.is_some_and(|(e, o)| {
+                run.grounding.formulas.support(inst.body).iter().any(|l| l.var() == e || l.var() == o)
+            });
+        if reads_cell {
+            touching.push((dx.abs().max(dy.abs()), i));
+        }
+    }
+    touching.sort_by_key(|(d, i)| (*d, run.grounding.instances[*i].rule, *i));
+    let instances = touching
+        .into_iter()
+        .filter_map(|(_, i)| {
+            let inst = &run.grounding.instances[i];
+            let rule = &program.rules[inst.rule as usize];
+            let j = reasoner.judge(rule, inst.cell)?;
+            Some(InstanceReport {
+                rule: rule.name.clone(),
+                at: (inst.cell.x, inst.cell.y),
+                weight: match rule.weight {
+                    RuleWeight::Soft(w) => Some(w),
+                    RuleWeight::Hard => None,
+                },
+                satisfied: j.satisfied,
+                reasons: j.guard.into_iter().chain(j.body).collect(),
+            })
+        })
+        .collect();
+    CellReport {
+        cell: (c.x, c.y),
+        fused: *fused.get(c),
+        derived: *derived.get(c),
+        instances,
+        counterfactuals: counterfactuals(run, fused, c),
+    }
+}
+
+/// Re-solves the cell's component with the cell forced into each other state.
+pub fn counterfactuals(run: &Run, fused: &CategoricalMap, c: Cell) -> Vec<Counterfactual> {
+    let Some((e, o)) = cell_vars(run, fused, c) else { return Vec::new() };
+    let cnf = &run.cnf;
+    let comps = components::split(cnf.n_vars, cnf.hard.iter().map(|c| &c[..]), &cnf.soft);
+    let Some(comp) = comps.into_iter().find(|k| k.vars.binary_search(&e.idx32()).is_ok()) else { return Vec::new() };
+    let local = |v: Var| comp.vars.binary_search(&v.idx32()).ok().map(|i| Var::new(i as u32));
+    let deadline = Deadline::after(None);
+    let Ok(base) = solve_component(&comp, &deadline) else { return Vec::new() };
+    let current = *run.derivation.derived.get(c);
+    State::ALL
+        .into_iter()
+        .filter(|s| *s != current)
+        .map(|s| {
+            let allowed = !(s == State::Conflict && *fused.get(c) == State::Unknown);
+            let extra_cost = allowed
+                .then(|| {
+                    let mut forced = comp.clone();
+                    let m = s.mask();
+                    for (v, bit) in [(e, m & 1 == 1), (o, m & 2 == 2)] {
+                        let l = local(v)?;
+                        forced.hard.push(vec![if bit { l.pos_lit() } else { l.neg_lit() }]);
+                    }
+                    let out = solve_component(&forced, &deadline).ok()?;
+                    Some(out.cost.saturating_sub(base.cost))
+                })
+                .flatten();
+            Counterfactual { state: s, extra_cost }
+        })
+        .collect()
+}
+
+/// For every cell the rules changed, the rule that decided it.
+pub fn decisions(program: &Program, fused: &CategoricalMap, run: &Run) -> Vec<Decision> {
+    let derived = &run.derivation.derived;
+    let g = &run.grounding;
+    let model = &run.model;
+    let value = |l: Lit| model[l.var().idx()] != l.is_neg();
+    // Per changed cell: (weight, rule index) of the heaviest instance that needs the change.
+    let mut best: Vec<Option<(u64, u32)>> = vec![None; fused.len()];
+    for inst in &g.instances {
+        let RuleWeight::Soft(w) = program.rules[inst.rule as usize].weight else { continue };
+        if !g.formulas.eval(inst.body, &value) {
+            continue;
+        }
+        let mut seen = Vec::new();
+        for l in g.formulas.support(inst.body) {
+            if l.var().idx32() >= g.cells.n_vars() {
+                continue;
+            }
+            let (d, _) = CellVars::decode(l.var());
+            if seen.contains(&d) {
+                continue;
+            }
+            seen.push(d);
+            let cell = g.cells.uncertain()[d as usize];
+            let keep = *fused.get(cell);
+            if *derived.get(cell) == keep {
+                continue;
+            }
+            let (ev, ov) = (CellVars::empty_var(d), CellVars::occupied_var(d));
+            let flipped = |l: Lit| {
+                let v = if l.var() == ev {
+                    keep.mask() & 1 == 1
+                } else if l.var() == ov {
+                    keep.mask() & 2 == 2
+                } else {
+                    model[l.var().idx()]
+                };
+                v != l.is_neg()
+            };
+            if !g.formulas.eval(inst.body, &flipped) {
+                let slot = &mut best[fused.index(cell)];
+                if slot.is_none_or(|(bw, br)| w > bw || (w == bw && inst.rule < br)) {
+                    *slot = Some((w, inst.rule));
+                }
+            }
+        }
+    }
+    fused
+        .positions()
+        .filter(|c| derived.get(*c) != fused.get(*c))
+        .map(|c| Decision {
+            cell: (c.x, c.y),
+            fused: *fused.get(c),
+            derived: *derived.get(c),
+            rule: best[fused.index(c)].map(|(_, r)| program.rules[r as usize].name.clone()),
+        })
+        .collect()
+}
