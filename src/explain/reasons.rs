@@ -226,7 +226,7 @@ fn needs_text(cmp: Cmp, bound: Bound, k: u64) -> String {
     match bound {
         Bound::Count(b) => format!("{op} {b}"),
         Bound::Fraction(r) => {
-            let exact = r.num * k % r.den == 0;
+            let exact = (r.num * k).is_multiple_of(r.den);
             let value = if exact { format!("{}", r.num * k / r.den) } else { format!("{}/{}", r.num * k, r.den) };
             format!("{op} {value}, {}% of {k}", fraction_percent(r))
         }
