@@ -12,8 +12,10 @@
 //! Beside it: the map model (`map`) and its file formats (`format`).
 
 pub mod check;
+pub mod format;
 pub mod map;
 pub mod output;
+pub mod render;
 pub mod span;
 
 /// The paper's four rules, used whenever no `--rules` file is given.

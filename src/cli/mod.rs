@@ -5,6 +5,13 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench;
+mod categorize;
+mod convert;
+mod fuse;
+mod info;
+mod outputs;
+mod render;
 mod rules;
 
 #[derive(Parser)]
@@ -22,12 +29,30 @@ struct Cli {
 enum Command {
     /// Print the built-in rule program (the paper's four office rules).
     Rules(rules::Args),
+    /// Fuse mass maps with the conjunctive rule: `fuse A.npy B.npy -o F.npy`.
+    Fuse(fuse::Args),
+    /// Convert a mass map to a categorical map (largest mass wins).
+    Categorize(categorize::Args),
+    /// Convert a categorical map between formats (.map, .png, .yaml, .npy).
+    Convert(convert::Args),
+    /// Draw a categorical or mass map as a PNG picture.
+    Render(render::Args),
+    /// Print a map's size and the fractions of its cell states.
+    Info(info::Args),
+    /// Run a benchmark.
+    Bench(bench::Args),
 }
 
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Rules(args) => rules::run(args),
+        Command::Fuse(args) => fuse::run(args),
+        Command::Categorize(args) => categorize::run(args),
+        Command::Convert(args) => convert::run(args),
+        Command::Render(args) => render::run(args),
+        Command::Info(args) => info::run(args),
+        Command::Bench(args) => bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

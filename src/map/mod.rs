@@ -1,9 +1,13 @@
 //! The map model: cell states, mass functions and grids.
 
+pub mod categorize;
+pub mod fuse;
 pub mod grid;
 pub mod mass;
 pub mod state;
 
+pub use categorize::categorize;
+pub use fuse::{fuse, Fusion, ShapeMismatch};
 pub use grid::{CategoricalMap, Cell, Fractions, Grid, MassMap};
 pub use mass::{Mass, MassError};
 pub use state::{State, StateSet};

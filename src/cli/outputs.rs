@@ -1,0 +1,60 @@
+//! Checks and progress shared by the commands that write files.
+
+use gridlore::format::{self, Format, FormatError};
+use gridlore::map::MassMap;
+use gridlore::output::is_same_file;
+use indicatif::{ProgressBar, ProgressStyle};
+use miette::Diagnostic;
+use std::path::{Path, PathBuf};
+
+/// Writing the output would destroy an input.
+#[derive(Debug, thiserror::Error, Diagnostic)]
+#[error("refusing to overwrite the input `{}`", path.display())]
+#[diagnostic(
+    code(cli::output_is_input),
+    help("choose another output file with `-o`")
+)]
+pub struct OutputIsInput {
+    path: PathBuf,
+}
+
+/// Fails when any file that writing `output` creates is one of `inputs`.
+pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), OutputIsInput> {
+    for file in format::output_files(output) {
+        if is_same_file(&file, inputs) {
+            return Err(OutputIsInput { path: file });
+        }
+    }
+    Ok(())
+}
+
+/// A spinner or bar on stderr, drawn only when stderr is a terminal.
+pub fn progress(message: String) -> ProgressBar {
+    let bar = ProgressBar::new(0).with_message(message);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} {wide_bar} {pos}/{len} rows")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// Reads a mass map (any format), with a progress bar for large `.npy` files.
+pub fn read_mass_shown(path: &Path) -> Result<MassMap, FormatError> {
+    if Format::of(path)? != Format::Npy {
+        return format::read_mass(path);
+    }
+    let bar = progress(format!("reading {}", path.display()));
+    let map = format::npy::read_with_progress(path, &mut |done, total| {
+        bar.set_length(total);
+        bar.set_position(done);
+    });
+    bar.finish_and_clear();
+    map
+}
+
+/// Prints a writer's warnings.
+pub fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+}

@@ -1,0 +1,63 @@
+//! `gridlore render`: a PNG picture of a categorical or mass map.
+
+use super::outputs::ensure_not_input;
+use gridlore::format::{self, picture, AnyMap};
+use gridlore::render::{categorical_image, mass_image};
+use miette::Diagnostic;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Any map file.
+    input: PathBuf,
+    /// The picture (`.png`).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Pixels per cell side (mass maps show four mass bars per cell from 4 on).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
+    scale: u32,
+}
+
+#[derive(Debug, thiserror::Error, Diagnostic)]
+#[error("`{}`: pictures are written as PNG", .0.display())]
+#[diagnostic(code(cli::render_not_png), help("name the output `….png`"))]
+struct NotPng(PathBuf);
+
+#[derive(Debug, thiserror::Error, Diagnostic)]
+#[error("a {width}×{height} map at scale {scale} is too large a picture")]
+#[diagnostic(code(cli::render_too_large), help("lower `--scale`"))]
+struct TooLarge {
+    width: u32,
+    height: u32,
+    scale: u32,
+}
+
+/// Pictures above this many pixels are refused rather than exhausting memory.
+const MAX_PIXELS: u64 = 1 << 30;
+
+pub fn run(args: Args) -> miette::Result<()> {
+    let is_png = args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !is_png {
+        return Err(NotPng(args.output).into());
+    }
+    ensure_not_input(&args.output, &[&args.input])?;
+    let map = format::read_map(&args.input)?;
+    let pixels = map.width() as u64 * map.height() as u64 * (args.scale as u64).pow(2);
+    if pixels > MAX_PIXELS || (map.width() as u64 * args.scale as u64) > u32::MAX as u64 {
+        return Err(TooLarge {
+            width: map.width(),
+            height: map.height(),
+            scale: args.scale,
+        }
+        .into());
+    }
+    let img = match &map {
+        AnyMap::Categorical(m) => categorical_image(m, args.scale),
+        AnyMap::Mass(m) => mass_image(m, args.scale),
+    };
+    picture::write_png(&args.output, &img)?;
+    Ok(())
+}

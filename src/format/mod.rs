@@ -1,0 +1,204 @@
+//! Map file formats, chosen by file extension:
+//!
+//! | extension | content | module |
+//! |---|---|---|
+//! | `.map` | categorical text map | [`text`] |
+//! | `.png` | categorical picture in the paper's colours | [`picture`] |
+//! | `.yaml`, `.yml` | ROS map_server map (YAML + PGM/PNG image) | [`ros`], [`pgm`] |
+//! | `.npy` | mass map, float array (h, w, 4) | [`npy`] |
+//!
+//! Every file stores rows top-down (the first row is y = h−1, SEMANTICS §2);
+//! the grids in memory are bottom row first. Readers and writers translate.
+
+mod error;
+pub mod npy;
+pub mod pgm;
+pub mod picture;
+pub mod ros;
+pub mod text;
+mod yaml;
+
+pub use error::{FormatError, NpyProblem, PgmProblem, TextError, TextProblem, YamlProblem};
+pub use text::{parse_text_map, to_text_map};
+
+use crate::map::{CategoricalMap, Mass, MassMap};
+use crate::output::write_atomically;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+
+/// A map as read from a file: categorical formats give categorical maps, `.npy` gives masses.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnyMap {
+    Categorical(CategoricalMap),
+    Mass(MassMap),
+}
+
+impl AnyMap {
+    pub fn width(&self) -> u32 {
+        match self {
+            AnyMap::Categorical(m) => m.width(),
+            AnyMap::Mass(m) => m.width(),
+        }
+    }
+
+    pub fn height(&self) -> u32 {
+        match self {
+            AnyMap::Categorical(m) => m.height(),
+            AnyMap::Mass(m) => m.height(),
+        }
+    }
+
+    /// The categorical map: a mass map is categorized cell by cell (Eq. 8).
+    pub fn into_categorical(self) -> CategoricalMap {
+        match self {
+            AnyMap::Categorical(m) => m,
+            AnyMap::Mass(m) => crate::map::categorize(&m),
+        }
+    }
+
+    /// The mass map: a categorical map puts all mass on each cell's state.
+    pub fn into_mass(self) -> MassMap {
+        match self {
+            AnyMap::Categorical(m) => m.map(|s| Mass::categorical(*s)),
+            AnyMap::Mass(m) => m,
+        }
+    }
+}
+
+/// The file formats, as told by the extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Text,
+    Picture,
+    Ros,
+    Npy,
+}
+
+impl Format {
+    /// The format of `path` by its extension (case-insensitive).
+    pub fn of(path: &Path) -> Result<Format, FormatError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("map") => Ok(Format::Text),
+            Some("png") => Ok(Format::Picture),
+            Some("yaml" | "yml") => Ok(Format::Ros),
+            Some("npy") => Ok(Format::Npy),
+            _ => Err(FormatError::UnknownExtension {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+}
+
+/// Reads a map of any format (by extension).
+pub fn read_map(path: &Path) -> Result<AnyMap, FormatError> {
+    match Format::of(path)? {
+        Format::Text => text::read(path).map(AnyMap::Categorical),
+        Format::Picture => picture::read(path).map(AnyMap::Categorical),
+        Format::Ros => ros::read(path).map(AnyMap::Categorical),
+        Format::Npy => npy::read(path).map(AnyMap::Mass),
+    }
+}
+
+/// Reads a categorical map; a mass map (`.npy`) is categorized.
+pub fn read_categorical(path: &Path) -> Result<CategoricalMap, FormatError> {
+    read_map(path).map(AnyMap::into_categorical)
+}
+
+/// Reads a mass map; a categorical format gives categorical masses.
+pub fn read_mass(path: &Path) -> Result<MassMap, FormatError> {
+    read_map(path).map(AnyMap::into_mass)
+}
+
+/// Writes a categorical map in the format of `path`'s extension (`.npy` gets
+/// categorical masses). Returns warnings for the user, e.g. cells the format
+/// cannot hold.
+pub fn write_categorical(path: &Path, map: &CategoricalMap) -> Result<Vec<String>, FormatError> {
+    match Format::of(path)? {
+        Format::Text => {
+            let text = to_text_map(map);
+            write_atomically(path, |w| std::io::Write::write_all(w, text.as_bytes()))
+                .map_err(|e| FormatError::write(path, e))?;
+            Ok(Vec::new())
+        }
+        Format::Picture => picture::write(path, map).map(|()| Vec::new()),
+        Format::Ros => ros::write(path, map),
+        Format::Npy => npy::write(path, &map.map(|s| Mass::categorical(*s))).map(|()| Vec::new()),
+    }
+}
+
+/// Writes a mass map as `.npy` float64.
+pub fn write_mass(path: &Path, map: &MassMap) -> Result<(), FormatError> {
+    npy::write(path, map)
+}
+
+/// Every file that writing a map to `path` creates (a ROS map also writes its image).
+pub fn output_files(path: &Path) -> Vec<PathBuf> {
+    let mut files = vec![path.to_path_buf()];
+    if matches!(Format::of(path), Ok(Format::Ros)) {
+        files.push(ros::image_path_for(path));
+    }
+    files
+}
+
+/// Opens a file for reading, telling a missing file and a directory apart from other errors.
+pub(crate) fn open(path: &Path) -> Result<File, FormatError> {
+    match std::fs::metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(FormatError::NotFound {
+                path: path.to_path_buf(),
+            })
+        }
+        Err(e) => return Err(FormatError::read(path, e)),
+        Ok(m) if m.is_dir() => {
+            return Err(FormatError::IsDirectory {
+                path: path.to_path_buf(),
+            })
+        }
+        Ok(_) => {}
+    }
+    File::open(path).map_err(|e| FormatError::read(path, e))
+}
+
+/// The whole file as bytes.
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FormatError> {
+    let mut file = open(path)?;
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut file, &mut bytes).map_err(|e| FormatError::read(path, e))?;
+    Ok(bytes)
+}
+
+/// The whole file as UTF-8 text, without a leading byte order mark.
+pub(crate) fn read_text(path: &Path) -> Result<String, FormatError> {
+    let bytes = read_bytes(path)?;
+    match String::from_utf8(bytes) {
+        Ok(mut text) => {
+            if text.starts_with('\u{feff}') {
+                text.drain(..'\u{feff}'.len_utf8());
+            }
+            Ok(text)
+        }
+        Err(e) => {
+            let bytes = e.as_bytes();
+            let bad = e.utf8_error().valid_up_to();
+            let before = &bytes[..bad];
+            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let line_start = before
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .map_or(0, |i| i + 1);
+            let column = String::from_utf8_lossy(&before[line_start..])
+                .chars()
+                .count()
+                + 1;
+            Err(FormatError::NotUtf8 {
+                path: path.to_path_buf(),
+                line,
+                column,
+            })
+        }
+    }
+}

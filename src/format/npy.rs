@@ -1,0 +1,449 @@
+//! Mass maps as NumPy `.npy` files: a float array of shape (h, w, 4) in C
+//! order, channels m(∅), m(e), m(o), m(Θ), rows top-down.
+//!
+//! The header is parsed here by hand: it is a magic string, a version, a
+//! length and one small Python dict literal (`{'descr': '<f8',
+//! 'fortran_order': False, 'shape': (h, w, 4), }`), too little to justify a
+//! dependency. The data are streamed in batches of rows through one
+//! buffer of a few MiB straight into the grid, so a 10,000 × 10,000 map
+//! (3.2 GB of f64) never exists twice in memory. Every cell is validated.
+
+use super::error::{FormatError, NpyProblem};
+use crate::map::{Cell, Grid, Mass, MassError, MassMap};
+use crate::output::write_atomically;
+use rayon::prelude::*;
+use std::io::{BufReader, Read, Write};
+use std::path::Path;
+
+const MAGIC: &[u8; 6] = b"\x93NUMPY";
+/// Rows are read and written in batches of about this many bytes.
+const BATCH_BYTES: usize = 8 << 20;
+
+/// The element types read: float64 and float32, either byte order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dtype {
+    F64Le,
+    F64Be,
+    F32Le,
+    F32Be,
+}
+
+impl Dtype {
+    fn parse(descr: &str) -> Option<Dtype> {
+        // `=` is native order and `|` "not applicable"; numpy writes `<` or `>` for floats.
+        let native_le = cfg!(target_endian = "little");
+        match descr {
+            "<f8" => Some(Dtype::F64Le),
+            ">f8" => Some(Dtype::F64Be),
+            "<f4" => Some(Dtype::F32Le),
+            ">f4" => Some(Dtype::F32Be),
+            "=f8" => Some(if native_le {
+                Dtype::F64Le
+            } else {
+                Dtype::F64Be
+            }),
+            "=f4" => Some(if native_le {
+                Dtype::F32Le
+            } else {
+                Dtype::F32Be
+            }),
+            _ => None,
+        }
+    }
+
+    fn size(self) -> usize {
+        match self {
+            Dtype::F64Le | Dtype::F64Be => 8,
+            Dtype::F32Le | Dtype::F32Be => 4,
+        }
+    }
+
+    fn value(self, b: &[u8]) -> f64 {
+        match self {
+            Dtype::F64Le => f64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]),
+            Dtype::F64Be => f64::from_be_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]),
+            Dtype::F32Le => f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
+            Dtype::F32Be => f32::from_be_bytes([b[0], b[1], b[2], b[3]]) as f64,
+        }
+    }
+}
+
+/// The facts of a `.npy` header.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Header {
+    pub dtype: Dtype,
+    pub height: u32,
+    pub width: u32,
+    /// Bytes before the data.
+    pub data_offset: u64,
+}
+
+impl Header {
+    fn data_bytes(&self) -> u64 {
+        self.height as u64 * self.width as u64 * 4 * self.dtype.size() as u64
+    }
+}
+
+pub fn read(path: &Path) -> Result<MassMap, FormatError> {
+    read_with_progress(path, &mut |_, _| {})
+}
+
+/// Reads a mass map, calling `progress(rows_done, rows_total)` after each batch of rows.
+pub fn read_with_progress(
+    path: &Path,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<MassMap, FormatError> {
+    let file = super::open(path)?;
+    let file_len = file
+        .metadata()
+        .map_err(|e| FormatError::read(path, e))?
+        .len();
+    let mut reader = BufReader::new(file);
+    let header = read_header(&mut reader, path)?;
+    let expected = header.data_bytes();
+    let found = file_len.saturating_sub(header.data_offset);
+    if found < expected {
+        return Err(FormatError::npy(
+            path,
+            NpyProblem::Truncated { expected, found },
+        ));
+    }
+    if found > expected {
+        return Err(FormatError::npy(
+            path,
+            NpyProblem::TrailingBytes {
+                extra: found - expected,
+            },
+        ));
+    }
+    let (w, h) = (header.width as usize, header.height as usize);
+    let row_bytes = w * 4 * header.dtype.size();
+    let rows_per_batch = (BATCH_BYTES / row_bytes).max(1);
+    let mut cells = vec![Mass::default(); w * h];
+    let mut buf = vec![0u8; rows_per_batch.min(h) * row_bytes];
+    let mut file_row = 0usize;
+    while file_row < h {
+        let n = rows_per_batch.min(h - file_row);
+        let bytes = &mut buf[..n * row_bytes];
+        reader.read_exact(bytes).map_err(|e| {
+            if e.kind() == std::io::ErrorKind::UnexpectedEof {
+                // The file shrank while we read it.
+                FormatError::npy(
+                    path,
+                    NpyProblem::Truncated {
+                        expected,
+                        found: (file_row * row_bytes) as u64,
+                    },
+                )
+            } else {
+                FormatError::read(path, e)
+            }
+        })?;
+        // File rows file_row..file_row+n are grid rows h-file_row-n..h-file_row, reversed.
+        let y_low = h - file_row - n;
+        let target = &mut cells[y_low * w..(h - file_row) * w];
+        let results: Vec<Result<(), (usize, MassError)>> = target
+            .par_chunks_mut(w)
+            .rev()
+            .zip(bytes.par_chunks(row_bytes))
+            .map(|(row, data)| decode_row(header.dtype, data, row))
+            .collect();
+        // The first bad cell in file order, so the message does not depend on scheduling.
+        if let Some((i, (x, source))) = results
+            .into_iter()
+            .enumerate()
+            .find_map(|(i, r)| r.err().map(|e| (i, e)))
+        {
+            let y = (h - 1 - (file_row + i)) as u32;
+            return Err(FormatError::BadMass {
+                path: path.to_path_buf(),
+                cell: Cell::new(x as u32, y),
+                source,
+            });
+        }
+        file_row += n;
+        progress(file_row as u64, h as u64);
+    }
+    Grid::from_cells(header.width, header.height, cells).ok_or(FormatError::EmptyMap {
+        path: path.to_path_buf(),
+    })
+}
+
+/// Decodes one row and validates it; the column of the first invalid cell on error.
+fn decode_row(dtype: Dtype, data: &[u8], row: &mut [Mass]) -> Result<(), (usize, MassError)> {
+    let s = dtype.size();
+    for (x, (cell, b)) in row.iter_mut().zip(data.chunks_exact(4 * s)).enumerate() {
+        let m = Mass([
+            dtype.value(&b[0..s]),
+            dtype.value(&b[s..2 * s]),
+            dtype.value(&b[2 * s..3 * s]),
+            dtype.value(&b[3 * s..4 * s]),
+        ]);
+        m.validate().map_err(|e| (x, e))?;
+        *cell = m;
+    }
+    Ok(())
+}
+
+/// Reads the magic string, version and header dict.
+pub fn read_header(reader: &mut impl Read, path: &Path) -> Result<Header, FormatError> {
+    let err = |p| FormatError::npy(path, p);
+    let mut start = [0u8; 8];
+    read_fully(reader, &mut start)
+        .map_err(|e| e.map_or(err(NpyProblem::BadMagic), |e| FormatError::read(path, e)))?;
+    if &start[..6] != MAGIC {
+        return Err(err(NpyProblem::BadMagic));
+    }
+    let (major, minor) = (start[6], start[7]);
+    let len_size = match major {
+        1 => 2,
+        2 | 3 => 4,
+        _ => return Err(err(NpyProblem::BadVersion(major, minor))),
+    };
+    let mut len_bytes = [0u8; 4];
+    read_fully(reader, &mut len_bytes[..len_size]).map_err(|e| {
+        e.map_or(err(NpyProblem::TruncatedHeader), |e| {
+            FormatError::read(path, e)
+        })
+    })?;
+    let header_len = u32::from_le_bytes(len_bytes) as usize;
+    let mut text = vec![0u8; header_len];
+    read_fully(reader, &mut text).map_err(|e| {
+        e.map_or(err(NpyProblem::TruncatedHeader), |e| {
+            FormatError::read(path, e)
+        })
+    })?;
+    // Version 1 and 2 headers are latin-1, version 3 UTF-8; ours are ASCII either way.
+    let text: String = text.iter().map(|&b| b as char).collect();
+    let dict = parse_header_dict(text.trim_end())
+        .ok_or_else(|| err(NpyProblem::BadHeader(text.trim().to_string())))?;
+    let dtype = Dtype::parse(&dict.descr).ok_or_else(|| err(NpyProblem::BadDtype(dict.descr)))?;
+    if dict.fortran_order {
+        return Err(err(NpyProblem::FortranOrder));
+    }
+    let [h, w, 4] = dict.shape[..] else {
+        return Err(err(NpyProblem::BadShape(dict.shape)));
+    };
+    if w == 0 || h == 0 {
+        return Err(FormatError::EmptyMap {
+            path: path.to_path_buf(),
+        });
+    }
+    let too_large = || FormatError::TooLarge {
+        path: path.to_path_buf(),
+        width: w,
+        height: h,
+    };
+    let (width, height) = (
+        u32::try_from(w).map_err(|_| too_large())?,
+        u32::try_from(h).map_err(|_| too_large())?,
+    );
+    usize::try_from(w * h * 32).map_err(|_| too_large())?;
+    Ok(Header {
+        dtype,
+        height,
+        width,
+        data_offset: (6 + 2 + len_size + header_len) as u64,
+    })
+}
+
+/// `read_exact`, with `Err(None)` for a file that ends early.
+fn read_fully(reader: &mut impl Read, buf: &mut [u8]) -> Result<(), Option<std::io::Error>> {
+    reader
+        .read_exact(buf)
+        .map_err(|e| (e.kind() != std::io::ErrorKind::UnexpectedEof).then_some(e))
+}
+
+struct HeaderDict {
+    descr: String,
+    fortran_order: bool,
+    shape: Vec<u64>,
+}
+
+/// Parses `{'descr': '<f8', 'fortran_order': False, 'shape': (3, 2, 4), }`
+/// (keys in any order, trailing commas allowed).
+fn parse_header_dict(text: &str) -> Option<HeaderDict> {
+    let mut p = DictParser {
+        s: text.as_bytes(),
+        i: 0,
+    };
+    let (mut descr, mut fortran, mut shape) = (None, None, None);
+    p.expect(b'{')?;
+    loop {
+        if p.eat(b'}') {
+            break;
+        }
+        let key = p.string()?;
+        p.expect(b':')?;
+        match key.as_str() {
+            "descr" => descr = Some(p.string()?),
+            "fortran_order" => fortran = Some(p.boolean()?),
+            "shape" => shape = Some(p.tuple()?),
+            _ => return None,
+        }
+        if !p.eat(b',') {
+            p.expect(b'}')?;
+            break;
+        }
+    }
+    p.skip_ws();
+    (p.i == p.s.len()).then_some(())?;
+    Some(HeaderDict {
+        descr: descr?,
+        fortran_order: fortran?,
+        shape: shape?,
+    })
+}
+
+struct DictParser<'a> {
+    s: &'a [u8],
+    i: usize,
+}
+
+impl DictParser<'_> {
+    fn skip_ws(&mut self) {
+        while self.i < self.s.len() && self.s[self.i].is_ascii_whitespace() {
+            self.i += 1;
+        }
+    }
+
+    fn eat(&mut self, c: u8) -> bool {
+        self.skip_ws();
+        let hit = self.s.get(self.i) == Some(&c);
+        if hit {
+            self.i += 1;
+        }
+        hit
+    }
+
+    fn expect(&mut self, c: u8) -> Option<()> {
+        self.eat(c).then_some(())
+    }
+
+    fn string(&mut self) -> Option<String> {
+        self.skip_ws();
+        let q = *self.s.get(self.i).filter(|&&q| q == b'\'' || q == b'"')?;
+        let start = self.i + 1;
+        let len = self.s[start..].iter().position(|&b| b == q)?;
+        self.i = start + len + 1;
+        std::str::from_utf8(&self.s[start..start + len])
+            .ok()
+            .map(str::to_string)
+    }
+
+    fn boolean(&mut self) -> Option<bool> {
+        self.skip_ws();
+        for (word, value) in [("True", true), ("False", false)] {
+            if self.s[self.i..].starts_with(word.as_bytes()) {
+                self.i += word.len();
+                return Some(value);
+            }
+        }
+        None
+    }
+
+    fn tuple(&mut self) -> Option<Vec<u64>> {
+        self.expect(b'(')?;
+        let mut items = Vec::new();
+        loop {
+            if self.eat(b')') {
+                return Some(items);
+            }
+            self.skip_ws();
+            let start = self.i;
+            while self.i < self.s.len() && self.s[self.i].is_ascii_digit() {
+                self.i += 1;
+            }
+            items.push(
+                std::str::from_utf8(&self.s[start..self.i])
+                    .ok()?
+                    .parse()
+                    .ok()?,
+            );
+            if !self.eat(b',') {
+                self.expect(b')')?;
+                return Some(items);
+            }
+        }
+    }
+}
+
+/// The header bytes for a float64 (h, w, 4) array, padded to a multiple of 64 bytes.
+fn header_bytes(width: u32, height: u32) -> Vec<u8> {
+    let mut dict =
+        format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({height}, {width}, 4), }}");
+    let unpadded = MAGIC.len() + 2 + 2 + dict.len() + 1;
+    dict.extend(std::iter::repeat_n(
+        ' ',
+        unpadded.next_multiple_of(64) - unpadded,
+    ));
+    dict.push('\n');
+    let mut out = MAGIC.to_vec();
+    out.extend_from_slice(&[1, 0]);
+    out.extend_from_slice(&(dict.len() as u16).to_le_bytes());
+    out.extend_from_slice(dict.as_bytes());
+    out
+}
+
+/// Writes a mass map as little-endian float64, top row first, atomically.
+pub fn write(path: &Path, map: &MassMap) -> Result<(), FormatError> {
+    let (w, h) = (map.width() as usize, map.height() as usize);
+    let row_bytes = w * 32;
+    let rows_per_batch = (BATCH_BYTES / row_bytes.max(1)).max(1);
+    write_atomically(path, |out| {
+        out.write_all(&header_bytes(map.width(), map.height()))?;
+        let mut buf = vec![0u8; rows_per_batch.min(h) * row_bytes];
+        let mut file_row = 0;
+        while file_row < h {
+            let n = rows_per_batch.min(h - file_row);
+            let y_low = h - file_row - n;
+            let source = &map.cells()[y_low * w..(h - file_row) * w];
+            buf[..n * row_bytes]
+                .par_chunks_mut(row_bytes)
+                .zip(source.par_chunks(w).rev())
+                .for_each(|(bytes, row)| {
+                    for (b, m) in bytes.chunks_exact_mut(32).zip(row) {
+                        for (c, v) in b.chunks_exact_mut(8).zip(m.0) {
+                            c.copy_from_slice(&v.to_le_bytes());
+                        }
+                    }
+                });
+            out.write_all(&buf[..n * row_bytes])?;
+            file_row += n;
+        }
+        Ok(())
+    })
+    .map_err(|e| FormatError::write(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_dict_forms() {
+        let d = parse_header_dict("{'descr': '>f4', 'fortran_order': False, 'shape': (3, 2, 4), }")
+            .expect("numpy's form");
+        assert_eq!(
+            (d.descr.as_str(), d.fortran_order, d.shape),
+            (">f4", false, vec![3, 2, 4])
+        );
+        let d = parse_header_dict("{\"shape\": (5,), \"fortran_order\": True, \"descr\": \"<f8\"}")
+            .expect("other order, one-element tuple");
+        assert_eq!((d.fortran_order, d.shape), (true, vec![5]));
+        assert!(parse_header_dict("{'descr': '<f8'").is_none());
+        assert!(parse_header_dict(
+            "{'descr': '<f8', 'fortran_order': False, 'shape': (1, 1, 4), 'x': 1}"
+        )
+        .is_none());
+    }
+
+    #[test]
+    fn header_is_padded_to_64_bytes() {
+        for (w, h) in [(1, 1), (10_000, 10_000), (123, 4_567_890)] {
+            let b = header_bytes(w, h);
+            assert_eq!(b.len() % 64, 0);
+            assert_eq!(b.last(), Some(&b'\n'));
+        }
+    }
+}

@@ -1,0 +1,239 @@
+//! ROS map_server maps: a YAML file naming a greyscale image plus thresholds.
+//!
+//! Reading follows map_server's `trinary` mode: with v the pixel value and
+//! maxval the image's maximum, p = (maxval − v)/maxval (p = v/maxval when
+//! `negate`), and p > occupied_thresh → o, p < free_thresh → e, else Θ.
+//! `scale` mode thresholds the same way; its in-between shades are Θ here,
+//! since a categorical map has no grades. Resolution and origin are checked
+//! but not kept: a `CategoricalMap` has no metric frame.
+
+use super::error::{FormatError, YamlProblem};
+use super::pgm::{self, Pgm};
+use super::yaml::{self, Entry};
+use crate::map::{CategoricalMap, Grid, State};
+use crate::output::write_atomically;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// map_saver's values: 0 occupied, 254 free, 205 unknown.
+const OCCUPIED_VALUE: u8 = 0;
+const FREE_VALUE: u8 = 254;
+const UNKNOWN_VALUE: u8 = 205;
+/// Written into new YAML files: the paper's 5 cm cells and map_saver's thresholds.
+const DEFAULT_RESOLUTION: f64 = 0.05;
+const DEFAULT_OCCUPIED_THRESH: f64 = 0.65;
+const DEFAULT_FREE_THRESH: f64 = 0.196;
+
+/// What a map YAML says about its image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapYaml {
+    pub image: PathBuf,
+    pub resolution: f64,
+    pub origin: [f64; 3],
+    pub occupied_thresh: f64,
+    pub free_thresh: f64,
+    pub negate: bool,
+}
+
+pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
+    let text = super::read_text(path)?;
+    let meta = parse_yaml(&text, path)?;
+    let image = read_image(&meta.image, path)?;
+    if image.width == 0 || image.height == 0 {
+        return Err(FormatError::EmptyMap { path: meta.image });
+    }
+    Ok(classify(&image, &meta))
+}
+
+/// The image file written beside a map YAML: same name, `.pgm`.
+pub fn image_path_for(yaml: &Path) -> PathBuf {
+    yaml.with_extension("pgm")
+}
+
+/// Writes the PGM (P5) and then the YAML that names it. A conflict has no
+/// ROS value: such cells are written as unknown, with a warning.
+pub fn write(path: &Path, map: &CategoricalMap) -> Result<Vec<String>, FormatError> {
+    let image_path = image_path_for(path);
+    let (w, h) = (map.width(), map.height());
+    let mut pixels = Vec::with_capacity(map.len());
+    let mut conflicts = 0usize;
+    for y in (0..h).rev() {
+        for s in map.row(y) {
+            pixels.push(match s {
+                State::Occupied => OCCUPIED_VALUE,
+                State::Empty => FREE_VALUE,
+                State::Unknown => UNKNOWN_VALUE,
+                State::Conflict => {
+                    conflicts += 1;
+                    UNKNOWN_VALUE
+                }
+            });
+        }
+    }
+    let pgm = pgm::encode_p5(w, h, &pixels);
+    write_atomically(&image_path, |out| out.write_all(&pgm))
+        .map_err(|e| FormatError::write(&image_path, e))?;
+    let image_name = image_path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let yaml = format!(
+        "image: {image_name}\nmode: trinary\nresolution: {DEFAULT_RESOLUTION}\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: {DEFAULT_OCCUPIED_THRESH}\nfree_thresh: {DEFAULT_FREE_THRESH}\n"
+    );
+    write_atomically(path, |out| out.write_all(yaml.as_bytes()))
+        .map_err(|e| FormatError::write(path, e))?;
+    let mut warnings = Vec::new();
+    if conflicts > 0 {
+        warnings.push(format!(
+            "{conflicts} conflict cell(s) written as unknown to `{}`: ROS maps have no conflict value",
+            image_path.display()
+        ));
+    }
+    Ok(warnings)
+}
+
+fn classify(image: &Pgm, meta: &MapYaml) -> CategoricalMap {
+    let max = image.maxval as f64;
+    let (w, h) = (image.width, image.height);
+    let mut cells = Vec::with_capacity(w as usize * h as usize);
+    for y in 0..h {
+        let py = h - 1 - y;
+        for px in 0..w {
+            let v = image.get(px, py) as f64;
+            let p = if meta.negate {
+                v / max
+            } else {
+                (max - v) / max
+            };
+            cells.push(if p > meta.occupied_thresh {
+                State::Occupied
+            } else if p < meta.free_thresh {
+                State::Empty
+            } else {
+                State::Unknown
+            });
+        }
+    }
+    Grid::from_cells(w, h, cells).unwrap_or_else(|| Grid::filled(w, h, State::Unknown))
+}
+
+fn read_image(image: &Path, yaml: &Path) -> Result<Pgm, FormatError> {
+    let ext = image
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("pgm") => pgm::read(image),
+        Some("png") => {
+            let bytes = super::read_bytes(image)?;
+            let rgb = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+                .map_err(|source| FormatError::Png {
+                    path: image.to_path_buf(),
+                    source,
+                })?
+                .to_rgb8();
+            // map_server averages the colour channels.
+            let pixels = rgb
+                .pixels()
+                .map(|p| (p[0] as u16 + p[1] as u16 + p[2] as u16) / 3)
+                .collect();
+            Ok(Pgm {
+                width: rgb.width(),
+                height: rgb.height(),
+                maxval: 255,
+                pixels,
+            })
+        }
+        _ => Err(FormatError::Ros {
+            path: yaml.to_path_buf(),
+            problem: YamlProblem::UnsupportedImage(image.display().to_string()),
+        }),
+    }
+}
+
+/// Reads and checks the keys map_server requires.
+pub fn parse_yaml(text: &str, path: &Path) -> Result<MapYaml, FormatError> {
+    let at = |line: usize, problem: YamlProblem| FormatError::Yaml {
+        path: path.to_path_buf(),
+        line,
+        problem,
+    };
+    let entries = yaml::parse(text).map_err(|(line, p)| at(line, p))?;
+    let find = |key: &'static str| -> Result<&Entry, FormatError> {
+        entries
+            .iter()
+            .find(|e| e.key == key)
+            .ok_or(FormatError::Ros {
+                path: path.to_path_buf(),
+                problem: YamlProblem::MissingKey(key),
+            })
+    };
+    let bad = |e: &Entry, key: &'static str, expected: &'static str| {
+        at(
+            e.line,
+            YamlProblem::BadValue {
+                key,
+                value: e.value.clone(),
+                expected,
+            },
+        )
+    };
+    let number = |key: &'static str| -> Result<f64, FormatError> {
+        let e = find(key)?;
+        e.value
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| bad(e, key, "a number"))
+    };
+
+    let image = find("image")?;
+    if image.value.is_empty() {
+        return Err(bad(image, "image", "a file name"));
+    }
+    let image_path = Path::new(&image.value);
+    let image_path = if image_path.is_absolute() {
+        image_path.to_path_buf()
+    } else {
+        path.parent().unwrap_or(Path::new("")).join(image_path)
+    };
+    let resolution = number("resolution")?;
+    if resolution <= 0.0 {
+        return Err(bad(find("resolution")?, "resolution", "a positive number"));
+    }
+    let origin_entry = find("origin")?;
+    let origin = yaml::parse_list(&origin_entry.value)
+        .and_then(|v| <[f64; 3]>::try_from(v).ok())
+        .filter(|v| v.iter().all(|x| x.is_finite()))
+        .ok_or_else(|| bad(origin_entry, "origin", "a list `[x, y, yaw]`"))?;
+    let occupied_thresh = number("occupied_thresh")?;
+    let free_thresh = number("free_thresh")?;
+    if !(0.0 <= free_thresh && free_thresh <= occupied_thresh && occupied_thresh <= 1.0) {
+        return Err(FormatError::Ros {
+            path: path.to_path_buf(),
+            problem: YamlProblem::BadThresholds {
+                free: free_thresh,
+                occupied: occupied_thresh,
+            },
+        });
+    }
+    let negate_entry = find("negate")?;
+    let negate = yaml::parse_bool(&negate_entry.value)
+        .ok_or_else(|| bad(negate_entry, "negate", "0 or 1"))?;
+    if let Some(mode) = entries.iter().find(|e| e.key == "mode") {
+        if !matches!(mode.value.as_str(), "trinary" | "scale") {
+            return Err(at(
+                mode.line,
+                YamlProblem::UnsupportedMode(mode.value.clone()),
+            ));
+        }
+    }
+    Ok(MapYaml {
+        image: image_path,
+        resolution,
+        origin,
+        occupied_thresh,
+        free_thresh,
+        negate,
+    })
+}
