@@ -16,13 +16,13 @@ pub enum FormatError {
     #[diagnostic(code(format::is_directory))]
     IsDirectory { path: PathBuf },
 
-    #[error("cannot read `{}`: {source}", path.display())]
+    #[error("cannot read `{}`: {error}", path.display())]
     #[diagnostic(code(format::read))]
-    Read { path: PathBuf, source: io::Error },
+    Read { path: PathBuf, error: io::Error },
 
-    #[error("cannot write `{}`: {source}", path.display())]
+    #[error("cannot write `{}`: {error}", path.display())]
     #[diagnostic(code(format::write))]
-    Write { path: PathBuf, source: io::Error },
+    Write { path: PathBuf, error: io::Error },
 
     #[error("`{}` has no known map format", path.display())]
     #[diagnostic(
@@ -46,11 +46,11 @@ pub enum FormatError {
         column: usize,
     },
 
-    #[error("`{}` is not a readable PNG picture: {source}", path.display())]
+    #[error("`{}` is not a readable PNG picture: {error}", path.display())]
     #[diagnostic(code(format::png))]
     Png {
         path: PathBuf,
-        source: image::ImageError,
+        error: image::ImageError,
     },
 
     #[error(
@@ -89,7 +89,7 @@ pub enum FormatError {
     #[diagnostic(code(format::npy))]
     Npy { path: PathBuf, problem: NpyProblem },
 
-    #[error("`{}`: cell {cell}: {source}", path.display())]
+    #[error("`{}`: cell {cell}: {problem}", path.display())]
     #[diagnostic(
         code(format::bad_mass),
         help("each cell needs four masses m(∅), m(e), m(o), m(Θ), none negative or NaN, summing to 1")
@@ -97,7 +97,7 @@ pub enum FormatError {
     BadMass {
         path: PathBuf,
         cell: Cell,
-        source: MassError,
+        problem: MassError,
     },
 
     #[error("`{}`: the map has no cells", path.display())]
@@ -208,17 +208,17 @@ pub enum NpyProblem {
 }
 
 impl FormatError {
-    pub(crate) fn read(path: &std::path::Path, source: io::Error) -> FormatError {
+    pub(crate) fn read(path: &std::path::Path, error: io::Error) -> FormatError {
         FormatError::Read {
             path: path.to_path_buf(),
-            source,
+            error,
         }
     }
 
-    pub(crate) fn write(path: &std::path::Path, source: io::Error) -> FormatError {
+    pub(crate) fn write(path: &std::path::Path, error: io::Error) -> FormatError {
         FormatError::Write {
             path: path.to_path_buf(),
-            source,
+            error,
         }
     }
 

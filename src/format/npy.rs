@@ -158,7 +158,7 @@ pub fn read_with_progress(
             return Err(FormatError::BadMass {
                 path: path.to_path_buf(),
                 cell: Cell::new(x as u32, y),
-                source,
+                problem: source,
             });
         }
         file_row += n;
@@ -173,16 +173,34 @@ pub fn read_with_progress(
 fn decode_row(dtype: Dtype, data: &[u8], row: &mut [Mass]) -> Result<(), (usize, MassError)> {
     let s = dtype.size();
     for (x, (cell, b)) in row.iter_mut().zip(data.chunks_exact(4 * s)).enumerate() {
-        let m = Mass([
+        let mut m = Mass([
             dtype.value(&b[0..s]),
             dtype.value(&b[s..2 * s]),
             dtype.value(&b[2 * s..3 * s]),
             dtype.value(&b[3 * s..4 * s]),
         ]);
+        if s == 4 {
+            m = renormalised_f32(m);
+        }
         m.validate().map_err(|e| (x, e))?;
         *cell = m;
     }
     Ok(())
+}
+
+/// How far float32 masses may be from summing to one: four values rounded to
+/// 24-bit mantissas miss 1 by up to a few 1e-8, far above `SUM_TOLERANCE`.
+const F32_SUM_TOLERANCE: f64 = 1e-6;
+
+/// float32 masses that sum to one within float32 precision are scaled to sum
+/// to one in f64; anything else is left for `Mass::validate` to reject.
+fn renormalised_f32(m: Mass) -> Mass {
+    let sum: f64 = m.0.iter().sum();
+    if m.0.iter().all(|v| *v >= 0.0) && (sum - 1.0).abs() <= F32_SUM_TOLERANCE {
+        Mass(m.0.map(|v| v / sum))
+    } else {
+        m
+    }
 }
 
 /// Reads the magic string, version and header dict.

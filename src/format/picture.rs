@@ -25,9 +25,9 @@ pub fn state_of_colour(rgb: [u8; 3]) -> Option<State> {
 pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
     let bytes = super::read_bytes(path)?;
     let img = image::load_from_memory_with_format(&bytes, ImageFormat::Png)
-        .map_err(|source| FormatError::Png {
+        .map_err(|error| FormatError::Png {
             path: path.to_path_buf(),
-            source,
+            error,
         })?
         .to_rgb8();
     let (w, h) = img.dimensions();

@@ -127,9 +127,9 @@ fn read_image(image: &Path, yaml: &Path) -> Result<Pgm, FormatError> {
         Some("png") => {
             let bytes = super::read_bytes(image)?;
             let rgb = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
-                .map_err(|source| FormatError::Png {
+                .map_err(|error| FormatError::Png {
                     path: image.to_path_buf(),
-                    source,
+                    error,
                 })?
                 .to_rgb8();
             // map_server averages the colour channels.

@@ -32,12 +32,15 @@ impl Mass {
 
     /// Conjunctive rule of combination (Eq. 4/5): m(A) = Σ_{B∩C=A} m1(B)·m2(C).
     pub fn combine(&self, other: &Mass) -> Mass {
-        let [_, e1, o1, t1] = self.0;
-        let [_, e2, o2, t2] = other.0;
+        let [c1, e1, o1, t1] = self.0;
+        let [c2, e2, o2, t2] = other.0;
         let e = e1 * e2 + e1 * t2 + t1 * e2;
         let o = o1 * o2 + o1 * t2 + t1 * o2;
         let t = t1 * t2;
-        Mass([1.0 - e - o - t, e, o, t])
+        // m(∅) summed directly (the pairs with empty intersection), not as
+        // 1 − e − o − Θ: that difference can round to a tiny negative mass.
+        let c = c1 + c2 - c1 * c2 + e1 * o2 + o1 * e2;
+        Mass([c, e, o, t])
     }
 
     /// Categorical conversion (Eq. 8): the subset with the largest mass;
