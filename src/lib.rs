@@ -13,11 +13,13 @@
 
 pub mod check;
 pub mod explain;
+pub mod format;
 pub mod ground;
 pub mod lower;
 pub mod map;
 pub mod output;
 pub mod pipeline;
+pub mod render;
 pub mod rng;
 pub mod solve;
 pub mod span;
