@@ -12,6 +12,7 @@
 //! Beside it: the map model (`map`) and its file formats (`format`).
 
 pub mod check;
+pub mod eval;
 pub mod map;
 pub mod output;
 pub mod span;

@@ -5,6 +5,10 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod baseline;
+mod bench;
+mod eval;
+mod mapfile;
 mod rules;
 
 #[derive(Parser)]
@@ -22,12 +26,21 @@ struct Cli {
 enum Command {
     /// Print the built-in rule program (the paper's four office rules).
     Rules(rules::Args),
+    /// Quality criteria of a derived map against the ground truth (CorD, ACC, ...).
+    Eval(eval::Args),
+    /// The paper's baseline filter: each uncertain cell takes its neighbours' majority state.
+    Baseline(baseline::Args),
+    /// Benchmarks comparing the derivation methods (the paper's Table 2).
+    Bench(bench::Args),
 }
 
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Rules(args) => rules::run(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Baseline(args) => baseline::run(args),
+        Command::Bench(args) => bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,183 @@
+//! Writing a benchmark's results into an output folder: the table, JSON of
+//! every run and of the summary, the maps, picture sheets and the plot.
+
+use super::bench::{CaseResult, Row};
+use super::plot::{self, Series};
+use super::{sheet, textmap};
+use crate::output::write_atomically;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+/// Writing one output file failed.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error("cannot write `{}`", path.display())]
+#[diagnostic(code(gridlore::bench::write))]
+pub struct ArtifactError {
+    pub path: PathBuf,
+    #[source]
+    pub source: io::Error,
+}
+
+/// Largest side of a sheet panel in pixels; small maps get bigger cells.
+const PANEL_PIXELS: u32 = 180;
+
+fn write(path: &Path, bytes: &[u8]) -> Result<PathBuf, ArtifactError> {
+    write_atomically(path, |w| w.write_all(bytes)).map_err(|source| ArtifactError {
+        path: path.to_owned(),
+        source,
+    })?;
+    Ok(path.to_owned())
+}
+
+fn create_dir(path: &Path) -> Result<(), ArtifactError> {
+    std::fs::create_dir_all(path).map_err(|source| ArtifactError {
+        path: path.to_owned(),
+        source,
+    })
+}
+
+/// The file-name stem of a case: `door_15_r0`.
+fn stem(r: &CaseResult) -> String {
+    format!(
+        "{}_{:.0}_r{}",
+        r.case.structure,
+        r.case.level * 100.0,
+        r.case.repetition
+    )
+}
+
+#[derive(serde::Serialize)]
+struct RunRecord<'a> {
+    structure: &'a str,
+    level: f64,
+    repetition: u32,
+    seed: u64,
+    method: &'a str,
+    metrics: &'a super::metrics::Metrics,
+    seconds: f64,
+    memory: &'a super::memory::MemoryUse,
+}
+
+/// Reads one criterion of a summary row.
+type Criterion = fn(&Row) -> Option<f64>;
+
+/// The plot's lines: ACC and CorD of every method, averaged over structures.
+pub fn plot_series(rows: &[Row]) -> Vec<Series> {
+    let mut methods: Vec<&str> = Vec::new();
+    let mut levels: Vec<f64> = Vec::new();
+    for r in rows {
+        if !methods.contains(&r.method.as_str()) {
+            methods.push(&r.method);
+        }
+        if !levels.contains(&r.level) {
+            levels.push(r.level);
+        }
+    }
+    let criteria: [(&str, Criterion); 2] =
+        [("ACC", |r| r.metrics.acc), ("CorD", |r| r.metrics.cor_d)];
+    let mut out = Vec::new();
+    for (name, get) in criteria {
+        for m in &methods {
+            let points = levels
+                .iter()
+                .filter_map(|&l| {
+                    let vals: Vec<f64> = rows
+                        .iter()
+                        .filter(|r| r.method == *m && r.level == l)
+                        .filter_map(get)
+                        .collect();
+                    (!vals.is_empty()).then(|| (l, vals.iter().sum::<f64>() / vals.len() as f64))
+                })
+                .collect();
+            out.push(Series {
+                method: (*m).to_owned(),
+                criterion: name.to_owned(),
+                points,
+            });
+        }
+    }
+    out
+}
+
+/// Writes everything into `dir` (created if needed) and returns the paths
+/// written, in order. Sheets are drawn for the first repetition of each
+/// (structure, level); maps are written for every case.
+pub fn write_all(
+    dir: &Path,
+    results: &[CaseResult],
+    rows: &[Row],
+    table_text: &str,
+) -> Result<Vec<PathBuf>, ArtifactError> {
+    let maps_dir = dir.join("maps");
+    let sheets_dir = dir.join("sheets");
+    create_dir(&maps_dir)?;
+    create_dir(&sheets_dir)?;
+    let mut written = vec![write(&dir.join("table.md"), table_text.as_bytes())?];
+
+    let records: Vec<RunRecord> = results
+        .iter()
+        .flat_map(|r| {
+            r.runs.iter().map(move |run| RunRecord {
+                structure: &r.case.structure,
+                level: r.case.level,
+                repetition: r.case.repetition,
+                seed: r.case.seed,
+                method: &run.method,
+                metrics: &run.metrics,
+                seconds: run.seconds,
+                memory: &run.memory,
+            })
+        })
+        .collect();
+    for (name, value) in [
+        ("runs.json", serde_json::to_value(&records)),
+        ("summary.json", serde_json::to_value(rows)),
+    ] {
+        let path = dir.join(name);
+        let text = value
+            .and_then(|v| serde_json::to_string_pretty(&v))
+            .map_err(|e| ArtifactError {
+                path: path.clone(),
+                source: io::Error::other(e),
+            })?;
+        written.push(write(&path, format!("{text}\n").as_bytes())?);
+    }
+
+    for r in results {
+        let stem = stem(r);
+        let mut maps = vec![("input", &r.case.input), ("truth", &r.case.truth)];
+        maps.extend(r.runs.iter().map(|run| (run.method.as_str(), &run.derived)));
+        for (what, map) in maps {
+            let path = maps_dir.join(format!("{stem}_{what}.map"));
+            written.push(write(&path, textmap::to_text(map).as_bytes())?);
+        }
+        if r.case.repetition == 0 {
+            let mut panels = vec![("input", &r.case.input)];
+            panels.extend(r.runs.iter().map(|run| (run.method.as_str(), &run.derived)));
+            panels.push(("ground truth", &r.case.truth));
+            let side = r.case.truth.width().max(r.case.truth.height()).max(1);
+            let scale = (PANEL_PIXELS / side).max(1);
+            let title = format!(
+                "{} {:.0}% repetition {}",
+                r.case.structure,
+                r.case.level * 100.0,
+                r.case.repetition
+            );
+            let img = sheet::sheet(&title, &panels, scale);
+            let mut png = Vec::new();
+            img.write_to(&mut io::Cursor::new(&mut png), image::ImageFormat::Png)
+                .map_err(|e| ArtifactError {
+                    path: sheets_dir.join(format!("{stem}.png")),
+                    source: io::Error::other(e),
+                })?;
+            written.push(write(&sheets_dir.join(format!("{stem}.png")), &png)?);
+        }
+    }
+
+    let svg = plot::svg(
+        "ACC and CorD against uncertainty (mean over structures and seeds)",
+        &plot_series(rows),
+    );
+    written.push(write(&dir.join("acc_cord.svg"), svg.as_bytes())?);
+    Ok(written)
+}

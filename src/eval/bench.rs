@@ -1,0 +1,233 @@
+//! Running every method on every benchmark map and averaging over seeds, as
+//! the paper's Table 2 does.
+
+use super::memory::{self, MemoryUse};
+use super::method::{Method, MethodError};
+use super::metrics::{self, Metrics};
+use super::rng::mix_seed;
+use super::uncertainty::{self, Params};
+use crate::map::{CategoricalMap, Fractions};
+use std::time::Instant;
+
+/// One benchmark map: a ground truth with seeded uncertainty inserted.
+#[derive(Clone, Debug)]
+pub struct Case {
+    /// The structure's name (a file stem for user-supplied ground truths).
+    pub structure: String,
+    /// The requested uncertainty fraction.
+    pub level: f64,
+    /// The repetition, 0-based.
+    pub repetition: u32,
+    /// The seed of the uncertainty insertion.
+    pub seed: u64,
+    pub truth: CategoricalMap,
+    pub input: CategoricalMap,
+}
+
+/// Builds `repetitions` cases for every ground truth and level. The seed of
+/// each case depends only on the structure's position, the level's position
+/// and the repetition, so adding repetitions keeps the earlier maps.
+pub fn cases(
+    truths: &[(String, CategoricalMap)],
+    levels: &[f64],
+    repetitions: u32,
+    base: &Params,
+) -> Vec<Case> {
+    let mut out = Vec::new();
+    for (si, (name, truth)) in truths.iter().enumerate() {
+        for (li, &level) in levels.iter().enumerate() {
+            let params = Params {
+                fraction: level,
+                ..*base
+            };
+            for repetition in 0..repetitions {
+                let seed = mix_seed(&[si as u64, li as u64, u64::from(repetition)]);
+                out.push(Case {
+                    structure: name.clone(),
+                    level,
+                    repetition,
+                    seed,
+                    truth: truth.clone(),
+                    input: uncertainty::insert(truth, &params, seed),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// One method on one case.
+#[derive(Clone, Debug)]
+pub struct Run {
+    pub method: String,
+    pub derived: CategoricalMap,
+    pub metrics: Metrics,
+    /// Wall-clock time of `derive`.
+    pub seconds: f64,
+    pub memory: MemoryUse,
+}
+
+/// Every method's run on one case.
+#[derive(Clone, Debug)]
+pub struct CaseResult {
+    pub case: Case,
+    pub runs: Vec<Run>,
+}
+
+/// A method failed, or returned a map of the wrong shape.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum BenchError {
+    #[error("method `{method}` failed on `{structure}` at {level_pct:.0} % uncertainty, repetition {repetition}")]
+    #[diagnostic(code(gridlore::bench::method))]
+    Method {
+        method: String,
+        structure: String,
+        level_pct: f64,
+        repetition: u32,
+        #[source]
+        source: MethodError,
+    },
+    #[error("method `{method}` returned a map of the wrong shape on `{structure}`")]
+    #[diagnostic(code(gridlore::bench::shape))]
+    Shape {
+        method: String,
+        structure: String,
+        #[source]
+        source: metrics::ShapeMismatch,
+    },
+}
+
+/// Runs every method on every case, one run at a time (so that time and peak
+/// memory belong to a single run); `progress` is called after each case.
+pub fn run(
+    cases: Vec<Case>,
+    methods: &[&dyn Method],
+    mut progress: impl FnMut(),
+) -> Result<Vec<CaseResult>, BenchError> {
+    let mut results = Vec::with_capacity(cases.len());
+    for case in cases {
+        let mut runs = Vec::with_capacity(methods.len());
+        for method in methods {
+            let probe = memory::start();
+            let started = Instant::now();
+            let derived = method
+                .derive(&case.input)
+                .map_err(|source| BenchError::Method {
+                    method: method.name().to_owned(),
+                    structure: case.structure.clone(),
+                    level_pct: case.level * 100.0,
+                    repetition: case.repetition,
+                    source,
+                })?;
+            let seconds = started.elapsed().as_secs_f64();
+            let memory = probe.finish();
+            let metrics =
+                metrics::evaluate(&case.input, &derived, &case.truth).map_err(|source| {
+                    BenchError::Shape {
+                        method: method.name().to_owned(),
+                        structure: case.structure.clone(),
+                        source,
+                    }
+                })?;
+            runs.push(Run {
+                method: method.name().to_owned(),
+                derived,
+                metrics,
+                seconds,
+                memory,
+            });
+        }
+        results.push(CaseResult { case, runs });
+        progress();
+    }
+    Ok(results)
+}
+
+/// One row of the summary table: a method on a (structure, level), averaged
+/// over the repetitions.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Row {
+    pub structure: String,
+    pub level: f64,
+    pub method: String,
+    pub repetitions: usize,
+    /// Mean input fractions o, e, Θ, ∅.
+    pub input: Fractions,
+    /// Each criterion is the mean of the repetitions where it is defined;
+    /// `None` when it is defined in none.
+    pub metrics: Metrics,
+    pub seconds: f64,
+    /// Mean peak-RSS increase of a run, in bytes.
+    pub peak_increase: Option<f64>,
+    /// Mean peak RSS of the process during a run, in bytes.
+    pub peak_rss: Option<f64>,
+}
+
+/// The mean of the values that are present.
+fn mean_defined(values: impl Iterator<Item = Option<f64>>) -> Option<f64> {
+    let (sum, n) = values
+        .flatten()
+        .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    (n > 0).then(|| sum / n as f64)
+}
+
+fn mean(values: impl Iterator<Item = f64>) -> f64 {
+    mean_defined(values.map(Some)).unwrap_or(0.0)
+}
+
+/// Averages the results per (structure, level, method), in the order the
+/// cases and methods were given.
+pub fn summarise(results: &[CaseResult]) -> Vec<Row> {
+    let mut groups: Vec<(&str, f64, Vec<&CaseResult>)> = Vec::new();
+    for r in results {
+        match groups.last_mut() {
+            Some((s, l, g)) if *s == r.case.structure && *l == r.case.level => g.push(r),
+            _ => groups.push((&r.case.structure, r.case.level, vec![r])),
+        }
+    }
+    let mut rows = Vec::new();
+    for (structure, level, group) in groups {
+        let fr: Vec<Fractions> = group.iter().map(|r| r.case.input.fractions()).collect();
+        let input = Fractions {
+            empty: mean(fr.iter().map(|f| f.empty)),
+            occupied: mean(fr.iter().map(|f| f.occupied)),
+            unknown: mean(fr.iter().map(|f| f.unknown)),
+            conflict: mean(fr.iter().map(|f| f.conflict)),
+        };
+        let method_count = group.first().map_or(0, |r| r.runs.len());
+        for m in 0..method_count {
+            let runs: Vec<&Run> = group.iter().filter_map(|r| r.runs.get(m)).collect();
+            let field =
+                |f: fn(&Metrics) -> Option<f64>| mean_defined(runs.iter().map(|r| f(&r.metrics)));
+            let metrics = Metrics {
+                cor_d: field(|m| m.cor_d),
+                wro_d: field(|m| m.wro_d),
+                not_d: field(|m| m.not_d),
+                acc: field(|m| m.acc),
+                tp: field(|m| m.tp),
+                fp: field(|m| m.fp),
+                tn: field(|m| m.tn),
+                fn_: field(|m| m.fn_),
+                tpr: field(|m| m.tpr),
+                tnr: field(|m| m.tnr),
+                uncertain: runs.iter().map(|r| r.metrics.uncertain).sum::<usize>()
+                    / runs.len().max(1),
+            };
+            let bytes = |f: fn(&MemoryUse) -> Option<u64>| {
+                mean_defined(runs.iter().map(|r| f(&r.memory).map(|b| b as f64)))
+            };
+            rows.push(Row {
+                structure: structure.to_owned(),
+                level,
+                method: runs.first().map_or_else(String::new, |r| r.method.clone()),
+                repetitions: runs.len(),
+                input,
+                metrics,
+                seconds: mean(runs.iter().map(|r| r.seconds)),
+                peak_increase: bytes(|m| m.increase),
+                peak_rss: bytes(|m| m.peak_rss),
+            });
+        }
+    }
+    rows
+}

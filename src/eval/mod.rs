@@ -1,0 +1,33 @@
+//! Evaluation: the paper's quality criteria, its baseline filter, the basic
+//! office structures with seeded uncertainty, and the benchmark that compares
+//! derivation methods on them (Section 6 of the paper, SEMANTICS §5–7).
+//!
+//! | concern | module |
+//! |---|---|
+//! | CorD, WroD, NotD, ACC, confusion matrix | [`metrics`] |
+//! | baseline filter (BL) | [`baseline`] |
+//! | methods as values | [`method`] |
+//! | 15 × 15 ground truths | [`basic`] |
+//! | seeded Θ/∅ insertion | [`uncertainty`], [`rng`] |
+//! | running and averaging | [`bench`], [`memory`] |
+//! | Markdown table | [`table`] |
+//! | sheets, plot, output folder | [`sheet`], [`font`], [`plot`], [`artifacts`] |
+
+pub mod artifacts;
+pub mod baseline;
+pub mod basic;
+pub mod bench;
+pub mod font;
+pub mod memory;
+pub mod method;
+pub mod metrics;
+pub mod plot;
+pub mod rng;
+pub mod sheet;
+pub mod table;
+pub mod textmap;
+pub mod uncertainty;
+
+pub use baseline::baseline;
+pub use method::{Baseline, FnMethod, Method, MethodError};
+pub use metrics::{evaluate, Counts, Metrics, ShapeMismatch};

@@ -1,0 +1,87 @@
+//! Picture sheets like the paper's Fig. 5: input | derived (one per method) |
+//! ground truth, side by side, each panel labelled.
+
+use super::font::{self, GLYPH_H};
+use crate::map::{CategoricalMap, State};
+use image::{Rgb, RgbImage};
+
+/// The paper's colours (SEMANTICS §2).
+pub fn colour(s: State) -> Rgb<u8> {
+    match s {
+        State::Occupied => Rgb([0, 0, 0]),
+        State::Empty => Rgb([255, 255, 255]),
+        State::Unknown => Rgb([128, 128, 128]),
+        State::Conflict => Rgb([255, 0, 0]),
+    }
+}
+
+const MARGIN: u32 = 8;
+const FONT_SCALE: u32 = 2;
+const BACKGROUND: Rgb<u8> = Rgb([230, 230, 230]);
+const FRAME: Rgb<u8> = Rgb([60, 60, 60]);
+const INK: Rgb<u8> = Rgb([0, 0, 0]);
+
+/// Draws `map` with its top-left at (x0, y0), `scale` pixels per cell, the
+/// top row of the map (y = h−1) at the top.
+fn draw_map(img: &mut RgbImage, x0: u32, y0: u32, map: &CategoricalMap, scale: u32) {
+    for c in map.positions() {
+        let px = x0 + c.x * scale;
+        let py = y0 + (map.height() - 1 - c.y) * scale;
+        let col = colour(*map.get(c));
+        for dy in 0..scale {
+            for dx in 0..scale {
+                img.put_pixel(px + dx, py + dy, col);
+            }
+        }
+    }
+}
+
+/// A sheet with a title line and one labelled panel per map, left to right.
+/// All maps are drawn at `scale` pixels per cell with a one-pixel frame.
+pub fn sheet(title: &str, panels: &[(&str, &CategoricalMap)], scale: u32) -> RgbImage {
+    let scale = scale.max(1);
+    let line = GLYPH_H * FONT_SCALE + MARGIN;
+    let panel_w = |m: &CategoricalMap| {
+        (m.width() * scale + 2).max(
+            panels
+                .iter()
+                .map(|(l, _)| font::text_width(l, FONT_SCALE))
+                .max()
+                .unwrap_or(0),
+        )
+    };
+    let width = MARGIN
+        + panels
+            .iter()
+            .map(|(_, m)| panel_w(m) + MARGIN)
+            .sum::<u32>()
+            .max(font::text_width(title, FONT_SCALE) + MARGIN);
+    let map_h = panels
+        .iter()
+        .map(|(_, m)| m.height() * scale + 2)
+        .max()
+        .unwrap_or(0);
+    let height = MARGIN + 2 * line + map_h + MARGIN;
+    let mut img = RgbImage::from_pixel(width, height, BACKGROUND);
+    font::draw_text(&mut img, MARGIN, MARGIN, title, FONT_SCALE, INK);
+    let mut x = MARGIN;
+    for (label, map) in panels {
+        let w = panel_w(map);
+        let label_x = x + (w - font::text_width(label, FONT_SCALE)) / 2;
+        font::draw_text(&mut img, label_x, MARGIN + line, label, FONT_SCALE, INK);
+        let top = MARGIN + 2 * line;
+        let (fw, fh) = (map.width() * scale + 2, map.height() * scale + 2);
+        let fx = x + (w - fw) / 2;
+        for dx in 0..fw {
+            img.put_pixel(fx + dx, top, FRAME);
+            img.put_pixel(fx + dx, top + fh - 1, FRAME);
+        }
+        for dy in 0..fh {
+            img.put_pixel(fx, top + dy, FRAME);
+            img.put_pixel(fx + fw - 1, top + dy, FRAME);
+        }
+        draw_map(&mut img, fx + 1, top + 1, map, scale);
+        x += w + MARGIN;
+    }
+    img
+}
