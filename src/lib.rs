@@ -13,9 +13,16 @@
 
 pub mod check;
 pub mod eval;
+pub mod explain;
+pub mod ground;
+pub mod lower;
 pub mod map;
 pub mod output;
+pub mod pipeline;
+pub mod rng;
+pub mod solve;
 pub mod span;
+pub mod synth;
 
 /// The paper's four rules, used whenever no `--rules` file is given.
 pub const OFFICE_RULES: &str = include_str!("../rules/office.rules");

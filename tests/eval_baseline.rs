@@ -20,23 +20,11 @@ fn every_pairwise_tie_goes_to_the_earlier_state() {
         for &b in &TIE_ORDER[i + 1..] {
             for (first, second) in [(a, b), (b, a)] {
                 let out = baseline(&parse(&tie(first, second)).expect("map"));
-                assert_eq!(
-                    *out.get(Cell::new(1, 1)),
-                    a,
-                    "tie between {first} and {second} must go to {a}"
-                );
+                assert_eq!(*out.get(Cell::new(1, 1)), a, "tie between {first} and {second} must go to {a}");
             }
         }
     }
-    assert_eq!(
-        TIE_ORDER,
-        [
-            State::Occupied,
-            State::Empty,
-            State::Unknown,
-            State::Conflict
-        ]
-    );
+    assert_eq!(TIE_ORDER, [State::Occupied, State::Empty, State::Unknown, State::Conflict]);
 }
 
 #[test]

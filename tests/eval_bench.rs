@@ -15,13 +15,8 @@ fn room() -> Vec<(String, CategoricalMap)> {
 fn oracle_and_identity_bracket_the_criteria() {
     let truths = room();
     let truth = truths[0].1.clone();
-    let oracle = FnMethod::new(
-        "ORACLE",
-        move |_: &CategoricalMap| -> Result<_, MethodError> { Ok(truth.clone()) },
-    );
-    let identity = FnMethod::new("ID", |y: &CategoricalMap| -> Result<_, MethodError> {
-        Ok(y.clone())
-    });
+    let oracle = FnMethod::new("ORACLE", move |_: &CategoricalMap| -> Result<_, MethodError> { Ok(truth.clone()) });
+    let identity = FnMethod::new("ID", |y: &CategoricalMap| -> Result<_, MethodError> { Ok(y.clone()) });
     let methods: [&dyn Method; 3] = [&oracle, &identity, &Baseline];
     let cases = bench::cases(&truths, &[0.1, 0.3], 4, &Params::with_fraction(0.0));
     assert_eq!(cases.len(), 8);
@@ -31,11 +26,7 @@ fn oracle_and_identity_bracket_the_criteria() {
     for r in &rows {
         assert_eq!(r.repetitions, 4);
         let uncertain = r.input.unknown + r.input.conflict;
-        assert!(
-            (uncertain - r.level).abs() < 0.02,
-            "{uncertain} vs {}",
-            r.level
-        );
+        assert!((uncertain - r.level).abs() < 0.02, "{uncertain} vs {}", r.level);
         match r.method.as_str() {
             "ORACLE" => {
                 assert_eq!(r.metrics.cor_d, Some(1.0));
@@ -51,28 +42,19 @@ fn oracle_and_identity_bracket_the_criteria() {
     let md = table::markdown(&rows);
     let id_row = md.lines().find(|l| l.contains("| ID |")).expect("ID row");
     assert!(id_row.contains("| – |"), "{id_row}");
-    assert!(md
-        .lines()
-        .nth(2)
-        .is_some_and(|l| l.starts_with("| room 10% |")));
+    assert!(md.lines().nth(2).is_some_and(|l| l.starts_with("| room 10% |")));
     assert_eq!(md.lines().filter(|l| l.starts_with("| room")).count(), 2);
 }
 
 #[test]
 fn a_failing_method_names_the_case() {
-    let failing = FnMethod::new(
-        "BAD",
-        |_: &CategoricalMap| -> Result<CategoricalMap, MethodError> {
-            Err("solver gave up".into())
-        },
-    );
+    let failing = FnMethod::new("BAD", |_: &CategoricalMap| -> Result<CategoricalMap, MethodError> {
+        Err("solver gave up".into())
+    });
     let cases = bench::cases(&room(), &[0.2], 1, &Params::with_fraction(0.0));
     let err = bench::run(cases, &[&failing], || {}).expect_err("fails");
     assert!(matches!(err, BenchError::Method { .. }));
-    assert!(
-        err.to_string().contains("`BAD` failed on `room` at 20 %"),
-        "{err}"
-    );
+    assert!(err.to_string().contains("`BAD` failed on `room` at 20 %"), "{err}");
 }
 
 #[test]

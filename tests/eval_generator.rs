@@ -12,14 +12,7 @@ fn structures_are_fifteen_square_ground_truths_like_the_papers() {
     names.sort_unstable();
     names.dedup();
     assert_eq!(names.len(), all.len(), "names are unique");
-    for want in [
-        "door",
-        "corner",
-        "t_junction",
-        "diagonal",
-        "projection",
-        "two_rooms",
-    ] {
+    for want in ["door", "corner", "t_junction", "diagonal", "projection", "two_rooms"] {
         assert!(names.contains(&want), "missing {want}");
     }
     for s in &all {
@@ -30,11 +23,7 @@ fn structures_are_fifteen_square_ground_truths_like_the_papers() {
     }
     for (i, a) in all.iter().enumerate() {
         for b in &all[i + 1..] {
-            assert_ne!(
-                a.truth, b.truth,
-                "{} and {} are the same map",
-                a.name, b.name
-            );
+            assert_ne!(a.truth, b.truth, "{} and {} are the same map", a.name, b.name);
         }
     }
 }
@@ -131,11 +120,7 @@ fn tally(level: f64) -> Tally {
                 let near = near_wall(&s.truth, c);
                 let state = *y.get(c);
                 let (cells, unc, conf) = if near {
-                    (
-                        &mut t.near_cells,
-                        &mut t.near_uncertain,
-                        &mut t.near_conflict,
-                    )
+                    (&mut t.near_cells, &mut t.near_uncertain, &mut t.near_conflict)
                 } else {
                     (&mut t.far_cells, &mut t.far_uncertain, &mut t.far_conflict)
                 };
@@ -161,18 +146,10 @@ fn conflict_is_more_frequent_than_unknown_and_likelier_next_to_walls() {
     for level in LEVELS {
         let t = tally(level);
         // The paper's inputs hold two to five times as much ∅ as Θ.
-        assert!(
-            t.conflict >= 2 * t.unknown,
-            "{level}: ∅ {} Θ {}",
-            t.conflict,
-            t.unknown
-        );
+        assert!(t.conflict >= 2 * t.unknown, "{level}: ∅ {} Θ {}", t.conflict, t.unknown);
         let p_near = t.near_conflict as f64 / t.near_uncertain as f64;
         let p_far = t.far_conflict as f64 / t.far_uncertain as f64;
-        assert!(
-            p_near > p_far + 0.15,
-            "{level}: P(∅|near) {p_near} P(∅|far) {p_far}"
-        );
+        assert!(p_near > p_far + 0.15, "{level}: P(∅|near) {p_near} P(∅|far) {p_far}");
         // Areas start more often next to walls.
         let u_near = t.near_uncertain as f64 / t.near_cells as f64;
         let u_far = t.far_uncertain as f64 / t.far_cells as f64;
@@ -202,8 +179,5 @@ fn inserts_single_cells_and_small_areas() {
             }
         }
     }
-    assert!(
-        isolated > 0 && grouped > 0,
-        "isolated {isolated}, grouped {grouped}"
-    );
+    assert!(isolated > 0 && grouped > 0, "isolated {isolated}, grouped {grouped}");
 }

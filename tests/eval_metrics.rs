@@ -22,10 +22,7 @@ fn hand_computed_three_by_three() {
     //            (1, 0) GT o D e: wrong, FN.   (1, 1) GT e D o: wrong, FP.
     //            (2, 1) GT e D Θ: not derived. (2, 2) GT e D e: correct, TN.
     let c = count(&input, &derived, &truth).expect("same shape");
-    assert_eq!(
-        (c.uncertain, c.correct, c.wrong, c.tp, c.fp, c.tn, c.fn_),
-        (5, 2, 2, 1, 1, 1, 1)
-    );
+    assert_eq!((c.uncertain, c.correct, c.wrong, c.tp, c.fp, c.tn, c.fn_), (5, 2, 2, 1, 1, 1, 1));
     let m = c.metrics();
     assert!(close(m.cor_d, 0.4) && close(m.wro_d, 0.4) && close(m.not_d, 0.2));
     assert!(close(m.acc, 0.5));
@@ -114,26 +111,9 @@ fn json_has_the_paper_keys_and_null_for_undefined() {
     let truth = map("#.\n");
     let m = evaluate(&truth, &truth, &truth).expect("same shape");
     let v = serde_json::to_value(m).expect("json");
-    let mut keys: Vec<&str> = v
-        .as_object()
-        .expect("object")
-        .keys()
-        .map(String::as_str)
-        .collect();
+    let mut keys: Vec<&str> = v.as_object().expect("object").keys().map(String::as_str).collect();
     keys.sort_unstable();
-    let mut want = [
-        "ACC",
-        "CorD",
-        "FN",
-        "FP",
-        "NotD",
-        "TN",
-        "TNR",
-        "TP",
-        "TPR",
-        "WroD",
-        "uncertain",
-    ];
+    let mut want = ["ACC", "CorD", "FN", "FP", "NotD", "TN", "TNR", "TP", "TPR", "WroD", "uncertain"];
     want.sort_unstable();
     assert_eq!(keys, want);
     assert!(v["ACC"].is_null());

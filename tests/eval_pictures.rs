@@ -41,25 +41,13 @@ fn sheet_draws_every_panel_top_row_up() {
 #[test]
 fn plot_has_a_line_and_legend_entry_per_series() {
     let series = vec![
-        Series {
-            method: "BL".into(),
-            criterion: "ACC".into(),
-            points: vec![(0.05, 0.9), (0.15, 0.92), (0.25, 0.95)],
-        },
-        Series {
-            method: "BL".into(),
-            criterion: "CorD".into(),
-            points: vec![(0.05, 0.8), (0.15, 0.7), (0.25, 0.6)],
-        },
+        Series { method: "BL".into(), criterion: "ACC".into(), points: vec![(0.05, 0.9), (0.15, 0.92), (0.25, 0.95)] },
+        Series { method: "BL".into(), criterion: "CorD".into(), points: vec![(0.05, 0.8), (0.15, 0.7), (0.25, 0.6)] },
     ];
     let text = svg("t", &series);
     assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
     assert_eq!(text.matches("<polyline").count(), 2);
-    assert_eq!(
-        text.matches("stroke-dasharray").count(),
-        2,
-        "CorD line and its legend entry"
-    );
+    assert_eq!(text.matches("stroke-dasharray").count(), 2, "CorD line and its legend entry");
     assert!(text.contains(">BL ACC<") && text.contains(">BL CorD<"));
     for tick in [">0%<", ">50%<", ">100%<", ">5%<", ">25%<"] {
         assert!(text.contains(tick), "tick {tick}");

@@ -48,10 +48,7 @@ fn parse_overrides(set: &[String]) -> miette::Result<Vec<(String, String)>> {
     set.iter()
         .map(|s| match s.split_once('=') {
             Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_owned(), v.trim().to_owned())),
-            _ => Err(miette!(
-                help = "write it as `name=value`, e.g. `--set wall_len=5`",
-                "malformed `--set {s}`"
-            )),
+            _ => Err(miette!(help = "write it as `name=value`, e.g. `--set wall_len=5`", "malformed `--set {s}`")),
         })
         .collect()
 }
@@ -79,10 +76,7 @@ fn read_truths(dir: &Path) -> miette::Result<Vec<(String, CategoricalMap)>> {
     paths
         .iter()
         .map(|p| {
-            let name = p
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default();
+            let name = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
             Ok((name, mapfile::read(p)?))
         })
         .collect()
@@ -99,16 +93,11 @@ pub fn run(args: Args) -> miette::Result<()> {
     let overrides = parse_overrides(&args.set)?;
     let truths = match &args.truth_dir {
         Some(dir) => read_truths(dir)?,
-        None => basic::structures()
-            .into_iter()
-            .map(|s| (s.name.to_owned(), s.truth))
-            .collect(),
+        None => basic::structures().into_iter().map(|s| (s.name.to_owned(), s.truth)).collect(),
     };
     let methods = methods(&overrides);
     if methods.iter().all(|m| m.name() != "BK") {
-        eprintln!(
-            "note: the MaxSAT method (BK) is not built in yet; running the baseline (BL) only"
-        );
+        eprintln!("note: the MaxSAT method (BK) is not built in yet; running the baseline (BL) only");
         if !overrides.is_empty() {
             eprintln!("note: `--set` only affects BK and is ignored");
         }
@@ -117,11 +106,8 @@ pub fn run(args: Args) -> miette::Result<()> {
 
     let base = uncertainty::Params::with_fraction(0.0);
     let cases = bench::cases(&truths, &uncertainty::LEVELS, args.seeds, &base);
-    let bar = if std::io::stderr().is_terminal() {
-        ProgressBar::new(cases.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar =
+        if std::io::stderr().is_terminal() { ProgressBar::new(cases.len() as u64) } else { ProgressBar::hidden() };
     if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} maps {elapsed}") {
         bar.set_style(style);
     }
@@ -130,11 +116,7 @@ pub fn run(args: Args) -> miette::Result<()> {
 
     let rows = bench::summarise(&results);
     let reset = results.iter().flat_map(|r| &r.runs).all(|r| r.memory.reset);
-    let text = format!(
-        "{}\n{}",
-        table::markdown(&rows),
-        table::legend(args.seeds, reset, process_peak(&rows))
-    );
+    let text = format!("{}\n{}", table::markdown(&rows), table::legend(args.seeds, reset, process_peak(&rows)));
     print!("{text}");
     if let Some(dir) = &args.out {
         let written = artifacts::write_all(dir, &results, &rows, &text)?;

@@ -30,10 +30,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         println!("{text}");
         return Ok(());
     }
-    println!(
-        "{} cells evaluated (input Θ or ∅, ground truth e or o)",
-        m.uncertain
-    );
+    println!("{} cells evaluated (input Θ or ∅, ground truth e or o)", m.uncertain);
     for (name, value) in m.named() {
         let shown = value.map_or_else(|| "undefined".to_owned(), |v| format!("{:.1} %", v * 100.0));
         println!("{name:>5}  {shown}");

@@ -22,28 +22,17 @@ pub struct ArtifactError {
 const PANEL_PIXELS: u32 = 180;
 
 fn write(path: &Path, bytes: &[u8]) -> Result<PathBuf, ArtifactError> {
-    write_atomically(path, |w| w.write_all(bytes)).map_err(|source| ArtifactError {
-        path: path.to_owned(),
-        source,
-    })?;
+    write_atomically(path, |w| w.write_all(bytes)).map_err(|source| ArtifactError { path: path.to_owned(), source })?;
     Ok(path.to_owned())
 }
 
 fn create_dir(path: &Path) -> Result<(), ArtifactError> {
-    std::fs::create_dir_all(path).map_err(|source| ArtifactError {
-        path: path.to_owned(),
-        source,
-    })
+    std::fs::create_dir_all(path).map_err(|source| ArtifactError { path: path.to_owned(), source })
 }
 
 /// The file-name stem of a case: `door_15_r0`.
 fn stem(r: &CaseResult) -> String {
-    format!(
-        "{}_{:.0}_r{}",
-        r.case.structure,
-        r.case.level * 100.0,
-        r.case.repetition
-    )
+    format!("{}_{:.0}_r{}", r.case.structure, r.case.level * 100.0, r.case.repetition)
 }
 
 #[derive(serde::Serialize)]
@@ -73,27 +62,19 @@ pub fn plot_series(rows: &[Row]) -> Vec<Series> {
             levels.push(r.level);
         }
     }
-    let criteria: [(&str, Criterion); 2] =
-        [("ACC", |r| r.metrics.acc), ("CorD", |r| r.metrics.cor_d)];
+    let criteria: [(&str, Criterion); 2] = [("ACC", |r| r.metrics.acc), ("CorD", |r| r.metrics.cor_d)];
     let mut out = Vec::new();
     for (name, get) in criteria {
         for m in &methods {
             let points = levels
                 .iter()
                 .filter_map(|&l| {
-                    let vals: Vec<f64> = rows
-                        .iter()
-                        .filter(|r| r.method == *m && r.level == l)
-                        .filter_map(get)
-                        .collect();
+                    let vals: Vec<f64> =
+                        rows.iter().filter(|r| r.method == *m && r.level == l).filter_map(get).collect();
                     (!vals.is_empty()).then(|| (l, vals.iter().sum::<f64>() / vals.len() as f64))
                 })
                 .collect();
-            out.push(Series {
-                method: (*m).to_owned(),
-                criterion: name.to_owned(),
-                points,
-            });
+            out.push(Series { method: (*m).to_owned(), criterion: name.to_owned(), points });
         }
     }
     out
@@ -129,17 +110,11 @@ pub fn write_all(
             })
         })
         .collect();
-    for (name, value) in [
-        ("runs.json", serde_json::to_value(&records)),
-        ("summary.json", serde_json::to_value(rows)),
-    ] {
+    for (name, value) in [("runs.json", serde_json::to_value(&records)), ("summary.json", serde_json::to_value(rows))] {
         let path = dir.join(name);
         let text = value
             .and_then(|v| serde_json::to_string_pretty(&v))
-            .map_err(|e| ArtifactError {
-                path: path.clone(),
-                source: io::Error::other(e),
-            })?;
+            .map_err(|e| ArtifactError { path: path.clone(), source: io::Error::other(e) })?;
         written.push(write(&path, format!("{text}\n").as_bytes())?);
     }
 
@@ -157,27 +132,18 @@ pub fn write_all(
             panels.push(("ground truth", &r.case.truth));
             let side = r.case.truth.width().max(r.case.truth.height()).max(1);
             let scale = (PANEL_PIXELS / side).max(1);
-            let title = format!(
-                "{} {:.0}% repetition {}",
-                r.case.structure,
-                r.case.level * 100.0,
-                r.case.repetition
-            );
+            let title = format!("{} {:.0}% repetition {}", r.case.structure, r.case.level * 100.0, r.case.repetition);
             let img = sheet::sheet(&title, &panels, scale);
             let mut png = Vec::new();
-            img.write_to(&mut io::Cursor::new(&mut png), image::ImageFormat::Png)
-                .map_err(|e| ArtifactError {
-                    path: sheets_dir.join(format!("{stem}.png")),
-                    source: io::Error::other(e),
-                })?;
+            img.write_to(&mut io::Cursor::new(&mut png), image::ImageFormat::Png).map_err(|e| ArtifactError {
+                path: sheets_dir.join(format!("{stem}.png")),
+                source: io::Error::other(e),
+            })?;
             written.push(write(&sheets_dir.join(format!("{stem}.png")), &png)?);
         }
     }
 
-    let svg = plot::svg(
-        "ACC and CorD against uncertainty (mean over structures and seeds)",
-        &plot_series(rows),
-    );
+    let svg = plot::svg("ACC and CorD against uncertainty (mean over structures and seeds)", &plot_series(rows));
     written.push(write(&dir.join("acc_cord.svg"), svg.as_bytes())?);
     Ok(written)
 }

@@ -3,12 +3,7 @@
 use crate::map::{CategoricalMap, State};
 
 /// Tie order of the baseline, first wins (SEMANTICS §6 **Decision**).
-pub const TIE_ORDER: [State; 4] = [
-    State::Occupied,
-    State::Empty,
-    State::Unknown,
-    State::Conflict,
-];
+pub const TIE_ORDER: [State; 4] = [State::Occupied, State::Empty, State::Unknown, State::Conflict];
 
 /// Replaces every uncertain cell (Θ or ∅) of `input` with the most frequent
 /// categorical state among its N8 neighbours *in the input*; ties are broken
@@ -47,11 +42,5 @@ fn most_frequent_neighbour(map: &CategoricalMap, x: i64, y: i64) -> Option<State
     }
     // `max_by_key` keeps the last maximum; scanning the tie order reversed
     // makes the first state of the order win.
-    any.then(|| {
-        TIE_ORDER
-            .into_iter()
-            .rev()
-            .max_by_key(|s| counts[s.mask() as usize])
-    })
-    .flatten()
+    any.then(|| TIE_ORDER.into_iter().rev().max_by_key(|s| counts[s.mask() as usize])).flatten()
 }

@@ -57,11 +57,7 @@ fn diagonal() -> CategoricalMap {
 
 /// Every basic structure, in table order.
 pub fn structures() -> Vec<Structure> {
-    let s = |name, description, truth| Structure {
-        name,
-        description,
-        truth,
-    };
+    let s = |name, description, truth| Structure { name, description, truth };
     let last = SIZE - 1;
     vec![
         s(
@@ -79,11 +75,7 @@ pub fn structures() -> Vec<Structure> {
             "a wall across the map with a second wall meeting it from below",
             draw(&[block(0, last, 9, 10), block(7, 8, 0, 8)], &[]),
         ),
-        s(
-            "diagonal",
-            "a diagonal wall three cells thick from corner to corner",
-            diagonal(),
-        ),
+        s("diagonal", "a diagonal wall three cells thick from corner to corner", diagonal()),
         s(
             "projection",
             "a straight wall with a pillar projecting into the room",
@@ -92,27 +84,13 @@ pub fn structures() -> Vec<Structure> {
         s(
             "two_rooms",
             "two rooms between two outer walls, joined by a doorway",
-            draw(
-                &[
-                    block(0, last, 0, 1),
-                    block(0, last, 13, 14),
-                    block(7, 8, 2, 12),
-                ],
-                &[block(7, 8, 6, 8)],
-            ),
+            draw(&[block(0, last, 0, 1), block(0, last, 13, 14), block(7, 8, 2, 12)], &[block(7, 8, 6, 8)]),
         ),
-        s(
-            "cross",
-            "two walls crossing in the middle",
-            draw(&[block(0, last, 7, 8), block(7, 8, 0, last)], &[]),
-        ),
+        s("cross", "two walls crossing in the middle", draw(&[block(0, last, 7, 8), block(7, 8, 0, last)], &[])),
         s(
             "room_door",
             "a room corner of walls three cells thick with a door in the top wall",
-            draw(
-                &[block(0, 2, 0, last), block(3, last, 12, 14)],
-                &[block(7, 9, 12, 14)],
-            ),
+            draw(&[block(0, 2, 0, last), block(3, last, 12, 14)], &[block(7, 9, 12, 14)]),
         ),
     ]
 }

@@ -27,19 +27,11 @@ pub struct Case {
 /// Builds `repetitions` cases for every ground truth and level. The seed of
 /// each case depends only on the structure's position, the level's position
 /// and the repetition, so adding repetitions keeps the earlier maps.
-pub fn cases(
-    truths: &[(String, CategoricalMap)],
-    levels: &[f64],
-    repetitions: u32,
-    base: &Params,
-) -> Vec<Case> {
+pub fn cases(truths: &[(String, CategoricalMap)], levels: &[f64], repetitions: u32, base: &Params) -> Vec<Case> {
     let mut out = Vec::new();
     for (si, (name, truth)) in truths.iter().enumerate() {
         for (li, &level) in levels.iter().enumerate() {
-            let params = Params {
-                fraction: level,
-                ..*base
-            };
+            let params = Params { fraction: level, ..*base };
             for repetition in 0..repetitions {
                 let seed = mix_seed(&[si as u64, li as u64, u64::from(repetition)]);
                 out.push(Case {
@@ -110,32 +102,19 @@ pub fn run(
         for method in methods {
             let probe = memory::start();
             let started = Instant::now();
-            let derived = method
-                .derive(&case.input)
-                .map_err(|source| BenchError::Method {
-                    method: method.name().to_owned(),
-                    structure: case.structure.clone(),
-                    level_pct: case.level * 100.0,
-                    repetition: case.repetition,
-                    source,
-                })?;
+            let derived = method.derive(&case.input).map_err(|source| BenchError::Method {
+                method: method.name().to_owned(),
+                structure: case.structure.clone(),
+                level_pct: case.level * 100.0,
+                repetition: case.repetition,
+                source,
+            })?;
             let seconds = started.elapsed().as_secs_f64();
             let memory = probe.finish();
-            let metrics =
-                metrics::evaluate(&case.input, &derived, &case.truth).map_err(|source| {
-                    BenchError::Shape {
-                        method: method.name().to_owned(),
-                        structure: case.structure.clone(),
-                        source,
-                    }
-                })?;
-            runs.push(Run {
-                method: method.name().to_owned(),
-                derived,
-                metrics,
-                seconds,
-                memory,
-            });
+            let metrics = metrics::evaluate(&case.input, &derived, &case.truth).map_err(|source| {
+                BenchError::Shape { method: method.name().to_owned(), structure: case.structure.clone(), source }
+            })?;
+            runs.push(Run { method: method.name().to_owned(), derived, metrics, seconds, memory });
         }
         results.push(CaseResult { case, runs });
         progress();
@@ -165,9 +144,7 @@ pub struct Row {
 
 /// The mean of the values that are present.
 fn mean_defined(values: impl Iterator<Item = Option<f64>>) -> Option<f64> {
-    let (sum, n) = values
-        .flatten()
-        .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    let (sum, n) = values.flatten().fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     (n > 0).then(|| sum / n as f64)
 }
 
@@ -197,8 +174,7 @@ pub fn summarise(results: &[CaseResult]) -> Vec<Row> {
         let method_count = group.first().map_or(0, |r| r.runs.len());
         for m in 0..method_count {
             let runs: Vec<&Run> = group.iter().filter_map(|r| r.runs.get(m)).collect();
-            let field =
-                |f: fn(&Metrics) -> Option<f64>| mean_defined(runs.iter().map(|r| f(&r.metrics)));
+            let field = |f: fn(&Metrics) -> Option<f64>| mean_defined(runs.iter().map(|r| f(&r.metrics)));
             let metrics = Metrics {
                 cor_d: field(|m| m.cor_d),
                 wro_d: field(|m| m.wro_d),
@@ -210,12 +186,10 @@ pub fn summarise(results: &[CaseResult]) -> Vec<Row> {
                 fn_: field(|m| m.fn_),
                 tpr: field(|m| m.tpr),
                 tnr: field(|m| m.tnr),
-                uncertain: runs.iter().map(|r| r.metrics.uncertain).sum::<usize>()
-                    / runs.len().max(1),
+                uncertain: runs.iter().map(|r| r.metrics.uncertain).sum::<usize>() / runs.len().max(1),
             };
-            let bytes = |f: fn(&MemoryUse) -> Option<u64>| {
-                mean_defined(runs.iter().map(|r| f(&r.memory).map(|b| b as f64)))
-            };
+            let bytes =
+                |f: fn(&MemoryUse) -> Option<u64>| mean_defined(runs.iter().map(|r| f(&r.memory).map(|b| b as f64)));
             rows.push(Row {
                 structure: structure.to_owned(),
                 level,

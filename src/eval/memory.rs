@@ -32,11 +32,7 @@ pub struct Probe {
 /// Resets the peak (where allowed) and records the current RSS.
 pub fn start() -> Probe {
     let reset = fs::write("/proc/self/clear_refs", "5").is_ok();
-    let start = if reset {
-        status_kb("VmHWM:")
-    } else {
-        status_kb("VmHWM:").max(status_kb("VmRSS:"))
-    };
+    let start = if reset { status_kb("VmHWM:") } else { status_kb("VmHWM:").max(status_kb("VmRSS:")) };
     Probe { start, reset }
 }
 
@@ -55,11 +51,6 @@ impl Probe {
 fn status_kb(key: &str) -> Option<u64> {
     let status = fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find(|l| l.starts_with(key))?;
-    let kb: u64 = line[key.len()..]
-        .trim()
-        .trim_end_matches("kB")
-        .trim()
-        .parse()
-        .ok()?;
+    let kb: u64 = line[key.len()..].trim().trim_end_matches("kB").trim().parse().ok()?;
     Some(kb * 1024)
 }

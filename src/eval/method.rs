@@ -44,10 +44,7 @@ where
     F: Fn(&CategoricalMap) -> Result<CategoricalMap, MethodError>,
 {
     pub fn new(name: impl Into<String>, derive: F) -> FnMethod<F> {
-        FnMethod {
-            name: name.into(),
-            derive,
-        }
+        FnMethod { name: name.into(), derive }
     }
 }
 

@@ -10,10 +10,7 @@ use serde::Serialize;
 /// The maps given to [`evaluate`] do not all have the same shape.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error, miette::Diagnostic)]
 #[error("map shapes differ: input is {input_w}×{input_h}, derived is {derived_w}×{derived_h}, ground truth is {truth_w}×{truth_h}")]
-#[diagnostic(
-    code(gridlore::eval::shape),
-    help("the input, derived and ground-truth maps must cover the same cells")
-)]
+#[diagnostic(code(gridlore::eval::shape), help("the input, derived and ground-truth maps must cover the same cells"))]
 pub struct ShapeMismatch {
     pub input_w: u32,
     pub input_h: u32,

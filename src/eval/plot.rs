@@ -20,28 +20,18 @@ const LEFT: f64 = 70.0;
 const RIGHT: f64 = 190.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 60.0;
-const PALETTE: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
-];
+const PALETTE: [&str; 6] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"];
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
 /// The SVG text. The x axis spans the levels with a margin of 5 percentage
 /// points; the y axis is 0–100 %.
 pub fn svg(title: &str, series: &[Series]) -> String {
     let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-        (lo.min(x), hi.max(x))
-    });
-    let (lo, hi) = if lo.is_finite() {
-        ((lo - 0.05).max(0.0), (hi + 0.05).min(1.0))
-    } else {
-        (0.0, 0.3)
-    };
+    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    let (lo, hi) = if lo.is_finite() { ((lo - 0.05).max(0.0), (hi + 0.05).min(1.0)) } else { (0.0, 0.3) };
     let pw = W - LEFT - RIGHT;
     let ph = H - TOP - BOTTOM;
     let px = |x: f64| LEFT + (x - lo) / (hi - lo).max(1e-9) * pw;
@@ -87,10 +77,7 @@ pub fn svg(title: &str, series: &[Series]) -> String {
             k * 5
         );
     }
-    let _ = writeln!(
-        s,
-        r#"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
-    );
+    let _ = writeln!(s, r#"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#);
     let _ = writeln!(
         s,
         r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">uncertain cells in the input (requested level)</text>"#,
@@ -108,16 +95,8 @@ pub fn svg(title: &str, series: &[Series]) -> String {
     for (i, line) in series.iter().enumerate() {
         let colour = PALETTE[position(&methods, &line.method) % PALETTE.len()];
         let solid = position(&criteria, &line.criterion) == 0;
-        let dash = if solid {
-            ""
-        } else {
-            r#" stroke-dasharray="6 4""#
-        };
-        let pts: Vec<String> = line
-            .points
-            .iter()
-            .map(|&(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
-            .collect();
+        let dash = if solid { "" } else { r#" stroke-dasharray="6 4""# };
+        let pts: Vec<String> = line.points.iter().map(|&(x, y)| format!("{:.1},{:.1}", px(x), py(y))).collect();
         let _ = writeln!(
             s,
             r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#,
@@ -125,12 +104,7 @@ pub fn svg(title: &str, series: &[Series]) -> String {
         );
         for &(x, y) in &line.points {
             let _ = if solid {
-                writeln!(
-                    s,
-                    r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{colour}"/>"#,
-                    px(x),
-                    py(y)
-                )
+                writeln!(s, r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{colour}"/>"#, px(x), py(y))
             } else {
                 writeln!(
                     s,

@@ -36,12 +36,7 @@ impl Rng {
     /// (this can never produce the all-zero state).
     pub fn seed_from_u64(seed: u64) -> Rng {
         let mut sm = seed;
-        let s = [
-            splitmix64(&mut sm),
-            splitmix64(&mut sm),
-            splitmix64(&mut sm),
-            splitmix64(&mut sm),
-        ];
+        let s = [splitmix64(&mut sm), splitmix64(&mut sm), splitmix64(&mut sm), splitmix64(&mut sm)];
         Rng { s }
     }
 
@@ -103,11 +98,7 @@ mod tests {
     }
 
     const SPLITMIX_0: [u64; 2] = [16294208416658607535, 7960286522194355700];
-    const XOSHIRO_42: [u64; 3] = [
-        1546998764402558742,
-        6990951692964543102,
-        12544586762248559009,
-    ];
+    const XOSHIRO_42: [u64; 3] = [1546998764402558742, 6990951692964543102, 12544586762248559009];
 
     #[test]
     fn below_stays_in_range_and_hits_every_value() {

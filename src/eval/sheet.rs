@@ -42,13 +42,7 @@ pub fn sheet(title: &str, panels: &[(&str, &CategoricalMap)], scale: u32) -> Rgb
     let scale = scale.max(1);
     let line = GLYPH_H * FONT_SCALE + MARGIN;
     let panel_w = |m: &CategoricalMap| {
-        (m.width() * scale + 2).max(
-            panels
-                .iter()
-                .map(|(l, _)| font::text_width(l, FONT_SCALE))
-                .max()
-                .unwrap_or(0),
-        )
+        (m.width() * scale + 2).max(panels.iter().map(|(l, _)| font::text_width(l, FONT_SCALE)).max().unwrap_or(0))
     };
     let width = MARGIN
         + panels
@@ -56,11 +50,7 @@ pub fn sheet(title: &str, panels: &[(&str, &CategoricalMap)], scale: u32) -> Rgb
             .map(|(_, m)| panel_w(m) + MARGIN)
             .sum::<u32>()
             .max(font::text_width(title, FONT_SCALE) + MARGIN);
-    let map_h = panels
-        .iter()
-        .map(|(_, m)| m.height() * scale + 2)
-        .max()
-        .unwrap_or(0);
+    let map_h = panels.iter().map(|(_, m)| m.height() * scale + 2).max().unwrap_or(0);
     let height = MARGIN + 2 * line + map_h + MARGIN;
     let mut img = RgbImage::from_pixel(width, height, BACKGROUND);
     font::draw_text(&mut img, MARGIN, MARGIN, title, FONT_SCALE, INK);

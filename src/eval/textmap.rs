@@ -10,17 +10,9 @@ use crate::map::{CategoricalMap, State};
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum TextMapError {
     #[error("line {line}, column {column}: unexpected character `{found}` (expected one of `.` `#` `?` `!`)")]
-    BadChar {
-        line: usize,
-        column: usize,
-        found: char,
-    },
+    BadChar { line: usize, column: usize, found: char },
     #[error("line {line}: row has {found} cells, the first row has {expected}")]
-    RaggedRow {
-        line: usize,
-        found: usize,
-        expected: usize,
-    },
+    RaggedRow { line: usize, found: usize, expected: usize },
     #[error("the map has no rows")]
     NoRows,
 }
@@ -36,21 +28,11 @@ pub fn parse(text: &str) -> Result<CategoricalMap, TextMapError> {
         let row = line
             .chars()
             .enumerate()
-            .map(|(j, ch)| {
-                State::from_char(ch).ok_or(TextMapError::BadChar {
-                    line: i + 1,
-                    column: j + 1,
-                    found: ch,
-                })
-            })
+            .map(|(j, ch)| State::from_char(ch).ok_or(TextMapError::BadChar { line: i + 1, column: j + 1, found: ch }))
             .collect::<Result<Vec<State>, _>>()?;
         if let Some(first) = rows.first() {
             if first.len() != row.len() {
-                return Err(TextMapError::RaggedRow {
-                    line: i + 1,
-                    found: row.len(),
-                    expected: first.len(),
-                });
+                return Err(TextMapError::RaggedRow { line: i + 1, found: row.len(), expected: first.len() });
             }
         }
         rows.push(row);

@@ -69,11 +69,7 @@ pub fn insert(truth: &CategoricalMap, params: &Params, seed: u64) -> Categorical
     let mut order: Vec<(f64, usize)> = (0..truth.len())
         .filter(|&i| truth.cells()[i].is_fixed())
         .map(|i| {
-            let w = if near[i] {
-                params.near_wall_weight
-            } else {
-                1.0
-            };
+            let w = if near[i] { params.near_wall_weight } else { 1.0 };
             (rng.next_f64().powf(1.0 / w.max(f64::MIN_POSITIVE)), i)
         })
         .collect();
@@ -87,23 +83,11 @@ pub fn insert(truth: &CategoricalMap, params: &Params, seed: u64) -> Categorical
         if !y.cells()[start].is_fixed() {
             continue;
         }
-        let size = if rng.chance(params.single_cell_share) {
-            1
-        } else {
-            2 + rng.index(params.max_area.max(2) - 1)
-        };
+        let size = if rng.chance(params.single_cell_share) { 1 } else { 2 + rng.index(params.max_area.max(2) - 1) };
         let area = grow_area(&y, start, size.min(target - placed), &mut rng);
         for i in area {
-            let p = if near[i] {
-                params.conflict_near_wall
-            } else {
-                params.conflict_elsewhere
-            };
-            y.cells_mut()[i] = if rng.chance(p) {
-                State::Conflict
-            } else {
-                State::Unknown
-            };
+            let p = if near[i] { params.conflict_near_wall } else { params.conflict_elsewhere };
+            y.cells_mut()[i] = if rng.chance(p) { State::Conflict } else { State::Unknown };
             placed += 1;
         }
     }
