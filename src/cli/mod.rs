@@ -30,7 +30,7 @@ enum Command {
     Eval(eval::Args),
     /// The paper's baseline filter: each uncertain cell takes its neighbours' majority state.
     Baseline(baseline::Args),
-    /// Benchmarks comparing the derivation methods (the paper's Table 2).
+    /// Run a benchmark.
     Bench(bench::Args),
 }
 
