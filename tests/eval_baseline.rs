@@ -1,7 +1,7 @@
 //! The baseline filter of SEMANTICS §6: N8 majority over Y, ties o, e, Θ, ∅.
 
 use gridlore::eval::baseline::{baseline, TIE_ORDER};
-use gridlore::eval::textmap::{parse, to_text};
+use gridlore::format::{parse_text_map as parse, to_text_map as to_text};
 use gridlore::map::{Cell, State};
 
 fn run(text: &str) -> String {

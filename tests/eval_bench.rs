@@ -1,7 +1,7 @@
 //! The benchmark runner, its averaging and the Markdown table.
 
 use gridlore::eval::bench::{self, BenchError};
-use gridlore::eval::textmap::parse;
+use gridlore::format::parse_text_map as parse;
 use gridlore::eval::uncertainty::Params;
 use gridlore::eval::{table, Baseline, FnMethod, Method, MethodError};
 use gridlore::map::CategoricalMap;

@@ -1,7 +1,7 @@
 //! The quality criteria of SEMANTICS §5 on small hand-computed maps.
 
 use gridlore::eval::metrics::{count, evaluate, Metrics};
-use gridlore::eval::textmap::parse;
+use gridlore::format::parse_text_map as parse;
 use gridlore::map::CategoricalMap;
 
 fn map(text: &str) -> CategoricalMap {

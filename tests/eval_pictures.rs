@@ -2,7 +2,7 @@
 
 use gridlore::eval::plot::{svg, Series};
 use gridlore::eval::sheet::{colour, sheet};
-use gridlore::eval::textmap::parse;
+use gridlore::format::parse_text_map as parse;
 use gridlore::map::{Cell, State};
 use image::Rgb;
 

@@ -3,7 +3,7 @@
 
 use super::bench::{CaseResult, Row};
 use super::plot::{self, Series};
-use super::{sheet, textmap};
+use super::sheet;
 use crate::output::write_atomically;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -124,7 +124,7 @@ pub fn write_all(
         maps.extend(r.runs.iter().map(|run| (run.method.as_str(), &run.derived)));
         for (what, map) in maps {
             let path = maps_dir.join(format!("{stem}_{what}.map"));
-            written.push(write(&path, textmap::to_text(map).as_bytes())?);
+            written.push(write(&path, crate::format::to_text_map(map).as_bytes())?);
         }
         if r.case.repetition == 0 {
             let mut panels = vec![("input", &r.case.input)];

@@ -25,7 +25,6 @@ pub mod plot;
 pub mod rng;
 pub mod sheet;
 pub mod table;
-pub mod textmap;
 pub mod uncertainty;
 
 pub use baseline::baseline;
