@@ -14,6 +14,7 @@
 pub mod check;
 pub mod map;
 pub mod output;
+pub mod parse;
 pub mod span;
 
 /// The paper's four rules, used whenever no `--rules` file is given.

@@ -1,3 +1,211 @@
 //! Type checking of parsed rule programs into the IR.
+//!
+//! [`check`] resolves names, computes parameter values (with `--set`
+//! overrides), types every expression and collects all errors, sorted by
+//! position. [`load`] runs parse and check on source text and renders every
+//! problem together with the source attached.
 
+mod domain;
+mod error;
+mod expr;
 pub mod ir;
+mod limits;
+mod lint;
+mod params;
+mod print;
+pub mod report;
+mod rules;
+mod scope;
+mod stencils;
+pub mod suggest;
+mod types;
+
+pub use error::{CheckError, CheckWarning};
+pub use limits::*;
+pub use types::Type;
+
+use crate::parse::{self, ast, ParseError};
+use crate::span::Spanned;
+use miette::{Diagnostic, NamedSource};
+use std::collections::BTreeMap;
+use thiserror::Error;
+
+/// A program that passed the checker, with the warnings found on the way.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checked {
+    pub program: ir::Program,
+    pub warnings: Vec<CheckWarning>,
+}
+
+/// Checks a parsed program; `overrides` are `--set NAME=VALUE` pairs.
+pub fn check(file: &ast::File, overrides: &[(String, String)]) -> Result<Checked, Vec<CheckError>> {
+    let mut checker = Checker::default();
+    checker.run(file, overrides);
+    let Checker {
+        params,
+        stencils,
+        rules,
+        mut errors,
+        mut warnings,
+        ..
+    } = checker;
+    if !errors.is_empty() {
+        errors.sort_by_key(CheckError::offset);
+        return Err(errors);
+    }
+    warnings.sort_by_key(CheckWarning::offset);
+    Ok(Checked {
+        program: ir::Program {
+            params,
+            stencils,
+            rules,
+        },
+        warnings,
+    })
+}
+
+/// Why a program could not be loaded: a syntax error, or every check error.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Failure {
+    Parse(ParseError),
+    Check(Vec<CheckError>),
+}
+
+impl Failure {
+    /// The diagnostics, in source order.
+    pub fn diagnostics(&self) -> Vec<&dyn Diagnostic> {
+        match self {
+            Failure::Parse(e) => vec![e as &dyn Diagnostic],
+            Failure::Check(errors) => errors.iter().map(|e| e as &dyn Diagnostic).collect(),
+        }
+    }
+}
+
+/// Parses and checks `source`, keeping the diagnostics as data.
+pub fn analyse(source: &str, overrides: &[(String, String)]) -> Result<Checked, Failure> {
+    let file = parse::parse(source).map_err(Failure::Parse)?;
+    check(&file, overrides).map_err(Failure::Check)
+}
+
+/// Parses and checks `source` (named `name` in messages); on failure every
+/// error is rendered together, with the source attached.
+pub fn load(
+    name: &str,
+    source: &str,
+    overrides: &[(String, String)],
+) -> Result<Checked, miette::Report> {
+    analyse(source, overrides).map_err(|failure| {
+        let errors: Vec<Problem> = match failure {
+            Failure::Parse(e) => vec![Problem::Parse(e)],
+            Failure::Check(errors) => errors.into_iter().map(Problem::Check).collect(),
+        };
+        miette::Report::new(LoadFailure {
+            summary: summary(name, errors.len()),
+            source_code: NamedSource::new(name, source.to_string()),
+            errors,
+        })
+    })
+}
+
+fn summary(name: &str, count: usize) -> String {
+    if count == 1 {
+        format!("`{name}` has an error")
+    } else {
+        format!("`{name}` has {count} errors")
+    }
+}
+
+/// Every error of one file, rendered against its source.
+#[derive(Debug, Error, Diagnostic)]
+#[error("{summary}")]
+#[diagnostic(code(gridlore::load))]
+pub struct LoadFailure {
+    summary: String,
+    #[source_code]
+    source_code: NamedSource<String>,
+    #[related]
+    errors: Vec<Problem>,
+}
+
+#[derive(Debug, Error, Diagnostic)]
+enum Problem {
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Parse(ParseError),
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Check(CheckError),
+}
+
+/// What a program-level name refers to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Global {
+    Param(usize),
+    Stencil(usize),
+    /// A declaration with errors: uses of it are not reported again.
+    Broken,
+}
+
+/// The state of one checking run.
+#[derive(Default)]
+struct Checker {
+    params: Vec<ir::Param>,
+    stencils: Vec<ir::Stencil>,
+    rules: Vec<ir::Rule>,
+    /// Parameters and stencils by name, with the span of the declaration's name.
+    globals: BTreeMap<String, (Global, crate::span::Span)>,
+    rule_names: BTreeMap<String, crate::span::Span>,
+    used_params: Vec<bool>,
+    errors: Vec<CheckError>,
+    warnings: Vec<CheckWarning>,
+    /// Every variable bound anywhere: (name, rule name).
+    bound_anywhere: Vec<(String, String)>,
+}
+
+impl Checker {
+    fn run(&mut self, file: &ast::File, overrides: &[(String, String)]) {
+        for item in &file.items {
+            match item {
+                ast::Item::Param(p) => self.declare_param(p),
+                ast::Item::Stencil(s) => self.declare_stencil(s),
+                ast::Item::Rule(_) => {}
+            }
+        }
+        self.apply_overrides(overrides);
+        self.used_params = vec![false; self.params.len()];
+        for item in &file.items {
+            if let ast::Item::Rule(r) = item {
+                for (name, _) in scope::bound_names(r) {
+                    self.bound_anywhere.push((name, r.name.node.clone()));
+                }
+            }
+        }
+        for item in &file.items {
+            if let ast::Item::Rule(r) = item {
+                self.check_rule(r);
+            }
+        }
+        for (param, used) in self.params.iter().zip(&self.used_params) {
+            if !used {
+                self.warnings.push(CheckWarning::UnusedParameter {
+                    name: param.name.clone(),
+                    span: param.span.into(),
+                });
+            }
+        }
+    }
+
+    /// Records a parameter or stencil name; false (and an error) if it is taken.
+    fn claim_global(&mut self, name: &Spanned<String>, kind: &'static str) -> bool {
+        if let Some((_, first)) = self.globals.get(&name.node) {
+            self.errors.push(CheckError::DuplicateName {
+                kind,
+                name: name.node.clone(),
+                span: name.span.into(),
+                first: (*first).into(),
+            });
+            return false;
+        }
+        true
+    }
+}

@@ -1,0 +1,430 @@
+//! Patterns (sets of cells) and families (sets of windows).
+
+use super::error::CheckError;
+use super::ir::{Direction, Family, GroupId, Pattern, StencilId, VarKind};
+use super::limits::*;
+use super::scope::RuleScope;
+use super::suggest;
+use super::types::Type;
+use super::{Checker, Global};
+use crate::parse::ast::{self, ArgKind, DomainKind, OffsetKind};
+use crate::span::Span;
+
+/// A checked domain: which of the two it is decides where it may stand.
+enum Dom {
+    Pattern(Pattern),
+    Family(Family),
+}
+
+/// The shapes, in the order suggestions are tried.
+const SHAPES: [&str; 6] = [
+    "moore",
+    "vonneumann",
+    "rect",
+    "lines",
+    "rects",
+    "placements",
+];
+
+impl Checker {
+    /// A domain that must be a pattern.
+    pub(super) fn pattern(&mut self, sc: &mut RuleScope, d: &ast::Domain) -> Option<Pattern> {
+        match self.domain(sc, d)? {
+            Dom::Pattern(p) => Some(p),
+            Dom::Family(_) => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Type::Pattern.to_string(),
+                    found: Type::Family.to_string(),
+                    span: d.span.into(),
+                    help: Some(
+                        "a family is a set of windows; pick one with `some(w in FAMILY: ...)` or `for some w in FAMILY`, then use `w`".into(),
+                    ),
+                });
+                None
+            }
+        }
+    }
+
+    /// A domain that must be a family.
+    pub(super) fn family(&mut self, sc: &mut RuleScope, d: &ast::Domain) -> Option<Family> {
+        match self.domain(sc, d)? {
+            Dom::Family(f) => Some(f),
+            Dom::Pattern(_) => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Type::Family.to_string(),
+                    found: Type::Pattern.to_string(),
+                    span: d.span.into(),
+                    help: Some(
+                        "`some` and `for some` range over `lines(...)`, `rects(...)` or `placements(...)`; quantify over a pattern with `all` or `any`".into(),
+                    ),
+                });
+                None
+            }
+        }
+    }
+
+    fn domain(&mut self, sc: &mut RuleScope, d: &ast::Domain) -> Option<Dom> {
+        match &d.node {
+            DomainKind::Here => Some(Dom::Pattern(Pattern::Here)),
+            DomainKind::Name(name) => {
+                let var = self.variable(sc, name, Type::Pattern)?;
+                match sc.info(var).map(|i| i.kind) {
+                    Some(VarKind::Window) => Some(Dom::Pattern(Pattern::Window(var))),
+                    _ => {
+                        self.errors.push(CheckError::TypeMismatch {
+                            expected: Type::Pattern.to_string(),
+                            found: Type::Cell.to_string(),
+                            span: name.span.into(),
+                            help: Some(format!(
+                                "`{}` is a single cell; patterns around it are not supported, write `here` or a pattern such as `moore(1)`",
+                                name.node
+                            )),
+                        });
+                        None
+                    }
+                }
+            }
+            DomainKind::Group { var, group } => self.group(sc, var, group).map(Dom::Pattern),
+            DomainKind::Shape { name, args, shift } => {
+                let dom = self.shape(name, args, d.span)?;
+                match (dom, shift) {
+                    (dom, None) => Some(dom),
+                    (Dom::Pattern(Pattern::Rect { w, h, .. }), Some(shift)) => {
+                        let dx = self.offset(&shift.dx);
+                        let dy = self.offset(&shift.dy);
+                        Some(Dom::Pattern(Pattern::Rect {
+                            w,
+                            h,
+                            dx: dx?,
+                            dy: dy?,
+                        }))
+                    }
+                    (_, Some(shift)) => {
+                        self.errors.push(CheckError::MisplacedOffset {
+                            span: shift.span.into(),
+                        });
+                        None
+                    }
+                }
+            }
+            DomainKind::Except(a, b) => {
+                let a = self.pattern(sc, a);
+                let b = self.pattern(sc, b);
+                Some(Dom::Pattern(Pattern::Except(Box::new(a?), Box::new(b?))))
+            }
+        }
+    }
+
+    fn group(&mut self, sc: &RuleScope, var: &ast::Ident, group: &ast::Ident) -> Option<Pattern> {
+        let id = self.variable(sc, var, Type::Window)?;
+        let stencil = match (sc.info(id).map(|i| i.kind), sc.family(id)) {
+            (Some(VarKind::Window), Some(Family::Placements { stencil, .. })) => *stencil,
+            (Some(VarKind::Window), None) => return None,
+            (kind, family) => {
+                let found = match (kind, family) {
+                    (Some(VarKind::Window), Some(Family::Lines { .. })) => "a window of `lines`",
+                    (Some(VarKind::Window), Some(Family::Rects { .. })) => "a window of `rects`",
+                    _ => "a cell",
+                };
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: "a stencil placement".into(),
+                    found: found.into(),
+                    span: var.span.into(),
+                    help: Some(format!(
+                        "groups belong to stencils: bind `{}` with `placements(S)`",
+                        var.node
+                    )),
+                });
+                return None;
+            }
+        };
+        let gid = self.group_id(stencil, group)?;
+        Some(Pattern::Group(id, gid))
+    }
+
+    /// The group called `group` in the stencil, or an error listing the groups.
+    fn group_id(&mut self, stencil: StencilId, group: &ast::Ident) -> Option<GroupId> {
+        let s = self.stencils.get(stencil.0 as usize)?;
+        let mut chars = group.node.chars();
+        let found = match (chars.next(), chars.next()) {
+            (Some(c), None) => s.groups.iter().position(|g| g.name == c),
+            _ => None,
+        };
+        if let Some(i) = found {
+            return Some(GroupId(i as u32));
+        }
+        let names: Vec<String> = s.groups.iter().map(|g| format!("`{}`", g.name)).collect();
+        self.errors.push(CheckError::UnknownGroup {
+            stencil: s.name.clone(),
+            group: group.node.clone(),
+            span: group.span.into(),
+            help: format!(
+                "a group is one character of the drawing; `{}` has {}",
+                s.name,
+                names.join(", ")
+            ),
+        });
+        None
+    }
+
+    fn shape(&mut self, name: &ast::Ident, args: &[ast::Arg], span: Span) -> Option<Dom> {
+        let arity = |this: &mut Checker, expected: &'static str, ok: bool, help: &str| {
+            if !ok {
+                this.errors.push(CheckError::Arity {
+                    name: name.node.clone(),
+                    expected,
+                    found: args.len(),
+                    span: span.into(),
+                    help: help.into(),
+                });
+            }
+            ok
+        };
+        match name.node.as_str() {
+            "moore" | "vonneumann" => {
+                if !arity(
+                    self,
+                    "one argument",
+                    args.len() == 1,
+                    "write the radius, as in `moore(1)`",
+                ) {
+                    return None;
+                }
+                let r = self.size(
+                    &args[0],
+                    &format!("the radius of `{}`", name.node),
+                    1,
+                    MAX_RADIUS,
+                )?;
+                Some(Dom::Pattern(if name.node == "moore" {
+                    Pattern::Moore(r)
+                } else {
+                    Pattern::VonNeumann(r)
+                }))
+            }
+            "rect" => {
+                if !arity(
+                    self,
+                    "two arguments",
+                    args.len() == 2,
+                    "write width and height, as in `rect(3, 2)`",
+                ) {
+                    return None;
+                }
+                let w = self.size(&args[0], "the width of `rect`", 1, MAX_RECT_SIDE);
+                let h = self.size(&args[1], "the height of `rect`", 1, MAX_RECT_SIDE);
+                let (w, h) = (w?, h?);
+                // Centred: for even sides the extra cell lies right of / above the centre.
+                Some(Dom::Pattern(Pattern::Rect {
+                    w,
+                    h,
+                    dx: -(((w - 1) / 2) as i32),
+                    dy: -(((h - 1) / 2) as i32),
+                }))
+            }
+            "rects" => {
+                if !arity(
+                    self,
+                    "two arguments",
+                    args.len() == 2,
+                    "write width and height, as in `rects(3, 2)`",
+                ) {
+                    return None;
+                }
+                let w = self.size(&args[0], "the width of `rects`", 1, MAX_RECTS_SIDE);
+                let h = self.size(&args[1], "the height of `rects`", 1, MAX_RECTS_SIDE);
+                Some(Dom::Family(Family::Rects { w: w?, h: h? }))
+            }
+            "lines" => {
+                if !arity(
+                    self,
+                    "a length and up to four directions",
+                    (1..=5).contains(&args.len()),
+                    "write the length, then optionally directions, as in `lines(5, horizontal, vertical)`",
+                ) {
+                    return None;
+                }
+                let len = self.size(&args[0], "the length of `lines`", 1, MAX_LINE);
+                let dirs = if args.len() == 1 {
+                    Some(Direction::ALL.to_vec())
+                } else {
+                    self.directions(&args[1..])
+                };
+                Some(Dom::Family(Family::Lines {
+                    len: len?,
+                    dirs: dirs?,
+                }))
+            }
+            "placements" => {
+                if !arity(
+                    self,
+                    "one argument",
+                    args.len() == 1,
+                    "write the stencil, as in `placements(chair)` or `placements(chair on L)`",
+                ) {
+                    return None;
+                }
+                let (stencil_name, group) = match &args[0].node {
+                    ArgKind::Name(n) => (n, None),
+                    ArgKind::On { stencil, group } => (stencil, Some(group)),
+                    ArgKind::Int(_) => {
+                        self.errors.push(CheckError::TypeMismatch {
+                            expected: Type::Stencil.to_string(),
+                            found: Type::Int.to_string(),
+                            span: args[0].span.into(),
+                            help: Some("write a stencil name, as in `placements(chair)`".into()),
+                        });
+                        return None;
+                    }
+                };
+                let stencil = self.stencil(stencil_name)?;
+                let on = match group {
+                    Some(g) => Some(self.group_id(stencil, g)?),
+                    None => None,
+                };
+                Some(Dom::Family(Family::Placements { stencil, on }))
+            }
+            other => {
+                let help = match suggest::closest(other, SHAPES) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => "patterns are `moore`, `vonneumann` and `rect`; families are `lines`, `rects` and `placements`".into(),
+                };
+                self.errors.push(CheckError::UnknownName {
+                    kind: "pattern or family",
+                    name: other.into(),
+                    span: name.span.into(),
+                    help: Some(help),
+                });
+                None
+            }
+        }
+    }
+
+    /// An integer argument within `min..=max`.
+    fn size(&mut self, arg: &ast::Arg, what: &str, min: u32, max: u32) -> Option<u32> {
+        let value = self.int_operand(arg)?;
+        if value < u64::from(min) || value > u64::from(max) {
+            self.errors.push(CheckError::SizeOutOfRange {
+                what: what.into(),
+                value: i128::from(value),
+                min: min.into(),
+                max: max.into(),
+                span: arg.span.into(),
+                help: format!("larger sizes make grounding impractical; the limit is {max}"),
+            });
+            return None;
+        }
+        u32::try_from(value).ok()
+    }
+
+    fn offset(&mut self, offset: &ast::Offset) -> Option<i32> {
+        let value = match &offset.node {
+            OffsetKind::Int(n) => *n,
+            OffsetKind::Name(name) => {
+                let arg = crate::span::Spanned::new(ArgKind::Name(name.clone()), name.span);
+                i64::try_from(self.int_operand(&arg)?).unwrap_or(i64::MAX)
+            }
+        };
+        if value.abs() > MAX_OFFSET {
+            self.errors.push(CheckError::SizeOutOfRange {
+                what: "the offset".into(),
+                value: i128::from(value),
+                min: -MAX_OFFSET,
+                max: MAX_OFFSET,
+                span: offset.span.into(),
+                help: format!("offsets are at most {MAX_OFFSET} cells"),
+            });
+            return None;
+        }
+        i32::try_from(value).ok()
+    }
+
+    fn directions(&mut self, args: &[ast::Arg]) -> Option<Vec<Direction>> {
+        let mut dirs: Vec<(Direction, Span)> = Vec::new();
+        let mut ok = true;
+        for arg in args {
+            let ArgKind::Name(name) = &arg.node else {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: "a direction".into(),
+                    found: if matches!(arg.node, ArgKind::Int(_)) {
+                        "an integer"
+                    } else {
+                        "a stencil group"
+                    }
+                    .into(),
+                    span: arg.span.into(),
+                    help: Some(
+                        "directions are `horizontal`, `vertical`, `diagonal` and `antidiagonal`"
+                            .into(),
+                    ),
+                });
+                ok = false;
+                continue;
+            };
+            let Some(dir) = Direction::ALL.into_iter().find(|d| d.name() == name.node) else {
+                let help = match suggest::closest(&name.node, Direction::ALL.map(Direction::name)) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => {
+                        "directions are `horizontal`, `vertical`, `diagonal` and `antidiagonal`"
+                            .into()
+                    }
+                };
+                self.errors.push(CheckError::UnknownName {
+                    kind: "direction",
+                    name: name.node.clone(),
+                    span: name.span.into(),
+                    help: Some(help),
+                });
+                ok = false;
+                continue;
+            };
+            if let Some((_, first)) = dirs.iter().find(|(d, _)| *d == dir) {
+                self.errors.push(CheckError::DuplicateName {
+                    kind: "direction",
+                    name: name.node.clone(),
+                    span: name.span.into(),
+                    first: (*first).into(),
+                });
+                ok = false;
+                continue;
+            }
+            dirs.push((dir, name.span));
+        }
+        let mut dirs: Vec<Direction> = dirs.into_iter().map(|(d, _)| d).collect();
+        dirs.sort();
+        ok.then_some(dirs)
+    }
+
+    fn stencil(&mut self, name: &ast::Ident) -> Option<StencilId> {
+        match self.globals.get(&name.node) {
+            Some((Global::Stencil(i), _)) => Some(StencilId(*i as u32)),
+            Some((Global::Broken, _)) => None,
+            Some((Global::Param(_), _)) => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Type::Stencil.to_string(),
+                    found: "a parameter".into(),
+                    span: name.span.into(),
+                    help: Some(format!(
+                        "declare a stencil with `stencil {} {{ ... }}`",
+                        name.node
+                    )),
+                });
+                None
+            }
+            None => {
+                let names: Vec<&str> = self.stencils.iter().map(|s| s.name.as_str()).collect();
+                let help = match suggest::closest(&name.node, names.iter().copied()) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => format!("declare it with `stencil {} {{ ... }}`", name.node),
+                };
+                self.errors.push(CheckError::UnknownName {
+                    kind: "stencil",
+                    name: name.node.clone(),
+                    span: name.span.into(),
+                    help: Some(help),
+                });
+                None
+            }
+        }
+    }
+}

@@ -1,0 +1,336 @@
+//! Expressions: every node gets a type, every name a meaning.
+
+use super::error::CheckError;
+use super::ir::{Bound, Cmp, Expr, Pos, Value, VarKind, View};
+use super::params::{ratio_of, value_type};
+use super::scope::RuleScope;
+use super::suggest;
+use super::types::Type;
+use super::{Checker, Global};
+use crate::parse::ast::{self, CmpOp, ExprKind, IsRhs, LiteralKind, Operand, Quantifier, ViewKind};
+
+/// Stands in for an expression with errors, so checking can go on.
+const PLACEHOLDER: Expr = Expr::Bool(true);
+
+impl Checker {
+    pub(super) fn expr(&mut self, sc: &mut RuleScope, e: &ast::Expr) -> Expr {
+        match &e.node {
+            ExprKind::Bool(b) => Expr::Bool(*b),
+            ExprKind::Not(inner) => Expr::Not(Box::new(self.expr(sc, inner))),
+            ExprKind::And(parts) => Expr::And(parts.iter().map(|p| self.expr(sc, p)).collect()),
+            ExprKind::Or(parts) => Expr::Or(parts.iter().map(|p| self.expr(sc, p)).collect()),
+            ExprKind::Is { view, negated, rhs } => {
+                let test = self.is_test(sc, e, view, rhs).unwrap_or(PLACEHOLDER);
+                if *negated {
+                    Expr::Not(Box::new(test))
+                } else {
+                    test
+                }
+            }
+            ExprKind::Count {
+                var,
+                domain,
+                cond,
+                cmp,
+                bound,
+            } => {
+                let over = self.pattern(sc, domain);
+                let bound = self.bound(bound);
+                let var = self.bind(sc, var, VarKind::Cell, None);
+                let cond = self.expr(sc, cond);
+                sc.pop();
+                match (over, bound) {
+                    (Some(over), Some(bound)) => Expr::Count {
+                        var,
+                        over,
+                        cond: Box::new(cond),
+                        cmp: cmp_of(cmp.node),
+                        bound,
+                        span: e.span,
+                    },
+                    _ => PLACEHOLDER,
+                }
+            }
+            ExprKind::Quantified {
+                quantifier,
+                var,
+                domain,
+                cond,
+            } => match quantifier.node {
+                Quantifier::Some => {
+                    let over = self.family(sc, domain);
+                    let var = self.bind(sc, var, VarKind::Window, over.clone());
+                    let cond = Box::new(self.expr(sc, cond));
+                    sc.pop();
+                    match over {
+                        Some(over) => Expr::Some {
+                            var,
+                            over,
+                            cond,
+                            span: e.span,
+                        },
+                        None => PLACEHOLDER,
+                    }
+                }
+                Quantifier::All | Quantifier::Any => {
+                    let over = self.pattern(sc, domain);
+                    let var = self.bind(sc, var, VarKind::Cell, None);
+                    let cond = Box::new(self.expr(sc, cond));
+                    sc.pop();
+                    let Some(over) = over else {
+                        return PLACEHOLDER;
+                    };
+                    if quantifier.node == Quantifier::All {
+                        Expr::All {
+                            var,
+                            over,
+                            cond,
+                            span: e.span,
+                        }
+                    } else {
+                        Expr::Any {
+                            var,
+                            over,
+                            cond,
+                            span: e.span,
+                        }
+                    }
+                }
+            },
+        }
+    }
+
+    fn is_test(
+        &mut self,
+        sc: &mut RuleScope,
+        e: &ast::Expr,
+        view: &ast::View,
+        rhs: &IsRhs,
+    ) -> Option<Expr> {
+        let at = self.view(sc, view);
+        match rhs {
+            IsRhs::States(states) => {
+                let states = self.states(states);
+                Some(Expr::Is {
+                    view: view_of(view.kind),
+                    at: at?,
+                    states: states?,
+                    span: e.span,
+                })
+            }
+            IsRhs::View(other) => {
+                let of = self.view(sc, other);
+                if view.kind == ViewKind::Cell && other.kind == ViewKind::Fused {
+                    return Some(Expr::IsFused {
+                        at: at?,
+                        of: of?,
+                        span: e.span,
+                    });
+                }
+                let found = match other.kind {
+                    ViewKind::Cell => "an assumed state",
+                    ViewKind::Fused => "a fused state",
+                };
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Type::States.to_string(),
+                    found: found.into(),
+                    span: other.span.into(),
+                    help: Some(
+                        "only `cell(P) is fused(Q)` compares two cells: the assumed state of P with the fused state of Q".into(),
+                    ),
+                });
+                None
+            }
+        }
+    }
+
+    /// The position a view reads; reports `cell(...)` inside a guard.
+    fn view(&mut self, sc: &mut RuleScope, view: &ast::View) -> Option<Pos> {
+        if view.kind == ViewKind::Cell && sc.in_guard {
+            self.errors.push(CheckError::AssumedInGuard {
+                text: match &view.at.node {
+                    ast::PositionKind::Here => "cell(here)".into(),
+                    ast::PositionKind::Name(n) => format!("cell({n})"),
+                },
+                span: view.span.into(),
+            });
+        }
+        match &view.at.node {
+            ast::PositionKind::Here => Some(Pos::Here),
+            ast::PositionKind::Name(name) => {
+                let ident = crate::span::Spanned::new(name.clone(), view.at.span);
+                let var = self.variable(sc, &ident, Type::Cell)?;
+                match sc.info(var).map(|i| i.kind) {
+                    Some(VarKind::Cell) => Some(Pos::Var(var)),
+                    _ => {
+                        self.errors.push(CheckError::TypeMismatch {
+                            expected: Type::Cell.to_string(),
+                            found: Type::Window.to_string(),
+                            span: view.at.span.into(),
+                            help: Some(format!(
+                                "read the cells of the window with `all(n in {name}: ...)` or `count(n in {name}: ...)`"
+                            )),
+                        });
+                        None
+                    }
+                }
+            }
+        }
+    }
+
+    /// The visible variable `name`, or an error explaining why it is not one.
+    pub(super) fn variable(
+        &mut self,
+        sc: &RuleScope,
+        name: &ast::Ident,
+        expected: Type,
+    ) -> Option<super::ir::VarId> {
+        if let Some(var) = sc.lookup(&name.node) {
+            return Some(var);
+        }
+        let error = match self.globals.get(&name.node) {
+            Some((Global::Broken, _)) => return None,
+            Some((Global::Param(i), _)) => CheckError::TypeMismatch {
+                expected: expected.to_string(),
+                found: self
+                    .params
+                    .get(*i)
+                    .map_or(Type::Int, |p| value_type(p.value))
+                    .to_string(),
+                span: name.span.into(),
+                help: Some(format!("`{}` is a parameter", name.node)),
+            },
+            Some((Global::Stencil(_), _)) => CheckError::TypeMismatch {
+                expected: expected.to_string(),
+                found: Type::Stencil.to_string(),
+                span: name.span.into(),
+                help: Some(format!(
+                    "range over its placements with `some(p in placements({}): ...)`",
+                    name.node
+                )),
+            },
+            None => {
+                if let Some(bound) = sc.bound_elsewhere(&name.node) {
+                    CheckError::OutOfScope {
+                        name: name.node.clone(),
+                        span: name.span.into(),
+                        bound: bound.into(),
+                    }
+                } else if let Some((_, rule)) = self
+                    .bound_anywhere
+                    .iter()
+                    .find(|(n, r)| *n == name.node && *r != sc.rule)
+                {
+                    CheckError::BinderOutsideRule {
+                        name: name.node.clone(),
+                        rule: rule.clone(),
+                        span: name.span.into(),
+                    }
+                } else {
+                    let visible: Vec<&str> = sc
+                        .visible
+                        .iter()
+                        .filter_map(|v| sc.info(*v))
+                        .map(|i| i.name.as_str())
+                        .collect();
+                    let help = match suggest::closest(&name.node, visible.iter().copied()) {
+                        Some(s) => format!("did you mean `{s}`?"),
+                        None if expected == Type::Cell => {
+                            "a cell is `here` or a variable bound by `count`, `all` or `any`".into()
+                        }
+                        None => {
+                            "bind a window with `for some w in FAMILY` or `some(w in FAMILY: ...)`"
+                                .into()
+                        }
+                    };
+                    CheckError::UnknownName {
+                        kind: "variable",
+                        name: name.node.clone(),
+                        span: name.span.into(),
+                        help: Some(help),
+                    }
+                }
+            }
+        };
+        self.errors.push(error);
+        None
+    }
+
+    /// The right-hand side of a count comparison.
+    fn bound(&mut self, bound: &Operand) -> Option<Bound> {
+        match bound {
+            Operand::Literal(lit) => match lit.node {
+                LiteralKind::Int(n) => Some(Bound::Count(n)),
+                LiteralKind::Ratio { .. } => match ratio_of(lit.node) {
+                    Ok(r) => Some(Bound::Fraction(r)),
+                    Err(problem) => {
+                        self.literal_error(problem, Type::Ratio, lit);
+                        None
+                    }
+                },
+            },
+            Operand::Name(name) => match self.param_value(name)? {
+                Value::Int(n) => Some(Bound::Count(n.unsigned_abs())),
+                Value::Ratio(r) => Some(Bound::Fraction(r)),
+                found @ Value::Weight(_) => {
+                    self.errors.push(CheckError::TypeMismatch {
+                        expected: "an integer or a ratio".into(),
+                        found: value_type(found).to_string(),
+                        span: name.span.into(),
+                        help: Some(format!(
+                            "`{}` is a weight; declare the threshold as `int` or `ratio`",
+                            name.node
+                        )),
+                    });
+                    None
+                }
+            },
+        }
+    }
+
+    /// An integer argument: a literal or an `int` parameter.
+    pub(super) fn int_operand(&mut self, value: &ast::Arg) -> Option<u64> {
+        match &value.node {
+            ast::ArgKind::Int(n) => Some(*n),
+            ast::ArgKind::Name(name) => match self.param_value(name)? {
+                Value::Int(n) => Some(n.unsigned_abs()),
+                found => {
+                    self.errors.push(CheckError::TypeMismatch {
+                        expected: Type::Int.to_string(),
+                        found: value_type(found).to_string(),
+                        span: name.span.into(),
+                        help: Some(format!("`{}` must be declared as `int`", name.node)),
+                    });
+                    None
+                }
+            },
+            ast::ArgKind::On { .. } => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Type::Int.to_string(),
+                    found: "a stencil group".into(),
+                    span: value.span.into(),
+                    help: Some("`S on L` is an argument of `placements` only".into()),
+                });
+                None
+            }
+        }
+    }
+}
+
+fn view_of(kind: ViewKind) -> View {
+    match kind {
+        ViewKind::Fused => View::Fused,
+        ViewKind::Cell => View::Assumed,
+    }
+}
+
+fn cmp_of(op: CmpOp) -> Cmp {
+    match op {
+        CmpOp::Ge => Cmp::Ge,
+        CmpOp::Gt => Cmp::Gt,
+        CmpOp::Le => Cmp::Le,
+        CmpOp::Lt => Cmp::Lt,
+        CmpOp::Eq => Cmp::Eq,
+        CmpOp::Ne => Cmp::Ne,
+    }
+}

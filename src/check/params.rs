@@ -1,0 +1,195 @@
+//! Parameter declarations, their values and `--set` overrides.
+
+use super::error::{type_hint, CheckError, ValueProblem};
+use super::ir::{Param, Ratio, Value};
+use super::suggest;
+use super::types::Type;
+use super::{Checker, Global};
+use crate::parse::ast::{self, LiteralKind};
+use crate::parse::parse_literal;
+
+/// The parameter types, in the order suggestions are tried.
+const TYPES: [(&str, Type); 3] = [
+    ("int", Type::Int),
+    ("ratio", Type::Ratio),
+    ("weight", Type::Weight),
+];
+
+pub(super) fn value_type(value: Value) -> Type {
+    match value {
+        Value::Int(_) => Type::Int,
+        Value::Ratio(_) => Type::Ratio,
+        Value::Weight(_) => Type::Weight,
+    }
+}
+
+/// A literal's value as a ratio in [0, 1], or what is wrong with it.
+pub(super) fn ratio_of(lit: LiteralKind) -> Result<Ratio, ValueProblem> {
+    let (num, den) = match lit {
+        LiteralKind::Int(n) => (n, 1),
+        LiteralKind::Ratio { num, den, .. } => (num, den),
+    };
+    let ratio = Ratio::new(num, den).ok_or(ValueProblem::ZeroDenominator)?;
+    if ratio.num > ratio.den {
+        return Err(ValueProblem::AboveOne);
+    }
+    Ok(ratio)
+}
+
+/// A literal converted to a parameter type.
+fn value_of(ty: Type, lit: LiteralKind) -> Result<Value, ValueProblem> {
+    let found = match lit {
+        LiteralKind::Int(_) => Type::Int,
+        LiteralKind::Ratio { .. } => Type::Ratio,
+    };
+    match (ty, lit) {
+        (Type::Int, LiteralKind::Int(n)) => i64::try_from(n)
+            .map(Value::Int)
+            .map_err(|_| ValueProblem::TooLarge),
+        (Type::Weight, LiteralKind::Int(0)) => Err(ValueProblem::NotPositive),
+        (Type::Weight, LiteralKind::Int(n)) => Ok(Value::Weight(n)),
+        // `0` and `1` are ratios too; `70` is more likely a forgotten `%`.
+        (Type::Ratio, LiteralKind::Int(n)) if n <= 1 => Ok(Value::Ratio(ratio_of(lit)?)),
+        (Type::Ratio, LiteralKind::Ratio { .. }) => Ok(Value::Ratio(ratio_of(lit)?)),
+        _ => Err(ValueProblem::WrongType {
+            expected: ty,
+            found,
+        }),
+    }
+}
+
+impl Checker {
+    /// Declares a parameter; a broken one is remembered so uses of it stay quiet.
+    pub(super) fn declare_param(&mut self, p: &ast::Param) {
+        if !self.claim_global(&p.name, "parameter") {
+            return;
+        }
+        let ty = match TYPES.iter().find(|(n, _)| *n == p.ty.node) {
+            Some((_, ty)) => *ty,
+            None => {
+                self.errors.push(CheckError::UnknownName {
+                    kind: "type",
+                    name: p.ty.node.clone(),
+                    span: p.ty.span.into(),
+                    help: Some(
+                        match suggest::closest(&p.ty.node, TYPES.iter().map(|(n, _)| *n)) {
+                            Some(s) => format!("did you mean `{s}`?"),
+                            None => "the types are `int`, `ratio` and `weight`".into(),
+                        },
+                    ),
+                });
+                self.globals
+                    .insert(p.name.node.clone(), (Global::Broken, p.name.span));
+                return;
+            }
+        };
+        let text = p.value.node.to_string();
+        match value_of(ty, p.value.node) {
+            Ok(value) => {
+                let index = self.params.len();
+                self.params.push(Param {
+                    name: p.name.node.clone(),
+                    value,
+                    span: p.span,
+                    overridden: false,
+                });
+                self.globals
+                    .insert(p.name.node.clone(), (Global::Param(index), p.name.span));
+            }
+            Err(problem) => {
+                self.errors
+                    .push(value_error(problem, ty, &text, p.value.span.into()));
+                self.globals
+                    .insert(p.name.node.clone(), (Global::Broken, p.name.span));
+            }
+        }
+    }
+
+    /// Applies `--set NAME=VALUE` overrides; a later one for the same name wins.
+    pub(super) fn apply_overrides(&mut self, overrides: &[(String, String)]) {
+        for (name, text) in overrides {
+            let index = match self.globals.get(name) {
+                Some((Global::Param(i), _)) => *i,
+                Some((Global::Broken, _)) => continue,
+                _ => {
+                    let names: Vec<&str> = self.params.iter().map(|p| p.name.as_str()).collect();
+                    let help = match suggest::closest(name, names.iter().copied()) {
+                        Some(s) => format!("did you mean `{s}`?"),
+                        None if names.is_empty() => "this program has no parameters".into(),
+                        None => format!("the parameters are {}", quoted_list(&names)),
+                    };
+                    self.errors.push(CheckError::UnknownOverride {
+                        name: name.clone(),
+                        span: None,
+                        help,
+                    });
+                    continue;
+                }
+            };
+            let Some(param) = self.params.get_mut(index) else {
+                continue;
+            };
+            let ty = value_type(param.value);
+            let result = match parse_literal(text.trim()) {
+                Ok(lit) => value_of(ty, lit.node).map_err(|p| p.describe()),
+                Err(_) => Err(format!("`{text}` is not a number")),
+            };
+            match result {
+                Ok(value) => {
+                    param.value = value;
+                    param.overridden = true;
+                }
+                Err(problem) => self.errors.push(CheckError::OverrideValue {
+                    name: name.clone(),
+                    value: text.clone(),
+                    problem,
+                    span: param.span.into(),
+                    help: format!("`{name}` is {ty}: write {}", type_hint(ty)),
+                }),
+            }
+        }
+    }
+}
+
+/// The error for a bad literal at `span` where a value of type `ty` was expected.
+pub(super) fn value_error(
+    problem: ValueProblem,
+    ty: Type,
+    text: &str,
+    span: miette::SourceSpan,
+) -> CheckError {
+    let text = text.to_string();
+    match problem {
+        ValueProblem::WrongType { expected, found } => CheckError::TypeMismatch {
+            expected: expected.to_string(),
+            found: found.to_string(),
+            span,
+            help: Some(format!("write {}", type_hint(ty))),
+        },
+        ValueProblem::AboveOne => CheckError::RatioAboveOne { text, span },
+        ValueProblem::ZeroDenominator => CheckError::ZeroDenominator { text, span },
+        ValueProblem::NotPositive => CheckError::WeightNotPositive {
+            text,
+            span,
+            help: "weights are positive integers; to switch a rule off, remove it".into(),
+        },
+        ValueProblem::TooLarge => CheckError::SizeOutOfRange {
+            what: "the number".into(),
+            value: i128::from(i64::MAX) + 1,
+            min: 0,
+            max: i64::MAX,
+            span,
+            help: "use a smaller number".into(),
+        },
+    }
+}
+
+/// `` `a`, `b` and `c` ``.
+pub(super) fn quoted_list(names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    match quoted.as_slice() {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}

@@ -1,0 +1,362 @@
+//! A readable rendering of the checked IR, for `gridlore show`: the program
+//! as the grounder sees it, with parameters substituted and defaults spelt out.
+
+use super::ir::*;
+use std::fmt::{self, Display, Formatter};
+
+impl Display for Ratio {
+    /// `70%` when the percentage is short and exact, `1/3` otherwise.
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        for places in 0..=4u32 {
+            let scale = 100 * 10u64.pow(places);
+            if (self.num * scale) % self.den == 0 {
+                let value = self.num * scale / self.den;
+                let div = 10u64.pow(places);
+                return if places == 0 {
+                    write!(f, "{value}%")
+                } else {
+                    let frac = format!("{:0>width$}", value % div, width = places as usize);
+                    write!(f, "{}.{}%", value / div, frac.trim_end_matches('0'))
+                };
+            }
+        }
+        write!(f, "{}/{}", self.num, self.den)
+    }
+}
+
+impl Display for Value {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::Int(n) => write!(f, "{n}"),
+            Value::Ratio(r) => write!(f, "{r}"),
+            Value::Weight(w) => write!(f, "{w}"),
+        }
+    }
+}
+
+impl Value {
+    /// The parameter type keyword.
+    pub const fn type_name(self) -> &'static str {
+        match self {
+            Value::Int(_) => "int",
+            Value::Ratio(_) => "ratio",
+            Value::Weight(_) => "weight",
+        }
+    }
+}
+
+impl Display for RuleWeight {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        match self {
+            RuleWeight::Soft(w) => write!(f, "weight {w}"),
+            RuleWeight::Hard => f.write_str("hard"),
+        }
+    }
+}
+
+impl Display for Cmp {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Cmp::Ge => ">=",
+            Cmp::Gt => ">",
+            Cmp::Le => "<=",
+            Cmp::Lt => "<",
+            Cmp::Eq => "==",
+            Cmp::Ne => "!=",
+        })
+    }
+}
+
+impl Display for Bound {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        match self {
+            Bound::Count(k) => write!(f, "{k}"),
+            Bound::Fraction(r) => write!(f, "{r}"),
+        }
+    }
+}
+
+impl Display for Direction {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Display for Program {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        for p in &self.params {
+            write!(f, "param {}: {} = {}", p.name, p.value.type_name(), p.value)?;
+            if p.overridden {
+                f.write_str("  # set on the command line")?;
+            }
+            writeln!(f)?;
+        }
+        for s in &self.stencils {
+            writeln!(f, "stencil {} ({}×{})", s.name, s.width, s.height)?;
+            for g in &s.groups {
+                write!(f, "  group {}:", g.name)?;
+                for (dx, dy) in &g.cells {
+                    write!(f, " ({dx}, {dy})")?;
+                }
+                writeln!(f)?;
+            }
+        }
+        for rule in &self.rules {
+            write!(f, "{}", self.show_rule(rule))?;
+        }
+        Ok(())
+    }
+}
+
+impl Program {
+    /// One rule, with its variables and groups named.
+    pub fn show_rule<'a>(&'a self, rule: &'a Rule) -> impl Display + 'a {
+        RuleDisplay {
+            program: self,
+            rule,
+        }
+    }
+}
+
+struct RuleDisplay<'a> {
+    program: &'a Program,
+    rule: &'a Rule,
+}
+
+impl Display for RuleDisplay<'_> {
+    fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        let r = self.rule;
+        let p = Printer::new(self.program, r);
+        writeln!(f, "rule {}: {} at {}", r.name, r.weight, r.scope)?;
+        if let Some(b) = &r.binder {
+            write!(f, "  for some {} in ", p.var(b.var))?;
+            p.family(f, &b.family)?;
+            writeln!(f)?;
+        }
+        f.write_str("  when ")?;
+        p.expr(f, &r.guard, 0)?;
+        f.write_str("\n  then ")?;
+        p.expr(f, &r.body, 0)?;
+        writeln!(f)
+    }
+}
+
+/// Prints the expressions of one rule.
+struct Printer<'a> {
+    program: &'a Program,
+    rule: &'a Rule,
+    /// The family each window variable ranges over, to name groups.
+    families: Vec<Option<&'a Family>>,
+}
+
+impl<'a> Printer<'a> {
+    fn new(program: &'a Program, rule: &'a Rule) -> Printer<'a> {
+        let mut families = vec![None; rule.vars.len()];
+        if let Some(b) = &rule.binder {
+            if let Some(slot) = families.get_mut(b.var.0 as usize) {
+                *slot = Some(&b.family);
+            }
+        }
+        collect_families(&rule.guard, &mut families);
+        collect_families(&rule.body, &mut families);
+        Printer {
+            program,
+            rule,
+            families,
+        }
+    }
+
+    fn var(&self, v: VarId) -> &str {
+        self.rule
+            .vars
+            .get(v.0 as usize)
+            .map_or("?", |i| i.name.as_str())
+    }
+
+    fn pos(&self, p: Pos) -> &str {
+        match p {
+            Pos::Here => "here",
+            Pos::Var(v) => self.var(v),
+        }
+    }
+
+    fn stencil(&self, id: StencilId) -> Option<&Stencil> {
+        self.program.stencils.get(id.0 as usize)
+    }
+
+    fn group_name(&self, stencil: StencilId, g: GroupId) -> char {
+        self.stencil(stencil)
+            .and_then(|s| s.groups.get(g.0 as usize))
+            .map_or('?', |g| g.name)
+    }
+
+    fn family(&self, f: &mut Formatter<'_>, family: &Family) -> fmt::Result {
+        match family {
+            Family::Lines { len, dirs } => {
+                write!(f, "lines({len}")?;
+                for d in dirs {
+                    write!(f, ", {d}")?;
+                }
+                f.write_str(")")
+            }
+            Family::Rects { w, h } => write!(f, "rects({w}, {h})"),
+            Family::Placements { stencil, on } => {
+                let name = self.stencil(*stencil).map_or("?", |s| s.name.as_str());
+                match on {
+                    Some(g) => write!(f, "placements({name} on {})", self.group_name(*stencil, *g)),
+                    None => write!(f, "placements({name})"),
+                }
+            }
+        }
+    }
+
+    fn pattern(&self, f: &mut Formatter<'_>, p: &Pattern) -> fmt::Result {
+        match p {
+            Pattern::Here => f.write_str("here"),
+            Pattern::Moore(r) => write!(f, "moore({r})"),
+            Pattern::VonNeumann(r) => write!(f, "vonneumann({r})"),
+            Pattern::Rect { w, h, dx, dy } => write!(f, "rect({w}, {h}) at ({dx}, {dy})"),
+            Pattern::Window(v) => f.write_str(self.var(*v)),
+            Pattern::Group(v, g) => {
+                let group = match self.families.get(v.0 as usize) {
+                    Some(Some(Family::Placements { stencil, .. })) => self.group_name(*stencil, *g),
+                    _ => '?',
+                };
+                write!(f, "{}.{group}", self.var(*v))
+            }
+            Pattern::Except(a, b) => {
+                self.pattern(f, a)?;
+                f.write_str(" except ")?;
+                if matches!(**b, Pattern::Except(..)) {
+                    f.write_str("(")?;
+                    self.pattern(f, b)?;
+                    f.write_str(")")
+                } else {
+                    self.pattern(f, b)
+                }
+            }
+        }
+    }
+
+    /// Prints `e`, in parentheses when its precedence is below `min`
+    /// (0: anything, 1: a conjunct, 2: an operand of `not`).
+    fn expr(&self, f: &mut Formatter<'_>, e: &Expr, min: u8) -> fmt::Result {
+        let (prec, parts, sep) = match e {
+            Expr::Or(parts) => (0, parts, " or "),
+            Expr::And(parts) => (1, parts, " and "),
+            _ => return self.atom(f, e),
+        };
+        if prec < min {
+            f.write_str("(")?;
+        }
+        for (i, part) in parts.iter().enumerate() {
+            if i > 0 {
+                f.write_str(sep)?;
+            }
+            self.expr(f, part, prec + 1)?;
+        }
+        if parts.is_empty() {
+            f.write_str(if prec == 0 { "false" } else { "true" })?;
+        }
+        if prec < min {
+            f.write_str(")")?;
+        }
+        Ok(())
+    }
+
+    fn atom(&self, f: &mut Formatter<'_>, e: &Expr) -> fmt::Result {
+        match e {
+            Expr::Bool(b) => write!(f, "{b}"),
+            Expr::Not(inner) => match &**inner {
+                Expr::Is {
+                    view, at, states, ..
+                } => {
+                    write!(f, "{}({}) is not {states}", view_name(*view), self.pos(*at))
+                }
+                Expr::IsFused { at, of, .. } => {
+                    write!(f, "cell({}) is not fused({})", self.pos(*at), self.pos(*of))
+                }
+                other => {
+                    f.write_str("not ")?;
+                    self.expr(f, other, 2)
+                }
+            },
+            Expr::Is {
+                view, at, states, ..
+            } => {
+                write!(f, "{}({}) is {states}", view_name(*view), self.pos(*at))
+            }
+            Expr::IsFused { at, of, .. } => {
+                write!(f, "cell({}) is fused({})", self.pos(*at), self.pos(*of))
+            }
+            Expr::Count {
+                var,
+                over,
+                cond,
+                cmp,
+                bound,
+                ..
+            } => {
+                write!(f, "count({} in ", self.var(*var))?;
+                self.pattern(f, over)?;
+                f.write_str(": ")?;
+                self.expr(f, cond, 0)?;
+                write!(f, ") {cmp} {bound}")
+            }
+            Expr::All {
+                var, over, cond, ..
+            }
+            | Expr::Any {
+                var, over, cond, ..
+            } => {
+                let q = if matches!(e, Expr::All { .. }) {
+                    "all"
+                } else {
+                    "any"
+                };
+                write!(f, "{q}({} in ", self.var(*var))?;
+                self.pattern(f, over)?;
+                f.write_str(": ")?;
+                self.expr(f, cond, 0)?;
+                f.write_str(")")
+            }
+            Expr::Some {
+                var, over, cond, ..
+            } => {
+                write!(f, "some({} in ", self.var(*var))?;
+                self.family(f, over)?;
+                f.write_str(": ")?;
+                self.expr(f, cond, 0)?;
+                f.write_str(")")
+            }
+            Expr::Or(_) | Expr::And(_) => self.expr(f, e, 0),
+        }
+    }
+}
+
+fn view_name(view: View) -> &'static str {
+    match view {
+        View::Fused => "fused",
+        View::Assumed => "cell",
+    }
+}
+
+/// Records the family of every `some` variable in `e`.
+fn collect_families<'a>(e: &'a Expr, out: &mut Vec<Option<&'a Family>>) {
+    match e {
+        Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } => {}
+        Expr::Not(inner) => collect_families(inner, out),
+        Expr::And(parts) | Expr::Or(parts) => parts.iter().for_each(|p| collect_families(p, out)),
+        Expr::Count { cond, .. } | Expr::All { cond, .. } | Expr::Any { cond, .. } => {
+            collect_families(cond, out)
+        }
+        Expr::Some {
+            var, over, cond, ..
+        } => {
+            if let Some(slot) = out.get_mut(var.0 as usize) {
+                *slot = Some(over);
+            }
+            collect_families(cond, out)
+        }
+    }
+}

@@ -1,0 +1,71 @@
+//! Diagnostics as plain data, for `--format json`.
+
+use miette::{Diagnostic, Severity};
+use serde::Serialize;
+
+/// One diagnostic, located by 1-based line and column (in characters).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Record {
+    pub severity: &'static str,
+    pub code: String,
+    pub message: String,
+    /// Absent for problems without a place in the file (such as a bad `--set`).
+    pub line: Option<usize>,
+    pub column: Option<usize>,
+    pub help: Option<String>,
+}
+
+impl Record {
+    pub fn new(d: &dyn Diagnostic, source: &str) -> Record {
+        let offset = d
+            .labels()
+            .and_then(|mut labels| labels.next())
+            .map(|l| l.offset());
+        let (line, column) = match offset {
+            Some(o) => {
+                let (l, c) = line_column(source, o);
+                (Some(l), Some(c))
+            }
+            None => (None, None),
+        };
+        Record {
+            severity: match d.severity() {
+                Some(Severity::Warning) => "warning",
+                Some(Severity::Advice) => "advice",
+                Some(Severity::Error) | None => "error",
+            },
+            code: d.code().map(|c| c.to_string()).unwrap_or_default(),
+            message: d.to_string(),
+            line,
+            column,
+            help: d.help().map(|h| h.to_string()),
+        }
+    }
+}
+
+/// The 1-based line and column of a byte offset (clamped to the text).
+pub fn line_column(source: &str, offset: usize) -> (usize, usize) {
+    let mut end = offset.min(source.len());
+    while !source.is_char_boundary(end) {
+        end -= 1;
+    }
+    let before = &source[..end];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[line_start..].chars().count() + 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_and_columns() {
+        let text = "ab\ncdé\nf";
+        assert_eq!(line_column(text, 0), (1, 1));
+        assert_eq!(line_column(text, 3), (2, 1));
+        assert_eq!(line_column(text, 7), (2, 4));
+        assert_eq!(line_column(text, 9), (3, 1));
+        assert_eq!(line_column(text, 99), (3, 2));
+    }
+}

@@ -1,0 +1,592 @@
+//! Parsing `.rules` text into the spanned [`ast`].
+//!
+//! pest stays inside this module: one builder function per grammar rule,
+//! children taken through a checked cursor (a tree the builder does not
+//! expect is an internal error, never a panic).
+
+pub mod ast;
+mod error;
+mod syntax;
+
+pub use error::ParseError;
+
+use crate::span::{Span, Spanned};
+use ast::*;
+use pest::iterators::Pair;
+use pest::Parser as _;
+use syntax::{Grammar, Rule};
+
+/// Parses a whole program.
+pub fn parse(source: &str) -> Result<File, ParseError> {
+    let mut pairs =
+        Grammar::parse(Rule::file, source).map_err(|e| syntax::syntax_error(&e, source))?;
+    let file = pairs.next().ok_or(ParseError::Internal {
+        rule: "file".into(),
+        span: (0, 0).into(),
+    })?;
+    build_file(file)
+}
+
+/// Parses a parameter value as written after `=` or in `--set NAME=VALUE`.
+pub fn parse_literal(text: &str) -> Result<Literal, ParseError> {
+    let mut pairs =
+        Grammar::parse(Rule::literal_only, text).map_err(|e| syntax::syntax_error(&e, text))?;
+    let top = pairs.next().ok_or(ParseError::Internal {
+        rule: "literal_only".into(),
+        span: (0, 0).into(),
+    })?;
+    let mut c = Children::of(top);
+    build_literal(c.expect(Rule::literal)?)
+}
+
+fn span_of(pair: &Pair<'_, Rule>) -> Span {
+    let s = pair.as_span();
+    Span::new(s.start(), s.end())
+}
+
+fn internal(rule: Rule, span: Span) -> ParseError {
+    ParseError::Internal {
+        rule: format!("{rule:?}"),
+        span: span.into(),
+    }
+}
+
+/// A checked cursor over the children of a pair that skips keywords and punctuation.
+struct Children<'i> {
+    pairs: std::iter::Peekable<pest::iterators::Pairs<'i, Rule>>,
+    rule: Rule,
+    span: Span,
+}
+
+impl<'i> Children<'i> {
+    fn of(pair: Pair<'i, Rule>) -> Children<'i> {
+        Children {
+            rule: pair.as_rule(),
+            span: span_of(&pair),
+            pairs: pair.into_inner().peekable(),
+        }
+    }
+
+    fn skip_tokens(&mut self) {
+        while self
+            .pairs
+            .peek()
+            .is_some_and(|p| syntax::is_token(p.as_rule()))
+        {
+            self.pairs.next();
+        }
+    }
+
+    /// The next child, whatever its rule.
+    fn next(&mut self) -> Result<Pair<'i, Rule>, ParseError> {
+        self.skip_tokens();
+        self.pairs.next().ok_or(internal(self.rule, self.span))
+    }
+
+    /// The next child, which must be `rule`.
+    fn expect(&mut self, rule: Rule) -> Result<Pair<'i, Rule>, ParseError> {
+        let pair = self.next()?;
+        if pair.as_rule() == rule {
+            Ok(pair)
+        } else {
+            Err(internal(pair.as_rule(), span_of(&pair)))
+        }
+    }
+
+    /// The next child if it is `rule`.
+    fn optional(&mut self, rule: Rule) -> Option<Pair<'i, Rule>> {
+        self.skip_tokens();
+        if self.pairs.peek().is_some_and(|p| p.as_rule() == rule) {
+            self.pairs.next()
+        } else {
+            None
+        }
+    }
+
+    /// Whether children other than tokens remain.
+    fn has_more(&mut self) -> bool {
+        self.skip_tokens();
+        self.pairs.peek().is_some()
+    }
+
+    /// No child must remain.
+    fn end(mut self) -> Result<(), ParseError> {
+        self.skip_tokens();
+        match self.pairs.next() {
+            None => Ok(()),
+            Some(p) => Err(internal(p.as_rule(), span_of(&p))),
+        }
+    }
+}
+
+/// The rule of the only token child of `pair` (a keyword), e.g. `kw_true` of `boolean`.
+fn token_rule(pair: &Pair<'_, Rule>) -> Result<Rule, ParseError> {
+    pair.clone()
+        .into_inner()
+        .next()
+        .map(|p| p.as_rule())
+        .ok_or(internal(pair.as_rule(), span_of(pair)))
+}
+
+fn build_file(pair: Pair<'_, Rule>) -> Result<File, ParseError> {
+    let mut items = Vec::new();
+    for child in pair.into_inner() {
+        match child.as_rule() {
+            Rule::param => items.push(Item::Param(build_param(child)?)),
+            Rule::stencil => items.push(Item::Stencil(build_stencil(child)?)),
+            Rule::rule_decl => items.push(Item::Rule(build_rule(child)?)),
+            Rule::EOI => {}
+            other => return Err(internal(other, span_of(&child))),
+        }
+    }
+    Ok(File { items })
+}
+
+fn build_name(pair: Pair<'_, Rule>) -> Ident {
+    Spanned::new(pair.as_str().to_string(), span_of(&pair))
+}
+
+fn build_param(pair: Pair<'_, Rule>) -> Result<Param, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let name = build_name(c.expect(Rule::name)?);
+    let ty = build_name(c.expect(Rule::type_name)?);
+    let value = build_literal(c.expect(Rule::literal)?)?;
+    c.end()?;
+    Ok(Param {
+        name,
+        ty,
+        value,
+        span,
+    })
+}
+
+fn build_stencil(pair: Pair<'_, Rule>) -> Result<Stencil, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let name = build_name(c.expect(Rule::name)?);
+    let mut rows = Vec::new();
+    while let Some(row) = c.optional(Rule::stencil_row) {
+        rows.push(build_stencil_row(row)?);
+    }
+    c.end()?;
+    Ok(Stencil { name, rows, span })
+}
+
+fn build_stencil_row(pair: Pair<'_, Rule>) -> Result<Spanned<String>, ParseError> {
+    let mut c = Children::of(pair);
+    let text = c.expect(Rule::row_text)?;
+    c.end()?;
+    Ok(Spanned::new(text.as_str().to_string(), span_of(&text)))
+}
+
+fn build_rule(pair: Pair<'_, Rule>) -> Result<Rule_, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let name = build_name(c.expect(Rule::name)?);
+    let weight = build_weight(c.next()?)?;
+    let at = c
+        .optional(Rule::at_clause)
+        .map(|p| Children::of(p).expect(Rule::states).and_then(build_states))
+        .transpose()?;
+    let binder = c.optional(Rule::for_clause).map(build_binder).transpose()?;
+    let guard = c
+        .optional(Rule::when_clause)
+        .map(|p| Children::of(p).expect(Rule::expr).and_then(build_expr))
+        .transpose()?;
+    let body = build_expr(Children::of(c.expect(Rule::then_clause)?).expect(Rule::expr)?)?;
+    c.end()?;
+    Ok(Rule_ {
+        name,
+        weight,
+        at,
+        binder,
+        guard,
+        body,
+        span,
+    })
+}
+
+/// The AST's rule node (named apart from pest's `Rule` enum).
+type Rule_ = ast::Rule;
+
+fn build_weight(pair: Pair<'_, Rule>) -> Result<Spanned<Weight>, ParseError> {
+    let span = span_of(&pair);
+    match pair.as_rule() {
+        Rule::hard => Ok(Spanned::new(Weight::Hard, span)),
+        Rule::weighted => {
+            let mut c = Children::of(pair);
+            let value = c.next()?;
+            let operand = match value.as_rule() {
+                Rule::integer => Operand::Literal(build_integer(value)?),
+                Rule::name => Operand::Name(build_name(value)),
+                other => return Err(internal(other, span_of(&value))),
+            };
+            c.end()?;
+            Ok(Spanned::new(Weight::Soft(operand), span))
+        }
+        other => Err(internal(other, span)),
+    }
+}
+
+fn build_states(pair: Pair<'_, Rule>) -> Result<States, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let inner = c.next()?;
+    let kind = match inner.as_rule() {
+        Rule::state_word => StatesKind::Word(build_name(inner)),
+        Rule::state_set => {
+            let mut words = Vec::new();
+            let mut s = Children::of(inner);
+            while s.has_more() {
+                words.push(build_name(s.expect(Rule::state_word)?));
+            }
+            StatesKind::Set(words)
+        }
+        other => return Err(internal(other, span_of(&inner))),
+    };
+    c.end()?;
+    Ok(Spanned::new(kind, span))
+}
+
+fn build_binder(pair: Pair<'_, Rule>) -> Result<Binder, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let var = build_name(c.expect(Rule::name)?);
+    let domain = build_domain(c.expect(Rule::domain)?)?;
+    c.end()?;
+    Ok(Binder { var, domain, span })
+}
+
+fn build_expr(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let mut parts = vec![build_conj(c.expect(Rule::conj)?)?];
+    while c.has_more() {
+        parts.push(build_conj(c.expect(Rule::conj)?)?);
+    }
+    Ok(flatten(parts, span, ExprKind::Or))
+}
+
+fn build_conj(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let mut parts = vec![build_unary(c.next()?)?];
+    while c.has_more() {
+        parts.push(build_unary(c.next()?)?);
+    }
+    Ok(flatten(parts, span, ExprKind::And))
+}
+
+/// One operand stays itself; several become `make(parts)`.
+fn flatten(mut parts: Vec<Expr>, span: Span, make: fn(Vec<Expr>) -> ExprKind) -> Expr {
+    if parts.len() == 1 {
+        if let Some(only) = parts.pop() {
+            return only;
+        }
+    }
+    Spanned::new(make(parts), span)
+}
+
+/// Any child of `conj`: a negation or a primary expression.
+fn build_unary(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    let span = span_of(&pair);
+    match pair.as_rule() {
+        Rule::negation => {
+            let mut c = Children::of(pair);
+            let inner = build_unary(c.next()?)?;
+            c.end()?;
+            Ok(Spanned::new(ExprKind::Not(Box::new(inner)), span))
+        }
+        Rule::expr => build_expr(pair),
+        Rule::boolean => build_boolean(pair),
+        Rule::count => build_count(pair),
+        Rule::quantified => build_quantified(pair),
+        Rule::test => build_test(pair),
+        other => Err(internal(other, span)),
+    }
+}
+
+fn build_boolean(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    let span = span_of(&pair);
+    let value = match token_rule(&pair)? {
+        Rule::kw_true => true,
+        Rule::kw_false => false,
+        other => return Err(internal(other, span)),
+    };
+    Ok(Spanned::new(ExprKind::Bool(value), span))
+}
+
+fn build_count(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let var = build_name(c.expect(Rule::name)?);
+    let domain = build_domain(c.expect(Rule::domain)?)?;
+    let cond = build_expr(c.expect(Rule::expr)?)?;
+    let cmp = build_cmp(c.expect(Rule::cmp)?)?;
+    let bound = build_bound(c.expect(Rule::bound)?)?;
+    c.end()?;
+    Ok(Spanned::new(
+        ExprKind::Count {
+            var,
+            domain,
+            cond: Box::new(cond),
+            cmp,
+            bound,
+        },
+        span,
+    ))
+}
+
+fn build_cmp(pair: Pair<'_, Rule>) -> Result<Spanned<CmpOp>, ParseError> {
+    let span = span_of(&pair);
+    let op = match pair.as_str() {
+        ">=" => CmpOp::Ge,
+        ">" => CmpOp::Gt,
+        "<=" => CmpOp::Le,
+        "<" => CmpOp::Lt,
+        "==" => CmpOp::Eq,
+        "!=" => CmpOp::Ne,
+        _ => return Err(internal(Rule::cmp, span)),
+    };
+    Ok(Spanned::new(op, span))
+}
+
+fn build_bound(pair: Pair<'_, Rule>) -> Result<Operand, ParseError> {
+    let mut c = Children::of(pair);
+    let inner = c.next()?;
+    let operand = match inner.as_rule() {
+        Rule::literal => Operand::Literal(build_literal(inner)?),
+        Rule::name => Operand::Name(build_name(inner)),
+        other => return Err(internal(other, span_of(&inner))),
+    };
+    c.end()?;
+    Ok(operand)
+}
+
+fn build_quantified(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let q = c.expect(Rule::quantifier)?;
+    let q_span = span_of(&q);
+    let quantifier = match token_rule(&q)? {
+        Rule::kw_all => Quantifier::All,
+        Rule::kw_any => Quantifier::Any,
+        Rule::kw_some => Quantifier::Some,
+        other => return Err(internal(other, q_span)),
+    };
+    let var = build_name(c.expect(Rule::name)?);
+    let domain = build_domain(c.expect(Rule::domain)?)?;
+    let cond = build_expr(c.expect(Rule::expr)?)?;
+    c.end()?;
+    Ok(Spanned::new(
+        ExprKind::Quantified {
+            quantifier: Spanned::new(quantifier, q_span),
+            var,
+            domain,
+            cond: Box::new(cond),
+        },
+        span,
+    ))
+}
+
+fn build_test(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let view = build_view(c.expect(Rule::view)?)?;
+    let negated = c.optional(Rule::negated).is_some();
+    let rhs_pair = c.next()?;
+    let rhs = match rhs_pair.as_rule() {
+        Rule::view => IsRhs::View(build_view(rhs_pair)?),
+        Rule::states => IsRhs::States(build_states(rhs_pair)?),
+        other => return Err(internal(other, span_of(&rhs_pair))),
+    };
+    c.end()?;
+    Ok(Spanned::new(ExprKind::Is { view, negated, rhs }, span))
+}
+
+fn build_view(pair: Pair<'_, Rule>) -> Result<View, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let kind_pair = c.expect(Rule::view_kind)?;
+    let kind = match token_rule(&kind_pair)? {
+        Rule::kw_fused => ViewKind::Fused,
+        Rule::kw_cell => ViewKind::Cell,
+        other => return Err(internal(other, span_of(&kind_pair))),
+    };
+    let at = build_position(c.next()?)?;
+    c.end()?;
+    Ok(View { kind, at, span })
+}
+
+fn build_position(pair: Pair<'_, Rule>) -> Result<Position, ParseError> {
+    let span = span_of(&pair);
+    match pair.as_rule() {
+        Rule::here => Ok(Spanned::new(PositionKind::Here, span)),
+        Rule::name => Ok(Spanned::new(
+            PositionKind::Name(pair.as_str().to_string()),
+            span,
+        )),
+        other => Err(internal(other, span)),
+    }
+}
+
+fn build_domain(pair: Pair<'_, Rule>) -> Result<Domain, ParseError> {
+    let mut c = Children::of(pair);
+    let mut left = build_domain_term(c.next()?)?;
+    while c.has_more() {
+        let right = build_domain_term(c.next()?)?;
+        let span = left.span.to(right.span);
+        left = Spanned::new(DomainKind::Except(Box::new(left), Box::new(right)), span);
+    }
+    Ok(left)
+}
+
+/// Any child of `domain`.
+fn build_domain_term(pair: Pair<'_, Rule>) -> Result<Domain, ParseError> {
+    let span = span_of(&pair);
+    match pair.as_rule() {
+        Rule::domain => build_domain(pair),
+        Rule::shape => build_shape(pair),
+        Rule::group => {
+            let mut c = Children::of(pair);
+            let var = build_name(c.expect(Rule::name)?);
+            let group = build_name(c.expect(Rule::group_name)?);
+            c.end()?;
+            Ok(Spanned::new(DomainKind::Group { var, group }, span))
+        }
+        Rule::here => Ok(Spanned::new(DomainKind::Here, span)),
+        Rule::name => Ok(Spanned::new(DomainKind::Name(build_name(pair)), span)),
+        other => Err(internal(other, span)),
+    }
+}
+
+fn build_shape(pair: Pair<'_, Rule>) -> Result<Domain, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let name = build_name(c.expect(Rule::name)?);
+    let mut args = Vec::new();
+    while let Some(arg) = c.optional(Rule::arg) {
+        args.push(build_arg(arg)?);
+    }
+    let shift = c.optional(Rule::shift).map(build_shift).transpose()?;
+    c.end()?;
+    Ok(Spanned::new(DomainKind::Shape { name, args, shift }, span))
+}
+
+fn build_arg(pair: Pair<'_, Rule>) -> Result<Arg, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let inner = c.next()?;
+    let kind = match inner.as_rule() {
+        Rule::placement_on => {
+            let mut p = Children::of(inner);
+            let stencil = build_name(p.expect(Rule::name)?);
+            let group = build_name(p.expect(Rule::group_name)?);
+            p.end()?;
+            ArgKind::On { stencil, group }
+        }
+        Rule::integer => ArgKind::Int(parse_u64(inner.as_str(), span_of(&inner))?),
+        Rule::name => ArgKind::Name(build_name(inner)),
+        other => return Err(internal(other, span_of(&inner))),
+    };
+    c.end()?;
+    Ok(Spanned::new(kind, span))
+}
+
+fn build_shift(pair: Pair<'_, Rule>) -> Result<Shift, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let dx = build_offset(c.expect(Rule::offset)?)?;
+    let dy = build_offset(c.expect(Rule::offset)?)?;
+    c.end()?;
+    Ok(Shift { dx, dy, span })
+}
+
+fn build_offset(pair: Pair<'_, Rule>) -> Result<Offset, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let inner = c.next()?;
+    let kind = match inner.as_rule() {
+        Rule::signed => {
+            let text = inner.as_str();
+            let value = text
+                .parse::<i64>()
+                .map_err(|_| too_large(text, span_of(&inner)))?;
+            OffsetKind::Int(value)
+        }
+        Rule::name => OffsetKind::Name(build_name(inner)),
+        other => return Err(internal(other, span_of(&inner))),
+    };
+    c.end()?;
+    Ok(Spanned::new(kind, span))
+}
+
+fn build_literal(pair: Pair<'_, Rule>) -> Result<Literal, ParseError> {
+    let mut c = Children::of(pair);
+    let inner = c.next()?;
+    let span = span_of(&inner);
+    let text = inner.as_str();
+    let kind = match inner.as_rule() {
+        Rule::integer => LiteralKind::Int(parse_u64(text, span)?),
+        Rule::percent => {
+            let (num, den) = parse_decimal(text.trim_end_matches('%'), span)?;
+            let den = den.checked_mul(100).ok_or_else(|| too_large(text, span))?;
+            LiteralKind::Ratio {
+                num,
+                den,
+                form: RatioForm::Percent,
+            }
+        }
+        Rule::decimal => {
+            let (num, den) = parse_decimal(text, span)?;
+            LiteralKind::Ratio {
+                num,
+                den,
+                form: RatioForm::Decimal,
+            }
+        }
+        Rule::fraction => {
+            let (n, d) = text.split_once('/').ok_or(internal(Rule::fraction, span))?;
+            LiteralKind::Ratio {
+                num: parse_u64(n, span)?,
+                den: parse_u64(d, span)?,
+                form: RatioForm::Fraction,
+            }
+        }
+        other => return Err(internal(other, span)),
+    };
+    c.end()?;
+    Ok(Spanned::new(kind, span))
+}
+
+fn build_integer(pair: Pair<'_, Rule>) -> Result<Literal, ParseError> {
+    let span = span_of(&pair);
+    Ok(Spanned::new(
+        LiteralKind::Int(parse_u64(pair.as_str(), span)?),
+        span,
+    ))
+}
+
+fn too_large(text: &str, span: Span) -> ParseError {
+    ParseError::NumberTooLarge {
+        text: text.to_string(),
+        span: span.into(),
+    }
+}
+
+fn parse_u64(text: &str, span: Span) -> Result<u64, ParseError> {
+    text.parse::<u64>().map_err(|_| too_large(text, span))
+}
+
+/// `37.5` as 375/10: the digits without the point over a power of ten.
+fn parse_decimal(text: &str, span: Span) -> Result<(u64, u64), ParseError> {
+    let (whole, frac) = text.split_once('.').unwrap_or((text, ""));
+    let digits = format!("{whole}{frac}");
+    let num = parse_u64(&digits, span)?;
+    let exp = u32::try_from(frac.len()).map_err(|_| too_large(text, span))?;
+    let den = 10u64
+        .checked_pow(exp)
+        .ok_or_else(|| too_large(text, span))?;
+    Ok((num, den))
+}
