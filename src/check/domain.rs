@@ -384,6 +384,7 @@ impl Checker {
                     name: name.node.clone(),
                     span: name.span.into(),
                     first: (*first).into(),
+                    help: "list each direction once",
                 });
                 ok = false;
                 continue;

@@ -83,18 +83,17 @@ pub enum CheckError {
         help: String,
     },
 
-    #[error("{kind} `{name}` is defined twice")]
-    #[diagnostic(
-        code(gridlore::check::duplicate_name),
-        help("rename one of them; parameters and stencils share one set of names, rules have their own")
-    )]
+    #[error("duplicate {kind} `{name}`")]
+    #[diagnostic(code(gridlore::check::duplicate_name))]
     DuplicateName {
         kind: &'static str,
         name: String,
-        #[label("defined again here")]
+        #[label("again here")]
         span: SourceSpan,
-        #[label("first defined here")]
+        #[label("first here")]
         first: SourceSpan,
+        #[help]
+        help: &'static str,
     },
 
     #[error("row of stencil `{stencil}` has {width} cells, the first row has {expected}")]
@@ -129,7 +128,7 @@ pub enum CheckError {
     )]
     EmptyStencil {
         stencil: String,
-        #[label("only `.`")]
+        #[label("drawn with `.` only")]
         span: SourceSpan,
     },
 

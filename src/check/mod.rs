@@ -203,6 +203,7 @@ impl Checker {
                 name: name.node.clone(),
                 span: name.span.into(),
                 first: (*first).into(),
+                help: "rename one of them; parameters and stencils share one set of names",
             });
             return false;
         }

@@ -127,16 +127,22 @@ impl Display for RuleDisplay<'_> {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         let r = self.rule;
         let p = Printer::new(self.program, r);
-        writeln!(f, "rule {}: {} at {}", r.name, r.weight, r.scope)?;
+        writeln!(
+            f,
+            "rule {}: {} at {}",
+            r.name,
+            r.weight,
+            scope_name(r.scope)
+        )?;
         if let Some(b) = &r.binder {
             write!(f, "  for some {} in ", p.var(b.var))?;
             p.family(f, &b.family)?;
             writeln!(f)?;
         }
         f.write_str("  when ")?;
-        p.expr(f, &r.guard, 0)?;
+        p.clause(f, &r.guard)?;
         f.write_str("\n  then ")?;
-        p.expr(f, &r.body, 0)?;
+        p.clause(f, &r.body)?;
         writeln!(f)
     }
 }
@@ -238,6 +244,22 @@ impl<'a> Printer<'a> {
         }
     }
 
+    /// Prints a guard or body, one top-level conjunct per line.
+    fn clause(&self, f: &mut Formatter<'_>, e: &Expr) -> fmt::Result {
+        match e {
+            Expr::And(parts) if parts.len() > 1 => {
+                for (i, part) in parts.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str("\n   and ")?;
+                    }
+                    self.expr(f, part, 2)?;
+                }
+                Ok(())
+            }
+            other => self.expr(f, other, 0),
+        }
+    }
+
     /// Prints `e`, in parentheses when its precedence is below `min`
     /// (0: anything, 1: a conjunct, 2: an operand of `not`).
     fn expr(&self, f: &mut Formatter<'_>, e: &Expr, min: u8) -> fmt::Result {
@@ -331,6 +353,17 @@ impl<'a> Printer<'a> {
             }
             Expr::Or(_) | Expr::And(_) => self.expr(f, e, 0),
         }
+    }
+}
+
+/// `uncertain`, `fixed` and `any` by name, other sets as listed.
+fn scope_name(scope: crate::map::StateSet) -> String {
+    use crate::map::StateSet;
+    match scope {
+        StateSet::UNCERTAIN => "uncertain".into(),
+        StateSet::FIXED => "fixed".into(),
+        StateSet::ALL => "any".into(),
+        other => other.to_string(),
     }
 }
 

@@ -29,6 +29,7 @@ impl Checker {
                 name: r.name.node.clone(),
                 span: r.name.span.into(),
                 first: (*first).into(),
+                help: "rename one of the rules; rule names identify rules in `show` and `explain`",
             });
         } else {
             self.rule_names.insert(r.name.node.clone(), r.name.span);
@@ -220,6 +221,11 @@ impl Checker {
                 name: name.node.clone(),
                 span: name.span.into(),
                 first: first.into(),
+                help: if kind == "variable" {
+                    "rename the inner variable; a variable may not hide another"
+                } else {
+                    "rename the variable; it may not hide a parameter or stencil"
+                },
             });
         }
         sc.push(name, kind, family)

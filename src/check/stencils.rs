@@ -46,7 +46,7 @@ impl Checker {
                     value: value as i128,
                     min: 1,
                     max: MAX_STENCIL_SIDE.into(),
-                    span: s.span.into(),
+                    span: s.name.span.into(),
                     help: format!(
                         "stencils are at most {MAX_STENCIL_SIDE}×{MAX_STENCIL_SIDE} cells"
                     ),
@@ -73,7 +73,7 @@ impl Checker {
         if groups.is_empty() && self.errors.len() == errors_before {
             self.errors.push(CheckError::EmptyStencil {
                 stencil: name.clone(),
-                span: s.span.into(),
+                span: s.name.span.into(),
             });
         }
         if self.errors.len() != errors_before {

@@ -39,9 +39,23 @@ pub fn parse_literal(text: &str) -> Result<Literal, ParseError> {
     build_literal(c.expect(Rule::literal)?)
 }
 
+/// The span of a pair without the blanks and comments pest lets trail after
+/// a rule that ends in a repetition, so labels underline only the construct.
 fn span_of(pair: &Pair<'_, Rule>) -> Span {
-    let s = pair.as_span();
-    Span::new(s.start(), s.end())
+    let start = pair.as_span().start();
+    let text = pair.as_str();
+    if matches!(
+        pair.as_rule(),
+        Rule::row_text | Rule::stencil_row | Rule::stencil | Rule::file
+    ) {
+        return Span::new(start, start + text.len());
+    }
+    let mut kept = text.trim_end();
+    // Outside stencil rows `#` only starts comments, which run to the end of the line.
+    while let Some(hash) = kept.rfind('#').filter(|&h| !kept[h..].contains('\n')) {
+        kept = kept[..hash].trim_end();
+    }
+    Span::new(start, start + kept.len())
 }
 
 fn internal(rule: Rule, span: Span) -> ParseError {
