@@ -19,6 +19,7 @@ pub mod ground;
 pub mod lower;
 pub mod map;
 pub mod output;
+pub mod parse;
 pub mod pipeline;
 pub mod render;
 pub mod rng;
