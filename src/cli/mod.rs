@@ -8,14 +8,18 @@ use std::process::ExitCode;
 mod baseline;
 mod bench;
 mod categorize;
+mod compile;
 mod convert;
 mod eval;
+mod explain;
 mod fuse;
 mod info;
 mod mapfile;
 mod outputs;
+mod program;
 mod render;
 mod rules;
+mod solve;
 
 #[derive(Parser)]
 #[command(
@@ -30,6 +34,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Derive a map: the rules' exact MaxSAT optimum over a fused map.
+    Solve(solve::Args),
+    /// Write the weighted CNF of rules over a map, for any MaxSAT solver.
+    Compile(compile::Args),
+    /// Why a cell of the derived map has its state (or, with --all, every changed cell).
+    Explain(explain::Args),
     /// Print the built-in rule program (the paper's four office rules).
     Rules(rules::Args),
     /// Fuse mass maps with the conjunctive rule: `fuse A.npy B.npy -o F.npy`.
@@ -53,6 +63,9 @@ enum Command {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Solve(args) => solve::run(args),
+        Command::Compile(args) => compile::run(args),
+        Command::Explain(args) => explain::run(args),
         Command::Rules(args) => rules::run(args),
         Command::Fuse(args) => fuse::run(args),
         Command::Categorize(args) => categorize::run(args),

@@ -65,7 +65,7 @@ impl Reasoner<'_> {
                 )];
                 let (w, notes, holds, body) = eligible.iter().find(|e| e.2).unwrap_or(&eligible[0]);
                 let mut lines: Vec<String> =
-                    notes.iter().map(|n| format!("{} {}: {n}", window_text(w), name)).collect();
+                    notes.iter().map(|n| format!("`{name}` = {}: {n}", window_text(w))).collect();
                 if *holds {
                     lines.extend(body.iter().map(|b| format!("holds on {}: {b}", window_text(w))));
                 } else {
@@ -214,22 +214,27 @@ fn cond_text(cond: &Expr, var: VarId) -> String {
     }
 }
 
+/// What the count needs, as a whole number of cells: a fraction bound is
+/// resolved exactly (`≥ 70%` of 4 cells needs ≥ 3).
 fn needs_text(cmp: Cmp, bound: Bound, k: u64) -> String {
-    let op = match cmp {
-        Cmp::Ge => "≥",
-        Cmp::Gt => ">",
-        Cmp::Le => "≤",
-        Cmp::Lt => "<",
-        Cmp::Eq => "=",
-        Cmp::Ne => "≠",
+    let (floor, ceil) = match bound {
+        Bound::Count(b) => (b, b),
+        Bound::Fraction(r) => (r.floor_of(k), r.ceil_of(k)),
+    };
+    let need = match cmp {
+        Cmp::Ge => format!("≥ {ceil}"),
+        Cmp::Gt => format!("≥ {}", floor + 1),
+        Cmp::Le => format!("≤ {floor}"),
+        Cmp::Lt if ceil == 0 => "< 0".to_owned(),
+        Cmp::Lt => format!("≤ {}", ceil - 1),
+        Cmp::Eq if floor == ceil => format!("= {floor}"),
+        Cmp::Eq => "a fraction no count can equal".to_owned(),
+        Cmp::Ne if floor == ceil => format!("≠ {floor}"),
+        Cmp::Ne => "any count".to_owned(),
     };
     match bound {
-        Bound::Count(b) => format!("{op} {b}"),
-        Bound::Fraction(r) => {
-            let exact = (r.num * k).is_multiple_of(r.den);
-            let value = if exact { format!("{}", r.num * k / r.den) } else { format!("{}/{}", r.num * k, r.den) };
-            format!("{op} {value}, {}% of {k}", fraction_percent(r))
-        }
+        Bound::Count(_) => need,
+        Bound::Fraction(r) => format!("{need}, {}% of {k}", fraction_percent(r)),
     }
 }
 

@@ -1,0 +1,157 @@
+//! `gridlore explain`: why a cell of the derived map has its state.
+
+use super::outputs::ensure_not_input;
+use super::program::RulesArgs;
+use super::solve::{with_spinner, SolverArgs};
+use gridlore::explain::{decisions, explain_cell, CellReport, Decision};
+use gridlore::format;
+use gridlore::map::{CategoricalMap, Cell, State};
+use gridlore::output::write_atomically;
+use gridlore::pipeline::run as run_pipeline;
+use miette::{miette, IntoDiagnostic, WrapErr};
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    rules: RulesArgs,
+    /// The fused map (any map format).
+    map: PathBuf,
+    /// The cell to explain, `X,Y` (x to the right, y up, (0,0) bottom-left).
+    #[arg(long, value_name = "X,Y", value_parser = parse_cell, required_unless_present = "all")]
+    cell: Option<(u32, u32)>,
+    /// Explain every changed cell: write `PREFIX.json` (the deciding rule per cell) and `PREFIX.png` (cells coloured by rule).
+    #[arg(long, value_name = "PREFIX", conflicts_with = "cell")]
+    all: Option<PathBuf>,
+    /// Print the explanation as JSON.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    solver: SolverArgs,
+}
+
+pub fn parse_cell(text: &str) -> Result<(u32, u32), String> {
+    let (x, y) = text.split_once(',').ok_or_else(|| format!("expected X,Y, found `{text}`"))?;
+    let num = |s: &str| s.trim().parse::<u32>().map_err(|_| format!("`{}` is not a cell coordinate", s.trim()));
+    Ok((num(x)?, num(y)?))
+}
+
+pub fn run(args: Args) -> miette::Result<()> {
+    let program = args.rules.load()?;
+    let map = format::read_categorical(&args.map)?;
+    let options = args.solver.options()?;
+    let run = with_spinner(&map, || run_pipeline(&program, &map, &options))?;
+    if let Some(prefix) = &args.all {
+        let (json_path, png_path) = (prefix.with_extension("json"), prefix.with_extension("png"));
+        let inputs: Vec<&Path> = vec![&args.map];
+        ensure_not_input(&json_path, &inputs)?;
+        ensure_not_input(&png_path, &inputs)?;
+        let ds = decisions(&program, &map, &run);
+        let text = serde_json::to_string_pretty(&ds).into_diagnostic()?;
+        write_atomically(&json_path, |w| std::io::Write::write_all(w, text.as_bytes()))
+            .into_diagnostic()
+            .wrap_err_with(|| format!("cannot write `{}`", json_path.display()))?;
+        let names: Vec<&str> = program.rules.iter().map(|r| r.name.as_str()).collect();
+        let picture = decision_image(&map, &ds, &names);
+        let mut png = Vec::new();
+        picture
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .into_diagnostic()?;
+        write_atomically(&png_path, |w| std::io::Write::write_all(w, &png))
+            .into_diagnostic()
+            .wrap_err_with(|| format!("cannot write `{}`", png_path.display()))?;
+        println!("{} changed cells; wrote {} and {}", ds.len(), json_path.display(), png_path.display());
+        for (i, name) in names.iter().enumerate() {
+            let n = ds.iter().filter(|d| d.rule.as_deref() == Some(*name)).count();
+            let [r, g, b] = rule_colour(i);
+            println!("  {name:<14} {n:>8} cells  colour #{r:02x}{g:02x}{b:02x}");
+        }
+        return Ok(());
+    }
+    let Some((x, y)) = args.cell else { return Err(miette!("give --cell X,Y or --all PREFIX")) };
+    if x >= map.width() || y >= map.height() {
+        return Err(miette!(
+            help = format!("the map is {} × {}: x in 0..{}, y in 0..{}", map.width(), map.height(), map.width(), map.height()),
+            "cell ({x},{y}) is outside the map"
+        ));
+    }
+    let report = explain_cell(&program, &map, &run, Cell::new(x, y));
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).into_diagnostic()?);
+    } else {
+        print!("{}", report_text(&report));
+    }
+    Ok(())
+}
+
+fn report_text(r: &CellReport) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let (x, y) = r.cell;
+    let _ = writeln!(out, "cell ({x},{y}): fused {}, derived {}", r.fused, r.derived);
+    if r.fused.is_fixed() {
+        let _ = writeln!(out, "  fixed by the fused map: rules never change it");
+    }
+    for i in &r.instances {
+        let weight = i.weight.map_or("hard".to_owned(), |w| format!("weight {w}"));
+        let verdict = if i.satisfied { "satisfied" } else { "FALSIFIED" };
+        let _ = writeln!(out, "  {} at ({},{}), {weight}: {verdict}", i.rule, i.at.0, i.at.1);
+        for reason in &i.reasons {
+            let _ = writeln!(out, "      {reason}");
+        }
+    }
+    if !r.counterfactuals.is_empty() {
+        let _ = writeln!(out, "  forcing another state:");
+        for c in &r.counterfactuals {
+            match c.extra_cost {
+                Some(cost) => {
+                    let _ = writeln!(out, "      {:<9} costs {cost} more weight", c.state.name());
+                }
+                None => {
+                    let _ = writeln!(out, "      {:<9} not allowed (no new conflicts, or hard rules)", c.state.name());
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A distinct colour per rule (a fixed palette, then hues by golden-ratio steps).
+pub fn rule_colour(i: usize) -> [u8; 3] {
+    const PALETTE: [[u8; 3]; 8] = [
+        [31, 119, 180],
+        [44, 160, 44],
+        [214, 39, 40],
+        [255, 127, 14],
+        [148, 103, 189],
+        [140, 86, 75],
+        [227, 119, 194],
+        [23, 190, 207],
+    ];
+    PALETTE[i % PALETTE.len()]
+}
+
+/// Changed cells in their deciding rule's colour (black when no single rule decided);
+/// unchanged cells in pale paper colours.
+fn decision_image(map: &CategoricalMap, ds: &[Decision], names: &[&str]) -> image::RgbImage {
+    let (w, h) = (map.width(), map.height());
+    let mut img = image::RgbImage::new(w, h);
+    for c in map.positions() {
+        let pale = match map.get(c) {
+            State::Empty => [255, 255, 255],
+            State::Occupied => [150, 150, 150],
+            State::Unknown => [215, 215, 215],
+            State::Conflict => [255, 200, 200],
+        };
+        img.put_pixel(c.x, h - 1 - c.y, image::Rgb(pale));
+    }
+    for d in ds {
+        let colour = d
+            .rule
+            .as_ref()
+            .and_then(|r| names.iter().position(|n| n == r))
+            .map_or([0, 0, 0], rule_colour);
+        img.put_pixel(d.cell.0, h - 1 - d.cell.1, image::Rgb(colour));
+    }
+    img
+}

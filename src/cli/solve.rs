@@ -1,0 +1,174 @@
+//! `gridlore solve`: derive a map with the exact MaxSAT optimum of the rules.
+
+use super::outputs::{ensure_not_input, print_warnings};
+use super::program::RulesArgs;
+use gridlore::format;
+use gridlore::lower::card::CardEncoding;
+use gridlore::map::CategoricalMap;
+use gridlore::pipeline::{derive, DeriveOptions, Derivation, RuleOutcome};
+use gridlore::solve::SolveOptions;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub rules: RulesArgs,
+    /// The fused map (any map format; a mass map is categorized first).
+    pub map: PathBuf,
+    /// Write the derived map here (format by extension: .map, .png, .yaml, .npy).
+    #[arg(short, long, value_name = "DERIVED")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(clap::Args, Clone, Debug)]
+pub struct SolverArgs {
+    /// Stop after this many seconds and keep the best solution found (marked not proven).
+    #[arg(long, value_name = "S")]
+    pub timeout: Option<f64>,
+    /// Worker threads (0: one per core). The result does not depend on it.
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub threads: usize,
+    /// Cardinality encoding for count thresholds.
+    #[arg(long, value_enum, default_value_t = CardEncoding::SeqCounter)]
+    pub encoding: CardEncoding,
+    /// Solve the whole map as one problem instead of independent components (slower; same optimum).
+    #[arg(long)]
+    pub no_decompose: bool,
+}
+
+impl SolverArgs {
+    pub fn options(&self) -> miette::Result<DeriveOptions> {
+        let timeout = match self.timeout {
+            None => None,
+            Some(s) if s.is_finite() && s >= 0.0 => Some(Duration::from_secs_f64(s)),
+            Some(s) => return Err(miette::miette!(help = "give a number of seconds ≥ 0", "invalid --timeout `{s}`")),
+        };
+        Ok(DeriveOptions {
+            solve: SolveOptions { threads: self.threads, timeout, decompose: !self.no_decompose },
+            encoding: self.encoding,
+        })
+    }
+}
+
+pub fn run(args: Args) -> miette::Result<()> {
+    let program = args.rules.load()?;
+    if let Some(out) = &args.output {
+        let mut inputs: Vec<&Path> = vec![&args.map];
+        if let Some(r) = &args.rules.rules {
+            inputs.push(r);
+        }
+        ensure_not_input(out, &inputs)?;
+    }
+    let map = format::read_categorical(&args.map)?;
+    let options = args.solver.options()?;
+    let d = with_spinner(&map, || derive(&program, &map, &options))?;
+    let t = Instant::now();
+    if let Some(out) = &args.output {
+        print_warnings(&format::write_categorical(out, &d.derived)?);
+    }
+    let write = t.elapsed().as_secs_f64();
+    if args.json {
+        println!("{}", summary_json(&map, &d, write));
+    } else {
+        print!("{}", summary_text(&args.map.display().to_string(), &map, &d, write));
+        if let Some(out) = &args.output {
+            println!("wrote {}", out.display());
+        }
+    }
+    Ok(())
+}
+
+/// A spinner on a terminal while `work` runs; nothing when stderr is piped.
+pub fn with_spinner<T>(map: &CategoricalMap, work: impl FnOnce() -> T) -> T {
+    let bar = ProgressBar::new_spinner().with_message(format!("solving {} × {} cells", map.width(), map.height()));
+    bar.set_style(ProgressStyle::with_template("{spinner} {msg} {elapsed}").unwrap_or_else(|_| ProgressStyle::default_spinner()));
+    bar.enable_steady_tick(Duration::from_millis(120));
+    let out = work();
+    bar.finish_and_clear();
+    out
+}
+
+#[derive(serde::Serialize)]
+struct Summary<'a> {
+    width: u32,
+    height: u32,
+    satisfied_weight: u64,
+    falsified_weight: u64,
+    lower_bound: u64,
+    optimal: bool,
+    instances: usize,
+    variables: u32,
+    clauses: usize,
+    soft_literals: usize,
+    components: usize,
+    changed_cells: usize,
+    seconds: Seconds,
+    per_rule: &'a [RuleOutcome],
+}
+
+#[derive(serde::Serialize)]
+struct Seconds {
+    ground: f64,
+    lower: f64,
+    solve: f64,
+    write: f64,
+}
+
+fn changed(map: &CategoricalMap, d: &Derivation) -> usize {
+    map.cells().iter().zip(d.derived.cells()).filter(|(a, b)| a != b).count()
+}
+
+pub fn summary_json(map: &CategoricalMap, d: &Derivation, write: f64) -> String {
+    let s = &d.stats;
+    let summary = Summary {
+        width: map.width(),
+        height: map.height(),
+        satisfied_weight: d.satisfied_weight,
+        falsified_weight: d.falsified_weight,
+        lower_bound: d.lower_bound,
+        optimal: d.optimal,
+        instances: s.instances,
+        variables: s.variables,
+        clauses: s.hard_clauses + s.soft_literals,
+        soft_literals: s.soft_literals,
+        components: s.components,
+        changed_cells: changed(map, d),
+        seconds: Seconds { ground: s.seconds.ground, lower: s.seconds.lower, solve: s.seconds.solve, write },
+        per_rule: &d.per_rule,
+    };
+    serde_json::to_string(&summary).unwrap_or_default()
+}
+
+pub fn summary_text(name: &str, map: &CategoricalMap, d: &Derivation, write: f64) -> String {
+    use std::fmt::Write;
+    let s = &d.stats;
+    let uncertain = map.cells().iter().filter(|c| c.is_uncertain()).count();
+    let after = d.derived.cells().iter().filter(|c| c.is_uncertain()).count();
+    let mut out = String::new();
+    let _ = writeln!(out, "{name}: {} × {} cells, {uncertain} uncertain", map.width(), map.height());
+    let verdict = if d.optimal { "optimal".to_owned() } else { format!("not proven optimal (lower bound {})", d.lower_bound) };
+    let _ = writeln!(out, "falsified weight {} ({verdict}), satisfied weight {}", d.falsified_weight, d.satisfied_weight);
+    let _ = writeln!(out, "changed {} cells; uncertain cells left: {after}", changed(map, d));
+    let _ = writeln!(out, "{:<14} {:>10} {:>10} {:>10} {:>12}", "rule", "instances", "satisfied", "falsified", "weight lost");
+    for r in &d.per_rule {
+        let _ = writeln!(out, "{:<14} {:>10} {:>10} {:>10} {:>12}", r.rule, r.instances, r.satisfied, r.falsified, r.falsified_weight);
+    }
+    let _ = writeln!(
+        out,
+        "{} instances, {} variables, {} hard clauses, {} soft literals, {} components",
+        s.instances, s.variables, s.hard_clauses, s.soft_literals, s.components
+    );
+    let _ = writeln!(
+        out,
+        "seconds: ground {:.3}, lower {:.3}, solve {:.3}, write {:.3}",
+        s.seconds.ground, s.seconds.lower, s.seconds.solve, write
+    );
+    out
+}
