@@ -18,10 +18,12 @@ pub struct OutputIsInput {
     path: PathBuf,
 }
 
-/// Fails when any file that writing `output` creates is one of `inputs`.
+/// Fails when any file that writing `output` creates is one of the files `inputs` read.
 pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), OutputIsInput> {
+    let read: Vec<PathBuf> = inputs.iter().flat_map(|i| format::input_files(i)).collect();
+    let read: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     for file in format::output_files(output) {
-        if is_same_file(&file, inputs) {
+        if is_same_file(&file, &read) {
             return Err(OutputIsInput { path: file });
         }
     }

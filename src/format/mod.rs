@@ -144,6 +144,17 @@ pub fn output_files(path: &Path) -> Vec<PathBuf> {
     files
 }
 
+/// Every file that reading the map at `path` reads (a ROS map also reads its image).
+pub fn input_files(path: &Path) -> Vec<PathBuf> {
+    let mut files = vec![path.to_path_buf()];
+    if matches!(Format::of(path), Ok(Format::Ros)) {
+        if let Ok(meta) = read_text(path).and_then(|t| ros::parse_yaml(&t, path)) {
+            files.push(meta.image);
+        }
+    }
+    files
+}
+
 /// Opens a file for reading, telling a missing file and a directory apart from other errors.
 pub(crate) fn open(path: &Path) -> Result<File, FormatError> {
     match std::fs::metadata(path) {
