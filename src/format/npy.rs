@@ -57,15 +57,6 @@ impl Dtype {
             Dtype::F32Le | Dtype::F32Be => 4,
         }
     }
-
-    fn value(self, b: &[u8]) -> f64 {
-        match self {
-            Dtype::F64Le => f64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]),
-            Dtype::F64Be => f64::from_be_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]),
-            Dtype::F32Le => f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
-            Dtype::F32Be => f32::from_be_bytes([b[0], b[1], b[2], b[3]]) as f64,
-        }
-    }
 }
 
 /// The facts of a `.npy` header.
@@ -119,7 +110,13 @@ pub fn read_with_progress(
     let (w, h) = (header.width as usize, header.height as usize);
     let row_bytes = w * 4 * header.dtype.size();
     let rows_per_batch = (BATCH_BYTES / row_bytes).max(1);
-    let mut cells = vec![Mass::default(); w * h];
+    // Filled in parallel, so the page faults of a large map are shared out too.
+    let mut cells: Vec<Mass> = (0..w * h)
+        .into_par_iter()
+        .map(|_| Mass::default())
+        .collect();
+    // One buffer, read then decoded in parallel. (Reading the next batch while
+    // decoding this one was measured slower on two cores: the reader takes a core.)
     let mut buf = vec![0u8; rows_per_batch.min(h) * row_bytes];
     let mut file_row = 0usize;
     while file_row < h {
@@ -171,15 +168,30 @@ pub fn read_with_progress(
 
 /// Decodes one row and validates it; the column of the first invalid cell on error.
 fn decode_row(dtype: Dtype, data: &[u8], row: &mut [Mass]) -> Result<(), (usize, MassError)> {
-    let s = dtype.size();
-    for (x, (cell, b)) in row.iter_mut().zip(data.chunks_exact(4 * s)).enumerate() {
-        let mut m = Mass([
-            dtype.value(&b[0..s]),
-            dtype.value(&b[s..2 * s]),
-            dtype.value(&b[2 * s..3 * s]),
-            dtype.value(&b[3 * s..4 * s]),
-        ]);
-        if s == 4 {
+    // One loop per element type, so the conversion is inlined into it.
+    match dtype {
+        Dtype::F64Le => decode_with::<8>(data, row, |b| f64::from_le_bytes(b), false),
+        Dtype::F64Be => decode_with::<8>(data, row, |b| f64::from_be_bytes(b), false),
+        Dtype::F32Le => decode_with::<4>(data, row, |b| f32::from_le_bytes(b) as f64, true),
+        Dtype::F32Be => decode_with::<4>(data, row, |b| f32::from_be_bytes(b) as f64, true),
+    }
+}
+
+#[inline(always)]
+fn decode_with<const N: usize>(
+    data: &[u8],
+    row: &mut [Mass],
+    value: impl Fn([u8; N]) -> f64,
+    float32: bool,
+) -> Result<(), (usize, MassError)> {
+    let at = |b: &[u8], i: usize| {
+        let mut a = [0u8; N];
+        a.copy_from_slice(&b[i * N..(i + 1) * N]);
+        value(a)
+    };
+    for (x, (cell, b)) in row.iter_mut().zip(data.chunks_exact(4 * N)).enumerate() {
+        let mut m = Mass([at(b, 0), at(b, 1), at(b, 2), at(b, 3)]);
+        if float32 {
             m = renormalised_f32(m);
         }
         m.validate().map_err(|e| (x, e))?;
