@@ -170,8 +170,8 @@ pub fn read_with_progress(
 fn decode_row(dtype: Dtype, data: &[u8], row: &mut [Mass]) -> Result<(), (usize, MassError)> {
     // One loop per element type, so the conversion is inlined into it.
     match dtype {
-        Dtype::F64Le => decode_with::<8>(data, row, |b| f64::from_le_bytes(b), false),
-        Dtype::F64Be => decode_with::<8>(data, row, |b| f64::from_be_bytes(b), false),
+        Dtype::F64Le => decode_with::<8>(data, row, f64::from_le_bytes, false),
+        Dtype::F64Be => decode_with::<8>(data, row, f64::from_be_bytes, false),
         Dtype::F32Le => decode_with::<4>(data, row, |b| f32::from_le_bytes(b) as f64, true),
         Dtype::F32Be => decode_with::<4>(data, row, |b| f32::from_be_bytes(b) as f64, true),
     }
