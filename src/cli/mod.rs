@@ -5,11 +5,14 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod baseline;
 mod bench;
 mod categorize;
 mod convert;
+mod eval;
 mod fuse;
 mod info;
+mod mapfile;
 mod outputs;
 mod render;
 mod rules;
@@ -39,6 +42,10 @@ enum Command {
     Render(render::Args),
     /// Print a map's size and the fractions of its cell states.
     Info(info::Args),
+    /// Quality criteria of a derived map against the ground truth (CorD, ACC, ...).
+    Eval(eval::Args),
+    /// The paper's baseline filter: each uncertain cell takes its neighbours' majority state.
+    Baseline(baseline::Args),
     /// Run a benchmark.
     Bench(bench::Args),
 }
@@ -52,6 +59,8 @@ pub fn main() -> ExitCode {
         Command::Convert(args) => convert::run(args),
         Command::Render(args) => render::run(args),
         Command::Info(args) => info::run(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Baseline(args) => baseline::run(args),
         Command::Bench(args) => bench::run(args),
     };
     match result {
