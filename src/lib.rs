@@ -13,6 +13,7 @@
 
 pub mod check;
 pub mod map;
+pub mod mapping;
 pub mod output;
 pub mod span;
 

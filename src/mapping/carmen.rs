@@ -1,0 +1,202 @@
+//! Streaming reader of CARMEN laser logs (`FLASER` lines with corrected poses).
+//!
+//! Line layout: `FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_timestamp
+//! ipc_hostname logger_timestamp`. Every other line (`ODOM`, `NEFF`, `PARAM`, comments)
+//! is skipped. Gzip-compressed logs are recognised by their magic bytes.
+
+use std::f64::consts::PI;
+use std::fs::File;
+use std::io::{self, BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+
+/// A robot pose in the world frame: metres and radians (counter-clockwise from +x).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+}
+
+/// One laser scan taken at a known pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scan {
+    /// The (corrected) laser pose of the `x y theta` fields.
+    pub pose: Pose,
+    /// Angle of the first beam relative to the robot heading.
+    pub start_angle: f64,
+    /// Angle between neighbouring beams.
+    pub angle_step: f64,
+    /// Measured ranges in metres, one per beam.
+    pub ranges: Vec<f64>,
+    /// The `ipc_timestamp` field (seconds), NaN when the line has none.
+    pub timestamp: f64,
+}
+
+impl Scan {
+    /// The direction of beam `i` in the world frame.
+    pub fn beam_angle(&self, i: usize) -> f64 {
+        self.pose.theta + self.start_angle + self.angle_step * i as f64
+    }
+}
+
+/// The beam layout of an `n`-beam scan: 180° starting at −90°; an odd count includes
+/// both ends (181 → 1° steps, 361 → 0.5°), an even count does not (180 → 1°, 360 → 0.5°).
+pub fn beam_layout(n: usize) -> (f64, f64) {
+    let intervals = if n % 2 == 1 { n.saturating_sub(1) } else { n };
+    (-PI / 2.0, PI / intervals.max(1) as f64)
+}
+
+/// What is wrong with a `FLASER` line.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LineError {
+    #[error("the line is not valid UTF-8")]
+    NotUtf8,
+    #[error("missing field `{0}`")]
+    MissingField(String),
+    #[error("field `{field}` is not a number: `{text}`")]
+    BadNumber { field: String, text: String },
+    #[error("the beam count `{0}` is not a positive integer")]
+    BadBeamCount(String),
+}
+
+/// Errors of reading a CARMEN log.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum CarmenError {
+    #[error("cannot read `{path}`")]
+    #[diagnostic(code(gridlore::carmen::io))]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+    #[error("`{path}` line {line}: {reason}")]
+    #[diagnostic(
+        code(gridlore::carmen::bad_line),
+        help("a FLASER line is `FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ts host logger_ts`")
+    )]
+    BadLine {
+        path: PathBuf,
+        line: usize,
+        reason: LineError,
+    },
+}
+
+/// An iterator over the scans of a log, read line by line.
+pub struct CarmenReader<R> {
+    reader: R,
+    path: PathBuf,
+    line: usize,
+    buf: Vec<u8>,
+}
+
+impl<R: BufRead> CarmenReader<R> {
+    /// Reads scans from `reader`; `path` names the source in error messages.
+    pub fn new(reader: R, path: impl Into<PathBuf>) -> CarmenReader<R> {
+        CarmenReader {
+            reader,
+            path: path.into(),
+            line: 0,
+            buf: Vec::new(),
+        }
+    }
+}
+
+impl<R: BufRead> Iterator for CarmenReader<R> {
+    type Item = Result<Scan, CarmenError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        loop {
+            self.buf.clear();
+            match self.reader.read_until(b'\n', &mut self.buf) {
+                Ok(0) => return None,
+                Ok(_) => self.line += 1,
+                Err(source) => {
+                    return Some(Err(CarmenError::Io {
+                        path: self.path.clone(),
+                        source,
+                    }))
+                }
+            }
+            let first = self.buf.split(|b| b.is_ascii_whitespace()).next();
+            if first != Some(b"FLASER".as_slice()) {
+                continue;
+            }
+            let parsed = std::str::from_utf8(&self.buf)
+                .map_err(|_| LineError::NotUtf8)
+                .and_then(parse_flaser);
+            return Some(parsed.map_err(|reason| CarmenError::BadLine {
+                path: self.path.clone(),
+                line: self.line,
+                reason,
+            }));
+        }
+    }
+}
+
+/// Opens a log, plain or gzip-compressed.
+pub fn open_log(path: &Path) -> Result<CarmenReader<Box<dyn BufRead + Send>>, CarmenError> {
+    let io_err = |source| CarmenError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut file = BufReader::new(File::open(path).map_err(io_err)?);
+    let is_gzip = file.fill_buf().map_err(io_err)?.starts_with(&[0x1f, 0x8b]);
+    let reader: Box<dyn BufRead + Send> = if is_gzip {
+        Box::new(BufReader::new(flate2::bufread::MultiGzDecoder::new(file)))
+    } else {
+        Box::new(file)
+    };
+    Ok(CarmenReader::new(reader, path))
+}
+
+/// Reads every scan of a log into memory (a few MB even for long logs).
+pub fn read_log(path: &Path) -> Result<Vec<Scan>, CarmenError> {
+    open_log(path)?.collect()
+}
+
+/// Reads scans from any reader (for example an in-memory log in tests).
+pub fn read_scans(reader: impl Read, name: &str) -> Result<Vec<Scan>, CarmenError> {
+    CarmenReader::new(BufReader::new(reader), name).collect()
+}
+
+fn parse_flaser(line: &str) -> Result<Scan, LineError> {
+    let mut fields = line.split_ascii_whitespace().skip(1);
+    let count_text = fields
+        .next()
+        .ok_or_else(|| LineError::MissingField("n".into()))?;
+    let n: usize = match count_text.parse() {
+        Ok(n) if n > 0 => n,
+        _ => return Err(LineError::BadBeamCount(count_text.into())),
+    };
+    let mut number = |name: &dyn Fn() -> String| -> Result<f64, LineError> {
+        let text = fields
+            .next()
+            .ok_or_else(|| LineError::MissingField(name()))?;
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(LineError::BadNumber {
+                field: name(),
+                text: text.into(),
+            }),
+        }
+    };
+    let ranges = (1..=n)
+        .map(|i| number(&|| format!("r_{i}")))
+        .collect::<Result<Vec<f64>, _>>()?;
+    let x = number(&|| "x".into())?;
+    let y = number(&|| "y".into())?;
+    let theta = number(&|| "theta".into())?;
+    for name in ["odom_x", "odom_y", "odom_theta"] {
+        number(&|| name.into())?;
+    }
+    // The timestamps are informative only; old logs may lack them.
+    let timestamp = number(&|| "ipc_timestamp".into()).unwrap_or(f64::NAN);
+    let (start_angle, angle_step) = beam_layout(n);
+    Ok(Scan {
+        pose: Pose { x, y, theta },
+        start_angle,
+        angle_step,
+        ranges,
+        timestamp,
+    })
+}

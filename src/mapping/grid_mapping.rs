@@ -1,0 +1,112 @@
+//! Evidential occupancy grid mapping with known poses.
+//!
+//! Each scan is first reduced to one piece of evidence per cell (a hit anywhere in the
+//! cell wins over passes of other beams of the same scan), so a scan contributes bounded
+//! evidence however many of its beams cross a cell. The scan's masses are discounted
+//! (Shafer's α-discounting, Shafer 1976 / Smets 1993), because consecutive scans from
+//! nearly the same pose are far from the independent sources the conjunctive rule
+//! assumes. The scans are then fused into the map with the conjunctive rule
+//! (`Mass::combine`) in scan order, so scans that disagree leave mass on ∅.
+//!
+//! Without forgetting, the fused mass of a cell depends only on how many scans hit it
+//! (n_o) and how many passed it (n_e): with per-scan masses o' and e',
+//! m(∅) = P_o·P_e, m(o) = P_o·(1−P_e), m(e) = (1−P_o)·P_e, m(Θ) = (1−P_o)·(1−P_e) where
+//! P_o = 1 − (1−o')^n_o and P_e = 1 − (1−e')^n_e. A cell therefore categorises as ∅ when
+//! both kinds of evidence are established (P ≥ ½), so conflict marks genuine
+//! disagreement between scans (moving people, doors, pose error at wall edges) rather
+//! than mere length of the log. Optional forgetting (`FusionOptions::forgetting`, the
+//! temporal discounting of the accumulated map of Moras et al., 2011) lets recent scans
+//! outweigh old ones.
+
+use super::carmen::Scan;
+use super::frame::GridFrame;
+use super::sensor::{Evidence, SensorModel};
+use crate::map::{Grid, Mass, MassMap};
+use rayon::prelude::*;
+
+/// How scans are combined into the map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FusionOptions {
+    /// α of the discounting of every scan's masses (0 = trust each scan fully).
+    pub scan_discount: f64,
+    /// Discount applied to a cell's accumulated mass before each scan that observes it
+    /// (0 = no forgetting; the map then is independent of the scan order).
+    pub forgetting: f64,
+}
+
+impl Default for FusionOptions {
+    /// α = 0.1 (a scan's evidence is worth 90 % of the beam model's): together with the
+    /// sensor defaults a hit gives m(o) = 0.54, a pass m(e) = 0.27, so one hit or three
+    /// passes establish a state. No forgetting: a static building, and
+    /// order-independence makes the map reproducible.
+    fn default() -> FusionOptions {
+        FusionOptions {
+            scan_discount: 0.1,
+            forgetting: 0.0,
+        }
+    }
+}
+
+/// The cells one scan says something about, as sorted keys `index·2 + (1 if free)`,
+/// with a hit winning over a pass in the same cell.
+pub fn scan_evidence(scan: &Scan, frame: &GridFrame, model: &SensorModel) -> Vec<u64> {
+    let mut keys = Vec::with_capacity(scan.ranges.len() * 32);
+    let origin = [scan.pose.x, scan.pose.y];
+    let width = frame.width as u64;
+    for (i, &range) in scan.ranges.iter().enumerate() {
+        model.beam(frame, origin, scan.beam_angle(i), range, |x, y, e| {
+            let index = y as u64 * width + x as u64;
+            keys.push(index * 2 + u64::from(e == Evidence::Free));
+        });
+    }
+    keys.sort_unstable();
+    // After sorting, the hit key (even) of a cell precedes its free key (odd).
+    keys.dedup_by_key(|k| *k / 2);
+    keys
+}
+
+/// How many scans are rasterised in parallel before they are fused in order.
+const BATCH: usize = 64;
+
+/// Builds the evidential map of `scans` in `frame`. `progress` is called with the
+/// number of scans fused so far.
+pub fn build_mass_map(
+    scans: &[Scan],
+    frame: &GridFrame,
+    model: &SensorModel,
+    fusion: &FusionOptions,
+    progress: &(dyn Fn(usize) + Sync),
+) -> MassMap {
+    let mut map: MassMap = Grid::filled(frame.width, frame.height, Mass::VACUOUS);
+    let hit = model.mass(Evidence::Hit, fusion.scan_discount);
+    let free = model.mass(Evidence::Free, fusion.scan_discount);
+    let mut done = 0;
+    for batch in scans.chunks(BATCH) {
+        let evidence: Vec<Vec<u64>> = batch
+            .par_iter()
+            .map(|scan| scan_evidence(scan, frame, model))
+            .collect();
+        let cells = map.cells_mut();
+        for keys in &evidence {
+            for &key in keys {
+                let cell = &mut cells[(key / 2) as usize];
+                let observed = if key % 2 == 0 { &hit } else { &free };
+                *cell = discount(cell, fusion.forgetting).combine(observed);
+            }
+        }
+        done += batch.len();
+        progress(done);
+    }
+    map
+}
+
+/// Shafer's discounting: a fraction `alpha` of every focal mass moves to Θ.
+pub fn discount(m: &Mass, alpha: f64) -> Mass {
+    if alpha == 0.0 {
+        return *m;
+    }
+    let keep = 1.0 - alpha;
+    let [c, e, o, _] = m.0;
+    let (c, e, o) = (c * keep, e * keep, o * keep);
+    Mass::new(c, e, o, 1.0 - c - e - o)
+}

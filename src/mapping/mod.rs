@@ -1,0 +1,13 @@
+//! Building evidential grid maps: from CARMEN laser logs with known poses, from a
+//! simulated robot in a floor plan, and the ground truth derived from floor plans.
+
+pub mod carmen;
+pub mod frame;
+pub mod grid_mapping;
+pub mod raycast;
+pub mod sensor;
+
+pub use carmen::{read_log, Pose, Scan};
+pub use frame::GridFrame;
+pub use grid_mapping::{build_mass_map, FusionOptions};
+pub use sensor::SensorModel;
