@@ -2,10 +2,15 @@
 //! simulated robot in a floor plan, and the ground truth derived from floor plans.
 
 pub mod carmen;
+pub mod distance;
 pub mod frame;
 pub mod grid_mapping;
+pub mod plan;
 pub mod raycast;
+pub mod rng;
 pub mod sensor;
+pub mod simulate;
+pub mod tour;
 
 pub use carmen::{read_log, Pose, Scan};
 pub use frame::GridFrame;

@@ -13,13 +13,14 @@ pub struct Crossing {
 
 /// Visits the cells of a `width` × `height` grid crossed by the segment `from` → `to`,
 /// given in cell units (cell (x, y) covers [x, x+1) × [y, y+1)). The segment is clipped
-/// to the grid first, so either end may lie outside.
+/// to the grid first, so either end may lie outside. The traversal stops early when
+/// `visit` returns false.
 pub fn traverse(
     from: [f64; 2],
     to: [f64; 2],
     width: u32,
     height: u32,
-    mut visit: impl FnMut(Crossing),
+    mut visit: impl FnMut(Crossing) -> bool,
 ) {
     let d = [to[0] - from[0], to[1] - from[1]];
     let Some((t0, t1)) = clip(from, d, [width as f64, height as f64]) else {
@@ -54,13 +55,13 @@ pub fn traverse(
     loop {
         let axis = if t_max[0] < t_max[1] { 0 } else { 1 };
         let exit = t_max[axis].min(t1);
-        visit(Crossing {
+        let go_on = visit(Crossing {
             x: cell[0] as u32,
             y: cell[1] as u32,
             enter,
             exit,
         });
-        if exit >= t1 {
+        if !go_on || exit >= t1 {
             return;
         }
         cell[axis] += step[axis];
@@ -100,7 +101,10 @@ mod tests {
 
     fn cells(from: [f64; 2], to: [f64; 2], w: u32, h: u32) -> Vec<(u32, u32)> {
         let mut out = Vec::new();
-        traverse(from, to, w, h, |c| out.push((c.x, c.y)));
+        traverse(from, to, w, h, |c| {
+            out.push((c.x, c.y));
+            true
+        });
         out
     }
 
@@ -136,6 +140,7 @@ mod tests {
             assert!((c.enter - last_exit).abs() < 1e-12);
             total += c.exit - c.enter;
             last_exit = c.exit;
+            true
         });
         assert!((total - 1.0).abs() < 1e-12);
     }

@@ -159,6 +159,7 @@ impl SensorModel {
                 Evidence::Free
             };
             out(c.x, c.y, evidence);
+            true
         });
     }
 }
