@@ -1,0 +1,188 @@
+//! Patterns and window families at a cell: which grid cells they cover.
+//!
+//! Windows are kept as shapes (a line, a rectangle, a stencil placement) and
+//! expanded into cells only where a rule looks inside them: a wall rule with
+//! 23-cell windows has 92 windows per cell, most of which are rejected by the
+//! guard after a count.
+
+use crate::check::ir::{Direction, Family, Pattern, Program, StencilId, VarId};
+use crate::map::{CategoricalMap, Cell};
+
+/// One window of a family, fully inside the grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Window {
+    /// `len` cells from (x, y) in steps of (sx, sy).
+    Line { x: i64, y: i64, sx: i64, sy: i64, len: u32 },
+    /// A `w × h` rectangle with bottom-left cell (x, y).
+    Rect { x: i64, y: i64, w: u32, h: u32 },
+    /// A stencil whose bottom-left corner lies at (x, y).
+    Placement { stencil: StencilId, x: i64, y: i64 },
+}
+
+impl Window {
+    /// Appends the window's cells (distinct) to `out`.
+    pub fn cells_into(&self, program: &Program, out: &mut Vec<Cell>) {
+        let cell = |x: i64, y: i64| Cell::new(x as u32, y as u32);
+        match *self {
+            Window::Line { x, y, sx, sy, len } => out.extend((0..len as i64).map(|i| cell(x + i * sx, y + i * sy))),
+            Window::Rect { x, y, w, h } => {
+                for dy in 0..h as i64 {
+                    out.extend((0..w as i64).map(|dx| cell(x + dx, y + dy)));
+                }
+            }
+            Window::Placement { stencil, x, y } => {
+                let s = &program.stencils[stencil.0 as usize];
+                for g in &s.groups {
+                    out.extend(g.cells.iter().map(|(dx, dy)| cell(x + *dx as i64, y + *dy as i64)));
+                }
+            }
+        }
+    }
+}
+
+/// What the variables of a rule are bound to while one instance is grounded.
+#[derive(Clone, Debug)]
+pub struct Env {
+    pub here: Cell,
+    pub cells: Vec<Option<Cell>>,
+    pub windows: Vec<Option<Window>>,
+}
+
+impl Env {
+    pub fn new(here: Cell, n_vars: usize) -> Env {
+        Env { here, cells: vec![None; n_vars], windows: vec![None; n_vars] }
+    }
+
+    pub fn cell(&self, var: VarId) -> Cell {
+        self.cells[var.0 as usize].unwrap_or(self.here)
+    }
+}
+
+fn offset(map: &CategoricalMap, c: Cell, dx: i64, dy: i64) -> Option<Cell> {
+    let (x, y) = (c.x as i64 + dx, c.y as i64 + dy);
+    map.contains(x, y).then(|| Cell::new(x as u32, y as u32))
+}
+
+/// The in-grid cells of a pattern, distinct, in a fixed order.
+pub fn pattern_cells(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern) -> Vec<Cell> {
+    let mut cells = Vec::new();
+    collect(program, map, env, p, &mut cells);
+    cells
+}
+
+fn collect(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cells: &mut Vec<Cell>) {
+    let here = env.here;
+    match p {
+        Pattern::Here => cells.push(here),
+        Pattern::Moore(r) => {
+            let r = *r as i64;
+            for dy in -r..=r {
+                for dx in -r..=r {
+                    if (dx, dy) != (0, 0) {
+                        cells.extend(offset(map, here, dx, dy));
+                    }
+                }
+            }
+        }
+        Pattern::VonNeumann(r) => {
+            let r = *r as i64;
+            for dy in -r..=r {
+                for dx in -r..=r {
+                    let d = dx.abs() + dy.abs();
+                    if d >= 1 && d <= r {
+                        cells.extend(offset(map, here, dx, dy));
+                    }
+                }
+            }
+        }
+        Pattern::Rect { w, h, dx, dy } => {
+            for oy in 0..*h as i64 {
+                for ox in 0..*w as i64 {
+                    cells.extend(offset(map, here, *dx as i64 + ox, *dy as i64 + oy));
+                }
+            }
+        }
+        Pattern::Window(v) => {
+            if let Some(w) = &env.windows[v.0 as usize] {
+                w.cells_into(program, cells);
+            }
+        }
+        Pattern::Group(v, g) => {
+            if let Some(Window::Placement { stencil, x, y }) = &env.windows[v.0 as usize] {
+                let group = &program.stencils[stencil.0 as usize].groups[g.0 as usize];
+                for (dx, dy) in &group.cells {
+                    cells.extend(offset(map, Cell::new(0, 0), x + *dx as i64, y + *dy as i64));
+                }
+            }
+        }
+        Pattern::Except(a, b) => {
+            let start = cells.len();
+            collect(program, map, env, a, cells);
+            let mut minus = Vec::new();
+            collect(program, map, env, b, &mut minus);
+            let mut i = start;
+            while i < cells.len() {
+                if minus.contains(&cells[i]) {
+                    cells.swap_remove(i);
+                } else {
+                    i += 1;
+                }
+            }
+            cells[start..].sort_unstable();
+        }
+    }
+}
+
+/// The windows of a family through `here` that lie fully inside the grid, in a fixed order.
+pub fn family_windows(program: &Program, map: &CategoricalMap, here: Cell, family: &Family) -> Vec<Window> {
+    let (hx, hy) = (here.x as i64, here.y as i64);
+    let mut windows = Vec::new();
+    match family {
+        Family::Lines { len, dirs } => {
+            let n = *len as i64;
+            for d in Direction::ALL.into_iter().filter(|d| dirs.contains(d)) {
+                let (sx, sy) = d.step();
+                let (sx, sy) = (sx as i64, sy as i64);
+                // Start offsets from the farthest back to the cell itself.
+                for k in (0..n).rev() {
+                    let (x, y) = (hx - k * sx, hy - k * sy);
+                    let (ex, ey) = (x + (n - 1) * sx, y + (n - 1) * sy);
+                    if map.contains(x, y) && map.contains(ex, ey) {
+                        windows.push(Window::Line { x, y, sx, sy, len: *len });
+                    }
+                }
+            }
+        }
+        Family::Rects { w, h } => {
+            for oy in 0..*h as i64 {
+                for ox in 0..*w as i64 {
+                    let (x, y) = (hx - ox, hy - oy);
+                    if map.contains(x, y) && map.contains(x + *w as i64 - 1, y + *h as i64 - 1) {
+                        windows.push(Window::Rect { x, y, w: *w, h: *h });
+                    }
+                }
+            }
+        }
+        Family::Placements { stencil, on } => {
+            let s = &program.stencils[stencil.0 as usize];
+            let mut anchors: Vec<(i32, i32)> = match on {
+                Some(g) => s.groups[g.0 as usize].cells.clone(),
+                None => s.groups.iter().flat_map(|g| g.cells.iter().copied()).collect(),
+            };
+            anchors.sort_unstable_by_key(|(dx, dy)| (*dy, *dx));
+            anchors.dedup();
+            for (ax, ay) in anchors {
+                let (x, y) = (hx - ax as i64, hy - ay as i64);
+                let inside = s
+                    .groups
+                    .iter()
+                    .flat_map(|g| g.cells.iter())
+                    .all(|(dx, dy)| map.contains(x + *dx as i64, y + *dy as i64));
+                if inside {
+                    windows.push(Window::Placement { stencil: *stencil, x, y });
+                }
+            }
+        }
+    }
+    windows
+}
