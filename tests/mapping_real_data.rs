@@ -16,8 +16,7 @@ fn map_log(name: &str) -> Option<CategoricalMap> {
     let start = std::time::Instant::now();
     let scans = read_log(&path).expect("log parses");
     let model = SensorModel::default();
-    let frame = GridFrame::around_scans(&scans, 0.05, 0.001, 0.05, |r| model.is_hit(r))
-        .expect("log has hits");
+    let frame = GridFrame::around_scans(&scans, 0.05, 0.001, 0.05, |r| model.is_hit(r)).expect("log has hits");
     let mass = build_mass_map(&scans, &frame, &model, &FusionOptions::default(), &|_| {});
     let map = mass.map(|m| m.categorize());
     let f = map.fractions();
@@ -45,11 +44,7 @@ fn intel_map_resembles_the_papers_input() {
     // The paper: 569 × 567 cells, 5 % o, 57 % e, 28 % Θ, 10 % ∅.
     assert!((540..=600).contains(&map.width()) && (540..=600).contains(&map.height()));
     assert!(f.empty > 0.45 && f.empty < 0.70, "empty {}", f.empty);
-    assert!(
-        f.occupied > 0.02 && f.occupied < 0.12,
-        "occupied {}",
-        f.occupied
-    );
+    assert!(f.occupied > 0.02 && f.occupied < 0.12, "occupied {}", f.occupied);
 }
 
 #[test]

@@ -74,11 +74,7 @@ pub enum CarmenError {
         code(gridlore::carmen::bad_line),
         help("a FLASER line is `FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ts host logger_ts`")
     )]
-    BadLine {
-        path: PathBuf,
-        line: usize,
-        reason: LineError,
-    },
+    BadLine { path: PathBuf, line: usize, reason: LineError },
 }
 
 /// An iterator over the scans of a log, read line by line.
@@ -92,12 +88,7 @@ pub struct CarmenReader<R> {
 impl<R: BufRead> CarmenReader<R> {
     /// Reads scans from `reader`; `path` names the source in error messages.
     pub fn new(reader: R, path: impl Into<PathBuf>) -> CarmenReader<R> {
-        CarmenReader {
-            reader,
-            path: path.into(),
-            line: 0,
-            buf: Vec::new(),
-        }
+        CarmenReader { reader, path: path.into(), line: 0, buf: Vec::new() }
     }
 }
 
@@ -110,20 +101,13 @@ impl<R: BufRead> Iterator for CarmenReader<R> {
             match self.reader.read_until(b'\n', &mut self.buf) {
                 Ok(0) => return None,
                 Ok(_) => self.line += 1,
-                Err(source) => {
-                    return Some(Err(CarmenError::Io {
-                        path: self.path.clone(),
-                        source,
-                    }))
-                }
+                Err(source) => return Some(Err(CarmenError::Io { path: self.path.clone(), source })),
             }
             let first = self.buf.split(|b| b.is_ascii_whitespace()).next();
             if first != Some(b"FLASER".as_slice()) {
                 continue;
             }
-            let parsed = std::str::from_utf8(&self.buf)
-                .map_err(|_| LineError::NotUtf8)
-                .and_then(parse_flaser);
+            let parsed = std::str::from_utf8(&self.buf).map_err(|_| LineError::NotUtf8).and_then(parse_flaser);
             return Some(parsed.map_err(|reason| CarmenError::BadLine {
                 path: self.path.clone(),
                 line: self.line,
@@ -135,17 +119,11 @@ impl<R: BufRead> Iterator for CarmenReader<R> {
 
 /// Opens a log, plain or gzip-compressed.
 pub fn open_log(path: &Path) -> Result<CarmenReader<Box<dyn BufRead + Send>>, CarmenError> {
-    let io_err = |source| CarmenError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
+    let io_err = |source| CarmenError::Io { path: path.to_path_buf(), source };
     let mut file = BufReader::new(File::open(path).map_err(io_err)?);
     let is_gzip = file.fill_buf().map_err(io_err)?.starts_with(&[0x1f, 0x8b]);
-    let reader: Box<dyn BufRead + Send> = if is_gzip {
-        Box::new(BufReader::new(flate2::bufread::MultiGzDecoder::new(file)))
-    } else {
-        Box::new(file)
-    };
+    let reader: Box<dyn BufRead + Send> =
+        if is_gzip { Box::new(BufReader::new(flate2::bufread::MultiGzDecoder::new(file))) } else { Box::new(file) };
     Ok(CarmenReader::new(reader, path))
 }
 
@@ -161,28 +139,19 @@ pub fn read_scans(reader: impl Read, name: &str) -> Result<Vec<Scan>, CarmenErro
 
 fn parse_flaser(line: &str) -> Result<Scan, LineError> {
     let mut fields = line.split_ascii_whitespace().skip(1);
-    let count_text = fields
-        .next()
-        .ok_or_else(|| LineError::MissingField("n".into()))?;
+    let count_text = fields.next().ok_or_else(|| LineError::MissingField("n".into()))?;
     let n: usize = match count_text.parse() {
         Ok(n) if n > 0 => n,
         _ => return Err(LineError::BadBeamCount(count_text.into())),
     };
     let mut number = |name: &dyn Fn() -> String| -> Result<f64, LineError> {
-        let text = fields
-            .next()
-            .ok_or_else(|| LineError::MissingField(name()))?;
+        let text = fields.next().ok_or_else(|| LineError::MissingField(name()))?;
         match text.parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(LineError::BadNumber {
-                field: name(),
-                text: text.into(),
-            }),
+            _ => Err(LineError::BadNumber { field: name(), text: text.into() }),
         }
     };
-    let ranges = (1..=n)
-        .map(|i| number(&|| format!("r_{i}")))
-        .collect::<Result<Vec<f64>, _>>()?;
+    let ranges = (1..=n).map(|i| number(&|| format!("r_{i}"))).collect::<Result<Vec<f64>, _>>()?;
     let x = number(&|| "x".into())?;
     let y = number(&|| "y".into())?;
     let theta = number(&|| "theta".into())?;
@@ -192,11 +161,5 @@ fn parse_flaser(line: &str) -> Result<Scan, LineError> {
     // The timestamps are informative only; old logs may lack them.
     let timestamp = number(&|| "ipc_timestamp".into()).unwrap_or(f64::NAN);
     let (start_angle, angle_step) = beam_layout(n);
-    Ok(Scan {
-        pose: Pose { x, y, theta },
-        start_angle,
-        angle_step,
-        ranges,
-        timestamp,
-    })
+    Ok(Scan { pose: Pose { x, y, theta }, start_angle, angle_step, ranges, timestamp })
 }

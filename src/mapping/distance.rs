@@ -5,9 +5,7 @@
 /// Distance (in cells) from every cell of a `width` × `height` grid (row-major, bottom
 /// row first) to the nearest cell where `feature` is true; infinite if there is none.
 pub fn distance_transform(width: usize, height: usize, feature: impl Fn(usize) -> bool) -> Vec<f64> {
-    let mut d: Vec<f64> = (0..width * height)
-        .map(|i| if feature(i) { 0.0 } else { f64::INFINITY })
-        .collect();
+    let mut d: Vec<f64> = (0..width * height).map(|i| if feature(i) { 0.0 } else { f64::INFINITY }).collect();
     let mut line = vec![0.0; width.max(height)];
     let mut out = vec![0.0; width.max(height)];
     for x in 0..width {

@@ -17,28 +17,17 @@ impl GridFrame {
     /// The smallest frame of the given resolution that covers the box [min, max].
     pub fn covering(min: [f64; 2], max: [f64; 2], resolution: f64) -> GridFrame {
         let cells = |axis: usize| (((max[axis] - min[axis]) / resolution).ceil() as u32).max(1);
-        GridFrame {
-            origin: min,
-            resolution,
-            width: cells(0),
-            height: cells(1),
-        }
+        GridFrame { origin: min, resolution, width: cells(0), height: cells(1) }
     }
 
     /// A world point in cell units: cell (x, y) covers [x, x+1) × [y, y+1).
     pub fn to_cell_units(&self, p: [f64; 2]) -> [f64; 2] {
-        [
-            (p[0] - self.origin[0]) / self.resolution,
-            (p[1] - self.origin[1]) / self.resolution,
-        ]
+        [(p[0] - self.origin[0]) / self.resolution, (p[1] - self.origin[1]) / self.resolution]
     }
 
     /// The world coordinates of the centre of cell (x, y).
     pub fn cell_center(&self, x: u32, y: u32) -> [f64; 2] {
-        [
-            self.origin[0] + (x as f64 + 0.5) * self.resolution,
-            self.origin[1] + (y as f64 + 0.5) * self.resolution,
-        ]
+        [self.origin[0] + (x as f64 + 0.5) * self.resolution, self.origin[1] + (y as f64 + 0.5) * self.resolution]
     }
 
     /// The cell containing a world point, if it is inside the grid.
@@ -73,9 +62,7 @@ impl GridFrame {
         let (mut min, mut max) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for (axis, values) in [&mut xs, &mut ys].into_iter().enumerate() {
             values.sort_by(f64::total_cmp);
-            if let (Some(lo), Some(hi)) =
-                (trimmed(values, trim, false), trimmed(values, trim, true))
-            {
+            if let (Some(lo), Some(hi)) = (trimmed(values, trim, false), trimmed(values, trim, true)) {
                 min[axis] = lo;
                 max[axis] = hi;
             }
@@ -103,9 +90,5 @@ fn trimmed(values: &[f64], trim: f64, high: bool) -> Option<f64> {
     }
     let k = ((values.len() as f64) * trim.clamp(0.0, 0.5)).floor() as usize;
     let k = k.min(values.len() - 1);
-    Some(if high {
-        values[values.len() - 1 - k]
-    } else {
-        values[k]
-    })
+    Some(if high { values[values.len() - 1 - k] } else { values[k] })
 }

@@ -40,10 +40,7 @@ impl Default for FusionOptions {
     /// passes establish a state. No forgetting: a static building, and
     /// order-independence makes the map reproducible.
     fn default() -> FusionOptions {
-        FusionOptions {
-            scan_discount: 0.1,
-            forgetting: 0.0,
-        }
+        FusionOptions { scan_discount: 0.1, forgetting: 0.0 }
     }
 }
 
@@ -82,10 +79,7 @@ pub fn build_mass_map(
     let free = model.mass(Evidence::Free, fusion.scan_discount);
     let mut done = 0;
     for batch in scans.chunks(BATCH) {
-        let evidence: Vec<Vec<u64>> = batch
-            .par_iter()
-            .map(|scan| scan_evidence(scan, frame, model))
-            .collect();
+        let evidence: Vec<Vec<u64>> = batch.par_iter().map(|scan| scan_evidence(scan, frame, model)).collect();
         let cells = map.cells_mut();
         for keys in &evidence {
             for &key in keys {

@@ -35,11 +35,7 @@ impl Default for PlanStyle {
     /// The IPA benchmark plans: white 255 free, anything below 250 not free, outside
     /// grey 178–205 (wall fills are darker or thinner than a 7 × 7 pixel square).
     fn default() -> PlanStyle {
-        PlanStyle {
-            free_at_least: 250,
-            outside_band: (178, 205),
-            outside_core: 3,
-        }
+        PlanStyle { free_at_least: 250, outside_band: (178, 205), outside_core: 3 }
     }
 }
 
@@ -61,23 +57,14 @@ pub enum PlanError {
 /// Reads a floor-plan picture (any format the `image` crate reads; colours are
 /// converted to grey).
 pub fn load_plan(path: &Path, style: &PlanStyle) -> Result<FloorPlan, PlanError> {
-    let img = image::open(path)
-        .map_err(|source| PlanError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?
-        .to_luma8();
+    let img = image::open(path).map_err(|source| PlanError::Read { path: path.to_path_buf(), source })?.to_luma8();
     let (w, h) = img.dimensions();
     // Pictures store the top row first; grids store the bottom row first.
-    let grey: Vec<u8> = (0..h)
-        .flat_map(|y| (0..w).map(move |x| (x, h - 1 - y)))
-        .map(|(x, y)| img.get_pixel(x, y).0[0])
-        .collect();
+    let grey: Vec<u8> =
+        (0..h).flat_map(|y| (0..w).map(move |x| (x, h - 1 - y))).map(|(x, y)| img.get_pixel(x, y).0[0]).collect();
     let plan = classify(w, h, &grey, style);
     if !plan.cells().contains(&PlanPixel::Free) {
-        return Err(PlanError::NoFreeSpace {
-            path: path.to_path_buf(),
-        });
+        return Err(PlanError::NoFreeSpace { path: path.to_path_buf() });
     }
     Ok(plan)
 }
@@ -98,12 +85,8 @@ pub fn classify(width: u32, height: u32, grey: &[u8], style: &PlanStyle) -> Floo
     }
     while let Some(i) = queue.pop_front() {
         let (x, y) = (i % w, i / w);
-        let neighbours = [
-            (x > 0).then(|| i - 1),
-            (x + 1 < w).then(|| i + 1),
-            (y > 0).then(|| i - w),
-            (y + 1 < h).then(|| i + w),
-        ];
+        let neighbours =
+            [(x > 0).then(|| i - 1), (x + 1 < w).then(|| i + 1), (y > 0).then(|| i - w), (y + 1 < h).then(|| i + w)];
         for n in neighbours.into_iter().flatten() {
             if band[n] && !outside[n] {
                 outside[n] = true;
@@ -133,9 +116,9 @@ fn cores(w: usize, h: usize, mask: &[bool], r: usize) -> Vec<bool> {
     let mut sum = vec![0u32; (w + 1) * (h + 1)];
     for y in 0..h {
         for x in 0..w {
-            sum[(y + 1) * (w + 1) + x + 1] = u32::from(mask[y * w + x]) + sum[y * (w + 1) + x + 1]
-                + sum[(y + 1) * (w + 1) + x]
-                - sum[y * (w + 1) + x];
+            sum[(y + 1) * (w + 1) + x + 1] =
+                u32::from(mask[y * w + x]) + sum[y * (w + 1) + x + 1] + sum[(y + 1) * (w + 1) + x]
+                    - sum[y * (w + 1) + x];
         }
     }
     let side = 2 * r + 1;
@@ -144,9 +127,7 @@ fn cores(w: usize, h: usize, mask: &[bool], r: usize) -> Vec<bool> {
     for y in r..h.saturating_sub(r) {
         for x in r..w.saturating_sub(r) {
             let (x0, y0, x1, y1) = (x - r, y - r, x + r + 1, y + r + 1);
-            let s = sum[y1 * (w + 1) + x1] + sum[y0 * (w + 1) + x0]
-                - sum[y0 * (w + 1) + x1]
-                - sum[y1 * (w + 1) + x0];
+            let s = sum[y1 * (w + 1) + x1] + sum[y0 * (w + 1) + x0] - sum[y0 * (w + 1) + x1] - sum[y1 * (w + 1) + x0];
             core[y * w + x] = s == full;
         }
     }
@@ -170,10 +151,7 @@ pub fn truth_state(p: PlanPixel) -> State {
 pub fn truth_map(plan: &FloorPlan, plan_resolution: f64, frame: &GridFrame) -> CategoricalMap {
     let mut counts = vec![[0u32; 3]; frame.width as usize * frame.height as usize];
     for c in plan.positions() {
-        let centre = [
-            (c.x as f64 + 0.5) * plan_resolution,
-            (c.y as f64 + 0.5) * plan_resolution,
-        ];
+        let centre = [(c.x as f64 + 0.5) * plan_resolution, (c.y as f64 + 0.5) * plan_resolution];
         if let Some((x, y)) = frame.cell_of(centre) {
             let k = match plan.get(c) {
                 PlanPixel::Wall => 0,
@@ -195,8 +173,7 @@ pub fn truth_map(plan: &FloorPlan, plan_resolution: f64, frame: &GridFrame) -> C
         } else {
             let [px, py] = frame.cell_center(cell.x, cell.y);
             let (u, v) = (px / plan_resolution, py / plan_resolution);
-            plan.at(u.floor() as i64, v.floor() as i64)
-                .map_or(State::Unknown, |p| truth_state(*p))
+            plan.at(u.floor() as i64, v.floor() as i64).map_or(State::Unknown, |p| truth_state(*p))
         };
         *map.get_mut(cell) = state;
     }
@@ -205,16 +182,8 @@ pub fn truth_map(plan: &FloorPlan, plan_resolution: f64, frame: &GridFrame) -> C
 
 /// The frame of a plan at `resolution`: origin at the plan's bottom-left corner.
 pub fn plan_frame(plan: &FloorPlan, plan_resolution: f64, resolution: f64) -> GridFrame {
-    let size = [
-        plan.width() as f64 * plan_resolution,
-        plan.height() as f64 * plan_resolution,
-    ];
+    let size = [plan.width() as f64 * plan_resolution, plan.height() as f64 * plan_resolution];
     // Round so that equal resolutions give exactly the plan's size.
     let cells = |s: f64| ((s / resolution - 1e-9).ceil() as u32).max(1);
-    GridFrame {
-        origin: [0.0, 0.0],
-        resolution,
-        width: cells(size[0]),
-        height: cells(size[1]),
-    }
+    GridFrame { origin: [0.0, 0.0], resolution, width: cells(size[0]), height: cells(size[1]) }
 }

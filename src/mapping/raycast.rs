@@ -15,13 +15,7 @@ pub struct Crossing {
 /// given in cell units (cell (x, y) covers [x, x+1) × [y, y+1)). The segment is clipped
 /// to the grid first, so either end may lie outside. The traversal stops early when
 /// `visit` returns false.
-pub fn traverse(
-    from: [f64; 2],
-    to: [f64; 2],
-    width: u32,
-    height: u32,
-    mut visit: impl FnMut(Crossing) -> bool,
-) {
+pub fn traverse(from: [f64; 2], to: [f64; 2], width: u32, height: u32, mut visit: impl FnMut(Crossing) -> bool) {
     let d = [to[0] - from[0], to[1] - from[1]];
     let Some((t0, t1)) = clip(from, d, [width as f64, height as f64]) else {
         return;
@@ -55,12 +49,7 @@ pub fn traverse(
     loop {
         let axis = if t_max[0] < t_max[1] { 0 } else { 1 };
         let exit = t_max[axis].min(t1);
-        let go_on = visit(Crossing {
-            x: cell[0] as u32,
-            y: cell[1] as u32,
-            enter,
-            exit,
-        });
+        let go_on = visit(Crossing { x: cell[0] as u32, y: cell[1] as u32, enter, exit });
         if !go_on || exit >= t1 {
             return;
         }
@@ -110,19 +99,10 @@ mod tests {
 
     #[test]
     fn horizontal_and_diagonal() {
-        assert_eq!(
-            cells([0.5, 0.5], [3.5, 0.5], 5, 5),
-            vec![(0, 0), (1, 0), (2, 0), (3, 0)]
-        );
-        assert_eq!(
-            cells([3.5, 0.5], [0.5, 0.5], 5, 5),
-            vec![(3, 0), (2, 0), (1, 0), (0, 0)]
-        );
+        assert_eq!(cells([0.5, 0.5], [3.5, 0.5], 5, 5), vec![(0, 0), (1, 0), (2, 0), (3, 0)]);
+        assert_eq!(cells([3.5, 0.5], [0.5, 0.5], 5, 5), vec![(3, 0), (2, 0), (1, 0), (0, 0)]);
         // A shallow diagonal crosses both x and y boundaries.
-        assert_eq!(
-            cells([0.5, 0.5], [2.5, 1.5], 5, 5),
-            vec![(0, 0), (1, 0), (1, 1), (2, 1)]
-        );
+        assert_eq!(cells([0.5, 0.5], [2.5, 1.5], 5, 5), vec![(0, 0), (1, 0), (1, 1), (2, 1)]);
     }
 
     #[test]

@@ -81,10 +81,7 @@ pub enum ModelError {
 impl SensorModel {
     /// Checks that the masses are masses and the lengths are lengths.
     pub fn validate(&self) -> Result<(), ModelError> {
-        for (name, value) in [
-            ("occupied_mass", self.occupied_mass),
-            ("free_mass", self.free_mass),
-        ] {
+        for (name, value) in [("occupied_mass", self.occupied_mass), ("free_mass", self.free_mass)] {
             if !(0.0..=1.0).contains(&value) {
                 return Err(ModelError::MassOutOfRange { name, value });
             }
@@ -152,12 +149,10 @@ impl SensorModel {
         let to = [origin[0] + length * dx, origin[1] + length * dy];
         let (a, b) = (frame.to_cell_units(origin), frame.to_cell_units(to));
         traverse(a, b, frame.width, frame.height, |c| {
-            // A cell is free only if the beam leaves it before the hit zone begins.
-            let evidence = if hit && c.exit * length > free_until {
-                Evidence::Hit
-            } else {
-                Evidence::Free
-            };
+            // A cell is free only if the beam leaves it before the hit zone begins; the
+            // cell of the end point is always hit (the zone may be thinner than a cell).
+            let evidence =
+                if hit && (c.exit * length > free_until || c.exit >= 1.0) { Evidence::Hit } else { Evidence::Free };
             out(c.x, c.y, evidence);
             true
         });

@@ -127,10 +127,7 @@ impl SimOptions {
             }
         }
         if !(0.0..1.0).contains(&self.noise_correlation) {
-            return Err(SimError::BadOption {
-                name: "noise_correlation",
-                value: self.noise_correlation,
-            });
+            return Err(SimError::BadOption { name: "noise_correlation", value: self.noise_correlation });
         }
         Ok(())
     }
@@ -146,21 +143,13 @@ pub fn office_experiment(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Experiment, SimError> {
     if !(resolution.is_finite() && resolution > 0.0) {
-        return Err(SimError::BadOption {
-            name: "resolution",
-            value: resolution,
-        });
+        return Err(SimError::BadOption { name: "resolution", value: resolution });
     }
     let drive = drive(plan, options)?;
     let frame = plan_frame(plan, options.plan_resolution, resolution);
     let input = build_mass_map(&drive.scans, &frame, model, fusion, progress);
     let truth = truth_map(plan, options.plan_resolution, &frame);
-    Ok(Experiment {
-        frame,
-        drive,
-        input,
-        truth,
-    })
+    Ok(Experiment { frame, drive, input, truth })
 }
 
 /// Drives the robot through the plan and records its scans.
@@ -171,24 +160,16 @@ pub fn drive(plan: &FloorPlan, options: &SimOptions) -> Result<Drive, SimError> 
         clearance: options.clearance / res,
         spacing: ((options.waypoint_spacing / res).round() as usize).max(1),
     };
-    let tour = coverage_tour(plan, &tour_options).ok_or(SimError::NoRoom {
-        clearance: options.clearance,
-    })?;
+    let tour = coverage_tour(plan, &tour_options).ok_or(SimError::NoRoom { clearance: options.clearance })?;
     let w = plan.width() as usize;
-    let points: Vec<[f64; 2]> = tour
-        .iter()
-        .map(|&i| [((i % w) as f64 + 0.5) * res, ((i / w) as f64 + 0.5) * res])
-        .collect();
+    let points: Vec<[f64; 2]> =
+        tour.iter().map(|&i| [((i % w) as f64 + 0.5) * res, ((i / w) as f64 + 0.5) * res]).collect();
     let true_poses = poses_along(&points, options);
     // The pose error: a stationary AR(1) process per coordinate.
     let mut rng = Rng::new(options.seed);
     let rho = options.noise_correlation;
     let innovation = (1.0 - rho * rho).sqrt();
-    let sigma = [
-        options.position_noise,
-        options.position_noise,
-        options.heading_noise,
-    ];
+    let sigma = [options.position_noise, options.position_noise, options.heading_noise];
     let mut error = sigma.map(|s| rng.gaussian(s));
     let estimates: Vec<Pose> = true_poses
         .iter()
@@ -196,11 +177,7 @@ pub fn drive(plan: &FloorPlan, options: &SimOptions) -> Result<Drive, SimError> 
             for k in 0..3 {
                 error[k] = rho * error[k] + innovation * rng.gaussian(sigma[k]);
             }
-            Pose {
-                x: p.x + error[0],
-                y: p.y + error[1],
-                theta: p.theta + error[2],
-            }
+            Pose { x: p.x + error[0], y: p.y + error[1], theta: p.theta + error[2] }
         })
         .collect();
     let (start_angle, angle_step) = beam_layout(options.beams);
@@ -220,13 +197,7 @@ pub fn drive(plan: &FloorPlan, options: &SimOptions) -> Result<Drive, SimError> 
                     }
                 })
                 .collect();
-            Scan {
-                pose: *estimate,
-                start_angle,
-                angle_step,
-                ranges,
-                timestamp: k as f64 * 0.2,
-            }
+            Scan { pose: *estimate, start_angle, angle_step, ranges, timestamp: k as f64 * 0.2 }
         })
         .collect();
     Ok(Drive { true_poses, scans })
@@ -262,18 +233,10 @@ fn poses_along(points: &[[f64; 2]], options: &SimOptions) -> Vec<Pose> {
             let turn = wrap(heading - prev.theta);
             let extra = (turn.abs() / options.max_turn).ceil() as usize;
             for j in 1..extra {
-                poses.push(Pose {
-                    x: prev.x,
-                    y: prev.y,
-                    theta: wrap(prev.theta + turn * j as f64 / extra as f64),
-                });
+                poses.push(Pose { x: prev.x, y: prev.y, theta: wrap(prev.theta + turn * j as f64 / extra as f64) });
             }
         }
-        poses.push(Pose {
-            x: p[0],
-            y: p[1],
-            theta: heading,
-        });
+        poses.push(Pose { x: p[0], y: p[1], theta: heading });
     }
     poses
 }
@@ -286,10 +249,7 @@ fn wrap(a: f64) -> f64 {
 /// The distance (m) from `origin` along `angle` to the first wall pixel, if within `range`.
 fn cast(plan: &FloorPlan, res: f64, origin: [f64; 2], angle: f64, range: f64) -> Option<f64> {
     let from = [origin[0] / res, origin[1] / res];
-    let to = [
-        from[0] + range / res * angle.cos(),
-        from[1] + range / res * angle.sin(),
-    ];
+    let to = [from[0] + range / res * angle.cos(), from[1] + range / res * angle.sin()];
     let cells = plan.cells();
     let w = plan.width() as usize;
     let mut hit = None;

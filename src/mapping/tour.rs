@@ -16,27 +16,13 @@ pub struct TourOptions {
 }
 
 /// The 8 neighbour offsets; diagonal moves need both side pixels free too.
-const STEPS: [(i64, i64); 8] = [
-    (1, 0),
-    (-1, 0),
-    (0, 1),
-    (0, -1),
-    (1, 1),
-    (1, -1),
-    (-1, 1),
-    (-1, -1),
-];
+const STEPS: [(i64, i64); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
 
 /// The pixels where the robot may stand: free and at least `clearance` from the rest.
 pub fn safe_pixels(plan: &FloorPlan, clearance: f64) -> Vec<bool> {
     let cells = plan.cells();
-    let dt = distance_transform(plan.width() as usize, plan.height() as usize, |i| {
-        cells[i] != PlanPixel::Free
-    });
-    dt.iter()
-        .zip(cells)
-        .map(|(&d, &p)| p == PlanPixel::Free && d >= clearance)
-        .collect()
+    let dt = distance_transform(plan.width() as usize, plan.height() as usize, |i| cells[i] != PlanPixel::Free);
+    dt.iter().zip(cells).map(|(&d, &p)| p == PlanPixel::Free && d >= clearance).collect()
 }
 
 /// The largest 8-connected region of `safe` (ties: the one with the lowest first pixel).
@@ -73,8 +59,7 @@ fn neighbours(width: usize, height: usize, i: usize) -> impl Iterator<Item = usi
     let (x, y) = ((i % width) as i64, (i / width) as i64);
     STEPS.iter().filter_map(move |&(dx, dy)| {
         let (nx, ny) = (x + dx, y + dy);
-        (nx >= 0 && ny >= 0 && nx < width as i64 && ny < height as i64)
-            .then(|| ny as usize * width + nx as usize)
+        (nx >= 0 && ny >= 0 && nx < width as i64 && ny < height as i64).then(|| ny as usize * width + nx as usize)
     })
 }
 
@@ -107,10 +92,7 @@ pub fn coverage_tour(plan: &FloorPlan, options: &TourOptions) -> Option<Vec<usiz
     let mark = |tour_pixel: usize, unvisited: &mut Vec<bool>| {
         let block = (tour_pixel / w / s) * bw + (tour_pixel % w) / s;
         if let Some(wp) = waypoint_of_block[block] {
-            let (dx, dy) = (
-                (wp % w) as f64 - (tour_pixel % w) as f64,
-                (wp / w) as f64 - (tour_pixel / w) as f64,
-            );
+            let (dx, dy) = ((wp % w) as f64 - (tour_pixel % w) as f64, (wp / w) as f64 - (tour_pixel / w) as f64);
             if dx.hypot(dy) <= near {
                 unvisited[block] = false;
             }
