@@ -12,12 +12,15 @@
 //! Beside it: the map model (`map`) and its file formats (`format`).
 
 pub mod check;
+pub mod explain;
+pub mod format;
 pub mod ground;
 pub mod lower;
 pub mod map;
 pub mod mapping;
 pub mod output;
 pub mod pipeline;
+pub mod render;
 pub mod rng;
 pub mod solve;
 pub mod span;
