@@ -77,14 +77,12 @@ fn main() -> miette::Result<()> {
     let (m1, m2) = (input(1), input(2));
     for m in [&m1, &m2] {
         for (i, cell) in m.cells().iter().enumerate() {
-            cell.validate()
-                .map_err(|e| miette::miette!("cell {}: {e}", m.cell_at(i)))?;
+            cell.validate().map_err(|e| miette::miette!("cell {}: {e}", m.cell_at(i)))?;
         }
     }
     write_mass(&dir.join("m1.npy"), &m1)?;
     write_mass(&dir.join("m2.npy"), &m2)?;
-    let fused =
-        fuse([("m1.npy", m1), ("m2.npy", m2)])?.ok_or_else(|| miette::miette!("nothing fused"))?;
+    let fused = fuse([("m1.npy", m1), ("m2.npy", m2)])?.ok_or_else(|| miette::miette!("nothing fused"))?;
     write_mass(&dir.join("fused.npy"), &fused)?;
     write_categorical(&dir.join("fig1d.map"), &categorize(&fused))?;
     Ok(())

@@ -100,11 +100,7 @@ fn path(waypoints: &[(f64, f64)]) -> Vec<Pose> {
         let steps = (len / 6.0).ceil().max(1.0) as usize;
         for i in 0..steps {
             let t = i as f64 / steps as f64;
-            poses.push(Pose {
-                x: x0 + t * (x1 - x0),
-                y: y0 + t * (y1 - y0),
-                heading,
-            });
+            poses.push(Pose { x: x0 + t * (x1 - x0), y: y0 + t * (y1 - y0), heading });
         }
     }
     poses
@@ -136,17 +132,8 @@ struct Counts {
 
 /// Simulates one drive. The beams travel in `world` from the true poses; the
 /// map is drawn from the believed poses (true pose + `shift`, + `turn` radians).
-fn drive(
-    world: &Grid<bool>,
-    poses: &[Pose],
-    shift: (f64, f64),
-    turn: f64,
-    rng: &mut Rng,
-) -> Counts {
-    let mut c = Counts {
-        free: Grid::filled(W, H, 0),
-        occupied: Grid::filled(W, H, 0),
-    };
+fn drive(world: &Grid<bool>, poses: &[Pose], shift: (f64, f64), turn: f64, rng: &mut Rng) -> Counts {
+    let mut c = Counts { free: Grid::filled(W, H, 0), occupied: Grid::filled(W, H, 0) };
     for p in poses {
         for beam in 0..=180 {
             let angle = p.heading + (beam as f64 - 90.0).to_radians();
@@ -189,10 +176,7 @@ fn mark(c: &mut Counts, x: f64, y: f64, angle: f64, range: f64) {
         last = Some(cell);
         t += 0.2;
     }
-    let end = (
-        (x + range * dx).floor() as i64,
-        (y + range * dy).floor() as i64,
-    );
+    let end = ((x + range * dx).floor() as i64, (y + range * dy).floor() as i64);
     if c.occupied.contains(end.0, end.1) {
         *c.occupied.get_mut(Cell::new(end.0 as u32, end.1 as u32)) += 1;
     }
@@ -257,15 +241,8 @@ fn main() -> miette::Result<()> {
     ]);
     let mut rng = Rng(2024);
     let m1 = masses(&drive(&busy, &first, (0.0, 0.0), 0.0, &mut rng));
-    let m2 = masses(&drive(
-        &truth,
-        &second,
-        (1.4, -1.2),
-        0.9f64.to_radians(),
-        &mut rng,
-    ));
-    let fused = fuse([("drive-1", m1), ("drive-2", m2)])?
-        .ok_or_else(|| miette::miette!("nothing fused"))?;
+    let m2 = masses(&drive(&truth, &second, (1.4, -1.2), 0.9f64.to_radians(), &mut rng));
+    let fused = fuse([("drive-1", m1), ("drive-2", m2)])?.ok_or_else(|| miette::miette!("nothing fused"))?;
     let map = categorize(&fused);
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
     write_categorical(&dir.join("office.map"), &map)?;

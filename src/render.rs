@@ -10,12 +10,7 @@ use image::{Rgb, RgbImage};
 const BAR_BACKGROUND: [u8; 3] = [70, 120, 210];
 /// Quadrant order in a cell (top-left, top-right, bottom-left, bottom-right),
 /// as in the legend of the paper's Fig. 1: e and o above, Θ and ∅ below.
-const QUADRANTS: [State; 4] = [
-    State::Empty,
-    State::Occupied,
-    State::Unknown,
-    State::Conflict,
-];
+const QUADRANTS: [State; 4] = [State::Empty, State::Occupied, State::Unknown, State::Conflict];
 
 /// A categorical map, each cell a `scale` × `scale` square (scale 0 counts as 1).
 pub fn categorical_image(map: &CategoricalMap, scale: u32) -> RgbImage {

@@ -29,10 +29,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     if format == Format::Npy {
         format::write_mass(&args.output, &fused)?;
     } else {
-        print_warnings(&format::write_categorical(
-            &args.output,
-            &categorize(&fused),
-        )?);
+        print_warnings(&format::write_categorical(&args.output, &categorize(&fused))?);
     }
     Ok(())
 }

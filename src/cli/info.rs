@@ -26,12 +26,9 @@ pub fn run(args: Args) -> miette::Result<()> {
     } else {
         println!("{}: {kind}", args.input.display());
         println!("size      {w} × {h} = {} cells", w as u64 * h as u64);
-        for (name, v) in [
-            ("empty", f.empty),
-            ("occupied", f.occupied),
-            ("unknown", f.unknown),
-            ("conflict", f.conflict),
-        ] {
+        for (name, v) in
+            [("empty", f.empty), ("occupied", f.occupied), ("unknown", f.unknown), ("conflict", f.conflict)]
+        {
             println!("{name:<9} {:6.2} %", v * 100.0);
         }
         println!("uncertain {:6.2} %", (f.unknown + f.conflict) * 100.0);

@@ -10,9 +10,12 @@ mod categorize;
 mod convert;
 mod fuse;
 mod info;
+mod map_log;
 mod outputs;
 mod render;
 mod rules;
+mod sensor_args;
+mod simulate;
 
 #[derive(Parser)]
 #[command(
@@ -41,6 +44,10 @@ enum Command {
     Info(info::Args),
     /// Run a benchmark.
     Bench(bench::Args),
+    /// Build the evidential map of a CARMEN laser log with known poses.
+    MapLog(map_log::Args),
+    /// Simulate a robot in a floor plan: its evidential map and the ground truth.
+    Simulate(simulate::Args),
 }
 
 pub fn main() -> ExitCode {
@@ -53,6 +60,8 @@ pub fn main() -> ExitCode {
         Command::Render(args) => render::run(args),
         Command::Info(args) => info::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::MapLog(args) => map_log::run(args),
+        Command::Simulate(args) => simulate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,10 +10,7 @@ use std::path::{Path, PathBuf};
 /// Writing the output would destroy an input.
 #[derive(Debug, thiserror::Error, Diagnostic)]
 #[error("refusing to overwrite the input `{}`", path.display())]
-#[diagnostic(
-    code(cli::output_is_input),
-    help("choose another output file with `-o`")
-)]
+#[diagnostic(code(cli::output_is_input), help("choose another output file with `-o`"))]
 pub struct OutputIsInput {
     path: PathBuf,
 }

@@ -36,10 +36,7 @@ struct TooLarge {
 const MAX_PIXELS: u64 = 1 << 30;
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let is_png = args
-        .output
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let is_png = args.output.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
     if !is_png {
         return Err(NotPng(args.output).into());
     }
@@ -47,12 +44,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let map = format::read_map(&args.input)?;
     let pixels = map.width() as u64 * map.height() as u64 * (args.scale as u64).pow(2);
     if pixels > MAX_PIXELS || (map.width() as u64 * args.scale as u64) > u32::MAX as u64 {
-        return Err(TooLarge {
-            width: map.width(),
-            height: map.height(),
-            scale: args.scale,
-        }
-        .into());
+        return Err(TooLarge { width: map.width(), height: map.height(), scale: args.scale }.into());
     }
     let img = match &map {
         AnyMap::Categorical(m) => categorical_image(m, args.scale),

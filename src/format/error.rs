@@ -40,18 +40,11 @@ pub enum FormatError {
         code(format::not_utf8),
         help("text maps and YAML files must be UTF-8 (a UTF-8 byte order mark is fine)")
     )]
-    NotUtf8 {
-        path: PathBuf,
-        line: usize,
-        column: usize,
-    },
+    NotUtf8 { path: PathBuf, line: usize, column: usize },
 
     #[error("`{}` is not a readable PNG picture: {error}", path.display())]
     #[diagnostic(code(format::png))]
-    Png {
-        path: PathBuf,
-        error: image::ImageError,
-    },
+    Png { path: PathBuf, error: image::ImageError },
 
     #[error(
         "`{}`: pixel ({px}, {py}) (cell {cell}) has colour ({}, {}, {}), which is no map colour",
@@ -61,13 +54,7 @@ pub enum FormatError {
         code(format::unknown_colour),
         help("map pictures use black (occupied), white (empty), grey 128 (unknown) and red (conflict)")
     )]
-    UnknownColour {
-        path: PathBuf,
-        px: u32,
-        py: u32,
-        cell: Cell,
-        rgb: [u8; 3],
-    },
+    UnknownColour { path: PathBuf, px: u32, py: u32, cell: Cell, rgb: [u8; 3] },
 
     #[error("`{}`: {problem}", path.display())]
     #[diagnostic(code(format::pgm))]
@@ -75,11 +62,7 @@ pub enum FormatError {
 
     #[error("`{}`: line {line}: {problem}", path.display())]
     #[diagnostic(code(format::yaml))]
-    Yaml {
-        path: PathBuf,
-        line: usize,
-        problem: YamlProblem,
-    },
+    Yaml { path: PathBuf, line: usize, problem: YamlProblem },
 
     #[error("`{}`: {problem}", path.display())]
     #[diagnostic(code(format::ros))]
@@ -94,11 +77,7 @@ pub enum FormatError {
         code(format::bad_mass),
         help("each cell needs four masses m(∅), m(e), m(o), m(Θ), none negative or NaN, summing to 1")
     )]
-    BadMass {
-        path: PathBuf,
-        cell: Cell,
-        problem: MassError,
-    },
+    BadMass { path: PathBuf, cell: Cell, problem: MassError },
 
     #[error("`{}`: the map has no cells", path.display())]
     #[diagnostic(code(format::empty_map))]
@@ -106,11 +85,7 @@ pub enum FormatError {
 
     #[error("`{}`: {width} × {height} cells is too large", path.display())]
     #[diagnostic(code(format::too_large))]
-    TooLarge {
-        path: PathBuf,
-        width: u64,
-        height: u64,
-    },
+    TooLarge { path: PathBuf, width: u64, height: u64 },
 }
 
 /// A problem at a line and column of a text map, with the text for the report.
@@ -151,12 +126,7 @@ pub enum PgmProblem {
     #[error("truncated: {expected} pixels expected, data ends after {found}")]
     Truncated { expected: u64, found: u64 },
     #[error("pixel ({px}, {py}) has value {value}, above maxval {maxval}")]
-    ValueAboveMaxval {
-        px: u32,
-        py: u32,
-        value: u32,
-        maxval: u32,
-    },
+    ValueAboveMaxval { px: u32, py: u32, value: u32, maxval: u32 },
     #[error("pixel ({px}, {py}): expected a decimal number")]
     BadAsciiPixel { px: u32, py: u32 },
 }
@@ -169,11 +139,7 @@ pub enum YamlProblem {
     #[error("key `{0}` appears twice")]
     DuplicateKey(String),
     #[error("`{key}`: `{value}` is not {expected}")]
-    BadValue {
-        key: &'static str,
-        value: String,
-        expected: &'static str,
-    },
+    BadValue { key: &'static str, value: String, expected: &'static str },
     #[error("required key `{0}` is missing")]
     MissingKey(&'static str),
     #[error("mode `{0}` is not supported (use `trinary` or `scale`)")]
@@ -209,30 +175,18 @@ pub enum NpyProblem {
 
 impl FormatError {
     pub(crate) fn read(path: &std::path::Path, error: io::Error) -> FormatError {
-        FormatError::Read {
-            path: path.to_path_buf(),
-            error,
-        }
+        FormatError::Read { path: path.to_path_buf(), error }
     }
 
     pub(crate) fn write(path: &std::path::Path, error: io::Error) -> FormatError {
-        FormatError::Write {
-            path: path.to_path_buf(),
-            error,
-        }
+        FormatError::Write { path: path.to_path_buf(), error }
     }
 
     pub(crate) fn npy(path: &std::path::Path, problem: NpyProblem) -> FormatError {
-        FormatError::Npy {
-            path: path.to_path_buf(),
-            problem,
-        }
+        FormatError::Npy { path: path.to_path_buf(), problem }
     }
 
     pub(crate) fn pgm(path: &std::path::Path, problem: PgmProblem) -> FormatError {
-        FormatError::Pgm {
-            path: path.to_path_buf(),
-            problem,
-        }
+        FormatError::Pgm { path: path.to_path_buf(), problem }
     }
 }

@@ -77,18 +77,13 @@ pub enum Format {
 impl Format {
     /// The format of `path` by its extension (case-insensitive).
     pub fn of(path: &Path) -> Result<Format, FormatError> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("map") => Ok(Format::Text),
             Some("png") => Ok(Format::Picture),
             Some("yaml" | "yml") => Ok(Format::Ros),
             Some("npy") => Ok(Format::Npy),
-            _ => Err(FormatError::UnknownExtension {
-                path: path.to_path_buf(),
-            }),
+            _ => Err(FormatError::UnknownExtension { path: path.to_path_buf() }),
         }
     }
 }
@@ -148,16 +143,10 @@ pub fn output_files(path: &Path) -> Vec<PathBuf> {
 pub(crate) fn open(path: &Path) -> Result<File, FormatError> {
     match std::fs::metadata(path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err(FormatError::NotFound {
-                path: path.to_path_buf(),
-            })
+            return Err(FormatError::NotFound { path: path.to_path_buf() })
         }
         Err(e) => return Err(FormatError::read(path, e)),
-        Ok(m) if m.is_dir() => {
-            return Err(FormatError::IsDirectory {
-                path: path.to_path_buf(),
-            })
-        }
+        Ok(m) if m.is_dir() => return Err(FormatError::IsDirectory { path: path.to_path_buf() }),
         Ok(_) => {}
     }
     File::open(path).map_err(|e| FormatError::read(path, e))
@@ -186,19 +175,9 @@ pub(crate) fn read_text(path: &Path) -> Result<String, FormatError> {
             let bad = e.utf8_error().valid_up_to();
             let before = &bytes[..bad];
             let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-            let line_start = before
-                .iter()
-                .rposition(|&b| b == b'\n')
-                .map_or(0, |i| i + 1);
-            let column = String::from_utf8_lossy(&before[line_start..])
-                .chars()
-                .count()
-                + 1;
-            Err(FormatError::NotUtf8 {
-                path: path.to_path_buf(),
-                line,
-                column,
-            })
+            let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+            Err(FormatError::NotUtf8 { path: path.to_path_buf(), line, column })
         }
     }
 }

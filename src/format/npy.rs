@@ -37,16 +37,8 @@ impl Dtype {
             ">f8" => Some(Dtype::F64Be),
             "<f4" => Some(Dtype::F32Le),
             ">f4" => Some(Dtype::F32Be),
-            "=f8" => Some(if native_le {
-                Dtype::F64Le
-            } else {
-                Dtype::F64Be
-            }),
-            "=f4" => Some(if native_le {
-                Dtype::F32Le
-            } else {
-                Dtype::F32Be
-            }),
+            "=f8" => Some(if native_le { Dtype::F64Le } else { Dtype::F64Be }),
+            "=f4" => Some(if native_le { Dtype::F32Le } else { Dtype::F32Be }),
             _ => None,
         }
     }
@@ -89,32 +81,18 @@ pub fn read(path: &Path) -> Result<MassMap, FormatError> {
 }
 
 /// Reads a mass map, calling `progress(rows_done, rows_total)` after each batch of rows.
-pub fn read_with_progress(
-    path: &Path,
-    progress: &mut dyn FnMut(u64, u64),
-) -> Result<MassMap, FormatError> {
+pub fn read_with_progress(path: &Path, progress: &mut dyn FnMut(u64, u64)) -> Result<MassMap, FormatError> {
     let file = super::open(path)?;
-    let file_len = file
-        .metadata()
-        .map_err(|e| FormatError::read(path, e))?
-        .len();
+    let file_len = file.metadata().map_err(|e| FormatError::read(path, e))?.len();
     let mut reader = BufReader::new(file);
     let header = read_header(&mut reader, path)?;
     let expected = header.data_bytes();
     let found = file_len.saturating_sub(header.data_offset);
     if found < expected {
-        return Err(FormatError::npy(
-            path,
-            NpyProblem::Truncated { expected, found },
-        ));
+        return Err(FormatError::npy(path, NpyProblem::Truncated { expected, found }));
     }
     if found > expected {
-        return Err(FormatError::npy(
-            path,
-            NpyProblem::TrailingBytes {
-                extra: found - expected,
-            },
-        ));
+        return Err(FormatError::npy(path, NpyProblem::TrailingBytes { extra: found - expected }));
     }
     let (w, h) = (header.width as usize, header.height as usize);
     let row_bytes = w * 4 * header.dtype.size();
@@ -128,13 +106,7 @@ pub fn read_with_progress(
         reader.read_exact(bytes).map_err(|e| {
             if e.kind() == std::io::ErrorKind::UnexpectedEof {
                 // The file shrank while we read it.
-                FormatError::npy(
-                    path,
-                    NpyProblem::Truncated {
-                        expected,
-                        found: (file_row * row_bytes) as u64,
-                    },
-                )
+                FormatError::npy(path, NpyProblem::Truncated { expected, found: (file_row * row_bytes) as u64 })
             } else {
                 FormatError::read(path, e)
             }
@@ -149,11 +121,7 @@ pub fn read_with_progress(
             .map(|(row, data)| decode_row(header.dtype, data, row))
             .collect();
         // The first bad cell in file order, so the message does not depend on scheduling.
-        if let Some((i, (x, source))) = results
-            .into_iter()
-            .enumerate()
-            .find_map(|(i, r)| r.err().map(|e| (i, e)))
-        {
+        if let Some((i, (x, source))) = results.into_iter().enumerate().find_map(|(i, r)| r.err().map(|e| (i, e))) {
             let y = (h - 1 - (file_row + i)) as u32;
             return Err(FormatError::BadMass {
                 path: path.to_path_buf(),
@@ -164,9 +132,7 @@ pub fn read_with_progress(
         file_row += n;
         progress(file_row as u64, h as u64);
     }
-    Grid::from_cells(header.width, header.height, cells).ok_or(FormatError::EmptyMap {
-        path: path.to_path_buf(),
-    })
+    Grid::from_cells(header.width, header.height, cells).ok_or(FormatError::EmptyMap { path: path.to_path_buf() })
 }
 
 /// Decodes one row and validates it; the column of the first invalid cell on error.
@@ -207,8 +173,7 @@ fn renormalised_f32(m: Mass) -> Mass {
 pub fn read_header(reader: &mut impl Read, path: &Path) -> Result<Header, FormatError> {
     let err = |p| FormatError::npy(path, p);
     let mut start = [0u8; 8];
-    read_fully(reader, &mut start)
-        .map_err(|e| e.map_or(err(NpyProblem::BadMagic), |e| FormatError::read(path, e)))?;
+    read_fully(reader, &mut start).map_err(|e| e.map_or(err(NpyProblem::BadMagic), |e| FormatError::read(path, e)))?;
     if &start[..6] != MAGIC {
         return Err(err(NpyProblem::BadMagic));
     }
@@ -219,22 +184,15 @@ pub fn read_header(reader: &mut impl Read, path: &Path) -> Result<Header, Format
         _ => return Err(err(NpyProblem::BadVersion(major, minor))),
     };
     let mut len_bytes = [0u8; 4];
-    read_fully(reader, &mut len_bytes[..len_size]).map_err(|e| {
-        e.map_or(err(NpyProblem::TruncatedHeader), |e| {
-            FormatError::read(path, e)
-        })
-    })?;
+    read_fully(reader, &mut len_bytes[..len_size])
+        .map_err(|e| e.map_or(err(NpyProblem::TruncatedHeader), |e| FormatError::read(path, e)))?;
     let header_len = u32::from_le_bytes(len_bytes) as usize;
     let mut text = vec![0u8; header_len];
-    read_fully(reader, &mut text).map_err(|e| {
-        e.map_or(err(NpyProblem::TruncatedHeader), |e| {
-            FormatError::read(path, e)
-        })
-    })?;
+    read_fully(reader, &mut text)
+        .map_err(|e| e.map_or(err(NpyProblem::TruncatedHeader), |e| FormatError::read(path, e)))?;
     // Version 1 and 2 headers are latin-1, version 3 UTF-8; ours are ASCII either way.
     let text: String = text.iter().map(|&b| b as char).collect();
-    let dict = parse_header_dict(text.trim_end())
-        .ok_or_else(|| err(NpyProblem::BadHeader(text.trim().to_string())))?;
+    let dict = parse_header_dict(text.trim_end()).ok_or_else(|| err(NpyProblem::BadHeader(text.trim().to_string())))?;
     let dtype = Dtype::parse(&dict.descr).ok_or_else(|| err(NpyProblem::BadDtype(dict.descr)))?;
     if dict.fortran_order {
         return Err(err(NpyProblem::FortranOrder));
@@ -243,33 +201,17 @@ pub fn read_header(reader: &mut impl Read, path: &Path) -> Result<Header, Format
         return Err(err(NpyProblem::BadShape(dict.shape)));
     };
     if w == 0 || h == 0 {
-        return Err(FormatError::EmptyMap {
-            path: path.to_path_buf(),
-        });
+        return Err(FormatError::EmptyMap { path: path.to_path_buf() });
     }
-    let too_large = || FormatError::TooLarge {
-        path: path.to_path_buf(),
-        width: w,
-        height: h,
-    };
-    let (width, height) = (
-        u32::try_from(w).map_err(|_| too_large())?,
-        u32::try_from(h).map_err(|_| too_large())?,
-    );
+    let too_large = || FormatError::TooLarge { path: path.to_path_buf(), width: w, height: h };
+    let (width, height) = (u32::try_from(w).map_err(|_| too_large())?, u32::try_from(h).map_err(|_| too_large())?);
     usize::try_from(w * h * 32).map_err(|_| too_large())?;
-    Ok(Header {
-        dtype,
-        height,
-        width,
-        data_offset: (6 + 2 + len_size + header_len) as u64,
-    })
+    Ok(Header { dtype, height, width, data_offset: (6 + 2 + len_size + header_len) as u64 })
 }
 
 /// `read_exact`, with `Err(None)` for a file that ends early.
 fn read_fully(reader: &mut impl Read, buf: &mut [u8]) -> Result<(), Option<std::io::Error>> {
-    reader
-        .read_exact(buf)
-        .map_err(|e| (e.kind() != std::io::ErrorKind::UnexpectedEof).then_some(e))
+    reader.read_exact(buf).map_err(|e| (e.kind() != std::io::ErrorKind::UnexpectedEof).then_some(e))
 }
 
 struct HeaderDict {
@@ -281,10 +223,7 @@ struct HeaderDict {
 /// Parses `{'descr': '<f8', 'fortran_order': False, 'shape': (3, 2, 4), }`
 /// (keys in any order, trailing commas allowed).
 fn parse_header_dict(text: &str) -> Option<HeaderDict> {
-    let mut p = DictParser {
-        s: text.as_bytes(),
-        i: 0,
-    };
+    let mut p = DictParser { s: text.as_bytes(), i: 0 };
     let (mut descr, mut fortran, mut shape) = (None, None, None);
     p.expect(b'{')?;
     loop {
@@ -306,11 +245,7 @@ fn parse_header_dict(text: &str) -> Option<HeaderDict> {
     }
     p.skip_ws();
     (p.i == p.s.len()).then_some(())?;
-    Some(HeaderDict {
-        descr: descr?,
-        fortran_order: fortran?,
-        shape: shape?,
-    })
+    Some(HeaderDict { descr: descr?, fortran_order: fortran?, shape: shape? })
 }
 
 struct DictParser<'a> {
@@ -344,9 +279,7 @@ impl DictParser<'_> {
         let start = self.i + 1;
         let len = self.s[start..].iter().position(|&b| b == q)?;
         self.i = start + len + 1;
-        std::str::from_utf8(&self.s[start..start + len])
-            .ok()
-            .map(str::to_string)
+        std::str::from_utf8(&self.s[start..start + len]).ok().map(str::to_string)
     }
 
     fn boolean(&mut self) -> Option<bool> {
@@ -372,12 +305,7 @@ impl DictParser<'_> {
             while self.i < self.s.len() && self.s[self.i].is_ascii_digit() {
                 self.i += 1;
             }
-            items.push(
-                std::str::from_utf8(&self.s[start..self.i])
-                    .ok()?
-                    .parse()
-                    .ok()?,
-            );
+            items.push(std::str::from_utf8(&self.s[start..self.i]).ok()?.parse().ok()?);
             if !self.eat(b',') {
                 self.expect(b')')?;
                 return Some(items);
@@ -388,13 +316,9 @@ impl DictParser<'_> {
 
 /// The header bytes for a float64 (h, w, 4) array, padded to a multiple of 64 bytes.
 fn header_bytes(width: u32, height: u32) -> Vec<u8> {
-    let mut dict =
-        format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({height}, {width}, 4), }}");
+    let mut dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({height}, {width}, 4), }}");
     let unpadded = MAGIC.len() + 2 + 2 + dict.len() + 1;
-    dict.extend(std::iter::repeat_n(
-        ' ',
-        unpadded.next_multiple_of(64) - unpadded,
-    ));
+    dict.extend(std::iter::repeat_n(' ', unpadded.next_multiple_of(64) - unpadded));
     dict.push('\n');
     let mut out = MAGIC.to_vec();
     out.extend_from_slice(&[1, 0]);
@@ -416,16 +340,13 @@ pub fn write(path: &Path, map: &MassMap) -> Result<(), FormatError> {
             let n = rows_per_batch.min(h - file_row);
             let y_low = h - file_row - n;
             let source = &map.cells()[y_low * w..(h - file_row) * w];
-            buf[..n * row_bytes]
-                .par_chunks_mut(row_bytes)
-                .zip(source.par_chunks(w).rev())
-                .for_each(|(bytes, row)| {
-                    for (b, m) in bytes.chunks_exact_mut(32).zip(row) {
-                        for (c, v) in b.chunks_exact_mut(8).zip(m.0) {
-                            c.copy_from_slice(&v.to_le_bytes());
-                        }
+            buf[..n * row_bytes].par_chunks_mut(row_bytes).zip(source.par_chunks(w).rev()).for_each(|(bytes, row)| {
+                for (b, m) in bytes.chunks_exact_mut(32).zip(row) {
+                    for (c, v) in b.chunks_exact_mut(8).zip(m.0) {
+                        c.copy_from_slice(&v.to_le_bytes());
                     }
-                });
+                }
+            });
             out.write_all(&buf[..n * row_bytes])?;
             file_row += n;
         }
@@ -440,20 +361,14 @@ mod tests {
 
     #[test]
     fn header_dict_forms() {
-        let d = parse_header_dict("{'descr': '>f4', 'fortran_order': False, 'shape': (3, 2, 4), }")
-            .expect("numpy's form");
-        assert_eq!(
-            (d.descr.as_str(), d.fortran_order, d.shape),
-            (">f4", false, vec![3, 2, 4])
-        );
+        let d =
+            parse_header_dict("{'descr': '>f4', 'fortran_order': False, 'shape': (3, 2, 4), }").expect("numpy's form");
+        assert_eq!((d.descr.as_str(), d.fortran_order, d.shape), (">f4", false, vec![3, 2, 4]));
         let d = parse_header_dict("{\"shape\": (5,), \"fortran_order\": True, \"descr\": \"<f8\"}")
             .expect("other order, one-element tuple");
         assert_eq!((d.fortran_order, d.shape), (true, vec![5]));
         assert!(parse_header_dict("{'descr': '<f8'").is_none());
-        assert!(parse_header_dict(
-            "{'descr': '<f8', 'fortran_order': False, 'shape': (1, 1, 4), 'x': 1}"
-        )
-        .is_none());
+        assert!(parse_header_dict("{'descr': '<f8', 'fortran_order': False, 'shape': (1, 1, 4), 'x': 1}").is_none());
     }
 
     #[test]

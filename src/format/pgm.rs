@@ -48,12 +48,7 @@ pub fn decode(bytes: &[u8]) -> Result<Pgm, PgmProblem> {
         // Exactly one whitespace byte separates the header from binary data.
         binary_pixels(&bytes[(pos + 1).min(bytes.len())..], width, n, maxval)?
     };
-    Ok(Pgm {
-        width,
-        height,
-        maxval,
-        pixels,
-    })
+    Ok(Pgm { width, height, maxval, pixels })
 }
 
 /// Skips whitespace and `#` comments, then reads a decimal number.
@@ -63,10 +58,7 @@ fn header_number(bytes: &[u8], pos: &mut usize, what: &'static str) -> Result<u6
     while *pos < bytes.len() && bytes[*pos].is_ascii_digit() {
         *pos += 1;
     }
-    std::str::from_utf8(&bytes[start..*pos])
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .ok_or(PgmProblem::BadHeaderNumber(what))
+    std::str::from_utf8(&bytes[start..*pos]).ok().and_then(|s| s.parse().ok()).ok_or(PgmProblem::BadHeaderNumber(what))
 }
 
 fn skip_blank(bytes: &[u8], pos: &mut usize) {
@@ -99,40 +91,24 @@ fn binary_pixels(data: &[u8], width: u32, n: u64, maxval: u16) -> Result<Vec<u16
     let size = if maxval > 255 { 2 } else { 1 };
     let available = data.len() as u64 / size;
     if available < n {
-        return Err(PgmProblem::Truncated {
-            expected: n,
-            found: available,
-        });
+        return Err(PgmProblem::Truncated { expected: n, found: available });
     }
     data.chunks_exact(size as usize)
         .take(n as usize)
         .enumerate()
         .map(|(i, c)| {
-            let v = if size == 2 {
-                u16::from_be_bytes([c[0], c[1]]) as u32
-            } else {
-                c[0] as u32
-            };
+            let v = if size == 2 { u16::from_be_bytes([c[0], c[1]]) as u32 } else { c[0] as u32 };
             check(v, i as u64, width, maxval)
         })
         .collect()
 }
 
-fn ascii_pixels(
-    bytes: &[u8],
-    mut pos: usize,
-    width: u32,
-    n: u64,
-    maxval: u16,
-) -> Result<Vec<u16>, PgmProblem> {
+fn ascii_pixels(bytes: &[u8], mut pos: usize, width: u32, n: u64, maxval: u16) -> Result<Vec<u16>, PgmProblem> {
     let mut pixels = Vec::with_capacity(n.min(1 << 28) as usize);
     for i in 0..n {
         skip_blank(bytes, &mut pos);
         if pos >= bytes.len() {
-            return Err(PgmProblem::Truncated {
-                expected: n,
-                found: i,
-            });
+            return Err(PgmProblem::Truncated { expected: n, found: i });
         }
         let start = pos;
         while pos < bytes.len() && bytes[pos].is_ascii_digit() {
@@ -141,10 +117,7 @@ fn ascii_pixels(
         let value: u32 = std::str::from_utf8(&bytes[start..pos])
             .ok()
             .and_then(|s| s.parse().ok())
-            .ok_or(PgmProblem::BadAsciiPixel {
-                px: (i % width as u64) as u32,
-                py: (i / width as u64) as u32,
-            })?;
+            .ok_or(PgmProblem::BadAsciiPixel { px: (i % width as u64) as u32, py: (i / width as u64) as u32 })?;
         pixels.push(check(value, i, width, maxval)?);
     }
     Ok(pixels)
@@ -174,16 +147,7 @@ mod tests {
     #[test]
     fn problems() {
         assert_eq!(decode(b"P6 1 1 255\n\0"), Err(PgmProblem::BadMagic));
-        assert_eq!(
-            decode(b"P5 2 2 255\n\0\0\0"),
-            Err(PgmProblem::Truncated {
-                expected: 4,
-                found: 3
-            })
-        );
-        assert!(matches!(
-            decode(b"P2 2 1 10\n3 11\n"),
-            Err(PgmProblem::ValueAboveMaxval { px: 1, py: 0, .. })
-        ));
+        assert_eq!(decode(b"P5 2 2 255\n\0\0\0"), Err(PgmProblem::Truncated { expected: 4, found: 3 }));
+        assert!(matches!(decode(b"P2 2 1 10\n3 11\n"), Err(PgmProblem::ValueAboveMaxval { px: 1, py: 0, .. })));
     }
 }

@@ -25,16 +25,11 @@ pub fn state_of_colour(rgb: [u8; 3]) -> Option<State> {
 pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
     let bytes = super::read_bytes(path)?;
     let img = image::load_from_memory_with_format(&bytes, ImageFormat::Png)
-        .map_err(|error| FormatError::Png {
-            path: path.to_path_buf(),
-            error,
-        })?
+        .map_err(|error| FormatError::Png { path: path.to_path_buf(), error })?
         .to_rgb8();
     let (w, h) = img.dimensions();
     if w == 0 || h == 0 {
-        return Err(FormatError::EmptyMap {
-            path: path.to_path_buf(),
-        });
+        return Err(FormatError::EmptyMap { path: path.to_path_buf() });
     }
     let mut cells = Vec::with_capacity(w as usize * h as usize);
     for y in 0..h {
@@ -55,17 +50,13 @@ pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
             }
         }
     }
-    Grid::from_cells(w, h, cells).ok_or(FormatError::EmptyMap {
-        path: path.to_path_buf(),
-    })
+    Grid::from_cells(w, h, cells).ok_or(FormatError::EmptyMap { path: path.to_path_buf() })
 }
 
 /// The picture of a map, one pixel per cell.
 pub fn to_image(map: &CategoricalMap) -> RgbImage {
     let h = map.height();
-    RgbImage::from_fn(map.width(), h, |px, py| {
-        Rgb(colour(*map.get(Cell::new(px, h - 1 - py))))
-    })
+    RgbImage::from_fn(map.width(), h, |px, py| Rgb(colour(*map.get(Cell::new(px, h - 1 - py)))))
 }
 
 pub fn write(path: &Path, map: &CategoricalMap) -> Result<(), FormatError> {
@@ -74,9 +65,6 @@ pub fn write(path: &Path, map: &CategoricalMap) -> Result<(), FormatError> {
 
 /// Writes any RGB picture as PNG, atomically.
 pub fn write_png(path: &Path, img: &RgbImage) -> Result<(), FormatError> {
-    write_atomically(path, |w| {
-        img.write_to(w, ImageFormat::Png)
-            .map_err(std::io::Error::other)
-    })
-    .map_err(|e| FormatError::write(path, e))
+    write_atomically(path, |w| img.write_to(w, ImageFormat::Png).map_err(std::io::Error::other))
+        .map_err(|e| FormatError::write(path, e))
 }

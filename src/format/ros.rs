@@ -71,17 +71,12 @@ pub fn write(path: &Path, map: &CategoricalMap) -> Result<Vec<String>, FormatErr
         }
     }
     let pgm = pgm::encode_p5(w, h, &pixels);
-    write_atomically(&image_path, |out| out.write_all(&pgm))
-        .map_err(|e| FormatError::write(&image_path, e))?;
-    let image_name = image_path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    write_atomically(&image_path, |out| out.write_all(&pgm)).map_err(|e| FormatError::write(&image_path, e))?;
+    let image_name = image_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let yaml = format!(
         "image: {image_name}\nmode: trinary\nresolution: {DEFAULT_RESOLUTION}\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: {DEFAULT_OCCUPIED_THRESH}\nfree_thresh: {DEFAULT_FREE_THRESH}\n"
     );
-    write_atomically(path, |out| out.write_all(yaml.as_bytes()))
-        .map_err(|e| FormatError::write(path, e))?;
+    write_atomically(path, |out| out.write_all(yaml.as_bytes())).map_err(|e| FormatError::write(path, e))?;
     let mut warnings = Vec::new();
     if conflicts > 0 {
         warnings.push(format!(
@@ -100,11 +95,7 @@ fn classify(image: &Pgm, meta: &MapYaml) -> CategoricalMap {
         let py = h - 1 - y;
         for px in 0..w {
             let v = image.get(px, py) as f64;
-            let p = if meta.negate {
-                v / max
-            } else {
-                (max - v) / max
-            };
+            let p = if meta.negate { v / max } else { (max - v) / max };
             cells.push(if p > meta.occupied_thresh {
                 State::Occupied
             } else if p < meta.free_thresh {
@@ -118,31 +109,17 @@ fn classify(image: &Pgm, meta: &MapYaml) -> CategoricalMap {
 }
 
 fn read_image(image: &Path, yaml: &Path) -> Result<Pgm, FormatError> {
-    let ext = image
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
+    let ext = image.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("pgm") => pgm::read(image),
         Some("png") => {
             let bytes = super::read_bytes(image)?;
             let rgb = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
-                .map_err(|error| FormatError::Png {
-                    path: image.to_path_buf(),
-                    error,
-                })?
+                .map_err(|error| FormatError::Png { path: image.to_path_buf(), error })?
                 .to_rgb8();
             // map_server averages the colour channels.
-            let pixels = rgb
-                .pixels()
-                .map(|p| (p[0] as u16 + p[1] as u16 + p[2] as u16) / 3)
-                .collect();
-            Ok(Pgm {
-                width: rgb.width(),
-                height: rgb.height(),
-                maxval: 255,
-                pixels,
-            })
+            let pixels = rgb.pixels().map(|p| (p[0] as u16 + p[1] as u16 + p[2] as u16) / 3).collect();
+            Ok(Pgm { width: rgb.width(), height: rgb.height(), maxval: 255, pixels })
         }
         _ => Err(FormatError::Ros {
             path: yaml.to_path_buf(),
@@ -153,38 +130,20 @@ fn read_image(image: &Path, yaml: &Path) -> Result<Pgm, FormatError> {
 
 /// Reads and checks the keys map_server requires.
 pub fn parse_yaml(text: &str, path: &Path) -> Result<MapYaml, FormatError> {
-    let at = |line: usize, problem: YamlProblem| FormatError::Yaml {
-        path: path.to_path_buf(),
-        line,
-        problem,
-    };
+    let at = |line: usize, problem: YamlProblem| FormatError::Yaml { path: path.to_path_buf(), line, problem };
     let entries = yaml::parse(text).map_err(|(line, p)| at(line, p))?;
     let find = |key: &'static str| -> Result<&Entry, FormatError> {
         entries
             .iter()
             .find(|e| e.key == key)
-            .ok_or(FormatError::Ros {
-                path: path.to_path_buf(),
-                problem: YamlProblem::MissingKey(key),
-            })
+            .ok_or(FormatError::Ros { path: path.to_path_buf(), problem: YamlProblem::MissingKey(key) })
     };
     let bad = |e: &Entry, key: &'static str, expected: &'static str| {
-        at(
-            e.line,
-            YamlProblem::BadValue {
-                key,
-                value: e.value.clone(),
-                expected,
-            },
-        )
+        at(e.line, YamlProblem::BadValue { key, value: e.value.clone(), expected })
     };
     let number = |key: &'static str| -> Result<f64, FormatError> {
         let e = find(key)?;
-        e.value
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| bad(e, key, "a number"))
+        e.value.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| bad(e, key, "a number"))
     };
 
     let image = find("image")?;
@@ -211,29 +170,15 @@ pub fn parse_yaml(text: &str, path: &Path) -> Result<MapYaml, FormatError> {
     if !(0.0 <= free_thresh && free_thresh <= occupied_thresh && occupied_thresh <= 1.0) {
         return Err(FormatError::Ros {
             path: path.to_path_buf(),
-            problem: YamlProblem::BadThresholds {
-                free: free_thresh,
-                occupied: occupied_thresh,
-            },
+            problem: YamlProblem::BadThresholds { free: free_thresh, occupied: occupied_thresh },
         });
     }
     let negate_entry = find("negate")?;
-    let negate = yaml::parse_bool(&negate_entry.value)
-        .ok_or_else(|| bad(negate_entry, "negate", "0 or 1"))?;
+    let negate = yaml::parse_bool(&negate_entry.value).ok_or_else(|| bad(negate_entry, "negate", "0 or 1"))?;
     if let Some(mode) = entries.iter().find(|e| e.key == "mode") {
         if !matches!(mode.value.as_str(), "trinary" | "scale") {
-            return Err(at(
-                mode.line,
-                YamlProblem::UnsupportedMode(mode.value.clone()),
-            ));
+            return Err(at(mode.line, YamlProblem::UnsupportedMode(mode.value.clone())));
         }
     }
-    Ok(MapYaml {
-        image: image_path,
-        resolution,
-        origin,
-        occupied_thresh,
-        free_thresh,
-        negate,
-    })
+    Ok(MapYaml { image: image_path, resolution, origin, occupied_thresh, free_thresh, negate })
 }

@@ -18,10 +18,7 @@ pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
 
 /// Parses `.map` text that comes from no file.
 pub fn parse_text_map(text: &str) -> Result<CategoricalMap, FormatError> {
-    parse(
-        text.strip_prefix('\u{feff}').unwrap_or(text),
-        Path::new(INLINE),
-    )
+    parse(text.strip_prefix('\u{feff}').unwrap_or(text), Path::new(INLINE))
 }
 
 /// The `.map` text of a map, top row first, each line ending in `\n`.
@@ -71,10 +68,7 @@ fn parse(text: &str, path: &Path) -> Result<CategoricalMap, FormatError> {
                     (index + 1, row.len().min(first.len()) + 1),
                     line_start,
                     line.len(),
-                    TextProblem::RaggedRow {
-                        expected: first.len(),
-                        found: row.len(),
-                    },
+                    TextProblem::RaggedRow { expected: first.len(), found: row.len() },
                     Some("every row of a map has the same number of cells".into()),
                 ));
             }
@@ -87,22 +81,14 @@ fn parse(text: &str, path: &Path) -> Result<CategoricalMap, FormatError> {
     let height = rows.len();
     let width = rows.first().map_or(0, Vec::len);
     if width == 0 || height == 0 {
-        return Err(FormatError::EmptyMap {
-            path: path.to_path_buf(),
-        });
+        return Err(FormatError::EmptyMap { path: path.to_path_buf() });
     }
     let (Ok(w), Ok(h)) = (u32::try_from(width), u32::try_from(height)) else {
-        return Err(FormatError::TooLarge {
-            path: path.to_path_buf(),
-            width: width as u64,
-            height: height as u64,
-        });
+        return Err(FormatError::TooLarge { path: path.to_path_buf(), width: width as u64, height: height as u64 });
     };
     // Files are top row first, grids bottom row first.
     let cells: Vec<State> = rows.into_iter().rev().flatten().collect();
-    Grid::from_cells(w, h, cells).ok_or(FormatError::EmptyMap {
-        path: path.to_path_buf(),
-    })
+    Grid::from_cells(w, h, cells).ok_or(FormatError::EmptyMap { path: path.to_path_buf() })
 }
 
 /// An empty line after which only empty lines or comments follow ends the map.
@@ -115,11 +101,7 @@ fn is_trailing_blank(line: &str, rest: &str) -> bool {
 }
 
 fn unknown_char_help(c: char) -> String {
-    let hint = if c.is_whitespace() {
-        " (remove the blank)"
-    } else {
-        ""
-    };
+    let hint = if c.is_whitespace() { " (remove the blank)" } else { "" };
     format!("a row holds only `.` empty, `#` occupied, `?` unknown and `!` conflict{hint}")
 }
 

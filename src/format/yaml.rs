@@ -34,11 +34,7 @@ pub fn parse(text: &str) -> Result<Vec<Entry>, (usize, YamlProblem)> {
         if entries.iter().any(|e| e.key == key) {
             return Err((line, YamlProblem::DuplicateKey(key)));
         }
-        entries.push(Entry {
-            key,
-            value: unquote(value.trim()).to_string(),
-            line,
-        });
+        entries.push(Entry { key, value: unquote(value.trim()).to_string(), line });
     }
     Ok(entries)
 }
@@ -69,10 +65,7 @@ fn unquote(s: &str) -> &str {
 /// The numbers of a flow list `[a, b, c]`.
 pub fn parse_list(value: &str) -> Option<Vec<f64>> {
     let inner = value.strip_prefix('[')?.strip_suffix(']')?;
-    inner
-        .split(',')
-        .map(|v| v.trim().parse::<f64>().ok())
-        .collect()
+    inner.split(',').map(|v| v.trim().parse::<f64>().ok()).collect()
 }
 
 /// A YAML boolean, also as ROS writes it (`0`/`1`).
@@ -96,13 +89,7 @@ mod tests {
         assert_eq!(e[2].line, 3);
         assert_eq!(parse_list(&e[2].value), Some(vec![-1.0, 2.0, 0.0]));
         assert_eq!(parse_bool(&e[3].value), Some(false));
-        assert_eq!(
-            parse("a: 1\na: 2").map(|_| ()),
-            Err((2, YamlProblem::DuplicateKey("a".into())))
-        );
-        assert_eq!(
-            parse("just words").map(|_| ()),
-            Err((1, YamlProblem::NotKeyValue))
-        );
+        assert_eq!(parse("a: 1\na: 2").map(|_| ()), Err((2, YamlProblem::DuplicateKey("a".into()))));
+        assert_eq!(parse("just words").map(|_| ()), Err((1, YamlProblem::NotKeyValue)));
     }
 }

@@ -11,6 +11,5 @@ pub fn categorize(map: &MassMap) -> CategoricalMap {
     } else {
         map.cells().iter().map(|m| m.categorize()).collect()
     };
-    Grid::from_cells(map.width(), map.height(), cells)
-        .unwrap_or_else(|| map.map(|m| m.categorize()))
+    Grid::from_cells(map.width(), map.height(), cells).unwrap_or_else(|| map.map(|m| m.categorize()))
 }

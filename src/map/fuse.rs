@@ -13,10 +13,7 @@ const PARALLEL_CELLS: usize = 1 << 16;
     "cannot fuse `{}` ({}×{} cells) with `{}` ({}×{} cells): the sizes differ",
     first.display(), first_size.0, first_size.1, other.display(), other_size.0, other_size.1
 )]
-#[diagnostic(
-    code(map::fuse_shape),
-    help("fused maps must cover the same grid, cell for cell")
-)]
+#[diagnostic(code(map::fuse_shape), help("fused maps must cover the same grid, cell for cell"))]
 pub struct ShapeMismatch {
     pub first: PathBuf,
     pub first_size: (u32, u32),
@@ -34,10 +31,7 @@ fn combine_into(acc: &mut MassMap, other: &MassMap) {
             .zip(other.cells().par_chunks(4096))
             .for_each(|(a, b)| a.iter_mut().zip(b).for_each(|(a, b)| *a = a.combine(b)));
     } else {
-        cells
-            .iter_mut()
-            .zip(other.cells())
-            .for_each(|(a, b)| *a = a.combine(b));
+        cells.iter_mut().zip(other.cells()).for_each(|(a, b)| *a = a.combine(b));
     }
 }
 
@@ -79,9 +73,7 @@ impl Fusion {
 }
 
 /// Fuses named maps; `None` for an empty list.
-pub fn fuse<N: Into<PathBuf>>(
-    maps: impl IntoIterator<Item = (N, MassMap)>,
-) -> Result<Option<MassMap>, ShapeMismatch> {
+pub fn fuse<N: Into<PathBuf>>(maps: impl IntoIterator<Item = (N, MassMap)>) -> Result<Option<MassMap>, ShapeMismatch> {
     let mut fusion = Fusion::new();
     for (name, map) in maps {
         fusion.add(name, map)?;

@@ -7,7 +7,6 @@ pub mod frame;
 pub mod grid_mapping;
 pub mod plan;
 pub mod raycast;
-pub mod rng;
 pub mod sensor;
 pub mod simulate;
 pub mod tour;

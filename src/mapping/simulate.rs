@@ -7,10 +7,10 @@ use super::frame::GridFrame;
 use super::grid_mapping::{build_mass_map, FusionOptions};
 use super::plan::{plan_frame, truth_map, FloorPlan, PlanPixel};
 use super::raycast::traverse;
-use super::rng::Rng;
 use super::sensor::SensorModel;
 use super::tour::{coverage_tour, TourOptions};
 use crate::map::{CategoricalMap, MassMap};
+use crate::rng::Rng;
 use rayon::prelude::*;
 
 /// The range a simulated reading without return reports (as a SICK LMS does).
@@ -170,12 +170,12 @@ pub fn drive(plan: &FloorPlan, options: &SimOptions) -> Result<Drive, SimError> 
     let rho = options.noise_correlation;
     let innovation = (1.0 - rho * rho).sqrt();
     let sigma = [options.position_noise, options.position_noise, options.heading_noise];
-    let mut error = sigma.map(|s| rng.gaussian(s));
+    let mut error = sigma.map(|s| gaussian(&mut rng, s));
     let estimates: Vec<Pose> = true_poses
         .iter()
         .map(|p| {
             for k in 0..3 {
-                error[k] = rho * error[k] + innovation * rng.gaussian(sigma[k]);
+                error[k] = rho * error[k] + innovation * gaussian(&mut rng, sigma[k]);
             }
             Pose { x: p.x + error[0], y: p.y + error[1], theta: p.theta + error[2] }
         })
@@ -192,7 +192,7 @@ pub fn drive(plan: &FloorPlan, options: &SimOptions) -> Result<Drive, SimError> 
                 .map(|i| {
                     let angle = truth.theta + start_angle + angle_step * i as f64;
                     match cast(plan, res, [truth.x, truth.y], angle, options.laser_range) {
-                        Some(r) => (r + rng.gaussian(options.range_noise)).max(0.0),
+                        Some(r) => (r + gaussian(&mut rng, options.range_noise)).max(0.0),
                         None => NO_RETURN,
                     }
                 })
@@ -261,4 +261,11 @@ fn cast(plan: &FloorPlan, res: f64, origin: [f64; 2], angle: f64, range: f64) ->
         true
     });
     hit
+}
+
+/// A sample of N(0, sigma²) by the Box–Muller transform.
+fn gaussian(rng: &mut Rng, sigma: f64) -> f64 {
+    let u1 = 1.0 - rng.unit(); // in (0, 1]: the logarithm stays finite
+    let u2 = rng.unit();
+    sigma * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }

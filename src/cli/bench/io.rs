@@ -43,11 +43,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     std::fs::create_dir_all(&dir.0)
         .into_diagnostic()
         .wrap_err_with(|| format!("cannot create `{}`", dir.0.display()))?;
-    let (a, b, out) = (
-        dir.0.join("a.npy"),
-        dir.0.join("b.npy"),
-        dir.0.join("fused.npy"),
-    );
+    let (a, b, out) = (dir.0.join("a.npy"), dir.0.join("b.npy"), dir.0.join("fused.npy"));
     let n = args.size as u64 * args.size as u64;
     let bar = progress("generating two mass maps".into());
     format::write_mass(&a, &generated(args.size, 1))?;
@@ -58,9 +54,8 @@ pub fn run(args: Args) -> miette::Result<()> {
     for run in 1..=args.runs {
         let bar = progress(format!("run {run} of {}", args.runs));
         let raw = timed(|| plain_read(&a).and_then(|_| plain_read(&b)).map(|_| ()))?;
-        let (load, (ma, mb)) = timed_value(|| {
-            Ok::<_, miette::Report>((format::read_mass(&a)?, format::read_mass(&b)?))
-        })?;
+        let (load, (ma, mb)) =
+            timed_value(|| Ok::<_, miette::Report>((format::read_mass(&a)?, format::read_mass(&b)?)))?;
         let (fuse, fused) = timed_value(|| {
             let mut f = Fusion::new();
             f.add(&a, ma)?;
@@ -93,11 +88,7 @@ fn report(args: &Args, cells: u64, times: &[[Duration; 5]]) {
         let mut t: Vec<f64> = times.iter().map(|r| r[i].as_secs_f64()).collect();
         t.sort_by(f64::total_cmp);
         medians[i] = t[t.len() / 2];
-        println!(
-            "{step:<12} {:>10.3} {:>16.0}",
-            medians[i],
-            cells as f64 / medians[i].max(1e-12)
-        );
+        println!("{step:<12} {:>10.3} {:>16.0}", medians[i], cells as f64 / medians[i].max(1e-12));
     }
     println!(
         "load takes {:.2}× the time of a plain read of the same file ({:.2} GB/s plain, {:.2} GB/s load)",
@@ -139,8 +130,7 @@ fn generated(size: u32, seed: u64) -> MassMap {
     let cells: Vec<Mass> = (0..n as u64)
         .into_par_iter()
         .map(|i| {
-            let mut state =
-                i.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ seed.wrapping_mul(0xD1B5_4A32_D192_ED03);
+            let mut state = i.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ seed.wrapping_mul(0xD1B5_4A32_D192_ED03);
             let mut w = [0.0f64; 4];
             for v in &mut w {
                 state = splitmix64(state);

@@ -1,0 +1,109 @@
+//! `gridlore simulate --plan PLAN.png -o DIR`: the office experiment with known ground truth.
+
+use super::outputs::{ensure_not_input, print_warnings};
+use super::sensor_args::{fractions_line, scan_progress, SensorArgs};
+use gridlore::format::{self, picture};
+use gridlore::map::State;
+use gridlore::mapping::plan::{load_plan, PlanStyle};
+use gridlore::mapping::simulate::{office_experiment, SimOptions};
+use gridlore::render::{categorical_image, mass_image};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The floor plan (white free, dark walls, light grey outside).
+    #[arg(long)]
+    plan: PathBuf,
+    /// The folder to write input.npy, input.map, truth.map and their pictures into.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Cell size (m) of the maps.
+    #[arg(long, default_value_t = 0.05)]
+    resolution: f64,
+    /// Metres per plan pixel.
+    #[arg(long, default_value_t = 0.05)]
+    plan_resolution: f64,
+    /// Seed of the simulated noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Standard deviation (m) of the range noise.
+    #[arg(long, default_value_t = SimOptions::default().range_noise)]
+    range_noise: f64,
+    /// Standard deviation (m) of the pose estimate's position error.
+    #[arg(long, default_value_t = SimOptions::default().position_noise)]
+    position_noise: f64,
+    /// Standard deviation (degrees) of the pose estimate's heading error.
+    #[arg(long, default_value_t = SimOptions::default().heading_noise.to_degrees())]
+    heading_noise: f64,
+    /// Distance (m) the robot keeps from walls.
+    #[arg(long, default_value_t = SimOptions::default().clearance)]
+    clearance: f64,
+    /// Spacing (m) of the tour's waypoints.
+    #[arg(long, default_value_t = SimOptions::default().waypoint_spacing)]
+    waypoint_spacing: f64,
+    /// Distance (m) driven between scans.
+    #[arg(long, default_value_t = SimOptions::default().scan_spacing)]
+    scan_spacing: f64,
+    #[command(flatten)]
+    sensor: SensorArgs,
+}
+
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error("cannot create the output folder `{}`", path.display())]
+#[diagnostic(code(cli::simulate::folder))]
+struct Folder {
+    path: PathBuf,
+    #[source]
+    source: std::io::Error,
+}
+
+pub fn run(args: Args) -> miette::Result<()> {
+    let (model, fusion) = args.sensor.model()?;
+    let options = SimOptions {
+        seed: args.seed,
+        plan_resolution: args.plan_resolution,
+        range_noise: args.range_noise,
+        position_noise: args.position_noise,
+        heading_noise: args.heading_noise.to_radians(),
+        clearance: args.clearance,
+        waypoint_spacing: args.waypoint_spacing,
+        scan_spacing: args.scan_spacing,
+        ..SimOptions::default()
+    };
+    let plan = load_plan(&args.plan, &PlanStyle::default())?;
+    std::fs::create_dir_all(&args.output).map_err(|source| Folder { path: args.output.clone(), source })?;
+    let files = ["input.npy", "input.map", "truth.map", "input.png", "input_mass.png", "truth.png"]
+        .map(|name| args.output.join(name));
+    for file in &files {
+        ensure_not_input(file, &[&args.plan])?;
+    }
+    let bar = scan_progress(0, "mapping");
+    let ex =
+        office_experiment(&plan, &options, args.resolution, &model, &fusion, &|done| bar.set_position(done as u64))?;
+    bar.finish_and_clear();
+    let input = ex.input.map(|m| m.categorize());
+    format::write_mass(&files[0], &ex.input)?;
+    print_warnings(&format::write_categorical(&files[1], &input)?);
+    print_warnings(&format::write_categorical(&files[2], &ex.truth)?);
+    picture::write_png(&files[3], &categorical_image(&input, 1))?;
+    picture::write_png(&files[4], &mass_image(&ex.input, 1))?;
+    picture::write_png(&files[5], &categorical_image(&ex.truth, 1))?;
+    // The fractions over the environment skip the outside (unknown in the truth).
+    let inside: Vec<State> =
+        input.cells().iter().zip(ex.truth.cells()).filter(|(_, t)| **t != State::Unknown).map(|(i, _)| *i).collect();
+    let share = |s: State| inside.iter().filter(|&&c| c == s).count() as f64 / inside.len().max(1) as f64;
+    eprintln!(
+        "{} scans → {}×{} cells; all cells: {}; inside the building: {}",
+        ex.drive.scans.len(),
+        input.width(),
+        input.height(),
+        fractions_line(&input.fractions()),
+        fractions_line(&gridlore::map::Fractions {
+            empty: share(State::Empty),
+            occupied: share(State::Occupied),
+            unknown: share(State::Unknown),
+            conflict: share(State::Conflict),
+        })
+    );
+    Ok(())
+}
