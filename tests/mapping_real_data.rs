@@ -57,3 +57,20 @@ fn aces_and_freiburg_map() {
         }
     }
 }
+
+#[test]
+#[ignore = "reads the shared data folder; run with --ignored"]
+fn lab_plan_aligns_to_the_intel_map() {
+    use gridlore::mapping::align::{align_plan, AlignOptions};
+    use gridlore::mapping::plan::{load_plan, PlanStyle};
+    let plan_path = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/plans/lab_intel.png");
+    let Some(map) = map_log("intel.gfs.log") else {
+        return;
+    };
+    let plan = load_plan(Path::new(plan_path), &PlanStyle::default()).expect("plan loads");
+    let found = align_plan(&plan, &map, &AlignOptions::default()).expect("walls");
+    eprintln!("alignment {:?}: agreement {:.3}", found.transform, found.agreement);
+    // The drawn plan is about 0.042 m per pixel (0.85 cells at 5 cm).
+    assert!((found.transform.scale - 0.85).abs() < 0.05, "{:?}", found.transform);
+    assert!(found.agreement > 0.8, "agreement {}", found.agreement);
+}

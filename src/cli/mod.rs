@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod align;
 mod bench;
 mod categorize;
 mod convert;
@@ -48,6 +49,8 @@ enum Command {
     MapLog(map_log::Args),
     /// Simulate a robot in a floor plan: its evidential map and the ground truth.
     Simulate(simulate::Args),
+    /// Align a floor plan to a map: the estimated ground truth in the map's frame.
+    Align(align::Args),
 }
 
 pub fn main() -> ExitCode {
@@ -62,6 +65,7 @@ pub fn main() -> ExitCode {
         Command::Bench(args) => bench::run(args),
         Command::MapLog(args) => map_log::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Align(args) => align::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

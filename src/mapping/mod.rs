@@ -1,6 +1,7 @@
 //! Building evidential grid maps: from CARMEN laser logs with known poses, from a
 //! simulated robot in a floor plan, and the ground truth derived from floor plans.
 
+pub mod align;
 pub mod carmen;
 pub mod distance;
 pub mod frame;

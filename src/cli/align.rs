@@ -1,0 +1,60 @@
+//! `gridlore align --plan PLAN.png --map MAP -o TRUTH.map`: estimated ground truth for a
+//! real map from a floor plan aligned to it.
+
+use super::outputs::{ensure_not_input, print_warnings};
+use gridlore::format::{self, picture};
+use gridlore::mapping::align::{align_plan, AlignOptions};
+use gridlore::mapping::plan::{load_plan, PlanStyle};
+use gridlore::render::categorical_image;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The floor plan (white free, dark walls, light grey outside).
+    #[arg(long)]
+    plan: PathBuf,
+    /// The map to align to (any categorical or mass map).
+    #[arg(long)]
+    map: PathBuf,
+    /// The ground truth to write, in the map's frame.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// A picture of the truth (default: the output with `.png`).
+    #[arg(long)]
+    picture: Option<PathBuf>,
+    /// Do not try mirrored plans.
+    #[arg(long)]
+    no_mirror: bool,
+}
+
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error("nothing to align: the plan or the map has no wall")]
+#[diagnostic(code(cli::align::no_walls))]
+struct NoWalls;
+
+pub fn run(args: Args) -> miette::Result<()> {
+    let picture_path = args.picture.clone().unwrap_or_else(|| args.output.with_extension("png"));
+    ensure_not_input(&args.output, &[&args.plan, &args.map])?;
+    ensure_not_input(&picture_path, &[&args.plan, &args.map])?;
+    let plan = load_plan(&args.plan, &PlanStyle::default())?;
+    let map = format::read_map(&args.map)?.into_categorical();
+    let options = AlignOptions { allow_mirror: !args.no_mirror, ..AlignOptions::default() };
+    let found = align_plan(&plan, &map, &options).ok_or(NoWalls)?;
+    print_warnings(&format::write_categorical(&args.output, &found.truth)?);
+    if picture_path != args.output {
+        picture::write_png(&picture_path, &categorical_image(&found.truth, 1))?;
+    }
+    let t = found.transform;
+    eprintln!(
+        "plan → map: scale {:.4} cells/pixel, rotation {:.2}°{}, translation ({:.1}, {:.1}) cells; chamfer {:.2} cells; \
+         agreement {:.1} % of the map's fixed cells",
+        t.scale,
+        t.rotation.to_degrees().rem_euclid(360.0),
+        if t.mirror { ", mirrored" } else { "" },
+        t.translation[0],
+        t.translation[1],
+        found.cost,
+        100.0 * found.agreement
+    );
+    Ok(())
+}
