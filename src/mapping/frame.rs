@@ -40,7 +40,7 @@ impl GridFrame {
     /// The frame around everything the scans observed: the poses and the hit points,
     /// leaving out the fraction `trim` of outlying hits on each side of each axis (a few
     /// beams through windows or open doors would otherwise blow up the grid), plus
-    /// `margin` metres. `hit_range` says which readings are hits.
+    /// `margin` metres. `is_hit` says which readings are hits.
     pub fn around_scans(
         scans: &[Scan],
         resolution: f64,

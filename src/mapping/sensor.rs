@@ -45,7 +45,8 @@ impl Default for SensorModel {
     /// - `occupied_mass` 0.6, `free_mass` 0.3: a hit is stronger evidence than a pass
     ///   (a beam may pass a cell it only grazes, but it ends only where something is).
     ///   Under the conjunctive rule the categorical state of a cell then flips to o
-    ///   after one hit and to e after two passes, so a wall cell that one scan grazes
+    ///   after one hit and to e after three passes (with the default scan discount α = 0.1),
+    ///   so a wall cell that one scan grazes
     ///   stays o, and only repeated disagreement leaves conflict.
     /// - `hit_thickness` 0.05 m: range noise (~1 cm) plus the pose error of corrected
     ///   logs (a few cm); one cell at 5 cm.
