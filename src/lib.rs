@@ -18,6 +18,7 @@ pub mod format;
 pub mod ground;
 pub mod lower;
 pub mod map;
+pub mod mapping;
 pub mod output;
 pub mod parse;
 pub mod pipeline;

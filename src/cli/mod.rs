@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod align;
 mod baseline;
 mod bench;
 mod categorize;
@@ -14,11 +15,14 @@ mod eval;
 mod explain;
 mod fuse;
 mod info;
+mod map_log;
 mod mapfile;
 mod outputs;
 mod program;
 mod render;
 mod rules;
+mod sensor_args;
+mod simulate;
 mod solve;
 
 #[derive(Parser)]
@@ -58,6 +62,12 @@ enum Command {
     Baseline(baseline::Args),
     /// Run a benchmark.
     Bench(bench::Args),
+    /// Build the evidential map of a CARMEN laser log with known poses.
+    MapLog(map_log::Args),
+    /// Simulate a robot in a floor plan: its evidential map and the ground truth.
+    Simulate(simulate::Args),
+    /// Align a floor plan to a map: the estimated ground truth in the map's frame.
+    Align(align::Args),
 }
 
 pub fn main() -> ExitCode {
@@ -75,6 +85,9 @@ pub fn main() -> ExitCode {
         Command::Eval(args) => eval::run(args),
         Command::Baseline(args) => baseline::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::MapLog(args) => map_log::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Align(args) => align::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
