@@ -45,11 +45,7 @@ fn ok_fixtures() {
         let checked = match check::analyse(&source, &overrides(&source)) {
             Ok(c) => c,
             Err(failure) => {
-                let rendered: Vec<String> = failure
-                    .diagnostics()
-                    .into_iter()
-                    .map(|d| render(d))
-                    .collect();
+                let rendered: Vec<String> = failure.diagnostics().into_iter().map(render).collect();
                 panic!("{name} should check:\n{}", rendered.join("\n"));
             }
         };

@@ -118,7 +118,6 @@ fn summary(name: &str, count: usize) -> String {
 /// Every error of one file, rendered against its source.
 #[derive(Debug, Error, Diagnostic)]
 #[error("{summary}")]
-#[diagnostic(code(gridlore::load))]
 pub struct LoadFailure {
     summary: String,
     #[source_code]

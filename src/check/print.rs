@@ -7,11 +7,13 @@ use std::fmt::{self, Display, Formatter};
 impl Display for Ratio {
     /// `70%` when the percentage is short and exact, `1/3` otherwise.
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        // u128: ratios from long decimals have numerators near 10^18.
+        let (num, den) = (u128::from(self.num), u128::from(self.den));
         for places in 0..=4u32 {
-            let scale = 100 * 10u64.pow(places);
-            if (self.num * scale) % self.den == 0 {
-                let value = self.num * scale / self.den;
-                let div = 10u64.pow(places);
+            let scale = 100 * 10u128.pow(places);
+            if (num * scale).is_multiple_of(den) {
+                let value = num * scale / den;
+                let div = 10u128.pow(places);
                 return if places == 0 {
                     write!(f, "{value}%")
                 } else {

@@ -5,7 +5,10 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod check;
+mod program;
 mod rules;
+mod show;
 
 #[derive(Parser)]
 #[command(
@@ -22,12 +25,18 @@ struct Cli {
 enum Command {
     /// Print the built-in rule program (the paper's four office rules).
     Rules(rules::Args),
+    /// Check a rule program and report every error and warning.
+    Check(check::Args),
+    /// Print a checked rule program as the grounder sees it.
+    Show(show::Args),
 }
 
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Rules(args) => rules::run(args),
+        Command::Check(args) => check::run(args),
+        Command::Show(args) => show::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

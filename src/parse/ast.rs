@@ -18,7 +18,7 @@ pub struct File {
 pub enum Item {
     Param(Param),
     Stencil(Stencil),
-    Rule(Rule),
+    Rule(Box<Rule>),
 }
 
 /// `param NAME: TYPE = VALUE`.

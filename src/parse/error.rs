@@ -29,6 +29,19 @@ pub enum ParseError {
         span: SourceSpan,
     },
 
+    /// Nesting deep enough to exhaust the stack of a recursive parser.
+    #[error("{what} nest too deeply")]
+    #[diagnostic(
+        code(gridlore::parse::too_deep),
+        help("at most {limit} levels are allowed; split the rule or simplify the expression")
+    )]
+    TooDeep {
+        what: &'static str,
+        limit: usize,
+        #[label("too deep here")]
+        span: SourceSpan,
+    },
+
     /// An internal bug: the grammar produced a tree the builder does not expect.
     #[error("internal error: the parser built an unexpected tree at `{rule}`")]
     #[diagnostic(
@@ -48,6 +61,7 @@ impl ParseError {
         match self {
             ParseError::Syntax { span, .. }
             | ParseError::NumberTooLarge { span, .. }
+            | ParseError::TooDeep { span, .. }
             | ParseError::Internal { span, .. } => span.offset(),
         }
     }

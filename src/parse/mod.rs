@@ -5,6 +5,7 @@
 //! expect is an internal error, never a panic).
 
 pub mod ast;
+mod depth;
 mod error;
 mod syntax;
 
@@ -18,6 +19,7 @@ use syntax::{Grammar, Rule};
 
 /// Parses a whole program.
 pub fn parse(source: &str) -> Result<File, ParseError> {
+    depth::check(source)?;
     let mut pairs =
         Grammar::parse(Rule::file, source).map_err(|e| syntax::syntax_error(&e, source))?;
     let file = pairs.next().ok_or(ParseError::Internal {
@@ -148,7 +150,7 @@ fn build_file(pair: Pair<'_, Rule>) -> Result<File, ParseError> {
         match child.as_rule() {
             Rule::param => items.push(Item::Param(build_param(child)?)),
             Rule::stencil => items.push(Item::Stencil(build_stencil(child)?)),
-            Rule::rule_decl => items.push(Item::Rule(build_rule(child)?)),
+            Rule::rule_decl => items.push(Item::Rule(Box::new(build_rule(child)?))),
             Rule::EOI => {}
             other => return Err(internal(other, span_of(&child))),
         }
