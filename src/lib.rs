@@ -12,10 +12,20 @@
 //! Beside it: the map model (`map`) and its file formats (`format`).
 
 pub mod check;
+pub mod eval;
+pub mod explain;
+pub mod format;
+pub mod ground;
+pub mod lower;
 pub mod map;
 pub mod output;
 pub mod parse;
+pub mod pipeline;
+pub mod render;
+pub mod rng;
+pub mod solve;
 pub mod span;
+pub mod synth;
 
 /// The paper's four rules, used whenever no `--rules` file is given.
 pub const OFFICE_RULES: &str = include_str!("../rules/office.rules");

@@ -20,10 +20,7 @@ fn gridlore(args: &[&str]) -> (i32, String, String) {
 fn check_without_file_uses_the_built_in_program() {
     let (code, stdout, _) = gridlore(&["check"]);
     assert_eq!(code, 0);
-    assert!(
-        stdout.contains("office.rules (built in): 4 rules"),
-        "{stdout}"
-    );
+    assert!(stdout.contains("office.rules (built in): 4 rules"), "{stdout}");
 }
 
 #[test]
@@ -38,20 +35,12 @@ fn check_reports_every_error_and_exits_1() {
 fn warnings_alone_exit_0() {
     let (code, _, stderr) = gridlore(&["check", "tests/lang/ok/warnings.rules"]);
     assert_eq!(code, 0);
-    assert!(
-        stderr.contains("parameter `unused` is never used"),
-        "{stderr}"
-    );
+    assert!(stderr.contains("parameter `unused` is never used"), "{stderr}");
 }
 
 #[test]
 fn json_lists_diagnostics_with_positions() {
-    let (code, stdout, _) = gridlore(&[
-        "check",
-        "--format",
-        "json",
-        "tests/lang/err/unknown_state.rules",
-    ]);
+    let (code, stdout, _) = gridlore(&["check", "--format", "json", "tests/lang/err/unknown_state.rules"]);
     assert_eq!(code, 1);
     let doc: serde_json::Value = serde_json::from_str(&stdout).expect("json");
     assert_eq!(doc["errors"], 2);
@@ -89,14 +78,8 @@ fn set_overrides_are_checked() {
 fn show_prints_the_checked_program_with_overrides() {
     let (code, stdout, _) = gridlore(&["show", "--set", "wall_len=9"]);
     assert_eq!(code, 0);
-    assert!(
-        stdout.contains("param wall_len: int = 9  # set on the command line"),
-        "{stdout}"
-    );
-    assert!(
-        stdout.contains("for some w in lines(9, horizontal, vertical, diagonal, antidiagonal)"),
-        "{stdout}"
-    );
+    assert!(stdout.contains("param wall_len: int = 9  # set on the command line"), "{stdout}");
+    assert!(stdout.contains("for some w in lines(9, horizontal, vertical, diagonal, antidiagonal)"), "{stdout}");
     let (code, stdout, _) = gridlore(&["show", "rules/furniture.rules"]);
     assert_eq!(code, 0);
     assert!(stdout.contains("stencil chair (3×3)"), "{stdout}");

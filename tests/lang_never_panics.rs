@@ -96,18 +96,13 @@ fn exercise(source: &str, overrides: &[(String, String)]) {
             // The printer must cope with whatever the checker accepted.
             let _ = checked.program.to_string();
             for w in checked.warnings {
-                render(
-                    Report::new(w).with_source_code(NamedSource::new("fuzz", source.to_string())),
-                );
+                render(Report::new(w).with_source_code(NamedSource::new("fuzz", source.to_string())));
             }
         }
         Err(failure) => {
             for d in failure.diagnostics() {
                 for label in d.labels().into_iter().flatten() {
-                    assert!(
-                        label.offset() + label.len() <= source.len(),
-                        "label outside the text"
-                    );
+                    assert!(label.offset() + label.len() <= source.len(), "label outside the text");
                 }
             }
             if let Err(report) = check::load("fuzz", source, overrides) {
@@ -128,34 +123,29 @@ fn render(report: Report) {
 }
 
 fn token_soup() -> impl Strategy<Value = String> {
-    prop::collection::vec(prop::sample::select(VOCABULARY), 0..60)
-        .prop_map(|tokens| tokens.join(" "))
+    prop::collection::vec(prop::sample::select(VOCABULARY), 0..60).prop_map(|tokens| tokens.join(" "))
 }
 
 /// The office program with a few characters deleted, replaced or inserted.
 fn mutated_office() -> impl Strategy<Value = String> {
     let len = gridlore::OFFICE_RULES.len();
-    prop::collection::vec((0..len, prop::sample::select(VOCABULARY), 0..3u8), 1..4).prop_map(
-        |edits| {
-            let mut text = gridlore::OFFICE_RULES.to_string();
-            for (at, token, kind) in edits {
-                let mut at = at.min(text.len());
-                while !text.is_char_boundary(at) {
-                    at -= 1;
-                }
-                let end = (at + 3).min(text.len());
-                let end = (end..=text.len())
-                    .find(|&e| text.is_char_boundary(e))
-                    .unwrap_or(text.len());
-                match kind {
-                    0 => text.replace_range(at..end, ""),
-                    1 => text.replace_range(at..end, token),
-                    _ => text.insert_str(at, token),
-                }
+    prop::collection::vec((0..len, prop::sample::select(VOCABULARY), 0..3u8), 1..4).prop_map(|edits| {
+        let mut text = gridlore::OFFICE_RULES.to_string();
+        for (at, token, kind) in edits {
+            let mut at = at.min(text.len());
+            while !text.is_char_boundary(at) {
+                at -= 1;
             }
-            text
-        },
-    )
+            let end = (at + 3).min(text.len());
+            let end = (end..=text.len()).find(|&e| text.is_char_boundary(e)).unwrap_or(text.len());
+            match kind {
+                0 => text.replace_range(at..end, ""),
+                1 => text.replace_range(at..end, token),
+                _ => text.insert_str(at, token),
+            }
+        }
+        text
+    })
 }
 
 proptest! {

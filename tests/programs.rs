@@ -7,10 +7,7 @@ use gridlore::map::{State, StateSet};
 use gridlore::span::Span;
 
 fn checked(source: &str, overrides: &[(&str, &str)]) -> Checked {
-    let overrides: Vec<(String, String)> = overrides
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
+    let overrides: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
     match check::load("test.rules", source, &overrides) {
         Ok(c) => c,
         Err(report) => panic!("{report:?}"),
@@ -26,19 +23,11 @@ fn every_shipped_program_checks_clean() {
         .filter(|p| p.extension().is_some_and(|x| x == "rules"))
         .collect();
     paths.sort();
-    assert!(
-        paths.len() >= 3,
-        "expected office, furniture and roads: {paths:?}"
-    );
+    assert!(paths.len() >= 3, "expected office, furniture and roads: {paths:?}");
     for path in paths {
         let source = std::fs::read_to_string(&path).expect("rules file");
         let c = checked(&source, &[]);
-        assert!(
-            c.warnings.is_empty(),
-            "{}: {:?}",
-            path.display(),
-            c.warnings
-        );
+        assert!(c.warnings.is_empty(), "{}: {:?}", path.display(), c.warnings);
         assert!(!c.program.rules.is_empty(), "{}", path.display());
     }
 }
@@ -46,8 +35,7 @@ fn every_shipped_program_checks_clean() {
 #[test]
 fn built_in_program_is_office_rules() {
     let on_disk =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/rules/office.rules"))
-            .expect("office.rules");
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/rules/office.rules")).expect("office.rules");
     assert_eq!(gridlore::OFFICE_RULES, on_disk);
 }
 
@@ -59,27 +47,9 @@ fn unspan(e: &Expr) -> Expr {
         Expr::Not(x) => Expr::Not(Box::new(unspan(x))),
         Expr::And(xs) => Expr::And(xs.iter().map(unspan).collect()),
         Expr::Or(xs) => Expr::Or(xs.iter().map(unspan).collect()),
-        Expr::Is {
-            view, at, states, ..
-        } => Expr::Is {
-            view: *view,
-            at: *at,
-            states: *states,
-            span: z,
-        },
-        Expr::IsFused { at, of, .. } => Expr::IsFused {
-            at: *at,
-            of: *of,
-            span: z,
-        },
-        Expr::Count {
-            var,
-            over,
-            cond,
-            cmp,
-            bound,
-            ..
-        } => Expr::Count {
+        Expr::Is { view, at, states, .. } => Expr::Is { view: *view, at: *at, states: *states, span: z },
+        Expr::IsFused { at, of, .. } => Expr::IsFused { at: *at, of: *of, span: z },
+        Expr::Count { var, over, cond, cmp, bound, .. } => Expr::Count {
             var: *var,
             over: over.clone(),
             cond: Box::new(unspan(cond)),
@@ -87,40 +57,20 @@ fn unspan(e: &Expr) -> Expr {
             bound: *bound,
             span: z,
         },
-        Expr::All {
-            var, over, cond, ..
-        } => Expr::All {
-            var: *var,
-            over: over.clone(),
-            cond: Box::new(unspan(cond)),
-            span: z,
-        },
-        Expr::Any {
-            var, over, cond, ..
-        } => Expr::Any {
-            var: *var,
-            over: over.clone(),
-            cond: Box::new(unspan(cond)),
-            span: z,
-        },
-        Expr::Some {
-            var, over, cond, ..
-        } => Expr::Some {
-            var: *var,
-            over: over.clone(),
-            cond: Box::new(unspan(cond)),
-            span: z,
-        },
+        Expr::All { var, over, cond, .. } => {
+            Expr::All { var: *var, over: over.clone(), cond: Box::new(unspan(cond)), span: z }
+        }
+        Expr::Any { var, over, cond, .. } => {
+            Expr::Any { var: *var, over: over.clone(), cond: Box::new(unspan(cond)), span: z }
+        }
+        Expr::Some { var, over, cond, .. } => {
+            Expr::Some { var: *var, over: over.clone(), cond: Box::new(unspan(cond)), span: z }
+        }
     }
 }
 
 fn is(view: View, at: Pos, s: State) -> Expr {
-    Expr::Is {
-        view,
-        at,
-        states: StateSet::single(s),
-        span: Span::default(),
-    }
+    Expr::Is { view, at, states: StateSet::single(s), span: Span::default() }
 }
 
 fn ratio(num: u64, den: u64) -> Bound {
@@ -131,11 +81,7 @@ fn ratio(num: u64, den: u64) -> Bound {
 #[test]
 fn office_rules_are_the_papers_rules() {
     let p = checked(gridlore::OFFICE_RULES, &[]).program;
-    let values: Vec<(&str, Value)> = p
-        .params
-        .iter()
-        .map(|q| (q.name.as_str(), q.value))
-        .collect();
+    let values: Vec<(&str, Value)> = p.params.iter().map(|q| (q.name.as_str(), q.value)).collect();
     assert_eq!(
         values,
         [
@@ -160,14 +106,7 @@ fn office_rules_are_the_papers_rules() {
     assert_eq!(r.weight, RuleWeight::Soft(1));
     assert!(r.binder.is_none());
     assert_eq!(r.guard, Expr::Bool(true));
-    assert_eq!(
-        unspan(&r.body),
-        Expr::IsFused {
-            at: Pos::Here,
-            of: Pos::Here,
-            span: Span::default()
-        }
-    );
+    assert_eq!(unspan(&r.body), Expr::IsFused { at: Pos::Here, of: Pos::Here, span: Span::default() });
 
     // empty: #{n ∈ N8 : Y(n) = e} ≥ ⌈3k/8⌉; #{n ∈ N8 : c_n = e} ≥ ⌈6k/8⌉ ∧ c = e.
     let r = &p.rules[1];
@@ -204,13 +143,7 @@ fn office_rules_are_the_papers_rules() {
     assert_eq!(r.weight, RuleWeight::Soft(10));
     let binder = r.binder.as_ref().expect("wall binder");
     assert_eq!(binder.var, v0);
-    assert_eq!(
-        binder.family,
-        Family::Lines {
-            len: 5,
-            dirs: Direction::ALL.to_vec()
-        }
-    );
+    assert_eq!(binder.family, Family::Lines { len: 5, dirs: Direction::ALL.to_vec() });
     assert_eq!(
         unspan(&r.guard),
         Expr::Count {
@@ -247,30 +180,17 @@ fn office_rules_are_the_papers_rules() {
             },
         ])
     );
-    assert_eq!(
-        unspan(&r.body),
-        is(View::Assumed, Pos::Here, State::Unknown)
-    );
+    assert_eq!(unspan(&r.body), is(View::Assumed, Pos::Here, State::Unknown));
 }
 
 #[test]
 fn overrides_reach_the_ir() {
-    let p = checked(
-        gridlore::OFFICE_RULES,
-        &[("wall_len", "12"), ("w_wall", "3"), ("wall_ratio", "2/3")],
-    )
-    .program;
+    let p = checked(gridlore::OFFICE_RULES, &[("wall_len", "12"), ("w_wall", "3"), ("wall_ratio", "2/3")]).program;
     let wall = p.rule("wall").expect("wall rule");
     assert_eq!(wall.weight, RuleWeight::Soft(3));
     let binder = wall.binder.as_ref().expect("binder");
     assert!(matches!(binder.family, Family::Lines { len: 12, .. }));
-    assert!(matches!(
-        wall.guard,
-        Expr::Count {
-            bound: Bound::Fraction(Ratio { num: 2, den: 3 }),
-            ..
-        }
-    ));
+    assert!(matches!(wall.guard, Expr::Count { bound: Bound::Fraction(Ratio { num: 2, den: 3 }), .. }));
     let param = p.param("wall_len").expect("param");
     assert!(param.overridden);
     assert!(!p.param("w_empty").expect("param").overridden);
@@ -282,27 +202,18 @@ fn bad_overrides_name_the_parameter() {
         ("wall_lenn", "7", "wall_lenn", "did you mean `wall_len`?"),
         ("wall_len", "70%", "wall_len", "`wall_len` is an integer"),
         ("w_wall", "0", "w_wall", "`w_wall` is a weight"),
-        (
-            "wall_ratio",
-            "150%",
-            "wall_ratio",
-            "`wall_ratio` is a ratio",
-        ),
+        ("wall_ratio", "150%", "wall_ratio", "`wall_ratio` is a ratio"),
     ];
     for (name, value, mentioned, help) in cases {
         let overrides = vec![(name.to_string(), value.to_string())];
-        let Err(errors) = check::check(
-            &gridlore::parse::parse(gridlore::OFFICE_RULES).expect("parse"),
-            &overrides,
-        ) else {
+        let Err(errors) = check::check(&gridlore::parse::parse(gridlore::OFFICE_RULES).expect("parse"), &overrides)
+        else {
             panic!("--set {name}={value} should fail");
         };
         assert_eq!(errors.len(), 1, "{errors:?}");
         let text = errors[0].to_string();
         assert!(text.contains(mentioned), "{text}");
-        let h = miette::Diagnostic::help(&errors[0])
-            .map(|h| h.to_string())
-            .unwrap_or_default();
+        let h = miette::Diagnostic::help(&errors[0]).map(|h| h.to_string()).unwrap_or_default();
         assert!(h.contains(help), "{h}");
     }
 }
@@ -321,11 +232,5 @@ fn ratio_literals_are_exact() {
     assert_eq!(r("a").ceil_of(8), 3);
     assert_eq!(r("b").ceil_of(5), 4);
     assert_eq!(r("c").ceil_of(10), 7);
-    assert_eq!(
-        r("d"),
-        Ratio {
-            num: 333_333,
-            den: 1_000_000
-        }
-    );
+    assert_eq!(r("d"), Ratio { num: 333_333, den: 1_000_000 });
 }

@@ -17,14 +17,7 @@ enum Dom {
 }
 
 /// The shapes, in the order suggestions are tried.
-const SHAPES: [&str; 6] = [
-    "moore",
-    "vonneumann",
-    "rect",
-    "lines",
-    "rects",
-    "placements",
-];
+const SHAPES: [&str; 6] = ["moore", "vonneumann", "rect", "lines", "rects", "placements"];
 
 impl Checker {
     /// A domain that must be a pattern.
@@ -92,17 +85,10 @@ impl Checker {
                     (Dom::Pattern(Pattern::Rect { w, h, .. }), Some(shift)) => {
                         let dx = self.offset(&shift.dx);
                         let dy = self.offset(&shift.dy);
-                        Some(Dom::Pattern(Pattern::Rect {
-                            w,
-                            h,
-                            dx: dx?,
-                            dy: dy?,
-                        }))
+                        Some(Dom::Pattern(Pattern::Rect { w, h, dx: dx?, dy: dy? }))
                     }
                     (_, Some(shift)) => {
-                        self.errors.push(CheckError::MisplacedOffset {
-                            span: shift.span.into(),
-                        });
+                        self.errors.push(CheckError::MisplacedOffset { span: shift.span.into() });
                         None
                     }
                 }
@@ -130,10 +116,7 @@ impl Checker {
                     expected: "a stencil placement".into(),
                     found: found.into(),
                     span: var.span.into(),
-                    help: Some(format!(
-                        "groups belong to stencils: bind `{}` with `placements(S)`",
-                        var.node
-                    )),
+                    help: Some(format!("groups belong to stencils: bind `{}` with `placements(S)`", var.node)),
                 });
                 return None;
             }
@@ -158,11 +141,7 @@ impl Checker {
             stencil: s.name.clone(),
             group: group.node.clone(),
             span: group.span.into(),
-            help: format!(
-                "a group is one character of the drawing; `{}` has {}",
-                s.name,
-                names.join(", ")
-            ),
+            help: format!("a group is one character of the drawing; `{}` has {}", s.name, names.join(", ")),
         });
         None
     }
@@ -182,53 +161,24 @@ impl Checker {
         };
         match name.node.as_str() {
             "moore" | "vonneumann" => {
-                if !arity(
-                    self,
-                    "one argument",
-                    args.len() == 1,
-                    "write the radius, as in `moore(1)`",
-                ) {
+                if !arity(self, "one argument", args.len() == 1, "write the radius, as in `moore(1)`") {
                     return None;
                 }
-                let r = self.size(
-                    &args[0],
-                    &format!("the radius of `{}`", name.node),
-                    1,
-                    MAX_RADIUS,
-                )?;
-                Some(Dom::Pattern(if name.node == "moore" {
-                    Pattern::Moore(r)
-                } else {
-                    Pattern::VonNeumann(r)
-                }))
+                let r = self.size(&args[0], &format!("the radius of `{}`", name.node), 1, MAX_RADIUS)?;
+                Some(Dom::Pattern(if name.node == "moore" { Pattern::Moore(r) } else { Pattern::VonNeumann(r) }))
             }
             "rect" => {
-                if !arity(
-                    self,
-                    "two arguments",
-                    args.len() == 2,
-                    "write width and height, as in `rect(3, 2)`",
-                ) {
+                if !arity(self, "two arguments", args.len() == 2, "write width and height, as in `rect(3, 2)`") {
                     return None;
                 }
                 let w = self.size(&args[0], "the width of `rect`", 1, MAX_RECT_SIDE);
                 let h = self.size(&args[1], "the height of `rect`", 1, MAX_RECT_SIDE);
                 let (w, h) = (w?, h?);
                 // Centred: for even sides the extra cell lies right of / above the centre.
-                Some(Dom::Pattern(Pattern::Rect {
-                    w,
-                    h,
-                    dx: -(((w - 1) / 2) as i32),
-                    dy: -(((h - 1) / 2) as i32),
-                }))
+                Some(Dom::Pattern(Pattern::Rect { w, h, dx: -(((w - 1) / 2) as i32), dy: -(((h - 1) / 2) as i32) }))
             }
             "rects" => {
-                if !arity(
-                    self,
-                    "two arguments",
-                    args.len() == 2,
-                    "write width and height, as in `rects(3, 2)`",
-                ) {
+                if !arity(self, "two arguments", args.len() == 2, "write width and height, as in `rects(3, 2)`") {
                     return None;
                 }
                 let w = self.size(&args[0], "the width of `rects`", 1, MAX_RECTS_SIDE);
@@ -245,15 +195,8 @@ impl Checker {
                     return None;
                 }
                 let len = self.size(&args[0], "the length of `lines`", 1, MAX_LINE);
-                let dirs = if args.len() == 1 {
-                    Some(Direction::ALL.to_vec())
-                } else {
-                    self.directions(&args[1..])
-                };
-                Some(Dom::Family(Family::Lines {
-                    len: len?,
-                    dirs: dirs?,
-                }))
+                let dirs = if args.len() == 1 { Some(Direction::ALL.to_vec()) } else { self.directions(&args[1..]) };
+                Some(Dom::Family(Family::Lines { len: len?, dirs: dirs? }))
             }
             "placements" => {
                 if !arity(
@@ -287,7 +230,10 @@ impl Checker {
             other => {
                 let help = match suggest::closest(other, SHAPES) {
                     Some(s) => format!("did you mean `{s}`?"),
-                    None => "patterns are `moore`, `vonneumann` and `rect`; families are `lines`, `rects` and `placements`".into(),
+                    None => {
+                        "patterns are `moore`, `vonneumann` and `rect`; families are `lines`, `rects` and `placements`"
+                            .into()
+                    }
                 };
                 self.errors.push(CheckError::UnknownName {
                     kind: "pattern or family",
@@ -346,17 +292,9 @@ impl Checker {
             let ArgKind::Name(name) = &arg.node else {
                 self.errors.push(CheckError::TypeMismatch {
                     expected: "a direction".into(),
-                    found: if matches!(arg.node, ArgKind::Int(_)) {
-                        "an integer"
-                    } else {
-                        "a stencil group"
-                    }
-                    .into(),
+                    found: if matches!(arg.node, ArgKind::Int(_)) { "an integer" } else { "a stencil group" }.into(),
                     span: arg.span.into(),
-                    help: Some(
-                        "directions are `horizontal`, `vertical`, `diagonal` and `antidiagonal`"
-                            .into(),
-                    ),
+                    help: Some("directions are `horizontal`, `vertical`, `diagonal` and `antidiagonal`".into()),
                 });
                 ok = false;
                 continue;
@@ -364,10 +302,7 @@ impl Checker {
             let Some(dir) = Direction::ALL.into_iter().find(|d| d.name() == name.node) else {
                 let help = match suggest::closest(&name.node, Direction::ALL.map(Direction::name)) {
                     Some(s) => format!("did you mean `{s}`?"),
-                    None => {
-                        "directions are `horizontal`, `vertical`, `diagonal` and `antidiagonal`"
-                            .into()
-                    }
+                    None => "directions are `horizontal`, `vertical`, `diagonal` and `antidiagonal`".into(),
                 };
                 self.errors.push(CheckError::UnknownName {
                     kind: "direction",
@@ -405,10 +340,7 @@ impl Checker {
                     expected: Type::Stencil.to_string(),
                     found: "a parameter".into(),
                     span: name.span.into(),
-                    help: Some(format!(
-                        "declare a stencil with `stencil {} {{ ... }}`",
-                        name.node
-                    )),
+                    help: Some(format!("declare a stencil with `stencil {} {{ ... }}`", name.node)),
                 });
                 None
             }

@@ -122,10 +122,7 @@ pub enum CheckError {
     },
 
     #[error("stencil `{stencil}` has no cells")]
-    #[diagnostic(
-        code(gridlore::check::empty_stencil),
-        help("mark the stencil's cells with letters or digits")
-    )]
+    #[diagnostic(code(gridlore::check::empty_stencil), help("mark the stencil's cells with letters or digits"))]
     EmptyStencil {
         stencil: String,
         #[label("drawn with `.` only")]
@@ -229,9 +226,7 @@ pub enum CheckError {
 impl CheckError {
     /// The byte offset to sort by; errors without a position come first.
     pub fn offset(&self) -> usize {
-        self.labels()
-            .and_then(|mut labels| labels.next())
-            .map_or(0, |l| l.offset())
+        self.labels().and_then(|mut labels| labels.next()).map_or(0, |l| l.offset())
     }
 }
 
@@ -239,11 +234,7 @@ impl CheckError {
 #[derive(Clone, Debug, Error, Diagnostic, PartialEq, Eq)]
 pub enum CheckWarning {
     #[error("parameter `{name}` is never used")]
-    #[diagnostic(
-        code(gridlore::check::unused_parameter),
-        severity(Warning),
-        help("remove it, or use it in a rule")
-    )]
+    #[diagnostic(code(gridlore::check::unused_parameter), severity(Warning), help("remove it, or use it in a rule"))]
     UnusedParameter {
         name: String,
         #[label("declared here")]
@@ -279,9 +270,7 @@ pub enum CheckWarning {
 
 impl CheckWarning {
     pub fn offset(&self) -> usize {
-        self.labels()
-            .and_then(|mut labels| labels.next())
-            .map_or(0, |l| l.offset())
+        self.labels().and_then(|mut labels| labels.next()).map_or(0, |l| l.offset())
     }
 }
 

@@ -27,48 +27,27 @@ impl Checker {
                     test
                 }
             }
-            ExprKind::Count {
-                var,
-                domain,
-                cond,
-                cmp,
-                bound,
-            } => {
+            ExprKind::Count { var, domain, cond, cmp, bound } => {
                 let over = self.pattern(sc, domain);
                 let bound = self.bound(bound);
                 let var = self.bind(sc, var, VarKind::Cell, None);
                 let cond = self.expr(sc, cond);
                 sc.pop();
                 match (over, bound) {
-                    (Some(over), Some(bound)) => Expr::Count {
-                        var,
-                        over,
-                        cond: Box::new(cond),
-                        cmp: cmp_of(cmp.node),
-                        bound,
-                        span: e.span,
-                    },
+                    (Some(over), Some(bound)) => {
+                        Expr::Count { var, over, cond: Box::new(cond), cmp: cmp_of(cmp.node), bound, span: e.span }
+                    }
                     _ => PLACEHOLDER,
                 }
             }
-            ExprKind::Quantified {
-                quantifier,
-                var,
-                domain,
-                cond,
-            } => match quantifier.node {
+            ExprKind::Quantified { quantifier, var, domain, cond } => match quantifier.node {
                 Quantifier::Some => {
                     let over = self.family(sc, domain);
                     let var = self.bind(sc, var, VarKind::Window, over.clone());
                     let cond = Box::new(self.expr(sc, cond));
                     sc.pop();
                     match over {
-                        Some(over) => Expr::Some {
-                            var,
-                            over,
-                            cond,
-                            span: e.span,
-                        },
+                        Some(over) => Expr::Some { var, over, cond, span: e.span },
                         None => PLACEHOLDER,
                     }
                 }
@@ -81,51 +60,26 @@ impl Checker {
                         return PLACEHOLDER;
                     };
                     if quantifier.node == Quantifier::All {
-                        Expr::All {
-                            var,
-                            over,
-                            cond,
-                            span: e.span,
-                        }
+                        Expr::All { var, over, cond, span: e.span }
                     } else {
-                        Expr::Any {
-                            var,
-                            over,
-                            cond,
-                            span: e.span,
-                        }
+                        Expr::Any { var, over, cond, span: e.span }
                     }
                 }
             },
         }
     }
 
-    fn is_test(
-        &mut self,
-        sc: &mut RuleScope,
-        e: &ast::Expr,
-        view: &ast::View,
-        rhs: &IsRhs,
-    ) -> Option<Expr> {
+    fn is_test(&mut self, sc: &mut RuleScope, e: &ast::Expr, view: &ast::View, rhs: &IsRhs) -> Option<Expr> {
         let at = self.view(sc, view);
         match rhs {
             IsRhs::States(states) => {
                 let states = self.states(states);
-                Some(Expr::Is {
-                    view: view_of(view.kind),
-                    at: at?,
-                    states: states?,
-                    span: e.span,
-                })
+                Some(Expr::Is { view: view_of(view.kind), at: at?, states: states?, span: e.span })
             }
             IsRhs::View(other) => {
                 let of = self.view(sc, other);
                 if view.kind == ViewKind::Cell && other.kind == ViewKind::Fused {
-                    return Some(Expr::IsFused {
-                        at: at?,
-                        of: of?,
-                        span: e.span,
-                    });
+                    return Some(Expr::IsFused { at: at?, of: of?, span: e.span });
                 }
                 let found = match other.kind {
                     ViewKind::Cell => "an assumed state",
@@ -179,12 +133,7 @@ impl Checker {
     }
 
     /// The visible variable `name`, or an error explaining why it is not one.
-    pub(super) fn variable(
-        &mut self,
-        sc: &RuleScope,
-        name: &ast::Ident,
-        expected: Type,
-    ) -> Option<super::ir::VarId> {
+    pub(super) fn variable(&mut self, sc: &RuleScope, name: &ast::Ident, expected: Type) -> Option<super::ir::VarId> {
         if let Some(var) = sc.lookup(&name.node) {
             return Some(var);
         }
@@ -192,11 +141,7 @@ impl Checker {
             Some((Global::Broken, _)) => return None,
             Some((Global::Param(i), _)) => CheckError::TypeMismatch {
                 expected: expected.to_string(),
-                found: self
-                    .params
-                    .get(*i)
-                    .map_or(Type::Int, |p| value_type(p.value))
-                    .to_string(),
+                found: self.params.get(*i).map_or(Type::Int, |p| value_type(p.value)).to_string(),
                 span: name.span.into(),
                 help: Some(format!("`{}` is a parameter", name.node)),
             },
@@ -204,22 +149,13 @@ impl Checker {
                 expected: expected.to_string(),
                 found: Type::Stencil.to_string(),
                 span: name.span.into(),
-                help: Some(format!(
-                    "range over its placements with `some(p in placements({}): ...)`",
-                    name.node
-                )),
+                help: Some(format!("range over its placements with `some(p in placements({}): ...)`", name.node)),
             },
             None => {
                 if let Some(bound) = sc.bound_elsewhere(&name.node) {
-                    CheckError::OutOfScope {
-                        name: name.node.clone(),
-                        span: name.span.into(),
-                        bound: bound.into(),
-                    }
-                } else if let Some((_, rule)) = self
-                    .bound_anywhere
-                    .iter()
-                    .find(|(n, r)| *n == name.node && *r != sc.rule)
+                    CheckError::OutOfScope { name: name.node.clone(), span: name.span.into(), bound: bound.into() }
+                } else if let Some((_, rule)) =
+                    self.bound_anywhere.iter().find(|(n, r)| *n == name.node && *r != sc.rule)
                 {
                     CheckError::BinderOutsideRule {
                         name: name.node.clone(),
@@ -227,21 +163,14 @@ impl Checker {
                         span: name.span.into(),
                     }
                 } else {
-                    let visible: Vec<&str> = sc
-                        .visible
-                        .iter()
-                        .filter_map(|v| sc.info(*v))
-                        .map(|i| i.name.as_str())
-                        .collect();
+                    let visible: Vec<&str> =
+                        sc.visible.iter().filter_map(|v| sc.info(*v)).map(|i| i.name.as_str()).collect();
                     let help = match suggest::closest(&name.node, visible.iter().copied()) {
                         Some(s) => format!("did you mean `{s}`?"),
                         None if expected == Type::Cell => {
                             "a cell is `here` or a variable bound by `count`, `all` or `any`".into()
                         }
-                        None => {
-                            "bind a window with `for some w in FAMILY` or `some(w in FAMILY: ...)`"
-                                .into()
-                        }
+                        None => "bind a window with `for some w in FAMILY` or `some(w in FAMILY: ...)`".into(),
                     };
                     CheckError::UnknownName {
                         kind: "variable",
@@ -277,10 +206,7 @@ impl Checker {
                         expected: "an integer or a ratio".into(),
                         found: value_type(found).to_string(),
                         span: name.span.into(),
-                        help: Some(format!(
-                            "`{}` is a weight; declare the threshold as `int` or `ratio`",
-                            name.node
-                        )),
+                        help: Some(format!("`{}` is a weight; declare the threshold as `int` or `ratio`", name.node)),
                     });
                     None
                 }

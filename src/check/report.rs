@@ -17,10 +17,7 @@ pub struct Record {
 
 impl Record {
     pub fn new(d: &dyn Diagnostic, source: &str) -> Record {
-        let offset = d
-            .labels()
-            .and_then(|mut labels| labels.next())
-            .map(|l| l.offset());
+        let offset = d.labels().and_then(|mut labels| labels.next()).map(|l| l.offset());
         let (line, column) = match offset {
             Some(o) => {
                 let (l, c) = line_column(source, o);

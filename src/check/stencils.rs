@@ -26,11 +26,7 @@ impl Checker {
                 });
             }
             // One report per row is enough to show what is wrong.
-            if let Some((i, ch)) = row
-                .node
-                .char_indices()
-                .find(|(_, c)| *c != '.' && !c.is_ascii_alphanumeric())
-            {
+            if let Some((i, ch)) = row.node.char_indices().find(|(_, c)| *c != '.' && !c.is_ascii_alphanumeric()) {
                 let start = row.span.start + i;
                 self.errors.push(CheckError::StencilCharacter {
                     stencil: name.clone(),
@@ -47,9 +43,7 @@ impl Checker {
                     min: 1,
                     max: MAX_STENCIL_SIDE.into(),
                     span: s.name.span.into(),
-                    help: format!(
-                        "stencils are at most {MAX_STENCIL_SIDE}×{MAX_STENCIL_SIDE} cells"
-                    ),
+                    help: format!("stencils are at most {MAX_STENCIL_SIDE}×{MAX_STENCIL_SIDE} cells"),
                 });
             }
         }
@@ -63,18 +57,12 @@ impl Checker {
                 let cell = (dx as i32, dy);
                 match groups.iter_mut().find(|g| g.name == ch) {
                     Some(g) => g.cells.push(cell),
-                    None => groups.push(Group {
-                        name: ch,
-                        cells: vec![cell],
-                    }),
+                    None => groups.push(Group { name: ch, cells: vec![cell] }),
                 }
             }
         }
         if groups.is_empty() && self.errors.len() == errors_before {
-            self.errors.push(CheckError::EmptyStencil {
-                stencil: name.clone(),
-                span: s.name.span.into(),
-            });
+            self.errors.push(CheckError::EmptyStencil { stencil: name.clone(), span: s.name.span.into() });
         }
         if self.errors.len() != errors_before {
             self.globals.insert(name, (Global::Broken, s.name.span));
@@ -91,7 +79,6 @@ impl Checker {
             height: height as u32,
             groups,
         });
-        self.globals
-            .insert(name, (Global::Stencil(index), s.name.span));
+        self.globals.insert(name, (Global::Stencil(index), s.name.span));
     }
 }

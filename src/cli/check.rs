@@ -50,32 +50,19 @@ pub fn run(args: Args) -> miette::Result<()> {
     let outcome = check::analyse(&source.text, overrides);
     let (diagnostics, errors, warnings) = match &outcome {
         Ok(checked) => {
-            let records: Vec<Record> = checked
-                .warnings
-                .iter()
-                .map(|w| Record::new(w, &source.text))
-                .collect();
+            let records: Vec<Record> = checked.warnings.iter().map(|w| Record::new(w, &source.text)).collect();
             let n = records.len();
             (records, 0, n)
         }
         Err(failure) => {
-            let records: Vec<Record> = failure
-                .diagnostics()
-                .into_iter()
-                .map(|d| Record::new(d, &source.text))
-                .collect();
+            let records: Vec<Record> =
+                failure.diagnostics().into_iter().map(|d| Record::new(d, &source.text)).collect();
             let n = records.len();
             (records, n, 0)
         }
     };
-    let doc = JsonReport {
-        file: &source.name,
-        errors,
-        warnings,
-        diagnostics,
-    };
-    let text = serde_json::to_string_pretty(&doc)
-        .map_err(|e| miette::miette!("cannot write the JSON report: {e}"))?;
+    let doc = JsonReport { file: &source.name, errors, warnings, diagnostics };
+    let text = serde_json::to_string_pretty(&doc).map_err(|e| miette::miette!("cannot write the JSON report: {e}"))?;
     println!("{text}");
     if errors > 0 {
         return Err(failed(&source.name, errors));

@@ -23,18 +23,12 @@ pub struct Source {
 impl ProgramArgs {
     pub fn read(&self) -> miette::Result<Source> {
         match &self.rules {
-            None => Ok(Source {
-                name: "office.rules (built in)".into(),
-                text: gridlore::OFFICE_RULES.to_string(),
-            }),
+            None => Ok(Source { name: "office.rules (built in)".into(), text: gridlore::OFFICE_RULES.to_string() }),
             Some(path) => {
                 let text = std::fs::read_to_string(path)
                     .into_diagnostic()
                     .wrap_err_with(|| format!("cannot read rules file `{}`", path.display()))?;
-                Ok(Source {
-                    name: path.display().to_string(),
-                    text,
-                })
+                Ok(Source { name: path.display().to_string(), text })
             }
         }
     }
@@ -49,17 +43,12 @@ impl Source {
 
 fn parse_override(text: &str) -> Result<(String, String), String> {
     match text.split_once('=') {
-        Some((name, value)) if !name.trim().is_empty() => {
-            Ok((name.trim().to_string(), value.trim().to_string()))
-        }
+        Some((name, value)) if !name.trim().is_empty() => Ok((name.trim().to_string(), value.trim().to_string())),
         _ => Err(format!("expected NAME=VALUE, found `{text}`")),
     }
 }
 
 /// An error for a failed `--format json` run, whose details went to stdout.
 pub fn failed(name: &str, errors: usize) -> Report {
-    miette!(
-        "`{name}` has {errors} error{}",
-        if errors == 1 { "" } else { "s" }
-    )
+    miette!("`{name}` has {errors} error{}", if errors == 1 { "" } else { "s" })
 }

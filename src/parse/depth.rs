@@ -12,11 +12,7 @@ pub const MAX_NOTS: usize = 8;
 pub const MAX_EXCEPTS: usize = 256;
 
 pub(super) fn check(source: &str) -> Result<(), ParseError> {
-    let too_deep = |what, limit, at: usize, len: usize| ParseError::TooDeep {
-        what,
-        limit,
-        span: (at, len).into(),
-    };
+    let too_deep = |what, limit, at: usize, len: usize| ParseError::TooDeep { what, limit, span: (at, len).into() };
     let (mut depth, mut nots, mut excepts) = (0usize, 0usize, 0usize);
     let mut chars = source.char_indices().peekable();
     while let Some((i, c)) = chars.next() {
@@ -73,18 +69,11 @@ mod tests {
 
     #[test]
     fn deep_nesting_is_an_error_not_a_crash() {
-        let parens = format!(
-            "rule r weight 1 {{ then {}true{} }}",
-            "(".repeat(5000),
-            ")".repeat(5000)
-        );
+        let parens = format!("rule r weight 1 {{ then {}true{} }}", "(".repeat(5000), ")".repeat(5000));
         assert!(matches!(check(&parens), Err(ParseError::TooDeep { .. })));
         let nots = format!("rule r weight 1 {{ then {}true }}", "not ".repeat(5000));
         assert!(matches!(check(&nots), Err(ParseError::TooDeep { .. })));
-        assert!(check(
-            "rule r weight 1 { then not not (not true) } # (((((((((((((((((((((((((((((((((("
-        )
-        .is_ok());
+        assert!(check("rule r weight 1 { then not not (not true) } # ((((((((((((((((((((((((((((((((((").is_ok());
         assert!(check("stencil s { \"((((((((((((((((((((((((((((((((((((\" }").is_ok());
     }
 }

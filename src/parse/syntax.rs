@@ -126,9 +126,7 @@ pub(super) fn syntax_error(e: &pest::error::Error<Rule>, source: &str) -> ParseE
         pest::error::InputLocation::Span((s, _)) => s,
     };
     let mut expected: Vec<&'static str> = match &e.variant {
-        pest::error::ErrorVariant::ParsingError { positives, .. } => {
-            positives.iter().map(|r| describe(*r)).collect()
-        }
+        pest::error::ErrorVariant::ParsingError { positives, .. } => positives.iter().map(|r| describe(*r)).collect(),
         pest::error::ErrorVariant::CustomError { .. } => Vec::new(),
     };
     // Several ways to start an expression read as one.
@@ -158,12 +156,7 @@ pub(super) fn syntax_error(e: &pest::error::Error<Rule>, source: &str) -> ParseE
     };
     let (found, len) = found_at(source, offset);
     let help = suggest_keyword(&found, &expected);
-    ParseError::Syntax {
-        expected: expected_text,
-        found: found_text(&found),
-        span: (offset, len).into(),
-        help,
-    }
+    ParseError::Syntax { expected: expected_text, found: found_text(&found), span: (offset, len).into(), help }
 }
 
 /// The word or character at `offset`, and its length in bytes.
@@ -173,10 +166,8 @@ fn found_at(source: &str, offset: usize) -> (String, usize) {
     match chars.next() {
         None => (String::new(), 0),
         Some((_, c)) if c.is_alphanumeric() || c == '_' => {
-            let end = rest
-                .char_indices()
-                .find(|(_, c)| !(c.is_alphanumeric() || *c == '_'))
-                .map_or(rest.len(), |(i, _)| i);
+            let end =
+                rest.char_indices().find(|(_, c)| !(c.is_alphanumeric() || *c == '_')).map_or(rest.len(), |(i, _)| i);
             (rest[..end].to_string(), end)
         }
         Some((_, c)) => (c.to_string(), c.len_utf8()),
