@@ -25,11 +25,7 @@ fn render(d: &dyn Diagnostic) -> String {
     out
 }
 
-fn render_with_source(
-    name: &str,
-    source: &str,
-    d: impl Diagnostic + Send + Sync + 'static,
-) -> String {
+fn render_with_source(name: &str, source: &str, d: impl Diagnostic + Send + Sync + 'static) -> String {
     let report = Report::new(d).with_source_code(NamedSource::new(name, source.to_string()));
     render(report.as_ref())
 }
@@ -38,18 +34,11 @@ fn render_with_source(
 fn ok_fixtures() {
     insta::glob!("lang/ok/*.rules", |path| {
         let source = std::fs::read_to_string(path).expect("fixture");
-        let name = path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or("fixture");
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("fixture");
         let checked = match check::analyse(&source, &overrides(&source)) {
             Ok(c) => c,
             Err(failure) => {
-                let rendered: Vec<String> = failure
-                    .diagnostics()
-                    .into_iter()
-                    .map(|d| render(d))
-                    .collect();
+                let rendered: Vec<String> = failure.diagnostics().into_iter().map(render).collect();
                 panic!("{name} should check:\n{}", rendered.join("\n"));
             }
         };
@@ -66,10 +55,7 @@ fn ok_fixtures() {
 fn err_fixtures() {
     insta::glob!("lang/err/*.rules", |path| {
         let source = std::fs::read_to_string(path).expect("fixture");
-        let name = path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or("fixture");
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("fixture");
         let report = match check::load(name, &source, &overrides(&source)) {
             Ok(_) => panic!("{name} should not check"),
             Err(report) => report,
@@ -85,17 +71,10 @@ fn errors_are_collected_and_sorted() {
     let Err(Failure::Check(errors)) = check::analyse(source, &[]) else {
         panic!("expected check errors");
     };
-    let codes: Vec<String> = errors
-        .iter()
-        .map(|e| e.code().map(|c| c.to_string()).unwrap_or_default())
-        .collect();
+    let codes: Vec<String> = errors.iter().map(|e| e.code().map(|c| c.to_string()).unwrap_or_default()).collect();
     assert_eq!(
         codes,
-        [
-            "gridlore::check::weight_not_positive",
-            "gridlore::check::unknown_state",
-            "gridlore::check::unknown_state"
-        ]
+        ["gridlore::check::weight_not_positive", "gridlore::check::unknown_state", "gridlore::check::unknown_state"]
     );
     let offsets: Vec<usize> = errors.iter().map(|e| e.offset()).collect();
     assert!(offsets.windows(2).all(|w| w[0] <= w[1]));

@@ -44,28 +44,14 @@ impl Checker {
     ) -> Option<(String, Option<Span>)> {
         match e {
             Expr::Bool(false) => Some(("it is `false`".into(), None)),
-            Expr::Is {
-                view: View::Fused,
-                at: Pos::Here,
-                states,
-                span,
-            } => {
+            Expr::Is { view: View::Fused, at: Pos::Here, states, span } => {
                 let scope = guard_scope?;
                 let common = StateSet::from_bits(scope.bits() & states.bits());
-                common.is_empty().then(|| {
-                    (
-                        format!("it applies at `{scope}` cells but asks for `{states}`"),
-                        Some(*span),
-                    )
-                })
+                common
+                    .is_empty()
+                    .then(|| (format!("it applies at `{scope}` cells but asks for `{states}`"), Some(*span)))
             }
-            Expr::Count {
-                over,
-                cmp,
-                bound,
-                span,
-                ..
-            } => {
+            Expr::Count { over, cmp, bound, span, .. } => {
                 let max = self.max_size(over, families);
                 impossible_count(*cmp, *bound, max).map(|r| (r, Some(*span)))
             }
@@ -109,11 +95,10 @@ impl Checker {
         match f {
             Family::Lines { len, .. } => u64::from(*len),
             Family::Rects { w, h } => u64::from(*w) * u64::from(*h),
-            Family::Placements { stencil, .. } => {
-                self.stencils.get(stencil.0 as usize).map_or(u64::MAX, |s| {
-                    s.groups.iter().map(|g| g.cells.len() as u64).sum()
-                })
-            }
+            Family::Placements { stencil, .. } => self
+                .stencils
+                .get(stencil.0 as usize)
+                .map_or(u64::MAX, |s| s.groups.iter().map(|g| g.cells.len() as u64).sum()),
         }
     }
 }
@@ -130,12 +115,8 @@ fn conjuncts<'e>(e: &'e Expr, out: &mut Vec<&'e Expr>) {
 fn impossible_count(cmp: Cmp, bound: Bound, max: u64) -> Option<String> {
     match bound {
         Bound::Count(k) => match cmp {
-            Cmp::Ge | Cmp::Eq if k > max => Some(format!(
-                "the count needs {k} cells of a pattern of at most {max}"
-            )),
-            Cmp::Gt if k >= max => Some(format!(
-                "the count needs more than {k} cells of a pattern of at most {max}"
-            )),
+            Cmp::Ge | Cmp::Eq if k > max => Some(format!("the count needs {k} cells of a pattern of at most {max}")),
+            Cmp::Gt if k >= max => Some(format!("the count needs more than {k} cells of a pattern of at most {max}")),
             Cmp::Lt if k == 0 => Some("no count is below 0".into()),
             _ => None,
         },
@@ -162,11 +143,9 @@ fn static_offsets(p: &Pattern) -> Option<BTreeSet<(i32, i32)>> {
             let r = *r as i32;
             Some(square(r, &|dx, dy| dx.abs() + dy.abs() <= r))
         }
-        Pattern::Rect { w, h, dx, dy } => Some(
-            (0..*w as i32)
-                .flat_map(|x| (0..*h as i32).map(move |y| (dx + x, dy + y)))
-                .collect(),
-        ),
+        Pattern::Rect { w, h, dx, dy } => {
+            Some((0..*w as i32).flat_map(|x| (0..*h as i32).map(move |y| (dx + x, dy + y))).collect())
+        }
         Pattern::Except(a, b) => {
             let a = static_offsets(a)?;
             let b = static_offsets(b)?;

@@ -41,27 +41,13 @@ pub struct Checked {
 pub fn check(file: &ast::File, overrides: &[(String, String)]) -> Result<Checked, Vec<CheckError>> {
     let mut checker = Checker::default();
     checker.run(file, overrides);
-    let Checker {
-        params,
-        stencils,
-        rules,
-        mut errors,
-        mut warnings,
-        ..
-    } = checker;
+    let Checker { params, stencils, rules, mut errors, mut warnings, .. } = checker;
     if !errors.is_empty() {
         errors.sort_by_key(CheckError::offset);
         return Err(errors);
     }
     warnings.sort_by_key(CheckWarning::offset);
-    Ok(Checked {
-        program: ir::Program {
-            params,
-            stencils,
-            rules,
-        },
-        warnings,
-    })
+    Ok(Checked { program: ir::Program { params, stencils, rules }, warnings })
 }
 
 /// Why a program could not be loaded: a syntax error, or every check error.
@@ -89,11 +75,7 @@ pub fn analyse(source: &str, overrides: &[(String, String)]) -> Result<Checked, 
 
 /// Parses and checks `source` (named `name` in messages); on failure every
 /// error is rendered together, with the source attached.
-pub fn load(
-    name: &str,
-    source: &str,
-    overrides: &[(String, String)],
-) -> Result<Checked, miette::Report> {
+pub fn load(name: &str, source: &str, overrides: &[(String, String)]) -> Result<Checked, miette::Report> {
     analyse(source, overrides).map_err(|failure| {
         let errors: Vec<Problem> = match failure {
             Failure::Parse(e) => vec![Problem::Parse(e)],
@@ -118,7 +100,6 @@ fn summary(name: &str, count: usize) -> String {
 /// Every error of one file, rendered against its source.
 #[derive(Debug, Error, Diagnostic)]
 #[error("{summary}")]
-#[diagnostic(code(gridlore::load))]
 pub struct LoadFailure {
     summary: String,
     #[source_code]
@@ -187,10 +168,7 @@ impl Checker {
         }
         for (param, used) in self.params.iter().zip(&self.used_params) {
             if !used {
-                self.warnings.push(CheckWarning::UnusedParameter {
-                    name: param.name.clone(),
-                    span: param.span.into(),
-                });
+                self.warnings.push(CheckWarning::UnusedParameter { name: param.name.clone(), span: param.span.into() });
             }
         }
     }

@@ -9,11 +9,7 @@ use crate::parse::ast::{self, LiteralKind};
 use crate::parse::parse_literal;
 
 /// The parameter types, in the order suggestions are tried.
-const TYPES: [(&str, Type); 3] = [
-    ("int", Type::Int),
-    ("ratio", Type::Ratio),
-    ("weight", Type::Weight),
-];
+const TYPES: [(&str, Type); 3] = [("int", Type::Int), ("ratio", Type::Ratio), ("weight", Type::Weight)];
 
 pub(super) fn value_type(value: Value) -> Type {
     match value {
@@ -43,18 +39,13 @@ fn value_of(ty: Type, lit: LiteralKind) -> Result<Value, ValueProblem> {
         LiteralKind::Ratio { .. } => Type::Ratio,
     };
     match (ty, lit) {
-        (Type::Int, LiteralKind::Int(n)) => i64::try_from(n)
-            .map(Value::Int)
-            .map_err(|_| ValueProblem::TooLarge),
+        (Type::Int, LiteralKind::Int(n)) => i64::try_from(n).map(Value::Int).map_err(|_| ValueProblem::TooLarge),
         (Type::Weight, LiteralKind::Int(0)) => Err(ValueProblem::NotPositive),
         (Type::Weight, LiteralKind::Int(n)) => Ok(Value::Weight(n)),
         // `0` and `1` are ratios too; `70` is more likely a forgotten `%`.
         (Type::Ratio, LiteralKind::Int(n)) if n <= 1 => Ok(Value::Ratio(ratio_of(lit)?)),
         (Type::Ratio, LiteralKind::Ratio { .. }) => Ok(Value::Ratio(ratio_of(lit)?)),
-        _ => Err(ValueProblem::WrongType {
-            expected: ty,
-            found,
-        }),
+        _ => Err(ValueProblem::WrongType { expected: ty, found }),
     }
 }
 
@@ -71,15 +62,12 @@ impl Checker {
                     kind: "type",
                     name: p.ty.node.clone(),
                     span: p.ty.span.into(),
-                    help: Some(
-                        match suggest::closest(&p.ty.node, TYPES.iter().map(|(n, _)| *n)) {
-                            Some(s) => format!("did you mean `{s}`?"),
-                            None => "the types are `int`, `ratio` and `weight`".into(),
-                        },
-                    ),
+                    help: Some(match suggest::closest(&p.ty.node, TYPES.iter().map(|(n, _)| *n)) {
+                        Some(s) => format!("did you mean `{s}`?"),
+                        None => "the types are `int`, `ratio` and `weight`".into(),
+                    }),
                 });
-                self.globals
-                    .insert(p.name.node.clone(), (Global::Broken, p.name.span));
+                self.globals.insert(p.name.node.clone(), (Global::Broken, p.name.span));
                 return;
             }
         };
@@ -87,20 +75,12 @@ impl Checker {
         match value_of(ty, p.value.node) {
             Ok(value) => {
                 let index = self.params.len();
-                self.params.push(Param {
-                    name: p.name.node.clone(),
-                    value,
-                    span: p.span,
-                    overridden: false,
-                });
-                self.globals
-                    .insert(p.name.node.clone(), (Global::Param(index), p.name.span));
+                self.params.push(Param { name: p.name.node.clone(), value, span: p.span, overridden: false });
+                self.globals.insert(p.name.node.clone(), (Global::Param(index), p.name.span));
             }
             Err(problem) => {
-                self.errors
-                    .push(value_error(problem, ty, &text, p.value.span.into()));
-                self.globals
-                    .insert(p.name.node.clone(), (Global::Broken, p.name.span));
+                self.errors.push(value_error(problem, ty, &text, p.value.span.into()));
+                self.globals.insert(p.name.node.clone(), (Global::Broken, p.name.span));
             }
         }
     }
@@ -118,11 +98,7 @@ impl Checker {
                         None if names.is_empty() => "this program has no parameters".into(),
                         None => format!("the parameters are {}", quoted_list(&names)),
                     };
-                    self.errors.push(CheckError::UnknownOverride {
-                        name: name.clone(),
-                        span: None,
-                        help,
-                    });
+                    self.errors.push(CheckError::UnknownOverride { name: name.clone(), span: None, help });
                     continue;
                 }
             };
@@ -152,12 +128,7 @@ impl Checker {
 }
 
 /// The error for a bad literal at `span` where a value of type `ty` was expected.
-pub(super) fn value_error(
-    problem: ValueProblem,
-    ty: Type,
-    text: &str,
-    span: miette::SourceSpan,
-) -> CheckError {
+pub(super) fn value_error(problem: ValueProblem, ty: Type, text: &str, span: miette::SourceSpan) -> CheckError {
     let text = text.to_string();
     match problem {
         ValueProblem::WrongType { expected, found } => CheckError::TypeMismatch {

@@ -7,11 +7,13 @@ use std::fmt::{self, Display, Formatter};
 impl Display for Ratio {
     /// `70%` when the percentage is short and exact, `1/3` otherwise.
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+        // u128: ratios from long decimals have numerators near 10^18.
+        let (num, den) = (u128::from(self.num), u128::from(self.den));
         for places in 0..=4u32 {
-            let scale = 100 * 10u64.pow(places);
-            if (self.num * scale) % self.den == 0 {
-                let value = self.num * scale / self.den;
-                let div = 10u64.pow(places);
+            let scale = 100 * 10u128.pow(places);
+            if (num * scale).is_multiple_of(den) {
+                let value = num * scale / den;
+                let div = 10u128.pow(places);
                 return if places == 0 {
                     write!(f, "{value}%")
                 } else {
@@ -111,10 +113,7 @@ impl Display for Program {
 impl Program {
     /// One rule, with its variables and groups named.
     pub fn show_rule<'a>(&'a self, rule: &'a Rule) -> impl Display + 'a {
-        RuleDisplay {
-            program: self,
-            rule,
-        }
+        RuleDisplay { program: self, rule }
     }
 }
 
@@ -127,13 +126,7 @@ impl Display for RuleDisplay<'_> {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         let r = self.rule;
         let p = Printer::new(self.program, r);
-        writeln!(
-            f,
-            "rule {}: {} at {}",
-            r.name,
-            r.weight,
-            scope_name(r.scope)
-        )?;
+        writeln!(f, "rule {}: {} at {}", r.name, r.weight, scope_name(r.scope))?;
         if let Some(b) = &r.binder {
             write!(f, "  for some {} in ", p.var(b.var))?;
             p.family(f, &b.family)?;
@@ -165,18 +158,11 @@ impl<'a> Printer<'a> {
         }
         collect_families(&rule.guard, &mut families);
         collect_families(&rule.body, &mut families);
-        Printer {
-            program,
-            rule,
-            families,
-        }
+        Printer { program, rule, families }
     }
 
     fn var(&self, v: VarId) -> &str {
-        self.rule
-            .vars
-            .get(v.0 as usize)
-            .map_or("?", |i| i.name.as_str())
+        self.rule.vars.get(v.0 as usize).map_or("?", |i| i.name.as_str())
     }
 
     fn pos(&self, p: Pos) -> &str {
@@ -191,9 +177,7 @@ impl<'a> Printer<'a> {
     }
 
     fn group_name(&self, stencil: StencilId, g: GroupId) -> char {
-        self.stencil(stencil)
-            .and_then(|s| s.groups.get(g.0 as usize))
-            .map_or('?', |g| g.name)
+        self.stencil(stencil).and_then(|s| s.groups.get(g.0 as usize)).map_or('?', |g| g.name)
     }
 
     fn family(&self, f: &mut Formatter<'_>, family: &Family) -> fmt::Result {
@@ -290,9 +274,7 @@ impl<'a> Printer<'a> {
         match e {
             Expr::Bool(b) => write!(f, "{b}"),
             Expr::Not(inner) => match &**inner {
-                Expr::Is {
-                    view, at, states, ..
-                } => {
+                Expr::Is { view, at, states, .. } => {
                     write!(f, "{}({}) is not {states}", view_name(*view), self.pos(*at))
                 }
                 Expr::IsFused { at, of, .. } => {
@@ -303,48 +285,28 @@ impl<'a> Printer<'a> {
                     self.expr(f, other, 2)
                 }
             },
-            Expr::Is {
-                view, at, states, ..
-            } => {
+            Expr::Is { view, at, states, .. } => {
                 write!(f, "{}({}) is {states}", view_name(*view), self.pos(*at))
             }
             Expr::IsFused { at, of, .. } => {
                 write!(f, "cell({}) is fused({})", self.pos(*at), self.pos(*of))
             }
-            Expr::Count {
-                var,
-                over,
-                cond,
-                cmp,
-                bound,
-                ..
-            } => {
+            Expr::Count { var, over, cond, cmp, bound, .. } => {
                 write!(f, "count({} in ", self.var(*var))?;
                 self.pattern(f, over)?;
                 f.write_str(": ")?;
                 self.expr(f, cond, 0)?;
                 write!(f, ") {cmp} {bound}")
             }
-            Expr::All {
-                var, over, cond, ..
-            }
-            | Expr::Any {
-                var, over, cond, ..
-            } => {
-                let q = if matches!(e, Expr::All { .. }) {
-                    "all"
-                } else {
-                    "any"
-                };
+            Expr::All { var, over, cond, .. } | Expr::Any { var, over, cond, .. } => {
+                let q = if matches!(e, Expr::All { .. }) { "all" } else { "any" };
                 write!(f, "{q}({} in ", self.var(*var))?;
                 self.pattern(f, over)?;
                 f.write_str(": ")?;
                 self.expr(f, cond, 0)?;
                 f.write_str(")")
             }
-            Expr::Some {
-                var, over, cond, ..
-            } => {
+            Expr::Some { var, over, cond, .. } => {
                 write!(f, "some({} in ", self.var(*var))?;
                 self.family(f, over)?;
                 f.write_str(": ")?;
@@ -380,12 +342,8 @@ fn collect_families<'a>(e: &'a Expr, out: &mut Vec<Option<&'a Family>>) {
         Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } => {}
         Expr::Not(inner) => collect_families(inner, out),
         Expr::And(parts) | Expr::Or(parts) => parts.iter().for_each(|p| collect_families(p, out)),
-        Expr::Count { cond, .. } | Expr::All { cond, .. } | Expr::Any { cond, .. } => {
-            collect_families(cond, out)
-        }
-        Expr::Some {
-            var, over, cond, ..
-        } => {
+        Expr::Count { cond, .. } | Expr::All { cond, .. } | Expr::Any { cond, .. } => collect_families(cond, out),
+        Expr::Some { var, over, cond, .. } => {
             if let Some(slot) = out.get_mut(var.0 as usize) {
                 *slot = Some(over);
             }

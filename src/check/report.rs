@@ -17,10 +17,7 @@ pub struct Record {
 
 impl Record {
     pub fn new(d: &dyn Diagnostic, source: &str) -> Record {
-        let offset = d
-            .labels()
-            .and_then(|mut labels| labels.next())
-            .map(|l| l.offset());
+        let offset = d.labels().and_then(|mut labels| labels.next()).map(|l| l.offset());
         let (line, column) = match offset {
             Some(o) => {
                 let (l, c) = line_column(source, o);
@@ -65,7 +62,7 @@ mod tests {
         assert_eq!(line_column(text, 0), (1, 1));
         assert_eq!(line_column(text, 3), (2, 1));
         assert_eq!(line_column(text, 7), (2, 4));
-        assert_eq!(line_column(text, 9), (3, 1));
+        assert_eq!(line_column(text, 8), (3, 1));
         assert_eq!(line_column(text, 99), (3, 2));
     }
 }

@@ -44,11 +44,7 @@ impl Checker {
         let binder = r.binder.as_ref().and_then(|b| {
             let family = self.family(&mut sc, &b.domain);
             let var = self.bind(&mut sc, &b.var, VarKind::Window, family.clone());
-            family.map(|family| Binder {
-                var,
-                family,
-                span: b.span,
-            })
+            family.map(|family| Binder { var, family, span: b.span })
         });
         sc.in_guard = true;
         let guard = match &r.guard {
@@ -63,16 +59,8 @@ impl Checker {
         let (Some(weight), Some(scope)) = (weight, scope) else {
             return;
         };
-        let rule = ir::Rule {
-            name: r.name.node.clone(),
-            span: r.span,
-            weight,
-            scope,
-            binder,
-            guard,
-            body,
-            vars: sc.vars,
-        };
+        let rule =
+            ir::Rule { name: r.name.node.clone(), span: r.span, weight, scope, binder, guard, body, vars: sc.vars };
         self.lint_rule(&rule, &sc.families);
         self.rules.push(rule);
     }
@@ -82,11 +70,8 @@ impl Checker {
             ast::Weight::Hard => return Some(RuleWeight::Hard),
             ast::Weight::Soft(operand) => operand,
         };
-        let not_positive = |text: String, help: String| CheckError::WeightNotPositive {
-            text,
-            span: operand.span().into(),
-            help,
-        };
+        let not_positive =
+            |text: String, help: String| CheckError::WeightNotPositive { text, span: operand.span().into(), help };
         match operand {
             Operand::Literal(lit) => match lit.node {
                 LiteralKind::Int(0) => {
@@ -113,10 +98,7 @@ impl Checker {
                 Value::Int(_) => {
                     self.errors.push(not_positive(
                         name.node.clone(),
-                        format!(
-                            "parameter `{}` is 0; declare it as `weight` to keep it positive",
-                            name.node
-                        ),
+                        format!("parameter `{}` is 0; declare it as `weight` to keep it positive", name.node),
                     ));
                     None
                 }
@@ -155,15 +137,12 @@ impl Checker {
             }
             None => {
                 let names: Vec<&str> = self.params.iter().map(|p| p.name.as_str()).collect();
-                let help = suggest::closest(&name.node, names.iter().copied())
-                    .map(|s| format!("did you mean `{s}`?"));
+                let help = suggest::closest(&name.node, names.iter().copied()).map(|s| format!("did you mean `{s}`?"));
                 self.errors.push(CheckError::UnknownName {
                     kind: "parameter",
                     name: name.node.clone(),
                     span: name.span.into(),
-                    help: help.or_else(|| {
-                        Some(format!("declare it with `param {}: int = ...`", name.node))
-                    }),
+                    help: help.or_else(|| Some(format!("declare it with `param {}: int = ...`", name.node))),
                 });
                 None
             }
@@ -187,11 +166,7 @@ impl Checker {
                         Some(s) => format!("did you mean `{s}`?"),
                         None => "the states are `empty`, `occupied`, `unknown` and `conflict`; `uncertain`, `fixed` and `any` name sets of them".into(),
                     };
-                    self.errors.push(CheckError::UnknownState {
-                        name: w.node.clone(),
-                        span: w.span.into(),
-                        help,
-                    });
+                    self.errors.push(CheckError::UnknownState { name: w.node.clone(), span: w.span.into(), help });
                 }
             }
         }
@@ -210,11 +185,7 @@ impl Checker {
             .lookup(&name.node)
             .and_then(|v| sc.info(v))
             .map(|info| ("variable", info.span))
-            .or_else(|| {
-                self.globals
-                    .get(&name.node)
-                    .map(|(_, span)| ("name", *span))
-            });
+            .or_else(|| self.globals.get(&name.node).map(|(_, span)| ("name", *span)));
         if let Some((kind, first)) = clash {
             self.errors.push(CheckError::DuplicateName {
                 kind,
@@ -232,17 +203,7 @@ impl Checker {
     }
 
     /// The error for a literal that is not a valid `ty`.
-    pub(super) fn literal_error(
-        &mut self,
-        problem: super::error::ValueProblem,
-        ty: Type,
-        lit: &ast::Literal,
-    ) {
-        self.errors.push(value_error(
-            problem,
-            ty,
-            &lit.node.to_string(),
-            lit.span.into(),
-        ));
+    pub(super) fn literal_error(&mut self, problem: super::error::ValueProblem, ty: Type, lit: &ast::Literal) {
+        self.errors.push(value_error(problem, ty, &lit.node.to_string(), lit.span.into()));
     }
 }

@@ -32,11 +32,7 @@ impl RuleScope {
 
     /// The visible variable called `name`.
     pub fn lookup(&self, name: &str) -> Option<VarId> {
-        self.visible
-            .iter()
-            .rev()
-            .copied()
-            .find(|v| self.info(*v).is_some_and(|i| i.name == name))
+        self.visible.iter().rev().copied().find(|v| self.info(*v).is_some_and(|i| i.name == name))
     }
 
     pub fn info(&self, var: VarId) -> Option<&VarInfo> {
@@ -50,11 +46,7 @@ impl RuleScope {
     /// Adds a variable and makes it visible; `pop` hides it again.
     pub fn push(&mut self, name: &ast::Ident, kind: VarKind, family: Option<Family>) -> VarId {
         let id = VarId(self.vars.len() as u32);
-        self.vars.push(VarInfo {
-            name: name.node.clone(),
-            kind,
-            span: name.span,
-        });
+        self.vars.push(VarInfo { name: name.node.clone(), kind, span: name.span });
         self.families.push(family);
         self.visible.push(id);
         id
@@ -66,10 +58,7 @@ impl RuleScope {
 
     /// The span of the construct that binds `name` somewhere in this rule.
     pub fn bound_elsewhere(&self, name: &str) -> Option<Span> {
-        self.bindings
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, span)| *span)
+        self.bindings.iter().find(|(n, _)| n == name).map(|(_, span)| *span)
     }
 }
 

@@ -9,6 +9,7 @@ mod align;
 mod baseline;
 mod bench;
 mod categorize;
+mod check;
 mod compile;
 mod convert;
 mod eval;
@@ -22,6 +23,7 @@ mod program;
 mod render;
 mod rules;
 mod sensor_args;
+mod show;
 mod simulate;
 mod solve;
 
@@ -46,6 +48,10 @@ enum Command {
     Explain(explain::Args),
     /// Print the built-in rule program (the paper's four office rules).
     Rules(rules::Args),
+    /// Check a rule program and report every error and warning.
+    Check(check::Args),
+    /// Print a checked rule program as the grounder sees it.
+    Show(show::Args),
     /// Fuse mass maps with the conjunctive rule: `fuse A.npy B.npy -o F.npy`.
     Fuse(fuse::Args),
     /// Convert a mass map to a categorical map (largest mass wins).
@@ -77,6 +83,8 @@ pub fn main() -> ExitCode {
         Command::Compile(args) => compile::run(args),
         Command::Explain(args) => explain::run(args),
         Command::Rules(args) => rules::run(args),
+        Command::Check(args) => check::run(args),
+        Command::Show(args) => show::run(args),
         Command::Fuse(args) => fuse::run(args),
         Command::Categorize(args) => categorize::run(args),
         Command::Convert(args) => convert::run(args),

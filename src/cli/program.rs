@@ -1,10 +1,22 @@
-//! The `--rules FILE` and `--set NAME=VALUE` options shared by every command
-//! that applies rules, and loading the program they name.
+//! Where a rule program comes from: a rules file (positional for `check` and
+//! `show`, `--rules` for the commands that also take a map) or the built-in
+//! office rules, plus `--set NAME=VALUE` overrides.
 
 use gridlore::check::{self, ir::Program};
-use miette::{miette, IntoDiagnostic, WrapErr};
-use std::path::PathBuf;
+use miette::{miette, IntoDiagnostic, NamedSource, Report, WrapErr};
+use std::path::{Path, PathBuf};
 
+/// For `check` and `show`: the rules file as the positional argument.
+#[derive(clap::Args, Debug)]
+pub struct ProgramArgs {
+    /// The `.rules` file; without it, the built-in office rules (`gridlore rules` prints them).
+    pub rules: Option<PathBuf>,
+    /// Override a parameter, e.g. `--set wall_len=7` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    pub overrides: Vec<(String, String)>,
+}
+
+/// For commands that take a map: `--rules FILE`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct RulesArgs {
     /// Rule program (`.rules`); the built-in office rules of the paper when absent.
@@ -15,37 +27,61 @@ pub struct RulesArgs {
     pub overrides: Vec<(String, String)>,
 }
 
-fn parse_override(text: &str) -> Result<(String, String), String> {
-    match text.split_once('=') {
-        Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_owned(), v.trim().to_owned())),
-        _ => Err(format!("expected NAME=VALUE, found `{text}`")),
+/// A rule program's text and the name it goes by in messages.
+pub struct Source {
+    pub name: String,
+    pub text: String,
+}
+
+/// Reads a rules file, or the built-in program.
+fn read_source(path: Option<&Path>) -> miette::Result<Source> {
+    match path {
+        None => Ok(Source { name: "office.rules (built in)".into(), text: gridlore::OFFICE_RULES.to_string() }),
+        Some(path) => {
+            let bytes = std::fs::read(path)
+                .into_diagnostic()
+                .wrap_err_with(|| format!("cannot read rules file `{}`", path.display()))?;
+            let text = String::from_utf8(bytes).map_err(|e| {
+                miette!("rules file `{}` is not UTF-8 text (bad byte at offset {})", path.display(), e.utf8_error().valid_up_to())
+            })?;
+            Ok(Source { name: path.display().to_string(), text })
+        }
+    }
+}
+
+impl ProgramArgs {
+    pub fn read(&self) -> miette::Result<Source> {
+        read_source(self.rules.as_deref())
     }
 }
 
 impl RulesArgs {
-    /// The rule source and the name to show in messages.
-    pub fn source(&self) -> miette::Result<(String, String)> {
-        match &self.rules {
-            None => Ok(("office.rules (built in)".to_owned(), gridlore::OFFICE_RULES.to_owned())),
-            Some(path) => {
-                let text = std::fs::read(path)
-                    .into_diagnostic()
-                    .wrap_err_with(|| format!("cannot read the rules file `{}`", path.display()))?;
-                let text = String::from_utf8(text)
-                    .map_err(|e| miette!("`{}` is not UTF-8 text (byte {})", path.display(), e.utf8_error().valid_up_to()))?;
-                Ok((path.display().to_string(), text))
-            }
-        }
-    }
-
     /// Loads and checks the program; warnings go to stderr.
     pub fn load(&self) -> miette::Result<Program> {
-        let (name, source) = self.source()?;
-        let checked = check::load(&name, &source, &self.overrides)?;
+        let source = read_source(self.rules.as_deref())?;
+        let checked = check::load(&source.name, &source.text, &self.overrides)?;
         for w in checked.warnings {
-            let report = miette::Report::new(w).with_source_code(miette::NamedSource::new(&name, source.clone()));
-            eprintln!("{report:?}");
+            eprintln!("{:?}", source.report(w));
         }
         Ok(checked.program)
     }
+}
+
+impl Source {
+    /// A report of `diagnostic` with this source attached.
+    pub fn report(&self, diagnostic: impl miette::Diagnostic + Send + Sync + 'static) -> Report {
+        Report::new(diagnostic).with_source_code(NamedSource::new(&self.name, self.text.clone()))
+    }
+}
+
+fn parse_override(text: &str) -> Result<(String, String), String> {
+    match text.split_once('=') {
+        Some((name, value)) if !name.trim().is_empty() => Ok((name.trim().to_string(), value.trim().to_string())),
+        _ => Err(format!("expected NAME=VALUE, found `{text}`")),
+    }
+}
+
+/// An error for a failed `--format json` run, whose details went to stdout.
+pub fn failed(name: &str, errors: usize) -> Report {
+    miette!("`{name}` has {errors} error{}", if errors == 1 { "" } else { "s" })
 }

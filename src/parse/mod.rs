@@ -5,6 +5,7 @@
 //! expect is an internal error, never a panic).
 
 pub mod ast;
+mod depth;
 mod error;
 mod syntax;
 
@@ -18,23 +19,16 @@ use syntax::{Grammar, Rule};
 
 /// Parses a whole program.
 pub fn parse(source: &str) -> Result<File, ParseError> {
-    let mut pairs =
-        Grammar::parse(Rule::file, source).map_err(|e| syntax::syntax_error(&e, source))?;
-    let file = pairs.next().ok_or(ParseError::Internal {
-        rule: "file".into(),
-        span: (0, 0).into(),
-    })?;
+    depth::check(source)?;
+    let mut pairs = Grammar::parse(Rule::file, source).map_err(|e| syntax::syntax_error(&e, source))?;
+    let file = pairs.next().ok_or(ParseError::Internal { rule: "file".into(), span: (0, 0).into() })?;
     build_file(file)
 }
 
 /// Parses a parameter value as written after `=` or in `--set NAME=VALUE`.
 pub fn parse_literal(text: &str) -> Result<Literal, ParseError> {
-    let mut pairs =
-        Grammar::parse(Rule::literal_only, text).map_err(|e| syntax::syntax_error(&e, text))?;
-    let top = pairs.next().ok_or(ParseError::Internal {
-        rule: "literal_only".into(),
-        span: (0, 0).into(),
-    })?;
+    let mut pairs = Grammar::parse(Rule::literal_only, text).map_err(|e| syntax::syntax_error(&e, text))?;
+    let top = pairs.next().ok_or(ParseError::Internal { rule: "literal_only".into(), span: (0, 0).into() })?;
     let mut c = Children::of(top);
     build_literal(c.expect(Rule::literal)?)
 }
@@ -44,10 +38,7 @@ pub fn parse_literal(text: &str) -> Result<Literal, ParseError> {
 fn span_of(pair: &Pair<'_, Rule>) -> Span {
     let start = pair.as_span().start();
     let text = pair.as_str();
-    if matches!(
-        pair.as_rule(),
-        Rule::row_text | Rule::stencil_row | Rule::stencil | Rule::file
-    ) {
+    if matches!(pair.as_rule(), Rule::row_text | Rule::stencil_row | Rule::stencil | Rule::file) {
         return Span::new(start, start + text.len());
     }
     let mut kept = text.trim_end();
@@ -59,10 +50,7 @@ fn span_of(pair: &Pair<'_, Rule>) -> Span {
 }
 
 fn internal(rule: Rule, span: Span) -> ParseError {
-    ParseError::Internal {
-        rule: format!("{rule:?}"),
-        span: span.into(),
-    }
+    ParseError::Internal { rule: format!("{rule:?}"), span: span.into() }
 }
 
 /// A checked cursor over the children of a pair that skips keywords and punctuation.
@@ -74,19 +62,11 @@ struct Children<'i> {
 
 impl<'i> Children<'i> {
     fn of(pair: Pair<'i, Rule>) -> Children<'i> {
-        Children {
-            rule: pair.as_rule(),
-            span: span_of(&pair),
-            pairs: pair.into_inner().peekable(),
-        }
+        Children { rule: pair.as_rule(), span: span_of(&pair), pairs: pair.into_inner().peekable() }
     }
 
     fn skip_tokens(&mut self) {
-        while self
-            .pairs
-            .peek()
-            .is_some_and(|p| syntax::is_token(p.as_rule()))
-        {
+        while self.pairs.peek().is_some_and(|p| syntax::is_token(p.as_rule())) {
             self.pairs.next();
         }
     }
@@ -135,11 +115,7 @@ impl<'i> Children<'i> {
 
 /// The rule of the only token child of `pair` (a keyword), e.g. `kw_true` of `boolean`.
 fn token_rule(pair: &Pair<'_, Rule>) -> Result<Rule, ParseError> {
-    pair.clone()
-        .into_inner()
-        .next()
-        .map(|p| p.as_rule())
-        .ok_or(internal(pair.as_rule(), span_of(pair)))
+    pair.clone().into_inner().next().map(|p| p.as_rule()).ok_or(internal(pair.as_rule(), span_of(pair)))
 }
 
 fn build_file(pair: Pair<'_, Rule>) -> Result<File, ParseError> {
@@ -148,7 +124,7 @@ fn build_file(pair: Pair<'_, Rule>) -> Result<File, ParseError> {
         match child.as_rule() {
             Rule::param => items.push(Item::Param(build_param(child)?)),
             Rule::stencil => items.push(Item::Stencil(build_stencil(child)?)),
-            Rule::rule_decl => items.push(Item::Rule(build_rule(child)?)),
+            Rule::rule_decl => items.push(Item::Rule(Box::new(build_rule(child)?))),
             Rule::EOI => {}
             other => return Err(internal(other, span_of(&child))),
         }
@@ -167,12 +143,7 @@ fn build_param(pair: Pair<'_, Rule>) -> Result<Param, ParseError> {
     let ty = build_name(c.expect(Rule::type_name)?);
     let value = build_literal(c.expect(Rule::literal)?)?;
     c.end()?;
-    Ok(Param {
-        name,
-        ty,
-        value,
-        span,
-    })
+    Ok(Param { name, ty, value, span })
 }
 
 fn build_stencil(pair: Pair<'_, Rule>) -> Result<Stencil, ParseError> {
@@ -199,26 +170,14 @@ fn build_rule(pair: Pair<'_, Rule>) -> Result<Rule_, ParseError> {
     let mut c = Children::of(pair);
     let name = build_name(c.expect(Rule::name)?);
     let weight = build_weight(c.next()?)?;
-    let at = c
-        .optional(Rule::at_clause)
-        .map(|p| Children::of(p).expect(Rule::states).and_then(build_states))
-        .transpose()?;
+    let at =
+        c.optional(Rule::at_clause).map(|p| Children::of(p).expect(Rule::states).and_then(build_states)).transpose()?;
     let binder = c.optional(Rule::for_clause).map(build_binder).transpose()?;
-    let guard = c
-        .optional(Rule::when_clause)
-        .map(|p| Children::of(p).expect(Rule::expr).and_then(build_expr))
-        .transpose()?;
+    let guard =
+        c.optional(Rule::when_clause).map(|p| Children::of(p).expect(Rule::expr).and_then(build_expr)).transpose()?;
     let body = build_expr(Children::of(c.expect(Rule::then_clause)?).expect(Rule::expr)?)?;
     c.end()?;
-    Ok(Rule_ {
-        name,
-        weight,
-        at,
-        binder,
-        guard,
-        body,
-        span,
-    })
+    Ok(Rule_ { name, weight, at, binder, guard, body, span })
 }
 
 /// The AST's rule node (named apart from pest's `Rule` enum).
@@ -340,16 +299,7 @@ fn build_count(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
     let cmp = build_cmp(c.expect(Rule::cmp)?)?;
     let bound = build_bound(c.expect(Rule::bound)?)?;
     c.end()?;
-    Ok(Spanned::new(
-        ExprKind::Count {
-            var,
-            domain,
-            cond: Box::new(cond),
-            cmp,
-            bound,
-        },
-        span,
-    ))
+    Ok(Spanned::new(ExprKind::Count { var, domain, cond: Box::new(cond), cmp, bound }, span))
 }
 
 fn build_cmp(pair: Pair<'_, Rule>) -> Result<Spanned<CmpOp>, ParseError> {
@@ -394,12 +344,7 @@ fn build_quantified(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
     let cond = build_expr(c.expect(Rule::expr)?)?;
     c.end()?;
     Ok(Spanned::new(
-        ExprKind::Quantified {
-            quantifier: Spanned::new(quantifier, q_span),
-            var,
-            domain,
-            cond: Box::new(cond),
-        },
+        ExprKind::Quantified { quantifier: Spanned::new(quantifier, q_span), var, domain, cond: Box::new(cond) },
         span,
     ))
 }
@@ -437,10 +382,7 @@ fn build_position(pair: Pair<'_, Rule>) -> Result<Position, ParseError> {
     let span = span_of(&pair);
     match pair.as_rule() {
         Rule::here => Ok(Spanned::new(PositionKind::Here, span)),
-        Rule::name => Ok(Spanned::new(
-            PositionKind::Name(pair.as_str().to_string()),
-            span,
-        )),
+        Rule::name => Ok(Spanned::new(PositionKind::Name(pair.as_str().to_string()), span)),
         other => Err(internal(other, span)),
     }
 }
@@ -524,9 +466,7 @@ fn build_offset(pair: Pair<'_, Rule>) -> Result<Offset, ParseError> {
     let kind = match inner.as_rule() {
         Rule::signed => {
             let text = inner.as_str();
-            let value = text
-                .parse::<i64>()
-                .map_err(|_| too_large(text, span_of(&inner)))?;
+            let value = text.parse::<i64>().map_err(|_| too_large(text, span_of(&inner)))?;
             OffsetKind::Int(value)
         }
         Rule::name => OffsetKind::Name(build_name(inner)),
@@ -546,27 +486,15 @@ fn build_literal(pair: Pair<'_, Rule>) -> Result<Literal, ParseError> {
         Rule::percent => {
             let (num, den) = parse_decimal(text.trim_end_matches('%'), span)?;
             let den = den.checked_mul(100).ok_or_else(|| too_large(text, span))?;
-            LiteralKind::Ratio {
-                num,
-                den,
-                form: RatioForm::Percent,
-            }
+            LiteralKind::Ratio { num, den, form: RatioForm::Percent }
         }
         Rule::decimal => {
             let (num, den) = parse_decimal(text, span)?;
-            LiteralKind::Ratio {
-                num,
-                den,
-                form: RatioForm::Decimal,
-            }
+            LiteralKind::Ratio { num, den, form: RatioForm::Decimal }
         }
         Rule::fraction => {
             let (n, d) = text.split_once('/').ok_or(internal(Rule::fraction, span))?;
-            LiteralKind::Ratio {
-                num: parse_u64(n, span)?,
-                den: parse_u64(d, span)?,
-                form: RatioForm::Fraction,
-            }
+            LiteralKind::Ratio { num: parse_u64(n, span)?, den: parse_u64(d, span)?, form: RatioForm::Fraction }
         }
         other => return Err(internal(other, span)),
     };
@@ -576,17 +504,11 @@ fn build_literal(pair: Pair<'_, Rule>) -> Result<Literal, ParseError> {
 
 fn build_integer(pair: Pair<'_, Rule>) -> Result<Literal, ParseError> {
     let span = span_of(&pair);
-    Ok(Spanned::new(
-        LiteralKind::Int(parse_u64(pair.as_str(), span)?),
-        span,
-    ))
+    Ok(Spanned::new(LiteralKind::Int(parse_u64(pair.as_str(), span)?), span))
 }
 
 fn too_large(text: &str, span: Span) -> ParseError {
-    ParseError::NumberTooLarge {
-        text: text.to_string(),
-        span: span.into(),
-    }
+    ParseError::NumberTooLarge { text: text.to_string(), span: span.into() }
 }
 
 fn parse_u64(text: &str, span: Span) -> Result<u64, ParseError> {
@@ -599,8 +521,6 @@ fn parse_decimal(text: &str, span: Span) -> Result<(u64, u64), ParseError> {
     let digits = format!("{whole}{frac}");
     let num = parse_u64(&digits, span)?;
     let exp = u32::try_from(frac.len()).map_err(|_| too_large(text, span))?;
-    let den = 10u64
-        .checked_pow(exp)
-        .ok_or_else(|| too_large(text, span))?;
+    let den = 10u64.checked_pow(exp).ok_or_else(|| too_large(text, span))?;
     Ok((num, den))
 }
