@@ -5,18 +5,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn gridlore(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gridlore"))
-        .args(args)
-        .output()
-        .expect("run gridlore")
+    Command::new(env!("CARGO_BIN_EXE_gridlore")).args(args).output().expect("run gridlore")
 }
 
 fn fig1(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples/fig1")
-        .join(name)
-        .display()
-        .to_string()
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fig1").join(name).display().to_string()
 }
 
 fn stderr(o: &Output) -> String {
@@ -49,17 +42,11 @@ fn fuse_then_categorize_gives_figure_one_d() {
     let f = d.path().join("f.npy");
     let o = gridlore(&["fuse", &fig1("m1.npy"), &fig1("m2.npy"), "-o", path_str(&f)]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        std::fs::read(&f).expect("fused"),
-        std::fs::read(fig1("fused.npy")).expect("committed")
-    );
+    assert_eq!(std::fs::read(&f).expect("fused"), std::fs::read(fig1("fused.npy")).expect("committed"));
     let map = d.path().join("f.map");
     let o = gridlore(&["categorize", path_str(&f), "-o", path_str(&map)]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        std::fs::read_to_string(&map).expect("map"),
-        "....#\n.?..#\n....#\n##?##\n....!\n"
-    );
+    assert_eq!(std::fs::read_to_string(&map).expect("map"), "....#\n.?..#\n....#\n##?##\n....!\n");
 }
 
 #[test]
@@ -73,24 +60,14 @@ fn info_json_is_exact() {
     );
     let o = gridlore(&["info", &fig1("fused.npy")]);
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        text.contains("5 × 5 = 25 cells") && text.contains("conflict    4.00 %"),
-        "{text}"
-    );
+    assert!(text.contains("5 × 5 = 25 cells") && text.contains("conflict    4.00 %"), "{text}");
 }
 
 #[test]
 fn render_categorical_and_mass_maps() {
     let d = tempfile::tempdir().expect("tempdir");
     let pic = d.path().join("fig1d.png");
-    let o = gridlore(&[
-        "render",
-        &fig1("fig1d.map"),
-        "-o",
-        path_str(&pic),
-        "--scale",
-        "3",
-    ]);
+    let o = gridlore(&["render", &fig1("fig1d.map"), "-o", path_str(&pic), "--scale", "3"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let img = image::open(&pic).expect("png").to_rgb8();
     assert_eq!(img.dimensions(), (15, 15));
@@ -98,14 +75,7 @@ fn render_categorical_and_mass_maps() {
     assert_eq!(img.get_pixel(14, 0).0, [0, 0, 0]);
     assert_eq!(img.get_pixel(14, 14).0, [255, 0, 0]);
     let pic = d.path().join("fused.png");
-    let o = gridlore(&[
-        "render",
-        &fig1("fused.npy"),
-        "-o",
-        path_str(&pic),
-        "--scale",
-        "1",
-    ]);
+    let o = gridlore(&["render", &fig1("fused.npy"), "-o", path_str(&pic), "--scale", "1"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let img = image::open(&pic).expect("png").to_rgb8();
     // Cell (4,0): ∅ .81, e .09, o .09, Θ .01: 255·(.81 + .09) + 128·.01 = 230.8 red, 255·.09 + 1.28 = 24.2 green and blue.
@@ -125,10 +95,7 @@ fn convert_between_formats_and_warn_about_conflicts() {
     let map = d.path().join("back.map");
     let o = gridlore(&["convert", path_str(&png), "-o", path_str(&map)]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        std::fs::read_to_string(&map).expect("map"),
-        "....#\n.?..#\n....#\n##?##\n....?\n"
-    );
+    assert_eq!(std::fs::read_to_string(&map).expect("map"), "....#\n.?..#\n....#\n##?##\n....?\n");
 }
 
 #[test]
@@ -144,11 +111,7 @@ fn never_overwrites_an_input() {
     ] {
         let o = gridlore(&args);
         assert_eq!(o.status.code(), Some(1), "{args:?}");
-        assert!(
-            stderr(&o).contains("refusing to overwrite") || stderr(&o).contains("PNG"),
-            "{}",
-            stderr(&o)
-        );
+        assert!(stderr(&o).contains("refusing to overwrite") || stderr(&o).contains("PNG"), "{}", stderr(&o));
         assert_eq!(std::fs::read(&a).expect("read"), before);
     }
     // A ROS output whose image would replace the input picture.
@@ -159,12 +122,7 @@ fn never_overwrites_an_input() {
         "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
     )
     .expect("yaml");
-    let o = gridlore(&[
-        "convert",
-        path_str(&d.path().join("in.yaml")),
-        "-o",
-        path_str(&d.path().join("m.yaml")),
-    ]);
+    let o = gridlore(&["convert", path_str(&d.path().join("in.yaml")), "-o", path_str(&d.path().join("m.yaml"))]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("m.pgm"), "{}", stderr(&o));
 }
@@ -179,82 +137,41 @@ fn bad_inputs_exit_one_with_file_and_position() {
         p.display().to_string()
     };
     let ragged = bad("ragged.map", b"...\n..\n");
-    fails_cleanly(
-        &["convert", &ragged, "-o", path_str(&out)],
-        "ragged.map`: line 2",
-        &out,
-    );
+    fails_cleanly(&["convert", &ragged, "-o", path_str(&out)], "ragged.map`: line 2", &out);
     let unknown = bad("unknown.map", b"..\n.x\n");
-    fails_cleanly(
-        &["convert", &unknown, "-o", path_str(&out)],
-        "line 2, column 2",
-        &out,
-    );
+    fails_cleanly(&["convert", &unknown, "-o", path_str(&out)], "line 2, column 2", &out);
     let truncated = {
         let mut b = std::fs::read(fig1("m1.npy")).expect("m1");
         b.truncate(b.len() - 7);
         bad("truncated.npy", &b)
     };
-    fails_cleanly(
-        &["categorize", &truncated, "-o", path_str(&out)],
-        "truncated",
-        &out,
-    );
+    fails_cleanly(&["categorize", &truncated, "-o", path_str(&out)], "truncated", &out);
     let nan = {
         let mut b = std::fs::read(fig1("m1.npy")).expect("m1");
         // The first cell in the file is (0,4); its m(∅) becomes NaN.
         b[128..136].copy_from_slice(&f64::NAN.to_le_bytes());
         bad("nan.npy", &b)
     };
-    fails_cleanly(
-        &["categorize", &nan, "-o", path_str(&out)],
-        "cell (0,4): mass on conflict is NaN",
-        &out,
-    );
+    fails_cleanly(&["categorize", &nan, "-o", path_str(&out)], "cell (0,4): mass on conflict is NaN", &out);
     let broken_png = bad("broken.png", b"\x89PNG\r\n\x1a\n....");
-    fails_cleanly(
-        &["convert", &broken_png, "-o", path_str(&out)],
-        "broken.png",
-        &out,
-    );
+    fails_cleanly(&["convert", &broken_png, "-o", path_str(&out)], "broken.png", &out);
     let broken_yaml = bad("broken.yaml", b"image: x.pgm\nresolution [1]\n");
-    fails_cleanly(
-        &["convert", &broken_yaml, "-o", path_str(&out)],
-        "broken.yaml`: line 2",
-        &out,
-    );
+    fails_cleanly(&["convert", &broken_yaml, "-o", path_str(&out)], "broken.yaml`: line 2", &out);
     bad("short.pgm", b"P5 3 3 255\n\x00");
     let short = bad(
         "short.yaml",
         b"image: short.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
     );
-    fails_cleanly(
-        &["convert", &short, "-o", path_str(&out)],
-        "short.pgm`: truncated",
-        &out,
-    );
+    fails_cleanly(&["convert", &short, "-o", path_str(&out)], "short.pgm`: truncated", &out);
     let folder = d.path().join("folder.map");
     std::fs::create_dir(&folder).expect("mkdir");
     fails_cleanly(&["info", path_str(&folder)], "is a directory", &out);
-    fails_cleanly(
-        &["info", path_str(&d.path().join("nope.map"))],
-        "does not exist",
-        &out,
-    );
+    fails_cleanly(&["info", path_str(&d.path().join("nope.map"))], "does not exist", &out);
     let fused = d.path().join("f.npy");
     let small = bad("small.map", b"..\n..\n");
+    fails_cleanly(&["fuse", &fig1("m1.npy"), &small, "-o", path_str(&fused)], "the sizes differ", &fused);
     fails_cleanly(
-        &["fuse", &fig1("m1.npy"), &small, "-o", path_str(&fused)],
-        "the sizes differ",
-        &fused,
-    );
-    fails_cleanly(
-        &[
-            "convert",
-            &fig1("fig1d.map"),
-            "-o",
-            path_str(&d.path().join("x.txt")),
-        ],
+        &["convert", &fig1("fig1d.map"), "-o", path_str(&d.path().join("x.txt"))],
         "no known map format",
         &d.path().join("x.txt"),
     );
@@ -263,31 +180,11 @@ fn bad_inputs_exit_one_with_file_and_position() {
 #[test]
 fn bench_io_runs_and_cleans_up() {
     let d = tempfile::tempdir().expect("tempdir");
-    let o = gridlore(&[
-        "bench",
-        "io",
-        "--size",
-        "64",
-        "--runs",
-        "1",
-        "--dir",
-        path_str(d.path()),
-    ]);
+    let o = gridlore(&["bench", "io", "--size", "64", "--runs", "1", "--dir", path_str(d.path())]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout);
-    for step in [
-        "plain read",
-        "load",
-        "fuse",
-        "categorize",
-        "write",
-        "load takes",
-    ] {
+    for step in ["plain read", "load", "fuse", "categorize", "write", "load takes"] {
         assert!(text.contains(step), "{text}");
     }
-    assert_eq!(
-        std::fs::read_dir(d.path()).expect("dir").count(),
-        0,
-        "temp files removed"
-    );
+    assert_eq!(std::fs::read_dir(d.path()).expect("dir").count(), 0, "temp files removed");
 }

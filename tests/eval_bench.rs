@@ -1,9 +1,9 @@
 //! The benchmark runner, its averaging and the Markdown table.
 
 use gridlore::eval::bench::{self, BenchError};
-use gridlore::format::parse_text_map as parse;
 use gridlore::eval::uncertainty::Params;
 use gridlore::eval::{table, Baseline, FnMethod, Method, MethodError};
+use gridlore::format::parse_text_map as parse;
 use gridlore::map::CategoricalMap;
 
 fn room() -> Vec<(String, CategoricalMap)> {

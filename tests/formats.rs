@@ -1,8 +1,8 @@
 //! Reading and writing every map format: round trips and bad input.
 
 use gridlore::format::{
-    self, read_categorical, read_map, read_mass, write_categorical, write_mass, AnyMap,
-    FormatError, NpyProblem, PgmProblem, TextProblem, YamlProblem,
+    self, read_categorical, read_map, read_mass, write_categorical, write_mass, AnyMap, FormatError, NpyProblem,
+    PgmProblem, TextProblem, YamlProblem,
 };
 use gridlore::map::{CategoricalMap, Cell, Grid, Mass, MassError, MassMap, State};
 use proptest::prelude::*;
@@ -25,26 +25,24 @@ fn categorical(w: u32, h: u32, cells: Vec<u8>) -> CategoricalMap {
 fn arb_categorical(allow_conflict: bool) -> impl Strategy<Value = CategoricalMap> {
     (1u32..12, 1u32..12).prop_flat_map(move |(w, h)| {
         let lo = if allow_conflict { 0u8 } else { 1 };
-        proptest::collection::vec(lo..4u8, (w * h) as usize)
-            .prop_map(move |cells| categorical(w, h, cells))
+        proptest::collection::vec(lo..4u8, (w * h) as usize).prop_map(move |cells| categorical(w, h, cells))
     })
 }
 
 fn arb_mass_map() -> impl Strategy<Value = MassMap> {
     (1u32..8, 1u32..8).prop_flat_map(|(w, h)| {
-        proptest::collection::vec(proptest::array::uniform4(0.0f64..1.0), (w * h) as usize)
-            .prop_map(move |cells| {
-                let masses = cells
-                    .into_iter()
-                    .map(|v| {
-                        let s: f64 = v.iter().sum::<f64>() + 1e-3;
-                        let mut m = v.map(|x| x / s);
-                        m[3] += 1e-3 / s;
-                        Mass(m)
-                    })
-                    .collect();
-                Grid::from_cells(w, h, masses).expect("shape")
-            })
+        proptest::collection::vec(proptest::array::uniform4(0.0f64..1.0), (w * h) as usize).prop_map(move |cells| {
+            let masses = cells
+                .into_iter()
+                .map(|v| {
+                    let s: f64 = v.iter().sum::<f64>() + 1e-3;
+                    let mut m = v.map(|x| x / s);
+                    m[3] += 1e-3 / s;
+                    Mass(m)
+                })
+                .collect();
+            Grid::from_cells(w, h, masses).expect("shape")
+        })
     })
 }
 
@@ -87,14 +85,8 @@ fn ros_writes_conflicts_as_unknown_with_a_warning() {
     let p = d.path().join("m.yaml");
     let warnings = write_categorical(&p, &map).expect("write");
     assert_eq!(warnings.len(), 1);
-    assert!(
-        warnings[0].starts_with("2 conflict cell(s)"),
-        "{warnings:?}"
-    );
-    assert_eq!(
-        read_categorical(&p).expect("read"),
-        categorical(3, 1, vec![3, 1, 3])
-    );
+    assert!(warnings[0].starts_with("2 conflict cell(s)"), "{warnings:?}");
+    assert_eq!(read_categorical(&p).expect("read"), categorical(3, 1, vec![3, 1, 3]));
     let pgm = std::fs::read(d.path().join("m.pgm")).expect("pgm beside the yaml");
     assert_eq!(&pgm[..], b"P5\n3 1\n255\n\xcd\xfe\xcd");
 }
@@ -104,15 +96,8 @@ fn ros_writes_conflicts_as_unknown_with_a_warning() {
 #[test]
 fn text_accepts_bom_crlf_comments_and_trailing_blank_lines() {
     let d = dir();
-    let p = write(
-        d.path(),
-        "a.map",
-        "\u{feff}; a comment\r\n#.\r\n; between rows\r\n?!\r\n\r\n; end\r\n".as_bytes(),
-    );
-    assert_eq!(
-        read_categorical(&p).expect("valid"),
-        categorical(2, 2, vec![3, 0, 2, 1])
-    );
+    let p = write(d.path(), "a.map", "\u{feff}; a comment\r\n#.\r\n; between rows\r\n?!\r\n\r\n; end\r\n".as_bytes());
+    assert_eq!(read_categorical(&p).expect("valid"), categorical(2, 2, vec![3, 0, 2, 1]));
 }
 
 fn text_error(text: &str) -> (usize, usize, TextProblem, String) {
@@ -133,22 +118,13 @@ fn text_errors_name_file_line_and_column() {
 
     let (line, _, problem, _) = text_error("...\n..\n...\n");
     assert_eq!(line, 2);
-    assert_eq!(
-        problem,
-        TextProblem::RaggedRow {
-            expected: 3,
-            found: 2
-        }
-    );
+    assert_eq!(problem, TextProblem::RaggedRow { expected: 3, found: 2 });
     // A blank line inside the map is a ragged row too, not the end of the map.
     let (line, _, _, _) = text_error("...\n\n...\n");
     assert_eq!(line, 2);
     // A blank at the end of a row is an unknown character, counted in characters.
     let (line, column, problem, _) = text_error("é\n");
-    assert_eq!(
-        (line, column, problem),
-        (1, 1, TextProblem::UnknownChar('é'))
-    );
+    assert_eq!((line, column, problem), (1, 1, TextProblem::UnknownChar('é')));
     let (_, column, _, _) = text_error("..# \n");
     assert_eq!(column, 4);
 }
@@ -157,10 +133,7 @@ fn text_errors_name_file_line_and_column() {
 fn empty_text_and_non_utf8_and_paths_that_are_no_files() {
     let d = dir();
     let empty = write(d.path(), "empty.map", b"; only a comment\n");
-    assert!(matches!(
-        read_map(&empty),
-        Err(FormatError::EmptyMap { .. })
-    ));
+    assert!(matches!(read_map(&empty), Err(FormatError::EmptyMap { .. })));
     let latin1 = write(d.path(), "latin1.map", b"...\n.\xe9.\n");
     match read_map(&latin1) {
         Err(FormatError::NotUtf8 { line, column, .. }) => assert_eq!((line, column), (2, 2)),
@@ -168,18 +141,12 @@ fn empty_text_and_non_utf8_and_paths_that_are_no_files() {
     }
     let folder = d.path().join("folder.map");
     std::fs::create_dir(&folder).expect("mkdir");
-    assert!(matches!(
-        read_map(&folder),
-        Err(FormatError::IsDirectory { .. })
-    ));
+    assert!(matches!(read_map(&folder), Err(FormatError::IsDirectory { .. })));
     let missing = d.path().join("missing.npy");
     let err = read_map(&missing).expect_err("missing");
     assert!(matches!(err, FormatError::NotFound { .. }));
     assert!(err.to_string().contains("missing.npy"));
-    assert!(matches!(
-        read_map(Path::new("map.txt")),
-        Err(FormatError::UnknownExtension { .. })
-    ));
+    assert!(matches!(read_map(Path::new("map.txt")), Err(FormatError::UnknownExtension { .. })));
 }
 
 // ---------- PNG ----------
@@ -192,9 +159,7 @@ fn png_unknown_colour_names_pixel_and_cell() {
     let p = d.path().join("odd.png");
     img.save(&p).expect("save");
     match read_map(&p) {
-        Err(FormatError::UnknownColour {
-            px, py, cell, rgb, ..
-        }) => {
+        Err(FormatError::UnknownColour { px, py, cell, rgb, .. }) => {
             // Pixel row 0 is the top row of the map, y = h − 1 = 1.
             assert_eq!((px, py, cell, rgb), (2, 0, Cell::new(2, 1), [10, 200, 10]));
         }
@@ -239,16 +204,8 @@ fn ros_trinary_thresholds_as_map_server() {
     let d = dir();
     // p = (255 − v)/255: 0 → 1 (o), 254 → 0.004 (e), 205 → 0.196 (Θ: not below free),
     // 89 → 0.651 (o), 90 → 0.647 (Θ), 206 → 0.192 (e).
-    write(
-        d.path(),
-        "a.pgm",
-        b"P2\n# by hand\n3 2\n255\n0 254 205\n89 90 206\n",
-    );
-    let y = write(
-        d.path(),
-        "a.yaml",
-        ros_yaml("a.pgm", "negate: 0\nmode: trinary\n").as_bytes(),
-    );
+    write(d.path(), "a.pgm", b"P2\n# by hand\n3 2\n255\n0 254 205\n89 90 206\n");
+    let y = write(d.path(), "a.yaml", ros_yaml("a.pgm", "negate: 0\nmode: trinary\n").as_bytes());
     assert_eq!(
         read_categorical(&y).expect("valid"),
         // Bottom row first: the file's second row is y = 0.
@@ -256,15 +213,8 @@ fn ros_trinary_thresholds_as_map_server() {
     );
     // negate: p = v/255, so white is occupied: 89 → 0.349 and 90 → 0.353 are Θ,
     // 206 → 0.808 and 254 → 0.996 and 205 → 0.804 are o, 0 → 0 is e.
-    let n = write(
-        d.path(),
-        "n.yaml",
-        ros_yaml("a.pgm", "negate: 1\n").as_bytes(),
-    );
-    assert_eq!(
-        read_categorical(&n).expect("valid"),
-        categorical(3, 2, vec![3, 3, 2, 1, 2, 2])
-    );
+    let n = write(d.path(), "n.yaml", ros_yaml("a.pgm", "negate: 1\n").as_bytes());
+    assert_eq!(read_categorical(&n).expect("valid"), categorical(3, 2, vec![3, 3, 2, 1, 2, 2]));
 }
 
 #[test]
@@ -273,15 +223,8 @@ fn ros_sixteen_bit_binary_pgm() {
     let mut pgm = b"P5\n2 1\n65535\n".to_vec();
     pgm.extend_from_slice(&[0x00, 0x00, 0xff, 0xff]);
     write(d.path(), "w.pgm", &pgm);
-    let y = write(
-        d.path(),
-        "w.yaml",
-        ros_yaml("w.pgm", "negate: false\n").as_bytes(),
-    );
-    assert_eq!(
-        read_categorical(&y).expect("valid"),
-        categorical(2, 1, vec![2, 1])
-    );
+    let y = write(d.path(), "w.yaml", ros_yaml("w.pgm", "negate: false\n").as_bytes());
+    assert_eq!(read_categorical(&y).expect("valid"), categorical(2, 1, vec![2, 1]));
 }
 
 #[test]
@@ -292,18 +235,10 @@ fn ros_yaml_problems_name_the_line() {
         (
             "image: a.pgm\nresolution: fine\n",
             2,
-            YamlProblem::BadValue {
-                key: "resolution",
-                value: "fine".into(),
-                expected: "a number",
-            },
+            YamlProblem::BadValue { key: "resolution", value: "fine".into(), expected: "a number" },
         ),
         ("image: a.pgm\njust text\n", 2, YamlProblem::NotKeyValue),
-        (
-            &ros_yaml("a.pgm", "negate: 0\nmode: raw\n"),
-            7,
-            YamlProblem::UnsupportedMode("raw".into()),
-        ),
+        (&ros_yaml("a.pgm", "negate: 0\nmode: raw\n"), 7, YamlProblem::UnsupportedMode("raw".into())),
     ];
     for (text, want_line, want) in cases {
         let y = write(d.path(), "bad.yaml", text.as_bytes());
@@ -321,11 +256,7 @@ fn ros_yaml_problems_name_the_line() {
         }
         other => panic!("expected a missing key, got {other:?}"),
     }
-    let y = write(
-        d.path(),
-        "noimage.yaml",
-        ros_yaml("gone.pgm", "negate: 0\n").as_bytes(),
-    );
+    let y = write(d.path(), "noimage.yaml", ros_yaml("gone.pgm", "negate: 0\n").as_bytes());
     let err = read_map(&y).expect_err("image missing");
     assert!(err.to_string().contains("gone.pgm"), "{err}");
 }
@@ -334,21 +265,11 @@ fn ros_yaml_problems_name_the_line() {
 fn broken_pgm_is_an_error_naming_the_file() {
     let d = dir();
     write(d.path(), "t.pgm", b"P5\n4 4\n255\n\0\0\0");
-    let y = write(
-        d.path(),
-        "t.yaml",
-        ros_yaml("t.pgm", "negate: 0\n").as_bytes(),
-    );
+    let y = write(d.path(), "t.yaml", ros_yaml("t.pgm", "negate: 0\n").as_bytes());
     match read_map(&y) {
         Err(FormatError::Pgm { path, problem }) => {
             assert!(path.ends_with("t.pgm"));
-            assert_eq!(
-                problem,
-                PgmProblem::Truncated {
-                    expected: 16,
-                    found: 3
-                }
-            );
+            assert_eq!(problem, PgmProblem::Truncated { expected: 16, found: 3 });
         }
         other => panic!("expected a PGM error, got {other:?}"),
     }
@@ -383,37 +304,15 @@ fn npy_reads_float32_float64_and_both_byte_orders() {
     let encodings: [(&str, Vec<u8>); 4] = [
         ("<f8", VALUES.iter().flat_map(|v| v.to_le_bytes()).collect()),
         (">f8", VALUES.iter().flat_map(|v| v.to_be_bytes()).collect()),
-        (
-            "<f4",
-            VALUES
-                .iter()
-                .flat_map(|v| (*v as f32).to_le_bytes())
-                .collect(),
-        ),
-        (
-            ">f4",
-            VALUES
-                .iter()
-                .flat_map(|v| (*v as f32).to_be_bytes())
-                .collect(),
-        ),
+        ("<f4", VALUES.iter().flat_map(|v| (*v as f32).to_le_bytes()).collect()),
+        (">f4", VALUES.iter().flat_map(|v| (*v as f32).to_be_bytes()).collect()),
     ];
     for (descr, data) in encodings {
-        let p = write(
-            d.path(),
-            "m.npy",
-            &npy_bytes(&dict(descr, "(2, 1, 4)"), &data),
-        );
-        let AnyMap::Mass(m) = read_map(&p).expect(descr) else {
-            panic!("npy is a mass map")
-        };
+        let p = write(d.path(), "m.npy", &npy_bytes(&dict(descr, "(2, 1, 4)"), &data));
+        let AnyMap::Mass(m) = read_map(&p).expect(descr) else { panic!("npy is a mass map") };
         assert_eq!((m.width(), m.height()), (1, 2));
         assert_eq!(m.get(Cell::new(0, 1)).0, [0.0, 0.25, 0.5, 0.25], "{descr}");
-        assert_eq!(
-            m.get(Cell::new(0, 0)).0,
-            [0.125, 0.625, 0.0, 0.25],
-            "{descr}"
-        );
+        assert_eq!(m.get(Cell::new(0, 0)).0, [0.125, 0.625, 0.0, 0.25], "{descr}");
     }
 }
 
@@ -421,10 +320,7 @@ fn npy_reads_float32_float64_and_both_byte_orders() {
 fn float32_masses_summing_to_one_in_float32_are_accepted() {
     let d = dir();
     // 0.1 + 0.2 + 0.3 + 0.4 in float32 misses 1 by about 1e-8.
-    let v: Vec<u8> = [0.1f32, 0.2, 0.3, 0.4]
-        .iter()
-        .flat_map(|v| v.to_le_bytes())
-        .collect();
+    let v: Vec<u8> = [0.1f32, 0.2, 0.3, 0.4].iter().flat_map(|v| v.to_le_bytes()).collect();
     let p = write(d.path(), "f.npy", &npy_bytes(&dict("<f4", "(1, 1, 4)"), &v));
     let m = read_mass(&p).expect("float32 precision is enough");
     assert!(m.cells()[0].validate().is_ok());
@@ -448,43 +344,19 @@ fn npy_shape_dtype_and_length_problems() {
     let data: Vec<u8> = VALUES.iter().flat_map(|v| v.to_le_bytes()).collect();
     assert_eq!(
         npy_problem(&npy_bytes(&dict("<f8", "(2, 1, 4)"), &data[..40])),
-        NpyProblem::Truncated {
-            expected: 64,
-            found: 40
-        }
+        NpyProblem::Truncated { expected: 64, found: 40 }
     );
+    assert_eq!(npy_problem(&npy_bytes(&dict("<f8", "(1, 1, 4)"), &data)), NpyProblem::TrailingBytes { extra: 32 });
+    assert_eq!(npy_problem(&npy_bytes(&dict("<f8", "(2, 4)"), &data)), NpyProblem::BadShape(vec![2, 4]));
+    assert_eq!(npy_problem(&npy_bytes(&dict("<f8", "(1, 2, 3)"), &data[..48])), NpyProblem::BadShape(vec![1, 2, 3]));
+    assert_eq!(npy_problem(&npy_bytes(&dict("<i8", "(2, 1, 4)"), &data)), NpyProblem::BadDtype("<i8".into()));
     assert_eq!(
-        npy_problem(&npy_bytes(&dict("<f8", "(1, 1, 4)"), &data)),
-        NpyProblem::TrailingBytes { extra: 32 }
-    );
-    assert_eq!(
-        npy_problem(&npy_bytes(&dict("<f8", "(2, 4)"), &data)),
-        NpyProblem::BadShape(vec![2, 4])
-    );
-    assert_eq!(
-        npy_problem(&npy_bytes(&dict("<f8", "(1, 2, 3)"), &data[..48])),
-        NpyProblem::BadShape(vec![1, 2, 3])
-    );
-    assert_eq!(
-        npy_problem(&npy_bytes(&dict("<i8", "(2, 1, 4)"), &data)),
-        NpyProblem::BadDtype("<i8".into())
-    );
-    assert_eq!(
-        npy_problem(&npy_bytes(
-            "{'descr': '<f8', 'fortran_order': True, 'shape': (2, 1, 4), }",
-            &data
-        )),
+        npy_problem(&npy_bytes("{'descr': '<f8', 'fortran_order': True, 'shape': (2, 1, 4), }", &data)),
         NpyProblem::FortranOrder
     );
     assert_eq!(npy_problem(b"PK\x03\x04 a zip file"), NpyProblem::BadMagic);
-    assert_eq!(
-        npy_problem(b"\x93NUMPY\x01\x00\x40\x00{'descr'"),
-        NpyProblem::TruncatedHeader
-    );
-    assert!(matches!(
-        npy_problem(&npy_bytes("{'descr': '<f8', 'shape': (2, 1, 4)", &data)),
-        NpyProblem::BadHeader(_)
-    ));
+    assert_eq!(npy_problem(b"\x93NUMPY\x01\x00\x40\x00{'descr'"), NpyProblem::TruncatedHeader);
+    assert!(matches!(npy_problem(&npy_bytes("{'descr': '<f8', 'shape': (2, 1, 4)", &data)), NpyProblem::BadHeader(_)));
 }
 
 #[test]
@@ -494,32 +366,16 @@ fn invalid_masses_name_the_cell() {
     let mut cells = [[0.0, 0.5, 0.5, 0.0]; 6];
     type Check = fn(&MassError) -> bool;
     let cases: [([f64; 4], Check); 3] = [
-        ([f64::NAN, 0.5, 0.5, 0.0], |e| {
-            matches!(e, MassError::NotANumber(State::Conflict))
-        }),
-        ([0.0, 1.5, -0.5, 0.0], |e| {
-            matches!(e, MassError::Negative(State::Occupied, _))
-        }),
+        ([f64::NAN, 0.5, 0.5, 0.0], |e| matches!(e, MassError::NotANumber(State::Conflict))),
+        ([0.0, 1.5, -0.5, 0.0], |e| matches!(e, MassError::Negative(State::Occupied, _))),
         ([0.0, 0.5, 0.5, 1e-6], |e| matches!(e, MassError::BadSum(_))),
     ];
     for (bad, is_expected) in cases {
         cells[5] = bad;
-        let data: Vec<u8> = cells
-            .iter()
-            .flatten()
-            .flat_map(|v| v.to_le_bytes())
-            .collect();
-        let p = write(
-            d.path(),
-            "m.npy",
-            &npy_bytes(&dict("<f8", "(2, 3, 4)"), &data),
-        );
+        let data: Vec<u8> = cells.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+        let p = write(d.path(), "m.npy", &npy_bytes(&dict("<f8", "(2, 3, 4)"), &data));
         match read_map(&p) {
-            Err(FormatError::BadMass {
-                cell,
-                problem,
-                path,
-            }) => {
+            Err(FormatError::BadMass { cell, problem, path }) => {
                 assert_eq!(cell, Cell::new(2, 0));
                 assert!(is_expected(&problem), "{problem:?}");
                 assert!(path.ends_with("m.npy"));
@@ -532,15 +388,8 @@ fn invalid_masses_name_the_cell() {
 #[test]
 fn npy_written_with_numpy_layout() {
     let d = dir();
-    let map = Grid::from_cells(
-        1,
-        2,
-        vec![
-            Mass::new(0.125, 0.625, 0.0, 0.25),
-            Mass::new(0.0, 0.25, 0.5, 0.25),
-        ],
-    )
-    .expect("shape");
+    let map = Grid::from_cells(1, 2, vec![Mass::new(0.125, 0.625, 0.0, 0.25), Mass::new(0.0, 0.25, 0.5, 0.25)])
+        .expect("shape");
     let p = d.path().join("m.npy");
     write_mass(&p, &map).expect("write");
     let data: Vec<u8> = VALUES.iter().flat_map(|v| v.to_le_bytes()).collect();

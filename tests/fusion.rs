@@ -6,9 +6,7 @@ use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 
 fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples/fig1")
-        .join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fig1").join(name)
 }
 
 fn arb_mass() -> impl Strategy<Value = Mass> {
@@ -21,21 +19,15 @@ fn arb_mass() -> impl Strategy<Value = Mass> {
 }
 
 fn arb_map(w: u32, h: u32) -> impl Strategy<Value = MassMap> {
-    proptest::collection::vec(arb_mass(), (w * h) as usize)
-        .prop_map(move |c| Grid::from_cells(w, h, c).expect("shape"))
+    proptest::collection::vec(arb_mass(), (w * h) as usize).prop_map(move |c| Grid::from_cells(w, h, c).expect("shape"))
 }
 
 fn close(a: &MassMap, b: &MassMap) -> bool {
-    a.cells()
-        .iter()
-        .zip(b.cells())
-        .all(|(x, y)| x.0.iter().zip(y.0).all(|(p, q)| (p - q).abs() < 1e-12))
+    a.cells().iter().zip(b.cells()).all(|(x, y)| x.0.iter().zip(y.0).all(|(p, q)| (p - q).abs() < 1e-12))
 }
 
 fn fused(maps: &[&MassMap]) -> MassMap {
-    fuse(maps.iter().map(|m| ("m", (*m).clone())))
-        .expect("same shapes")
-        .expect("some maps")
+    fuse(maps.iter().map(|m| ("m", (*m).clone()))).expect("same shapes").expect("some maps")
 }
 
 proptest! {
@@ -87,16 +79,10 @@ fn conflict_of_one_cell_by_hand() {
 #[test]
 fn shape_mismatch_names_both_files() {
     let mut f = Fusion::new();
-    f.add("a.npy", Grid::filled(3, 2, Mass::VACUOUS))
-        .expect("first");
-    let err = f
-        .add("b.npy", Grid::filled(2, 3, Mass::VACUOUS))
-        .expect_err("shapes differ");
+    f.add("a.npy", Grid::filled(3, 2, Mass::VACUOUS)).expect("first");
+    let err = f.add("b.npy", Grid::filled(2, 3, Mass::VACUOUS)).expect_err("shapes differ");
     let text = err.to_string();
-    assert!(
-        text.contains("`a.npy` (3×2 cells)") && text.contains("`b.npy` (2×3 cells)"),
-        "{text}"
-    );
+    assert!(text.contains("`a.npy` (3×2 cells)") && text.contains("`b.npy` (2×3 cells)"), "{text}");
 }
 
 #[test]

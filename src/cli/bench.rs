@@ -1,7 +1,7 @@
 //! `gridlore bench`: measurements users can run on their own machine.
 
-mod io;
 mod basic;
+mod io;
 
 #[derive(clap::Args)]
 pub struct Args {

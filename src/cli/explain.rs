@@ -54,9 +54,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         let names: Vec<&str> = program.rules.iter().map(|r| r.name.as_str()).collect();
         let picture = decision_image(&map, &ds, &names);
         let mut png = Vec::new();
-        picture
-            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-            .into_diagnostic()?;
+        picture.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).into_diagnostic()?;
         write_atomically(&png_path, |w| std::io::Write::write_all(w, &png))
             .into_diagnostic()
             .wrap_err_with(|| format!("cannot write `{}`", png_path.display()))?;
@@ -71,7 +69,13 @@ pub fn run(args: Args) -> miette::Result<()> {
     let Some((x, y)) = args.cell else { return Err(miette!("give --cell X,Y or --all PREFIX")) };
     if x >= map.width() || y >= map.height() {
         return Err(miette!(
-            help = format!("the map is {} × {}: x in 0..{}, y in 0..{}", map.width(), map.height(), map.width(), map.height()),
+            help = format!(
+                "the map is {} × {}: x in 0..{}, y in 0..{}",
+                map.width(),
+                map.height(),
+                map.width(),
+                map.height()
+            ),
             "cell ({x},{y}) is outside the map"
         ));
     }
@@ -146,11 +150,7 @@ fn decision_image(map: &CategoricalMap, ds: &[Decision], names: &[&str]) -> imag
         img.put_pixel(c.x, h - 1 - c.y, image::Rgb(pale));
     }
     for d in ds {
-        let colour = d
-            .rule
-            .as_ref()
-            .and_then(|r| names.iter().position(|n| n == r))
-            .map_or([0, 0, 0], rule_colour);
+        let colour = d.rule.as_ref().and_then(|r| names.iter().position(|n| n == r)).map_or([0, 0, 0], rule_colour);
         img.put_pixel(d.cell.0, h - 1 - d.cell.1, image::Rgb(colour));
     }
     img

@@ -42,7 +42,11 @@ fn read_source(path: Option<&Path>) -> miette::Result<Source> {
                 .into_diagnostic()
                 .wrap_err_with(|| format!("cannot read rules file `{}`", path.display()))?;
             let text = String::from_utf8(bytes).map_err(|e| {
-                miette!("rules file `{}` is not UTF-8 text (bad byte at offset {})", path.display(), e.utf8_error().valid_up_to())
+                miette!(
+                    "rules file `{}` is not UTF-8 text (bad byte at offset {})",
+                    path.display(),
+                    e.utf8_error().valid_up_to()
+                )
             })?;
             Ok(Source { name: path.display().to_string(), text })
         }

@@ -5,7 +5,7 @@ use super::program::RulesArgs;
 use gridlore::format;
 use gridlore::lower::card::CardEncoding;
 use gridlore::map::CategoricalMap;
-use gridlore::pipeline::{derive, DeriveOptions, Derivation, RuleOutcome};
+use gridlore::pipeline::{derive, Derivation, DeriveOptions, RuleOutcome};
 use gridlore::solve::SolveOptions;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -88,7 +88,9 @@ pub fn run(args: Args) -> miette::Result<()> {
 /// A spinner on a terminal while `work` runs; nothing when stderr is piped.
 pub fn with_spinner<T>(map: &CategoricalMap, work: impl FnOnce() -> T) -> T {
     let bar = ProgressBar::new_spinner().with_message(format!("solving {} × {} cells", map.width(), map.height()));
-    bar.set_style(ProgressStyle::with_template("{spinner} {msg} {elapsed}").unwrap_or_else(|_| ProgressStyle::default_spinner()));
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} {elapsed}").unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
     bar.enable_steady_tick(Duration::from_millis(120));
     let out = work();
     bar.finish_and_clear();
@@ -153,12 +155,22 @@ pub fn summary_text(name: &str, map: &CategoricalMap, d: &Derivation, write: f64
     let after = d.derived.cells().iter().filter(|c| c.is_uncertain()).count();
     let mut out = String::new();
     let _ = writeln!(out, "{name}: {} × {} cells, {uncertain} uncertain", map.width(), map.height());
-    let verdict = if d.optimal { "optimal".to_owned() } else { format!("not proven optimal (lower bound {})", d.lower_bound) };
-    let _ = writeln!(out, "falsified weight {} ({verdict}), satisfied weight {}", d.falsified_weight, d.satisfied_weight);
+    let verdict =
+        if d.optimal { "optimal".to_owned() } else { format!("not proven optimal (lower bound {})", d.lower_bound) };
+    let _ =
+        writeln!(out, "falsified weight {} ({verdict}), satisfied weight {}", d.falsified_weight, d.satisfied_weight);
     let _ = writeln!(out, "changed {} cells; uncertain cells left: {after}", changed(map, d));
-    let _ = writeln!(out, "{:<14} {:>10} {:>10} {:>10} {:>12}", "rule", "instances", "satisfied", "falsified", "weight lost");
+    let _ = writeln!(
+        out,
+        "{:<14} {:>10} {:>10} {:>10} {:>12}",
+        "rule", "instances", "satisfied", "falsified", "weight lost"
+    );
     for r in &d.per_rule {
-        let _ = writeln!(out, "{:<14} {:>10} {:>10} {:>10} {:>12}", r.rule, r.instances, r.satisfied, r.falsified, r.falsified_weight);
+        let _ = writeln!(
+            out,
+            "{:<14} {:>10} {:>10} {:>10} {:>12}",
+            r.rule, r.instances, r.satisfied, r.falsified, r.falsified_weight
+        );
     }
     let _ = writeln!(
         out,

@@ -89,10 +89,7 @@ pub fn read_with_progress(path: &Path, progress: &mut dyn FnMut(u64, u64)) -> Re
     let row_bytes = w * 4 * header.dtype.size();
     let rows_per_batch = (BATCH_BYTES / row_bytes).max(1);
     // Filled in parallel, so the page faults of a large map are shared out too.
-    let mut cells: Vec<Mass> = (0..w * h)
-        .into_par_iter()
-        .map(|_| Mass::default())
-        .collect();
+    let mut cells: Vec<Mass> = (0..w * h).into_par_iter().map(|_| Mass::default()).collect();
     // One buffer, read then decoded in parallel. (Reading the next batch while
     // decoding this one was measured slower on two cores: the reader takes a core.)
     let mut buf = vec![0u8; rows_per_batch.min(h) * row_bytes];
