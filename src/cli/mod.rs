@@ -12,6 +12,7 @@ mod categorize;
 mod check;
 mod compile;
 mod convert;
+mod demo;
 mod eval;
 mod explain;
 mod fuse;
@@ -34,8 +35,9 @@ mod solve;
     about = "Expert rules over evidential occupancy grid maps, solved exactly by MaxSAT"
 )]
 struct Cli {
+    /// Without a command: solve the shipped example map with the paper's rules.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand)]
@@ -78,7 +80,10 @@ enum Command {
 
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match cli.command {
+    let Some(command) = cli.command else {
+        return finish(demo::run());
+    };
+    let result = match command {
         Command::Solve(args) => solve::run(args),
         Command::Compile(args) => compile::run(args),
         Command::Explain(args) => explain::run(args),
@@ -97,6 +102,10 @@ pub fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Align(args) => align::run(args),
     };
+    finish(result)
+}
+
+fn finish(result: miette::Result<()>) -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(report) => {
