@@ -3,6 +3,7 @@
 //! small map builders.
 #![allow(dead_code)]
 
+pub mod lsu;
 pub mod office;
 pub mod rng;
 
@@ -18,4 +19,59 @@ pub fn map_from_rows(rows: &[&str]) -> CategoricalMap {
         cells.extend(row.chars().map(|c| State::from_char(c).expect("map character")));
     }
     Grid::from_cells(w, h, cells).expect("shape")
+}
+
+/// The least falsified weight of `program` over `map`, by enumerating every
+/// assignment of the uncertain cells that adds no conflict and judging each
+/// rule instance directly on the IR (`explain::reasons`), without formulas or CNF.
+pub fn brute_force_ir(program: &gridlore::check::ir::Program, map: &CategoricalMap) -> u64 {
+    use gridlore::check::ir::RuleWeight;
+    use gridlore::explain::reasons::Reasoner;
+    let uncertain: Vec<gridlore::map::Cell> = map.positions().filter(|c| map.get(*c).is_uncertain()).collect();
+    let choices = |c: &gridlore::map::Cell| -> Vec<State> {
+        if *map.get(*c) == State::Unknown {
+            vec![State::Empty, State::Occupied, State::Unknown]
+        } else {
+            State::ALL.to_vec()
+        }
+    };
+    let options: Vec<Vec<State>> = uncertain.iter().map(choices).collect();
+    let mut idx = vec![0usize; uncertain.len()];
+    let mut assumed = map.clone();
+    let mut best = u64::MAX;
+    loop {
+        for (i, c) in uncertain.iter().enumerate() {
+            *assumed.get_mut(*c) = options[i][idx[i]];
+        }
+        let reasoner = Reasoner { program, fused: map, assumed: &assumed };
+        let mut cost = 0;
+        let mut feasible = true;
+        for c in map.positions() {
+            for rule in &program.rules {
+                if let Some(j) = reasoner.judge(rule, c) {
+                    if !j.satisfied {
+                        match rule.weight {
+                            RuleWeight::Soft(w) => cost += w,
+                            RuleWeight::Hard => feasible = false,
+                        }
+                    }
+                }
+            }
+        }
+        if feasible {
+            best = best.min(cost);
+        }
+        let mut i = 0;
+        loop {
+            if i == idx.len() {
+                return best;
+            }
+            idx[i] += 1;
+            if idx[i] < options[i].len() {
+                break;
+            }
+            idx[i] = 0;
+            i += 1;
+        }
+    }
 }
