@@ -55,6 +55,9 @@ fn furniture_rules_on_the_chairs_example() {
     // The background rules on a map small enough to read: a free room with one unseen cell.
     for rule in ["default", "empty"] {
         let p = only_rule(source, rule, &[]);
-        insta::assert_snapshot!(format!("furniture_{rule}"), cnf_listing(&p, "....\n.?..\n..!.\n", CardEncoding::SeqCounter));
+        insta::assert_snapshot!(
+            format!("furniture_{rule}"),
+            cnf_listing(&p, "....\n.?..\n..!.\n", CardEncoding::SeqCounter)
+        );
     }
 }

@@ -130,7 +130,7 @@ impl Reasoner<'_> {
                 let holds = compare(hits, *cmp, *bound, k);
                 notes.push(format!(
                     "{hits} of {k} {} {} (needs {})",
-                    pattern_text(rule, over),
+                    pattern_text(self.program, rule, over),
                     cond_text(cond, *var),
                     needs_text(*cmp, *bound, k)
                 ));
@@ -138,12 +138,20 @@ impl Reasoner<'_> {
             }
             Expr::All { var, over, cond, .. } => {
                 let (hits, k) = self.count(rule, env, *var, over, cond);
-                notes.push(format!("{hits} of {k} {} {} (needs all)", pattern_text(rule, over), cond_text(cond, *var)));
+                notes.push(format!(
+                    "{hits} of {k} {} {} (needs all)",
+                    pattern_text(self.program, rule, over),
+                    cond_text(cond, *var)
+                ));
                 hits == k
             }
             Expr::Any { var, over, cond, .. } => {
                 let (hits, k) = self.count(rule, env, *var, over, cond);
-                notes.push(format!("{hits} of {k} {} {} (needs one)", pattern_text(rule, over), cond_text(cond, *var)));
+                notes.push(format!(
+                    "{hits} of {k} {} {} (needs one)",
+                    pattern_text(self.program, rule, over),
+                    cond_text(cond, *var)
+                ));
                 hits > 0
             }
             Expr::Some { var, over, cond, .. } => {
@@ -193,7 +201,7 @@ fn view_text(v: View) -> &'static str {
     }
 }
 
-fn pattern_text(rule: &Rule, p: &Pattern) -> String {
+fn pattern_text(program: &Program, rule: &Rule, p: &Pattern) -> String {
     match p {
         Pattern::Here => "of the cell itself".into(),
         Pattern::Moore(1) => "neighbours".into(),
@@ -201,10 +209,28 @@ fn pattern_text(rule: &Rule, p: &Pattern) -> String {
         Pattern::VonNeumann(r) => format!("cells within {r} steps (von Neumann)"),
         Pattern::Rect { w, h, .. } => format!("cells of the {w}×{h} rectangle"),
         Pattern::Window(v) => format!("cells of `{}`", rule.vars[v.0 as usize].name),
-        Pattern::Group(v, g) => format!("cells of `{}` group {}", rule.vars[v.0 as usize].name, g.0),
-        Pattern::Except(a, b) if **b == Pattern::Here => format!("{} besides the cell", pattern_text(rule, a)),
-        Pattern::Except(a, b) => format!("{} outside {}", pattern_text(rule, a), pattern_text(rule, b)),
+        Pattern::Group(v, g) => {
+            format!("cells of `{}.{}`", rule.vars[v.0 as usize].name, group_name(program, rule, *v, *g))
+        }
+        Pattern::Except(a, b) if **b == Pattern::Here => format!("{} besides the cell", pattern_text(program, rule, a)),
+        Pattern::Except(a, b) => {
+            format!("{} outside {}", pattern_text(program, rule, a), pattern_text(program, rule, b))
+        }
     }
+}
+
+/// The drawing character of group `g` of the stencil that window variable `v` is placed from.
+fn group_name(program: &Program, rule: &Rule, v: VarId, g: crate::check::ir::GroupId) -> String {
+    let stencil = match &rule.binder {
+        Some(b) if b.var == v => match &b.family {
+            Family::Placements { stencil, .. } => Some(*stencil),
+            _ => None,
+        },
+        _ => None,
+    };
+    stencil
+        .and_then(|s| program.stencils[s.0 as usize].groups.get(g.0 as usize))
+        .map_or_else(|| format!("group {}", g.0), |grp| grp.name.to_string())
 }
 
 fn cond_text(cond: &Expr, var: VarId) -> String {

@@ -80,3 +80,74 @@ pub fn listing(program: &Program, g: &Grounding, cnf: &WeightedCnf) -> String {
     }
     out
 }
+
+/// The ground instances anchored at `cell`: for each its formula, its literal,
+/// the clauses that define it (Tseitin definitions and counter registers of
+/// every sub-formula) and the "no new conflict" clauses of the cells it reads.
+pub fn cell_listing(program: &Program, g: &Grounding, cnf: &WeightedCnf, cell: crate::map::Cell) -> String {
+    let mut out = String::new();
+    let mut any = false;
+    for (i, inst) in g.instances.iter().enumerate().filter(|(_, i)| i.cell == cell) {
+        any = true;
+        let rule = &program.rules[inst.rule as usize];
+        let weight = match rule.weight {
+            RuleWeight::Soft(w) => format!("soft, weight {w}"),
+            RuleWeight::Hard => "hard".to_owned(),
+        };
+        let _ = writeln!(out, "rule {} at ({},{}), {weight}", rule.name, cell.x, cell.y);
+        let _ = writeln!(out, "  formula: {}", formula_text(g, cnf, &g.formulas, inst.body));
+        let Some(lit) = cnf.instance_lits[i] else {
+            let verdict =
+                if inst.body == NodeId::TRUE { "always satisfied" } else { "never satisfied (counted in the offset)" };
+            let _ = writeln!(out, "  constant: {verdict}; no clauses");
+            continue;
+        };
+        let _ = writeln!(out, "  literal: {}", lit_name(g, cnf, lit));
+        let nodes = reachable(&g.formulas, inst.body);
+        let mut vars: Vec<Var> = cnf
+            .definitions
+            .iter()
+            .filter(|(_, d)| match d {
+                Definition::Node(n) | Definition::Counter(n) => nodes.binary_search(n).is_ok(),
+            })
+            .map(|(v, _)| *v)
+            .collect();
+        // Cells the instance reads, by their dense index (two variables per cell).
+        let cells_read: Vec<u32> = g.formulas.support(inst.body).iter().map(|l| l.var().idx32() / 2).collect();
+        vars.sort_unstable();
+        let _ = writeln!(out, "  clauses:");
+        for clause in cnf.hard.iter() {
+            let defines = clause.iter().any(|l| vars.binary_search(&l.var()).is_ok());
+            let no_conflict = clause.len() == 2
+                && clause.iter().all(|l| l.is_pos() && l.var().idx32() < g.cells.n_vars())
+                && clause[0].var().idx32() / 2 == clause[1].var().idx32() / 2
+                && cells_read.contains(&(clause[0].var().idx32() / 2));
+            if defines || no_conflict {
+                let lits: Vec<String> = clause.iter().map(|l| lit_name(g, cnf, *l)).collect();
+                let _ = writeln!(out, "    {}", lits.join(" ∨ "));
+            }
+        }
+    }
+    if !any {
+        let _ = writeln!(out, "no rule has an instance at ({},{})", cell.x, cell.y);
+    }
+    out
+}
+
+/// Every node below `id`, sorted.
+fn reachable(f: &Formulas, id: NodeId) -> Vec<NodeId> {
+    let mut seen = vec![id];
+    let mut stack = vec![id];
+    while let Some(n) = stack.pop() {
+        if let Node::And(cs) | Node::Or(cs) | Node::AtLeast(_, cs) = f.node(n) {
+            for c in cs {
+                if !seen.contains(c) {
+                    seen.push(*c);
+                    stack.push(*c);
+                }
+            }
+        }
+    }
+    seen.sort_unstable();
+    seen
+}
