@@ -13,6 +13,7 @@
 
 pub mod check;
 pub mod eval;
+pub mod experiments;
 pub mod explain;
 pub mod format;
 pub mod ground;

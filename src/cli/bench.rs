@@ -1,7 +1,12 @@
 //! `gridlore bench`: measurements users can run on their own machine.
 
 mod basic;
+mod data;
+mod intel;
 mod io;
+mod office;
+mod real;
+mod solver;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -15,13 +20,29 @@ enum What {
     /// against a plain read of the same file.
     Io(io::Args),
     /// 15 × 15 office structures with 5 %, 15 % and 25 % seeded uncertainty:
-    /// every method on every map, as the paper's Table 2.
+    /// the baseline (BL) and the rules (BK, wall window half the grid width) on every map, as the paper's Table 2.
     Basic(basic::Args),
+    /// The simulated office map with known ground truth: the baseline and
+    /// C1_a..C5_a, C1_b..C5_b (wall window 12 %..2 % of the width), as the paper's Table 3.
+    Office(office::Args),
+    /// The Intel Research Lab map with a ground truth estimated from its floor
+    /// plan: the baseline and C1..C5 (wall window 4 %..1 % of the width), as the paper's Table 4.
+    Intel(intel::Args),
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
     match args.what {
         What::Io(a) => io::run(a),
         What::Basic(a) => basic::run(a),
+        What::Office(a) => office::run(a),
+        What::Intel(a) => intel::run(a),
+    }
+}
+
+/// `--set NAME=VALUE` of the real-map benchmarks.
+fn parse_override(text: &str) -> Result<(String, String), String> {
+    match text.split_once('=') {
+        Some((name, value)) if !name.trim().is_empty() => Ok((name.trim().to_owned(), value.trim().to_owned())),
+        _ => Err(format!("expected NAME=VALUE, found `{text}`")),
     }
 }

@@ -1,5 +1,9 @@
 //! `gridlore bench basic`: the paper's Table 2 on the basic office structures.
+//!
+//! BK runs the built-in office rules with a wall window of half the grid width,
+//! rounded up (8 cells on the 15-cell grids), see [`default_wall_len`].
 
+use super::solver;
 use crate::cli::mapfile;
 use gridlore::eval::{artifacts, basic, bench, table, uncertainty, Baseline, Method};
 use gridlore::map::CategoricalMap;
@@ -16,7 +20,8 @@ pub struct Args {
     /// Folder for the table, JSON, maps, picture sheets and the plot.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Rule parameter override for the solver method, `name=value` (repeatable).
+    /// Rule parameter override for BK, `name=value` (repeatable); applied after the
+    /// bench's default `wall_len` = half the grid width, rounded up (8 on 15 × 15).
     #[arg(long = "set", value_name = "K=V")]
     set: Vec<String>,
     /// Use the `.map` ground truths in this folder instead of the built-in structures.
@@ -24,12 +29,38 @@ pub struct Args {
     truth_dir: Option<PathBuf>,
 }
 
+/// BK's wall window on the basic structures: half the widest map, rounded up.
+///
+/// The paper measures the wall length as a share of the grid width (Section 6.3);
+/// its real-map shares (1–12 %) would be windows of one or two cells here, and its
+/// original rule (Eq. 15, a whole row or column) never sees a wall that stops short
+/// of the border, such as both halves of a wall with a door. A wall must cross more
+/// than half of the map: longer than the wall thickness and the door widths of these
+/// structures, so that a window is not satisfied by bridging a door or running
+/// across a thick wall, and short enough that every wall but the pillar has one.
+pub fn default_wall_len(truths: &[(String, CategoricalMap)]) -> u32 {
+    truths.iter().map(|(_, t)| t.width()).max().unwrap_or(basic::SIZE).div_ceil(2).max(2)
+}
+
+/// BK's parameters: the bench's default, then the user's overrides (later wins).
+fn bk_overrides(wall_len: u32, user: &[(String, String)]) -> Vec<(String, String)> {
+    let mut all = vec![("wall_len".to_owned(), wall_len.to_string())];
+    all.extend_from_slice(user);
+    all
+}
+
 /// The methods compared, in table order. Adding one is one line here.
-fn methods(overrides: &[(String, String)]) -> Vec<Box<dyn Method>> {
-    // The solver method (BK) is pushed here once `gridlore::solve` is on main;
-    // it is the only user of `overrides`.
-    let _ = overrides;
-    vec![Box::new(Baseline)]
+fn methods(overrides: &[(String, String)]) -> miette::Result<Vec<Box<dyn Method>>> {
+    Ok(vec![Box::new(Baseline), solver::bk("BK", overrides)?])
+}
+
+/// The line under the table that says how BK was configured.
+fn configuration(wall_len: u32, overrides: &[(String, String)]) -> String {
+    let set: Vec<String> = overrides.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    format!(
+        "BK: the built-in office rules with {} (default wall_len {wall_len}: half the grid width, rounded up).\n",
+        set.join(", ")
+    )
 }
 
 fn parse_overrides(set: &[String]) -> miette::Result<Vec<(String, String)>> {
@@ -77,18 +108,13 @@ fn process_peak(rows: &[bench::Row]) -> Option<f64> {
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let overrides = parse_overrides(&args.set)?;
     let truths = match &args.truth_dir {
         Some(dir) => read_truths(dir)?,
         None => basic::structures().into_iter().map(|s| (s.name.to_owned(), s.truth)).collect(),
     };
-    let methods = methods(&overrides);
-    if methods.iter().all(|m| m.name() != "BK") {
-        eprintln!("note: the MaxSAT method (BK) is not built in yet; running the baseline (BL) only");
-        if !overrides.is_empty() {
-            eprintln!("note: `--set` only affects BK and is ignored");
-        }
-    }
+    let wall_len = default_wall_len(&truths);
+    let overrides = bk_overrides(wall_len, &parse_overrides(&args.set)?);
+    let methods = methods(&overrides)?;
     let method_refs: Vec<&dyn Method> = methods.iter().map(|m| m.as_ref()).collect();
 
     let base = uncertainty::Params::with_fraction(0.0);
@@ -103,7 +129,12 @@ pub fn run(args: Args) -> miette::Result<()> {
 
     let rows = bench::summarise(&results);
     let reset = results.iter().flat_map(|r| &r.runs).all(|r| r.memory.reset);
-    let text = format!("{}\n{}", table::markdown(&rows), table::legend(args.seeds, reset, process_peak(&rows)));
+    let text = format!(
+        "{}\n{}{}",
+        table::markdown(&rows),
+        table::legend(args.seeds, reset, process_peak(&rows)),
+        configuration(wall_len, &overrides)
+    );
     print!("{text}");
     if let Some(dir) = &args.out {
         let written = artifacts::write_all(dir, &results, &rows, &text)?;

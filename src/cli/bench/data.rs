@@ -1,0 +1,35 @@
+//! Finding the shared data (`../shared/data`) when no path is given.
+
+use std::path::{Path, PathBuf};
+
+/// None of the places a default data file is looked for holds it.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error("cannot find the default {what} `{relative}`; looked in {}", tried.iter().map(|p| format!("`{}`", p.display())).collect::<Vec<_>>().join(" and "))]
+#[diagnostic(code(cli::bench::no_data), help("pass the file with `{flag}`, or run from the repository root beside `../shared/data`"))]
+pub struct NoData {
+    what: &'static str,
+    relative: &'static str,
+    flag: &'static str,
+    tried: Vec<PathBuf>,
+}
+
+/// `given` when present; otherwise `../shared/data/<relative>` from the current
+/// folder, then beside this repository's checkout.
+pub fn resolve(
+    given: Option<PathBuf>,
+    relative: &'static str,
+    what: &'static str,
+    flag: &'static str,
+) -> Result<PathBuf, NoData> {
+    if let Some(path) = given {
+        return Ok(path);
+    }
+    let tried = vec![
+        Path::new("../shared/data").join(relative),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data").join(relative),
+    ];
+    match tried.iter().find(|p| p.is_file()) {
+        Some(found) => Ok(found.clone()),
+        None => Err(NoData { what, relative, flag, tried }),
+    }
+}

@@ -1,0 +1,90 @@
+//! The Markdown table in the layout of the paper's Tables 3 and 4, with the
+//! input fractions and the configurations under it.
+
+use super::configs::Config;
+use super::run::MapRun;
+use crate::map::Fractions;
+
+fn pct(v: Option<f64>) -> String {
+    v.map_or_else(|| "–".to_owned(), |v| format!("{:.0}%", v * 100.0))
+}
+
+/// Seconds with two significant decimals below 10 s, whole seconds above.
+fn seconds(s: f64) -> String {
+    match s {
+        s if s < 0.005 => "<0.01".to_owned(),
+        s if s < 10.0 => format!("{s:.2}"),
+        s => format!("{s:.0}"),
+    }
+}
+
+fn megabytes(bytes: Option<u64>) -> String {
+    bytes.map_or_else(|| "–".to_owned(), |b| format!("{:.0}", b as f64 / 1e6))
+}
+
+/// The label of a run in the table: `BL` is the paper's "Baseline".
+pub fn label(method: &str) -> &str {
+    if method == "BL" {
+        "Baseline"
+    } else {
+        method
+    }
+}
+
+/// Benchmark | CorD WroD NotD ACC | TP FP TN FN TPR TNR | sec | MB, one row per run.
+pub fn markdown(runs: &[MapRun]) -> String {
+    let mut s = String::new();
+    s.push_str("| Benchmark | CorD | WroD | NotD | ACC | TP | FP | TN | FN | TPR | TNR | sec | MB |\n");
+    s.push_str("|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
+    for r in runs {
+        let m = &r.metrics;
+        let cells = [
+            label(&r.method).to_owned(),
+            pct(m.cor_d),
+            pct(m.wro_d),
+            pct(m.not_d),
+            pct(m.acc),
+            pct(m.tp),
+            pct(m.fp),
+            pct(m.tn),
+            pct(m.fn_),
+            pct(m.tpr),
+            pct(m.tnr),
+            seconds(r.seconds),
+            megabytes(r.memory.increase),
+        ];
+        s.push_str("| ");
+        s.push_str(&cells.join(" | "));
+        s.push_str(" |\n");
+    }
+    s
+}
+
+/// "5% occupied cells, 90% empty cells, 1% unknown cells, and 4% conflicting cells".
+pub fn fractions_sentence(f: &Fractions) -> String {
+    format!(
+        "{:.0}% occupied cells, {:.0}% empty cells, {:.0}% unknown cells, and {:.0}% conflicting cells",
+        100.0 * f.occupied,
+        100.0 * f.empty,
+        100.0 * f.unknown,
+        100.0 * f.conflict
+    )
+}
+
+/// What the rows and columns are, printed under the table.
+pub fn legend(configs: &[Config], width: u32, runs: &[MapRun]) -> String {
+    let mut s = String::new();
+    let evaluated = runs.first().map_or(0, |r| r.metrics.uncertain);
+    s.push_str(&format!(
+        "Criteria over the {evaluated} cells with input Θ/∅ and ground truth e/o (SEMANTICS §5). \
+         sec: wall-clock seconds of one derivation. MB: how far the run raised the process's peak \
+         resident set size above its size at the start of the run (the peak is reset before each run; \
+         the process's own peak during the runs was {} MB at most).\n",
+        megabytes(runs.iter().filter_map(|r| r.memory.peak_rss).max())
+    ));
+    s.push_str("Baseline: the paper's neighbourhood-majority filter. Configurations (built-in office rules):\n");
+    for c in configs {
+        s.push_str(&format!("- {}: {}\n", c.name, c.describe(width)));
+    }
+    s
+}
