@@ -82,11 +82,14 @@ fn bench_basic_prints_the_table_and_writes_the_output_folder() {
     let table = String::from_utf8_lossy(&out.stdout);
     let rows = table.lines().filter(|l| l.starts_with("| ") && l.contains(" BL ")).count();
     assert_eq!(rows, 8 * 3, "one BL row per structure and level:\n{table}");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("BL) only"));
+    let rows = table.lines().filter(|l| l.starts_with("| ") && l.contains(" BK ")).count();
+    assert_eq!(rows, 8 * 3, "one BK row per structure and level:\n{table}");
+    // The default wall window is half the 15-cell width, rounded up; `--set` replaces it.
+    assert!(table.contains("office rules with wall_len=8 (default wall_len 8"), "{table}");
     for f in ["table.md", "runs.json", "summary.json", "acc_cord.svg", "sheets/door_15_r0.png"] {
         assert!(out_dir.join(f).is_file(), "{f} missing");
     }
-    for what in ["input", "truth", "BL"] {
+    for what in ["input", "truth", "BL", "BK"] {
         assert!(out_dir.join(format!("maps/cross_25_r0_{what}.map")).is_file());
     }
     let img = image::open(out_dir.join("sheets/door_15_r0.png")).expect("png");
@@ -109,6 +112,17 @@ fn bench_accepts_a_folder_of_ground_truths() {
     let out = gridlore(&["bench", "basic", "--truth-dir", &empty.path().to_string_lossy()]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no `.map` files"));
+}
+
+#[test]
+fn bench_basic_passes_overrides_to_bk() {
+    let out = gridlore(&["bench", "basic", "--seeds", "1", "--set", "wall_len=15", "--set", "w_empty=7"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("office rules with wall_len=15, w_empty=7"), "{table}");
+    // An unknown parameter is the loader's error, exit 1.
+    let out = gridlore(&["bench", "basic", "--seeds", "1", "--set", "no_such=3"]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
 }
 
 #[test]

@@ -53,8 +53,7 @@ pub fn run_methods(
         progress(&name);
         let probe = memory::start();
         let started = Instant::now();
-        let derived =
-            method.derive(input).map_err(|source| RunError::Method { method: name.clone(), source })?;
+        let derived = method.derive(input).map_err(|source| RunError::Method { method: name.clone(), source })?;
         let seconds = started.elapsed().as_secs_f64();
         let memory = probe.finish();
         let metrics = metrics::evaluate(input, &derived, truth)

@@ -51,7 +51,7 @@ pub fn markdown(runs: &[MapRun]) -> String {
             pct(m.tpr),
             pct(m.tnr),
             seconds(r.seconds),
-            megabytes(r.memory.increase),
+            megabytes(r.memory.peak_rss),
         ];
         s.push_str("| ");
         s.push_str(&cells.join(" | "));
@@ -77,10 +77,15 @@ pub fn legend(configs: &[Config], width: u32, runs: &[MapRun]) -> String {
     let evaluated = runs.first().map_or(0, |r| r.metrics.uncertain);
     s.push_str(&format!(
         "Criteria over the {evaluated} cells with input Θ/∅ and ground truth e/o (SEMANTICS §5). \
-         sec: wall-clock seconds of one derivation. MB: how far the run raised the process's peak \
-         resident set size above its size at the start of the run (the peak is reset before each run; \
-         the process's own peak during the runs was {} MB at most).\n",
-        megabytes(runs.iter().filter_map(|r| r.memory.peak_rss).max())
+         sec: wall-clock seconds of one derivation (ground, lower, solve). MB: peak resident set size of \
+         the whole process during the run ({}), comparable with the paper's whole-process figures; it \
+         includes the maps held by the benchmark (the baseline's row) and memory the allocator kept from \
+         earlier runs. summary.json also has each run's growth of the peak above its starting size.\n",
+        if runs.iter().all(|r| r.memory.reset) {
+            "the peak is reset before each run"
+        } else {
+            "the peak could not be reset: a lifetime peak"
+        }
     ));
     s.push_str("Baseline: the paper's neighbourhood-majority filter. Configurations (built-in office rules):\n");
     for c in configs {

@@ -56,7 +56,15 @@ fn methods(overrides: &[(String, String)]) -> miette::Result<Vec<Box<dyn Method>
 
 /// The line under the table that says how BK was configured.
 fn configuration(wall_len: u32, overrides: &[(String, String)]) -> String {
-    let set: Vec<String> = overrides.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    // The effective values: a later override of a name replaces the earlier one.
+    let mut effective: Vec<(&str, &str)> = Vec::new();
+    for (k, v) in overrides {
+        match effective.iter_mut().find(|(name, _)| name == k) {
+            Some(slot) => slot.1 = v,
+            None => effective.push((k, v)),
+        }
+    }
+    let set: Vec<String> = effective.iter().map(|(k, v)| format!("{k}={v}")).collect();
     format!(
         "BK: the built-in office rules with {} (default wall_len {wall_len}: half the grid width, rounded up).\n",
         set.join(", ")

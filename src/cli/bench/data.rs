@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 /// None of the places a default data file is looked for holds it.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[error("cannot find the default {what} `{relative}`; looked in {}", tried.iter().map(|p| format!("`{}`", p.display())).collect::<Vec<_>>().join(" and "))]
-#[diagnostic(code(cli::bench::no_data), help("pass the file with `{flag}`, or run from the repository root beside `../shared/data`"))]
+#[diagnostic(
+    code(cli::bench::no_data),
+    help("pass the file with `{flag}`, or run from the repository root beside `../shared/data`")
+)]
 pub struct NoData {
     what: &'static str,
     relative: &'static str,

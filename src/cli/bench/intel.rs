@@ -10,7 +10,7 @@ use gridlore::map::CategoricalMap;
 use gridlore::mapping::align::{align_plan, AlignOptions};
 use gridlore::mapping::plan::{load_plan, PlanStyle};
 use gridlore::mapping::{build_mass_map, read_log, FusionOptions, GridFrame, SensorModel};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Cell size of the paper's Intel map.
 const RESOLUTION: f64 = 0.05;
@@ -42,15 +42,13 @@ pub enum IntelError {
 }
 
 /// Maps the log the way `gridlore map-log` does with its defaults.
-fn map_log(path: &PathBuf) -> miette::Result<(CategoricalMap, usize)> {
+fn map_log(path: &Path) -> miette::Result<(CategoricalMap, usize)> {
     let model = SensorModel::default();
     let scans = read_log(path)?;
     let frame = GridFrame::around_scans(&scans, RESOLUTION, 0.001, 0.05, |r| model.is_hit(r))
-        .ok_or_else(|| IntelError::NoScans(path.clone()))?;
+        .ok_or_else(|| IntelError::NoScans(path.to_path_buf()))?;
     let bar = scan_progress(scans.len(), "mapping");
-    let mass = build_mass_map(&scans, &frame, &model, &FusionOptions::default(), &|done| {
-        bar.set_position(done as u64)
-    });
+    let mass = build_mass_map(&scans, &frame, &model, &FusionOptions::default(), &|done| bar.set_position(done as u64));
     bar.finish_and_clear();
     Ok((mass.map(|m| m.categorize()), scans.len()))
 }
