@@ -33,11 +33,8 @@ pub fn parse(text: &str) -> Wcnf {
         let tokens: Vec<&str> = line.split_whitespace().collect();
         match tokens.first() {
             None => {}
-            Some(&"c") => {
-                if tokens.get(1) == Some(&"offset") {
-                    w.offset = tokens[2].parse().expect("offset");
-                }
-            }
+            Some(&"c") if tokens.get(1) == Some(&"offset") => w.offset = tokens[2].parse().expect("offset"),
+            Some(&"c") => {}
             Some(&"h") => w.hard.push(tokens[1..tokens.len() - 1].iter().map(|t| lit(t)).collect()),
             Some(weight) => {
                 let lits: Vec<Lit> = tokens[1..tokens.len() - 1].iter().map(|t| lit(t)).collect();
