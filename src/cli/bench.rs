@@ -6,6 +6,8 @@ mod intel;
 mod io;
 mod office;
 mod real;
+mod solve;
+mod solve_run;
 mod solver;
 
 #[derive(clap::Args)]
@@ -28,6 +30,12 @@ enum What {
     /// The Intel Research Lab map with a ground truth estimated from its floor
     /// plan: the baseline and C1..C5 (wall window 4 %..1 % of the width), as the paper's Table 4.
     Intel(intel::Args),
+    /// Solver scaling: generated office maps of 100² to 569 × 567 cells (38 % uncertain, like the Intel map),
+    /// time and peak memory per stage, decomposition on and off, optionally against an external MaxSAT solver.
+    Solve(solve::Args),
+    /// One measured run of `bench solve`, in a child process so that its peak memory is its own.
+    #[command(hide = true)]
+    SolveRun(solve_run::Args),
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
@@ -36,13 +44,10 @@ pub fn run(args: Args) -> miette::Result<()> {
         What::Basic(a) => basic::run(a),
         What::Office(a) => office::run(a),
         What::Intel(a) => intel::run(a),
+        What::Solve(a) => solve::run(a),
+        What::SolveRun(a) => solve_run::run(a),
     }
 }
 
 /// `--set NAME=VALUE` of the real-map benchmarks.
-fn parse_override(text: &str) -> Result<(String, String), String> {
-    match text.split_once('=') {
-        Some((name, value)) if !name.trim().is_empty() => Ok((name.trim().to_owned(), value.trim().to_owned())),
-        _ => Err(format!("expected NAME=VALUE, found `{text}`")),
-    }
-}
+use super::program::parse_override;

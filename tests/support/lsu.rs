@@ -89,8 +89,22 @@ pub fn optimum(w: &Wcnf) -> u64 {
     w.offset + parts.values().map(lsu).sum::<u64>()
 }
 
-/// Linear SAT-UNSAT search on one part (its offset is not included).
-fn lsu(w: &Wcnf) -> u64 {
+/// Linear SAT-UNSAT search on one part (its offset is not included), on
+/// variables renumbered densely so each part's solver stays small.
+fn lsu(part: &Wcnf) -> u64 {
+    let mut local: std::collections::BTreeMap<Var, Var> = std::collections::BTreeMap::new();
+    let mut rename = |l: &Lit| {
+        let next = Var::new(local.len() as u32);
+        let v = *local.entry(l.var()).or_insert(next);
+        if l.is_neg() {
+            v.neg_lit()
+        } else {
+            v.pos_lit()
+        }
+    };
+    let hard: Vec<Vec<Lit>> = part.hard.iter().map(|c| c.iter().map(&mut rename).collect()).collect();
+    let soft: Vec<(Vec<Lit>, u64)> = part.soft.iter().map(|(c, w)| (c.iter().map(&mut rename).collect(), *w)).collect();
+    let w = &Wcnf { n_vars: local.len() as u32, hard, soft, offset: 0 };
     let mut solver = CaDiCaL::default();
     let mut vars = BasicVarManager::from_next_free(Var::new(w.n_vars));
     for c in &w.hard {
