@@ -9,7 +9,7 @@ use gridlore::check::{self, ir::Program};
 use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
 use gridlore::map::{CategoricalMap, Grid, State};
 use gridlore::pipeline::{compile, derive, DeriveOptions};
-use support::rng::Rng;
+use gridlore::rng::Rng;
 use support::{brute_force_ir, lsu};
 
 fn program(source: &str, overrides: &[(&str, String)]) -> Program {

@@ -5,7 +5,6 @@
 
 pub mod lsu;
 pub mod office;
-pub mod rng;
 
 use gridlore::map::{CategoricalMap, Grid, State};
 
