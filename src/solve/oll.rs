@@ -96,6 +96,11 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
     let mut threshold = next_threshold(&weights, u64::MAX);
 
     while lb < ub {
+        // The terminator only interrupts CaDiCaL's search; encoding and
+        // bookkeeping between calls are checked here.
+        if deadline.passed() {
+            break;
+        }
         let assumps: Vec<Lit> = weights.iter().filter(|(_, w)| **w >= threshold).map(|(l, _)| *l).collect();
         match solver.solve_assumps(&assumps) {
             Ok(SolverResult::Sat) => {
