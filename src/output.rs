@@ -3,27 +3,56 @@
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
 
 /// Writes `path` through a temporary file in the same folder that is renamed
 /// over `path` only once `write` has succeeded and the data is on disk. On any
 /// error the temporary file is removed and a previous `path` is left intact.
+///
+/// While it runs the temporary file is listed in [`remove_pending`]'s
+/// registry, so a signal handler can delete it before the process exits.
 pub fn write_atomically<F>(path: &Path, write: F) -> io::Result<()>
 where
     F: FnOnce(&mut BufWriter<File>) -> io::Result<()>,
 {
     let tmp = temporary_sibling(path);
+    pending().push(tmp.clone());
     let result = (|| {
         let file = File::create(&tmp)?;
         let mut out = BufWriter::new(file);
         write(&mut out)?;
         out.flush()?;
         out.get_ref().sync_all()?;
-        fs::rename(&tmp, path)
+        // Renamed under the registry's lock: a signal handler in
+        // `remove_pending` either waits for the rename or deletes the file first.
+        let mut pending = pending();
+        let renamed = fs::rename(&tmp, path);
+        pending.retain(|p| p != &tmp);
+        renamed
     })();
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
+        pending().retain(|p| p != &tmp);
     }
     result
+}
+
+/// Temporary files being written now.
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
+    PENDING.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Deletes every temporary file a [`write_atomically`] is writing now, and
+/// keeps the registry locked (so no write can rename one afterwards) until
+/// the returned guard is dropped. For a signal handler about to exit.
+pub fn remove_pending() -> MutexGuard<'static, Vec<PathBuf>> {
+    let mut pending = pending();
+    for tmp in pending.drain(..) {
+        let _ = fs::remove_file(tmp);
+    }
+    pending
 }
 
 /// `dir/.name.gridlore-<pid>.tmp`: hidden, unique per process, same file system as `path`.

@@ -3,6 +3,7 @@
 
 use crate::check::ir::{Program, RuleWeight};
 use crate::ground::cells::CellVars;
+use crate::ground::estimate::{estimate, quick_estimate, SizeEstimate};
 use crate::ground::{ground, GroundError, Grounding};
 use crate::lower::card::CardEncoding;
 use crate::lower::{lower, WeightedCnf};
@@ -15,6 +16,8 @@ use std::time::Instant;
 pub struct DeriveOptions {
     pub solve: SolveOptions,
     pub encoding: CardEncoding,
+    /// Refuse jobs whose size estimate ([`estimate`]) exceeds this many bytes; `None`: no limit.
+    pub memory_limit: Option<u64>,
 }
 
 /// What the rules did to one map.
@@ -66,6 +69,61 @@ pub enum DeriveError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Solve(#[from] SolveError),
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    TooLarge(#[from] Box<TooLarge>),
+}
+
+/// A job whose size estimate is above the memory limit, refused before grounding.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error(
+    "grounding these rules over the {width} × {height} map may need up to {} (limit {}): \
+     up to {} instances, {} formula nodes, {} clauses",
+    human_bytes(estimate.bytes), human_bytes(*limit), estimate.instances, estimate.nodes, estimate.clauses
+)]
+#[diagnostic(
+    code(gridlore::pipeline::too_large),
+    help(
+        "the estimate is an upper bound; raise the limit with `--max-memory SIZE` (e.g. `--max-memory 32G`) \
+         if the machine has the memory, or crop the map, or use smaller patterns and windows"
+    )
+)]
+pub struct TooLarge {
+    pub width: u32,
+    pub height: u32,
+    pub estimate: SizeEstimate,
+    pub limit: u64,
+}
+
+/// Bytes as `1.5 GiB`, `20.0 MiB`, `512 B`.
+pub fn human_bytes(bytes: u64) -> String {
+    const UNITS: [&str; 6] = ["KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    if bytes < 1024 {
+        return format!("{bytes} B");
+    }
+    let mut value = bytes as f64 / 1024.0;
+    let mut unit = 0;
+    while value >= 1024.0 && unit + 1 < UNITS.len() {
+        value /= 1024.0;
+        unit += 1;
+    }
+    format!("{value:.1} {}", UNITS[unit])
+}
+
+/// An upper bound on the size of `program` over `map`, or an error when it is above `limit` bytes.
+/// The coarse bound comes first, since it takes one pass over the cells; only
+/// when it is above the limit are the guards decided for the finer one.
+pub fn check_size(program: &Program, map: &CategoricalMap, limit: Option<u64>) -> Result<SizeEstimate, Box<TooLarge>> {
+    let Some(limit) = limit else { return Ok(quick_estimate(program, map)) };
+    let quick = quick_estimate(program, map);
+    if quick.bytes <= limit {
+        return Ok(quick);
+    }
+    let estimate = estimate(program, map);
+    if estimate.bytes > limit {
+        return Err(Box::new(TooLarge { width: map.width(), height: map.height(), estimate, limit }));
+    }
+    Ok(estimate)
 }
 
 /// Grounds and lowers: the weighted CNF of a program over a map.
@@ -95,6 +153,7 @@ pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) 
 
 /// [`derive`], keeping the grounding, the CNF and the model.
 pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Run, DeriveError> {
+    check_size(program, map, options.memory_limit)?;
     let t0 = Instant::now();
     let g = ground(program, map)?;
     let t1 = Instant::now();

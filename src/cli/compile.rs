@@ -1,12 +1,13 @@
 //! `gridlore compile`: the weighted CNF of rules over a map, for any MaxSAT solver.
 
+use super::memory::MemoryArgs;
 use super::outputs::ensure_not_input;
 use super::program::RulesArgs;
 use gridlore::format;
 use gridlore::lower::card::CardEncoding;
 use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
 use gridlore::output::write_atomically;
-use gridlore::pipeline::compile;
+use gridlore::pipeline::{check_size, compile};
 use miette::{IntoDiagnostic, WrapErr};
 use std::path::{Path, PathBuf};
 
@@ -28,6 +29,8 @@ pub struct Args {
     /// Cardinality encoding for count thresholds.
     #[arg(long, value_enum, default_value_t = CardEncoding::SeqCounter)]
     encoding: CardEncoding,
+    #[command(flatten)]
+    memory: MemoryArgs,
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
@@ -41,6 +44,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         ensure_not_input(n, &inputs)?;
     }
     let map = format::read_categorical(&args.map)?;
+    check_size(&program, &map, Some(args.memory.limit())).map_err(|e| miette::Report::new(*e))?;
     let (g, cnf) = compile(&program, &map, args.encoding)?;
     let wrote = |path: &Path| format!("cannot write `{}`", path.display());
     match &args.names {

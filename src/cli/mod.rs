@@ -18,12 +18,14 @@ mod fuse;
 mod info;
 mod map_log;
 mod mapfile;
+mod memory;
 mod outputs;
 mod program;
 mod render;
 mod rules;
 mod sensor_args;
 mod show;
+mod signals;
 mod simulate;
 mod solve;
 
@@ -78,6 +80,7 @@ enum Command {
 
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    signals::install();
     let result = match cli.command {
         Command::Solve(args) => solve::run(args),
         Command::Compile(args) => compile::run(args),

@@ -41,13 +41,22 @@ fn read_source(path: Option<&Path>) -> miette::Result<Source> {
             let bytes = std::fs::read(path)
                 .into_diagnostic()
                 .wrap_err_with(|| format!("cannot read rules file `{}`", path.display()))?;
-            let text = String::from_utf8(bytes).map_err(|e| {
+            let mut text = String::from_utf8(bytes).map_err(|e| {
+                let before = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+                let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+                let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+                let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
                 miette!(
-                    "rules file `{}` is not UTF-8 text (bad byte at offset {})",
+                    help = "rules files must be UTF-8 (a UTF-8 byte order mark is fine)",
+                    "rules file `{}`: line {line}, column {column} (byte offset {}): not UTF-8 text",
                     path.display(),
-                    e.utf8_error().valid_up_to()
+                    before.len()
                 )
             })?;
+            // A byte order mark, as some editors write, is no part of the program.
+            if text.starts_with('\u{feff}') {
+                text.drain(..'\u{feff}'.len_utf8());
+            }
             Ok(Source { name: path.display().to_string(), text })
         }
     }

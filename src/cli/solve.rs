@@ -1,5 +1,6 @@
 //! `gridlore solve`: derive a map with the exact MaxSAT optimum of the rules.
 
+use super::memory::MemoryArgs;
 use super::outputs::{ensure_not_input, print_warnings};
 use super::program::RulesArgs;
 use gridlore::format;
@@ -41,6 +42,8 @@ pub struct SolverArgs {
     /// Solve the whole map as one problem instead of independent components (slower; same optimum).
     #[arg(long)]
     pub no_decompose: bool,
+    #[command(flatten)]
+    pub memory: MemoryArgs,
 }
 
 impl SolverArgs {
@@ -53,6 +56,7 @@ impl SolverArgs {
         Ok(DeriveOptions {
             solve: SolveOptions { threads: self.threads, timeout, decompose: !self.no_decompose },
             encoding: self.encoding,
+            memory_limit: Some(self.memory.limit()),
         })
     }
 }

@@ -196,9 +196,12 @@ pub fn read_header(reader: &mut impl Read, path: &Path) -> Result<Header, Format
     read_fully(reader, &mut len_bytes[..len_size])
         .map_err(|e| e.map_or(err(NpyProblem::TruncatedHeader), |e| FormatError::read(path, e)))?;
     let header_len = u32::from_le_bytes(len_bytes) as usize;
-    let mut text = vec![0u8; header_len];
-    read_fully(reader, &mut text)
-        .map_err(|e| e.map_or(err(NpyProblem::TruncatedHeader), |e| FormatError::read(path, e)))?;
+    // Read through `take`, so a length field claiming gigabytes allocates no more than the file holds.
+    let mut text = Vec::new();
+    reader.take(header_len as u64).read_to_end(&mut text).map_err(|e| FormatError::read(path, e))?;
+    if text.len() < header_len {
+        return Err(err(NpyProblem::TruncatedHeader));
+    }
     // Version 1 and 2 headers are latin-1, version 3 UTF-8; ours are ASCII either way.
     let text: String = text.iter().map(|&b| b as char).collect();
     let dict = parse_header_dict(text.trim_end()).ok_or_else(|| err(NpyProblem::BadHeader(text.trim().to_string())))?;
@@ -214,7 +217,8 @@ pub fn read_header(reader: &mut impl Read, path: &Path) -> Result<Header, Format
     }
     let too_large = || FormatError::TooLarge { path: path.to_path_buf(), width: w, height: h };
     let (width, height) = (u32::try_from(w).map_err(|_| too_large())?, u32::try_from(h).map_err(|_| too_large())?);
-    usize::try_from(w * h * 32).map_err(|_| too_large())?;
+    // 32 bytes per cell in memory; checked, so that no product wraps around.
+    w.checked_mul(h).and_then(|n| n.checked_mul(32)).and_then(|b| usize::try_from(b).ok()).ok_or_else(too_large)?;
     Ok(Header { dtype, height, width, data_offset: (6 + 2 + len_size + header_len) as u64 })
 }
 

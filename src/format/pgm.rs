@@ -104,7 +104,9 @@ fn binary_pixels(data: &[u8], width: u32, n: u64, maxval: u16) -> Result<Vec<u16
 }
 
 fn ascii_pixels(bytes: &[u8], mut pos: usize, width: u32, n: u64, maxval: u16) -> Result<Vec<u16>, PgmProblem> {
-    let mut pixels = Vec::with_capacity(n.min(1 << 28) as usize);
+    // Each ASCII pixel takes at least two bytes (a digit and a separator), so
+    // the file's size bounds what a header claiming billions of pixels can need.
+    let mut pixels = Vec::with_capacity(n.min(bytes.len().saturating_sub(pos) as u64 / 2 + 1) as usize);
     for i in 0..n {
         skip_blank(bytes, &mut pos);
         if pos >= bytes.len() {

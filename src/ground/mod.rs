@@ -5,6 +5,7 @@
 //! uncertain cell ([`cells`]). Fixed cells are constants and never variables.
 
 pub mod cells;
+pub mod estimate;
 pub mod eval;
 pub mod formula;
 pub mod line_counts;

@@ -1,0 +1,336 @@
+//! An upper bound on the size of grounding, lowering and solving a program
+//! over a map, computed before any formula is built, so that a job that
+//! cannot fit in memory fails in a second with the figures instead of after
+//! an hour.
+//!
+//! Guards are decided as grounding decides them (they read only the fused
+//! map, and line counts take constant time), so the instances and the
+//! windows are counted exactly. Each accepted body is then bounded as a tree
+//! without sharing, with every cell of every pattern taken as uncertain.
+//! Literals are shared by all instances, so they are bounded once per
+//! uncertain cell. The real grounding also shares sub-formulas and folds
+//! fixed cells to constants, so it usually needs less. Conditions on the
+//! fused map cost nothing: grounding decides them too.
+
+use super::cells::CellVars;
+use super::eval::Evaluator;
+use super::patterns::{family_windows as windows_at, Env};
+use crate::check::ir::{Cmp, Expr, Family, Pattern, Program, Rule, VarId, View};
+use crate::map::{CategoricalMap, State};
+
+/// Upper bounds on the sizes of one job. Saturating: a bound never wraps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct SizeEstimate {
+    pub instances: u64,
+    /// Formula nodes.
+    pub nodes: u64,
+    /// Hard clauses of the CNF (Tseitin definitions and cardinality encodings).
+    pub clauses: u64,
+    /// Literals over all those clauses.
+    pub literals: u64,
+    /// Bytes of memory: formulas, CNF and the solver's copy with its watches.
+    pub bytes: u64,
+}
+
+/// Memory per formula node: the node and its index-set entry (hash, index),
+/// its definition slot in lowering and one auxiliary variable.
+const NODE_BYTES: u64 = 112;
+/// Memory per clause: rustsat's clause vector, CaDiCaL's clause header and two watches.
+const CLAUSE_BYTES: u64 = 96;
+/// Memory per literal: once in rustsat's CNF, once in CaDiCaL's, once in a node's children.
+const LITERAL_BYTES: u64 = 12;
+/// Memory per instance: the instance, its body literal and its soft clause.
+const INSTANCE_BYTES: u64 = 48;
+/// Memory per map cell: the grid, the derived copy and the dense cell index.
+const CELL_BYTES: u64 = 8;
+/// Per uncertain cell, the shared nodes of its literals (E, O, their
+/// negations) and of the state sets over them ("is unknown" is E ∧ O, ...).
+const CELL_NODES: Cost = Cost { nodes: 8, clauses: 8, literals: 16 };
+
+/// A coarser upper bound than [`estimate`] that decides no guard: every cell
+/// in a rule's scope is an instance and every window is accepted. It takes
+/// one pass over the cells' states, so checking it first costs nothing.
+pub fn quick_estimate(program: &Program, map: &CategoricalMap) -> SizeEstimate {
+    let mut per_state = [0u64; 4];
+    for s in map.cells() {
+        per_state[s.mask() as usize] += 1;
+    }
+    let uncertain = per_state[State::Unknown.mask() as usize] + per_state[State::Conflict.mask() as usize];
+    let mut instances = 0u64;
+    let mut total = CELL_NODES.times(uncertain).plus(Cost { nodes: 0, clauses: uncertain, literals: 2 * uncertain });
+    for rule in &program.rules {
+        let n: u64 =
+            State::ALL.into_iter().filter(|s| rule.scope.contains(*s)).map(|s| per_state[s.mask() as usize]).sum();
+        instances = instances.saturating_add(n);
+        let body = body_cost(program, rule);
+        let cost = match &rule.binder {
+            None => body,
+            Some(b) => Cost::connective(body, family_windows(program, &b.family)),
+        };
+        if uncertain > 0 {
+            total = total.plus(cost.unwrap_or(Cost::ZERO).plus(Cost { nodes: 0, clauses: 1, literals: 1 }).times(n));
+        }
+    }
+    finish(total, instances, map)
+}
+
+/// The upper bound for `program` over `map`, in time linear in the cells
+/// (times the windows per cell of each rule).
+pub fn estimate(program: &Program, map: &CategoricalMap) -> SizeEstimate {
+    let vars = CellVars::new(map);
+    let uncertain = vars.uncertain().len() as u64;
+    let eval = Evaluator::new(program, map, &vars);
+    let bodies: Vec<Option<Cost>> = program.rules.iter().map(|r| body_cost(program, r)).collect();
+    let mut instances = 0u64;
+    let mut total = CELL_NODES.times(uncertain);
+    // The "no new conflicts" clauses, two literals each.
+    total = total.plus(Cost { nodes: 0, clauses: uncertain, literals: 2 * uncertain });
+    for c in map.positions() {
+        for (rule, body) in program.rules.iter().zip(&bodies) {
+            if !rule.scope.contains(*map.get(c)) {
+                continue;
+            }
+            let mut env = Env::new(c, rule.vars.len());
+            let accepted = match &rule.binder {
+                None => u64::from(eval.decide(&mut env, &rule.guard)),
+                Some(b) => {
+                    let mut n = 0;
+                    for w in windows_at(program, map, c, &b.family) {
+                        env.windows[b.var.0 as usize] = Some(w);
+                        n += u64::from(eval.decide(&mut env, &rule.guard));
+                    }
+                    n
+                }
+            };
+            if accepted == 0 {
+                continue;
+            }
+            instances += 1;
+            if uncertain == 0 {
+                continue;
+            }
+            let cost = match (&rule.binder, body) {
+                (_, None) => None,
+                (None, Some(b)) => Some(*b),
+                (Some(_), Some(b)) => Cost::connective(Some(*b), accepted),
+            };
+            // A soft instance's unit clause.
+            total = total.plus(cost.unwrap_or(Cost::ZERO)).plus(Cost { nodes: 0, clauses: 1, literals: 1 });
+        }
+    }
+    finish(total, instances, map)
+}
+
+/// The estimate with its bytes.
+fn finish(total: Cost, instances: u64, map: &CategoricalMap) -> SizeEstimate {
+    let bytes = [
+        (total.nodes, NODE_BYTES),
+        (total.clauses, CLAUSE_BYTES),
+        (total.literals, LITERAL_BYTES),
+        (instances, INSTANCE_BYTES),
+        (map.len() as u64, CELL_BYTES),
+    ]
+    .iter()
+    .fold(0u64, |sum, (n, b)| sum.saturating_add(n.saturating_mul(*b)));
+    SizeEstimate { instances, nodes: total.nodes, clauses: total.clauses, literals: total.literals, bytes }
+}
+
+/// What one formula may cost beyond the shared literals. `None` is a
+/// condition on the fused map only, which folds to a constant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Cost {
+    nodes: u64,
+    clauses: u64,
+    literals: u64,
+}
+
+impl Cost {
+    const ZERO: Cost = Cost { nodes: 0, clauses: 0, literals: 0 };
+
+    fn plus(self, o: Cost) -> Cost {
+        Cost {
+            nodes: self.nodes.saturating_add(o.nodes),
+            clauses: self.clauses.saturating_add(o.clauses),
+            literals: self.literals.saturating_add(o.literals),
+        }
+    }
+
+    fn times(self, k: u64) -> Cost {
+        Cost {
+            nodes: self.nodes.saturating_mul(k),
+            clauses: self.clauses.saturating_mul(k),
+            literals: self.literals.saturating_mul(k),
+        }
+    }
+
+    /// An `And` or `Or` over `n` children costing `child` each: one node, and
+    /// at most n binary clauses (And) or one clause of n + 1 literals (Or).
+    fn connective(child: Option<Cost>, n: u64) -> Option<Cost> {
+        let child = child.filter(|_| n > 0)?;
+        let own = Cost { nodes: 1, clauses: n.saturating_add(1), literals: n.saturating_mul(2).saturating_add(1) };
+        Some(child.times(n).plus(own))
+    }
+
+    /// A count of `n` children against a threshold k ≤ n: the sequential
+    /// counter has n·k registers and about 2·n·k clauses of up to three
+    /// literals; `=` and `≠` need two thresholds.
+    fn count(child: Option<Cost>, n: u64, thresholds: u64) -> Option<Cost> {
+        let child = child.filter(|_| n > 0)?;
+        let registers = n.saturating_mul(n).saturating_mul(thresholds);
+        let own = Cost {
+            nodes: registers.saturating_add(1),
+            clauses: registers.saturating_mul(2).saturating_add(n),
+            literals: registers.saturating_mul(6).saturating_add(n),
+        };
+        Some(child.times(n).plus(own))
+    }
+}
+
+/// The families bound to the window variables in scope.
+type Bound<'a> = Vec<(VarId, &'a Family)>;
+
+/// The cost of one window's (or the instance's) body.
+fn body_cost(program: &Program, rule: &Rule) -> Option<Cost> {
+    let mut bound: Bound = Vec::new();
+    if let Some(b) = &rule.binder {
+        bound.push((b.var, &b.family));
+    }
+    expr_cost(program, &mut bound, &rule.body)
+}
+
+fn expr_cost<'a>(program: &'a Program, bound: &mut Bound<'a>, e: &'a Expr) -> Option<Cost> {
+    match e {
+        Expr::Bool(_) => None,
+        // Negation is pushed to the literals: at worst a mirrored copy of the child.
+        Expr::Not(a) => expr_cost(program, bound, a).map(|c| c.times(2)),
+        Expr::And(xs) | Expr::Or(xs) => {
+            let live: Vec<Cost> = xs.iter().filter_map(|x| expr_cost(program, bound, x)).collect();
+            let n = live.len() as u64;
+            let sum = live.into_iter().fold(Cost::ZERO, Cost::plus);
+            (n > 0).then(|| sum.plus(Cost { nodes: 1, clauses: n + 1, literals: 2 * n + 1 }))
+        }
+        // A shared literal node (or state-set node), counted once per cell.
+        Expr::Is { view: View::Assumed, .. } | Expr::IsFused { .. } => Some(Cost::ZERO),
+        Expr::Is { view: View::Fused, .. } => None,
+        Expr::Count { over, cond, cmp, .. } => {
+            let n = pattern_cells(program, bound, over);
+            let thresholds = if matches!(cmp, Cmp::Eq | Cmp::Ne) { 2 } else { 1 };
+            Cost::count(expr_cost(program, bound, cond), n, thresholds)
+        }
+        Expr::All { over, cond, .. } | Expr::Any { over, cond, .. } => {
+            let n = pattern_cells(program, bound, over);
+            Cost::connective(expr_cost(program, bound, cond), n)
+        }
+        Expr::Some { var, over, cond, .. } => {
+            bound.push((*var, over));
+            let child = expr_cost(program, bound, cond);
+            bound.pop();
+            Cost::connective(child, family_windows(program, over))
+        }
+    }
+}
+
+/// At most how many cells a pattern has at one instance.
+fn pattern_cells(program: &Program, bound: &Bound, p: &Pattern) -> u64 {
+    let window_family = |v: &VarId| bound.iter().rev().find(|(w, _)| w == v).map(|(_, f)| *f);
+    match p {
+        Pattern::Here => 1,
+        Pattern::Moore(r) => {
+            let side = 2 * *r as u64 + 1;
+            side * side - 1
+        }
+        Pattern::VonNeumann(r) => 2 * *r as u64 * (*r as u64 + 1),
+        Pattern::Rect { w, h, .. } => *w as u64 * *h as u64,
+        Pattern::Window(v) => window_family(v).map_or(0, |f| window_cells(program, f)),
+        Pattern::Group(v, g) => match window_family(v) {
+            Some(Family::Placements { stencil, .. }) => program
+                .stencils
+                .get(stencil.0 as usize)
+                .and_then(|s| s.groups.get(g.0 as usize))
+                .map_or(0, |g| g.cells.len() as u64),
+            _ => 0,
+        },
+        Pattern::Except(a, _) => pattern_cells(program, bound, a),
+    }
+}
+
+/// Cells in one window of a family.
+fn window_cells(program: &Program, f: &Family) -> u64 {
+    match f {
+        Family::Lines { len, .. } => *len as u64,
+        Family::Rects { w, h } => *w as u64 * *h as u64,
+        Family::Placements { stencil, .. } => {
+            program.stencils.get(stencil.0 as usize).map_or(0, |s| s.groups.iter().map(|g| g.cells.len() as u64).sum())
+        }
+    }
+}
+
+/// At most how many windows of a family pass through one cell.
+fn family_windows(program: &Program, f: &Family) -> u64 {
+    match f {
+        Family::Lines { len, dirs } => *len as u64 * dirs.len() as u64,
+        Family::Rects { w, h } => *w as u64 * *h as u64,
+        Family::Placements { stencil, on } => {
+            let Some(s) = program.stencils.get(stencil.0 as usize) else { return 0 };
+            match on {
+                Some(g) => s.groups.get(g.0 as usize).map_or(0, |g| g.cells.len() as u64),
+                None => s.groups.iter().map(|g| g.cells.len() as u64).sum(),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::Grid;
+
+    fn program(source: &str) -> Program {
+        crate::check::analyse(source, &[]).expect("valid program").program
+    }
+
+    #[test]
+    fn fused_only_conditions_cost_nothing() {
+        let p = program("rule r weight 1 { when fused(here) is unknown then fused(here) is unknown }");
+        let map = Grid::filled(10, 10, State::Unknown);
+        let e = estimate(&p, &map);
+        assert_eq!(e.instances, 100);
+        assert_eq!(e.nodes, 8 * 100, "a body on the fused map adds nothing to the cells' shared literals");
+    }
+
+    #[test]
+    fn rejected_guards_give_no_instances() {
+        let p = program(
+            "rule wall weight 1 { for some w in lines(3) when count(n in w: fused(n) is occupied) >= 2 \
+             then all(n in w: cell(n) is occupied) }",
+        );
+        let mut map = Grid::filled(5, 5, State::Empty);
+        *map.get_mut(crate::map::Cell::new(2, 2)) = State::Unknown;
+        assert_eq!(estimate(&p, &map).instances, 0, "no window has two occupied cells");
+        *map.get_mut(crate::map::Cell::new(3, 2)) = State::Occupied;
+        *map.get_mut(crate::map::Cell::new(4, 2)) = State::Occupied;
+        let e = estimate(&p, &map);
+        assert_eq!(e.instances, 1);
+        // One accepted window: its And of 3 children, and the Or over that one window.
+        assert_eq!(e.nodes, 8 + 1 + 1);
+        // Without deciding the guard: three windows through the cell in each of four directions.
+        let q = quick_estimate(&p, &map);
+        assert_eq!((q.instances, q.nodes), (1, 8 + 12 * 1 + 1));
+        assert!(q.bytes >= e.bytes);
+    }
+
+    #[test]
+    fn fixed_map_has_no_formulas_and_bound_grows_with_the_pattern() {
+        let small = program("rule r weight 1 { then count(n in moore(1): cell(n) is empty) >= 3 }");
+        let big = program("rule r weight 1 { then count(n in moore(3): cell(n) is empty) >= 3 }");
+        let fixed = Grid::filled(8, 8, State::Empty);
+        assert_eq!(estimate(&small, &fixed).nodes, 0);
+        let mut map = Grid::filled(8, 8, State::Empty);
+        *map.get_mut(crate::map::Cell::new(3, 3)) = State::Unknown;
+        let (s, b) = (estimate(&small, &map), estimate(&big, &map));
+        assert_eq!(s.instances, 1);
+        // The shared nodes of the one uncertain cell, 64 counter registers and the count node.
+        assert_eq!(s.nodes, 8 + 64 + 1);
+        assert!(b.nodes > s.nodes && b.clauses > s.clauses && b.bytes > s.bytes);
+    }
+}
