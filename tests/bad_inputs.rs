@@ -163,11 +163,8 @@ fn corpus_is_complete() {
         .collect();
     files.sort();
     let used = |f: &str| CASES.iter().any(|(args, _, _)| args.split_whitespace().any(|a| a == f));
-    // Images are used through the YAML files that name them; good.map is the input of rules cases.
-    let unused: Vec<&String> = files
-        .iter()
-        .filter(|f| !used(f) && !f.ends_with(".pgm") && !(f.starts_with("png_") && used(&f.replace(".png", ".yaml"))))
-        .collect();
+    // PGM images are read through the YAML files that name them.
+    let unused: Vec<&String> = files.iter().filter(|f| !(used(f) || f.ends_with(".pgm"))).collect();
     assert!(unused.is_empty(), "files in tests/bad no case uses: {unused:?}");
     assert!(files.len() >= 40, "only {} files", files.len());
 }

@@ -315,7 +315,7 @@ mod tests {
         assert_eq!(e.nodes, 8 + 1 + 1);
         // Without deciding the guard: three windows through the cell in each of four directions.
         let q = quick_estimate(&p, &map);
-        assert_eq!((q.instances, q.nodes), (1, 8 + 12 * 1 + 1));
+        assert_eq!((q.instances, q.nodes), (1, 8 + 12 + 1), "12 windows of one And each, one Or");
         assert!(q.bytes >= e.bytes);
     }
 
