@@ -43,7 +43,8 @@ pub fn run(args: Args) -> miette::Result<()> {
     let run = with_spinner(&map, || run_pipeline(&program, &map, &options))?;
     if let Some(prefix) = &args.all {
         let (json_path, png_path) = (prefix.with_extension("json"), prefix.with_extension("png"));
-        let inputs: Vec<&Path> = vec![&args.map];
+        let mut inputs: Vec<&Path> = vec![&args.map];
+        inputs.extend(args.rules.rules.as_deref());
         ensure_not_input(&json_path, &inputs)?;
         ensure_not_input(&png_path, &inputs)?;
         let ds = decisions(&program, &map, &run);
