@@ -19,12 +19,14 @@ mod fuse;
 mod info;
 mod map_log;
 mod mapfile;
+mod memory;
 mod outputs;
 mod program;
 mod render;
 mod rules;
 mod sensor_args;
 mod show;
+mod signals;
 mod simulate;
 mod solve;
 
@@ -80,6 +82,7 @@ enum Command {
 
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    signals::install();
     let Some(command) = cli.command else {
         return finish(demo::run());
     };
