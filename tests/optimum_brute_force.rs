@@ -7,8 +7,8 @@ use gridlore::explain::reasons::Reasoner;
 use gridlore::lower::card::CardEncoding;
 use gridlore::map::{CategoricalMap, Grid, State};
 use gridlore::pipeline::{derive, DeriveOptions};
-use support::office::{brute_force_optimum, falsified_weight, office_program, OfficeParams};
 use gridlore::rng::Rng;
+use support::office::{brute_force_optimum, falsified_weight, office_program, OfficeParams};
 
 /// A random map of at most 6 × 6 cells with 1..=max_uncertain uncertain cells, office-like
 /// enough that every rule has instances somewhere.
