@@ -1,5 +1,8 @@
 //! `gridlore bench`: measurements users can run on their own machine.
 
+/// `--set NAME=VALUE` of the real-map benchmarks, parsed like every other command's.
+use super::program::parse_override;
+
 mod basic;
 mod data;
 mod intel;
@@ -48,6 +51,3 @@ pub fn run(args: Args) -> miette::Result<()> {
         What::SolveRun(a) => solve_run::run(a),
     }
 }
-
-/// `--set NAME=VALUE` of the real-map benchmarks.
-use super::program::parse_override;

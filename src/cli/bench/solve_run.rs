@@ -4,7 +4,7 @@
 
 use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
 use gridlore::output::write_atomically;
-use gridlore::pipeline::{derive, DeriveOptions};
+use gridlore::pipeline::{run as run_pipeline, DeriveOptions};
 use gridlore::solve::SolveOptions;
 use gridlore::synth::{office, Uncertainty};
 use miette::IntoDiagnostic;
@@ -70,15 +70,15 @@ pub fn run(args: Args) -> miette::Result<()> {
         ..DeriveOptions::default()
     };
     let t = Instant::now();
-    let d = derive(&program, &map, &options)?;
+    let r = run_pipeline(&program, &map, &options)?;
     let total = t.elapsed().as_secs_f64();
     let peak = peak_mb();
-    let (_, cnf) = gridlore::pipeline::compile(&program, &map, options.encoding)?;
     if let Some(path) = &args.wcnf {
-        let (g, cnf) = gridlore::pipeline::compile(&program, &map, options.encoding)?;
-        write_atomically(path, |w| write_wcnf(w, &program, &g, &cnf, WcnfFormat::WcnfOld, Names::None))
+        let (g, cnf) = (&r.grounding, &r.cnf);
+        write_atomically(path, |w| write_wcnf(w, &program, g, cnf, WcnfFormat::WcnfOld, Names::None))
             .into_diagnostic()?;
     }
+    let (d, cnf) = (&r.derivation, &r.cnf);
     let f = map.fractions();
     let s = &d.stats;
     let m = Measured {
