@@ -75,3 +75,49 @@ fn cases_are_reproducible_and_keep_earlier_repetitions() {
     assert_eq!(a[1].input, b[1].input);
     assert_ne!(a[0].seed, a[1].seed);
 }
+
+/// Per-level and overall means count each (structure, level) row once and
+/// skip criteria a row leaves undefined.
+#[test]
+fn means_count_each_structure_once_and_skip_undefined_ratios() {
+    let oracle_rows = |structure: &str| {
+        let truths = vec![(structure.to_owned(), room()[0].1.clone())];
+        let truth = truths[0].1.clone();
+        let oracle = FnMethod::new("ORACLE", move |_: &CategoricalMap| -> Result<_, MethodError> { Ok(truth.clone()) });
+        let identity = FnMethod::new("ID", |y: &CategoricalMap| -> Result<_, MethodError> { Ok(y.clone()) });
+        let methods: [&dyn Method; 2] = [&oracle, &identity];
+        let cases = bench::cases(&truths, &[0.1, 0.2], 2, &Params::with_fraction(0.0));
+        bench::summarise(&bench::run(cases, &methods, || {}).expect("runs"))
+    };
+    let mut rows = oracle_rows("a");
+    rows.extend(oracle_rows("b"));
+    // Make one structure's ORACLE rows differ so the mean is visible: ACC 0.5 at 10 %.
+    for r in rows.iter_mut().filter(|r| r.structure == "b" && r.method == "ORACLE" && r.level == 0.1) {
+        r.metrics.acc = Some(0.5);
+    }
+    let means = bench::means(&rows);
+    let levels: Vec<(Option<f64>, &str)> = means.iter().map(|(l, r)| (*l, r.method.as_str())).collect();
+    assert_eq!(
+        levels,
+        [
+            (Some(0.1), "ORACLE"),
+            (Some(0.1), "ID"),
+            (Some(0.2), "ORACLE"),
+            (Some(0.2), "ID"),
+            (None, "ORACLE"),
+            (None, "ID")
+        ]
+    );
+    let acc = |level: Option<f64>, method: &str| {
+        means.iter().find(|(l, r)| *l == level && r.method == method).and_then(|(_, r)| r.metrics.acc)
+    };
+    assert_eq!(acc(Some(0.1), "ORACLE"), Some(0.75));
+    assert_eq!(acc(Some(0.2), "ORACLE"), Some(1.0));
+    assert_eq!(acc(None, "ORACLE"), Some(0.875), "four rows, each once");
+    assert_eq!(acc(None, "ID"), None, "identity derives nothing: ACC undefined everywhere");
+    let all_id = &means.iter().find(|(l, r)| l.is_none() && r.method == "ID").expect("row").1;
+    assert_eq!(all_id.metrics.not_d, Some(1.0));
+    assert_eq!(all_id.repetitions, 8);
+    let md = table::means_markdown(&means);
+    assert!(md.contains("| all |") && md.contains("| 87.5% |") && md.contains("| – |"), "{md}");
+}

@@ -1,6 +1,7 @@
 //! The solver (BK) as a benchmark method next to the baseline, through the
-//! same `Method` interface the command line uses. Until the rule loader is on
-//! main the office program comes from the hand-built IR of `tests/support`.
+//! same `Method` interface the command line uses. The office program comes
+//! from the hand-built IR of `tests/support` (independent of the rule loader),
+//! configured as `gridlore bench basic` configures it.
 
 mod support;
 
@@ -13,7 +14,8 @@ use gridlore::pipeline::{derive, DeriveOptions};
 use support::office::{office_program, OfficeParams};
 
 fn bk() -> impl Method {
-    let program = office_program(&OfficeParams::default());
+    // The bench's window: half the grid width, rounded up (8 of 15).
+    let program = office_program(&OfficeParams { wall_len: 8, ..OfficeParams::default() });
     let options = DeriveOptions::default();
     FnMethod::new("BK", move |y: &CategoricalMap| -> Result<CategoricalMap, MethodError> {
         let d = derive(&program, y, &options)?;
@@ -49,6 +51,23 @@ fn bk_runs_on_every_basic_structure_and_keeps_the_hard_constraints() {
     }
 }
 
+/// The bar and the paper's finding (Table 2: BK about as accurate as
+/// BL, mostly better): over the 10-seed benchmark, BK's mean ACC is at least
+/// BL's, and BK sets fewer free cells occupied (TNR), the paper's 95–100 %.
+#[test]
+fn bk_is_at_least_as_accurate_as_the_baseline_on_average() {
+    let bk = bk();
+    let methods: [&dyn Method; 2] = [&Baseline, &bk];
+    let cases = bench::cases(&truths(), &LEVELS, 10, &Params::with_fraction(0.0));
+    let rows = bench::summarise(&bench::run(cases, &methods, || {}).expect("runs"));
+    let means = bench::means(&rows);
+    let all = |method: &str| &means.iter().find(|(l, r)| l.is_none() && r.method == method).expect("mean row").1;
+    let defined = |v: Option<f64>| v.expect("defined over 240 maps");
+    let (bl, bk) = (all("BL").metrics, all("BK").metrics);
+    assert!(defined(bk.acc) >= defined(bl.acc), "BK ACC {:?} < BL ACC {:?}", bk.acc, bl.acc);
+    assert!(defined(bk.tnr) >= defined(bl.tnr), "BK TNR {:?} < BL TNR {:?}", bk.tnr, bl.tnr);
+}
+
 /// Prints the full Table 2 with BL and BK (10 seeds):
 /// `cargo test --release --test eval_bench_bk -- --ignored --nocapture`.
 #[test]
@@ -59,5 +78,10 @@ fn print_table_two_with_bk() {
     let cases = bench::cases(&truths(), &LEVELS, 10, &Params::with_fraction(0.0));
     let results = bench::run(cases, &methods, || {}).expect("runs");
     let rows = bench::summarise(&results);
-    println!("{}\n{}", table::markdown(&rows), table::legend(10, true, None));
+    println!(
+        "{}\n{}\n{}",
+        table::markdown(&rows),
+        table::means_markdown(&bench::means(&rows)),
+        table::legend(10, true, None)
+    );
 }

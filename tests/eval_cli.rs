@@ -79,11 +79,19 @@ fn bench_basic_prints_the_table_and_writes_the_output_folder() {
     let out_dir = dir.path().join("out");
     let out = gridlore(&["bench", "basic", "--seeds", "1", "--out", &out_dir.to_string_lossy()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let table = String::from_utf8_lossy(&out.stdout);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let (table, means) = stdout.split_once("Means over the structures").expect("a means table under the table");
     let rows = table.lines().filter(|l| l.starts_with("| ") && l.contains(" BL ")).count();
     assert_eq!(rows, 8 * 3, "one BL row per structure and level:\n{table}");
     let rows = table.lines().filter(|l| l.starts_with("| ") && l.contains(" BK ")).count();
     assert_eq!(rows, 8 * 3, "one BK row per structure and level:\n{table}");
+    let levels: Vec<&str> = means
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| Level"))
+        .filter_map(|l| l.split('|').nth(1))
+        .collect();
+    assert_eq!(levels, [" 5% ", " 5% ", " 15% ", " 15% ", " 25% ", " 25% ", " all ", " all "], "{means}");
+    let table = stdout.as_ref();
     // The default wall window is half the 15-cell width, rounded up; `--set` replaces it.
     assert!(table.contains("office rules with wall_len=8 (default wall_len 8"), "{table}");
     for f in ["table.md", "runs.json", "summary.json", "acc_cord.svg", "sheets/door_15_r0.png"] {

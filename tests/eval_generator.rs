@@ -1,7 +1,7 @@
 //! The basic structures and the seeded uncertainty insertion (Section 6.2).
 
 use gridlore::eval::basic::{structures, SIZE};
-use gridlore::eval::uncertainty::{insert, near_wall, target_count, Params, LEVELS};
+use gridlore::eval::uncertainty::{insert, near_wall, target_count, wall_front, Params, LEVELS};
 use gridlore::map::{CategoricalMap, State};
 
 #[test]
@@ -100,6 +100,14 @@ struct Tally {
     far_uncertain: usize,
     near_cells: usize,
     far_cells: usize,
+    front_cells: usize,
+    front_uncertain: usize,
+    floor_cells: usize,
+    floor_uncertain: usize,
+    wall_cells: usize,
+    wall_uncertain: usize,
+    occupied: usize,
+    cells: usize,
 }
 
 fn tally(level: f64) -> Tally {
@@ -112,6 +120,14 @@ fn tally(level: f64) -> Tally {
         far_uncertain: 0,
         near_cells: 0,
         far_cells: 0,
+        front_cells: 0,
+        front_uncertain: 0,
+        floor_cells: 0,
+        floor_uncertain: 0,
+        wall_cells: 0,
+        wall_uncertain: 0,
+        occupied: 0,
+        cells: 0,
     };
     for s in structures() {
         for seed in 0..10 {
@@ -128,6 +144,19 @@ fn tally(level: f64) -> Tally {
                 if state.is_uncertain() {
                     *unc += 1;
                 }
+                let (class_cells, class_uncertain) = if *s.truth.get(c) == State::Occupied {
+                    (&mut t.wall_cells, &mut t.wall_uncertain)
+                } else if wall_front(&s.truth, c) {
+                    (&mut t.front_cells, &mut t.front_uncertain)
+                } else {
+                    (&mut t.floor_cells, &mut t.floor_uncertain)
+                };
+                *class_cells += 1;
+                if state.is_uncertain() {
+                    *class_uncertain += 1;
+                }
+                t.occupied += usize::from(state == State::Occupied);
+                t.cells += 1;
                 if state == State::Conflict {
                     *conf += 1;
                     t.conflict += 1;
@@ -150,10 +179,27 @@ fn conflict_is_more_frequent_than_unknown_and_likelier_next_to_walls() {
         let p_near = t.near_conflict as f64 / t.near_uncertain as f64;
         let p_far = t.far_conflict as f64 / t.far_uncertain as f64;
         assert!(p_near > p_far + 0.15, "{level}: P(∅|near) {p_near} P(∅|far) {p_far}");
-        // Areas start more often next to walls.
-        let u_near = t.near_uncertain as f64 / t.near_cells as f64;
-        let u_far = t.far_uncertain as f64 / t.far_cells as f64;
-        assert!(u_near > u_far, "{level}: near {u_near} far {u_far}");
+        // Areas start more often on the floor next to walls than on open floor.
+        let u_front = t.front_uncertain as f64 / t.front_cells as f64;
+        let u_floor = t.floor_uncertain as f64 / t.floor_cells as f64;
+        assert!(u_front > 1.5 * u_floor, "{level}: next to walls {u_front}, open floor {u_floor}");
+    }
+}
+
+/// The paper's input columns (Table 2, means over its structures) lose
+/// occupied cells only in proportion to the walls' share: o is 21.6, 19.6 and
+/// 17.4 % at the three levels. Walls hit out of proportion would make the
+/// benchmark a test of reconstructing missing walls rather than of resolving
+/// uncertainty around them.
+#[test]
+fn walls_lose_cells_in_proportion_like_the_papers_inputs() {
+    for (level, paper_o) in LEVELS.into_iter().zip([0.216, 0.196, 0.174]) {
+        let t = tally(level);
+        let o = t.occupied as f64 / t.cells as f64;
+        assert!((o - paper_o).abs() <= 0.01, "{level}: occupied {o}, the paper's {paper_o}");
+        let u_wall = t.wall_uncertain as f64 / t.wall_cells as f64;
+        let u_rest = (t.front_uncertain + t.floor_uncertain) as f64 / (t.front_cells + t.floor_cells) as f64;
+        assert!((0.7..=1.4).contains(&(u_wall / u_rest)), "{level}: walls {u_wall}, floor {u_rest}");
     }
 }
 

@@ -152,6 +152,25 @@ fn mean(values: impl Iterator<Item = f64>) -> f64 {
     mean_defined(values.map(Some)).unwrap_or(0.0)
 }
 
+/// Each criterion's mean over the metrics where it is defined; the mean
+/// count of uncertain cells, rounded down.
+fn mean_metrics(all: &[&Metrics]) -> Metrics {
+    let field = |f: fn(&Metrics) -> Option<f64>| mean_defined(all.iter().map(|m| f(m)));
+    Metrics {
+        cor_d: field(|m| m.cor_d),
+        wro_d: field(|m| m.wro_d),
+        not_d: field(|m| m.not_d),
+        acc: field(|m| m.acc),
+        tp: field(|m| m.tp),
+        fp: field(|m| m.fp),
+        tn: field(|m| m.tn),
+        fn_: field(|m| m.fn_),
+        tpr: field(|m| m.tpr),
+        tnr: field(|m| m.tnr),
+        uncertain: all.iter().map(|m| m.uncertain).sum::<usize>() / all.len().max(1),
+    }
+}
+
 /// Averages the results per (structure, level, method), in the order the
 /// cases and methods were given.
 pub fn summarise(results: &[CaseResult]) -> Vec<Row> {
@@ -174,20 +193,7 @@ pub fn summarise(results: &[CaseResult]) -> Vec<Row> {
         let method_count = group.first().map_or(0, |r| r.runs.len());
         for m in 0..method_count {
             let runs: Vec<&Run> = group.iter().filter_map(|r| r.runs.get(m)).collect();
-            let field = |f: fn(&Metrics) -> Option<f64>| mean_defined(runs.iter().map(|r| f(&r.metrics)));
-            let metrics = Metrics {
-                cor_d: field(|m| m.cor_d),
-                wro_d: field(|m| m.wro_d),
-                not_d: field(|m| m.not_d),
-                acc: field(|m| m.acc),
-                tp: field(|m| m.tp),
-                fp: field(|m| m.fp),
-                tn: field(|m| m.tn),
-                fn_: field(|m| m.fn_),
-                tpr: field(|m| m.tpr),
-                tnr: field(|m| m.tnr),
-                uncertain: runs.iter().map(|r| r.metrics.uncertain).sum::<usize>() / runs.len().max(1),
-            };
+            let metrics = mean_metrics(&runs.iter().map(|r| &r.metrics).collect::<Vec<_>>());
             let bytes =
                 |f: fn(&MemoryUse) -> Option<u64>| mean_defined(runs.iter().map(|r| f(&r.memory).map(|b| b as f64)));
             rows.push(Row {
@@ -204,4 +210,47 @@ pub fn summarise(results: &[CaseResult]) -> Vec<Row> {
         }
     }
     rows
+}
+
+/// The rows' means per (level, method), then over all levels per method,
+/// each structure counting once: the "on average" of the paper's Table 2.
+/// `structure` is `all`; a level of `None` is the mean over every level.
+pub fn means(rows: &[Row]) -> Vec<(Option<f64>, Row)> {
+    let mut keys: Vec<(Option<f64>, &str)> = Vec::new();
+    for r in rows {
+        for key in [(Some(r.level), r.method.as_str()), (None, r.method.as_str())] {
+            if !keys.contains(&key) {
+                keys.push(key);
+            }
+        }
+    }
+    // Levels in order of first appearance, the all-levels rows last.
+    keys.sort_by_key(|(level, _)| level.is_none());
+    keys.into_iter()
+        .map(|(level, method)| {
+            let group: Vec<&Row> =
+                rows.iter().filter(|r| r.method == method && level.is_none_or(|l| r.level == l)).collect();
+            (level, mean_row(&group, level.unwrap_or(f64::NAN)))
+        })
+        .collect()
+}
+
+fn mean_row(group: &[&Row], level: f64) -> Row {
+    let input = |f: fn(&Fractions) -> f64| mean(group.iter().map(|r| f(&r.input)));
+    Row {
+        structure: "all".to_owned(),
+        level,
+        method: group.first().map_or_else(String::new, |r| r.method.clone()),
+        repetitions: group.iter().map(|r| r.repetitions).sum(),
+        input: Fractions {
+            empty: input(|f| f.empty),
+            occupied: input(|f| f.occupied),
+            unknown: input(|f| f.unknown),
+            conflict: input(|f| f.conflict),
+        },
+        metrics: mean_metrics(&group.iter().map(|r| &r.metrics).collect::<Vec<_>>()),
+        seconds: mean(group.iter().map(|r| r.seconds)),
+        peak_increase: mean_defined(group.iter().map(|r| r.peak_increase)),
+        peak_rss: mean_defined(group.iter().map(|r| r.peak_rss)),
+    }
 }

@@ -88,3 +88,41 @@ pub fn legend(repetitions: u32, memory_reset: bool, process_peak: Option<f64>) -
          a ratio undefined in every repetition is –. sec: wall-clock seconds of one run. {peak}.{process}\n"
     )
 }
+
+/// A percentage with one decimal, `–` when undefined.
+fn pct1(v: Option<f64>) -> String {
+    v.map_or_else(|| "–".to_owned(), |v| format!("{:.1}%", v * 100.0))
+}
+
+/// The means per level and over all levels ([`super::bench::means`]), one
+/// decimal so that close methods can be told apart.
+pub fn means_markdown(means: &[(Option<f64>, Row)]) -> String {
+    let mut s = String::new();
+    s.push_str("| Level | o | e | Θ | ∅ | Meth. | CorD | WroD | NotD | ACC | TP | FP | TN | FN | TPR | TNR |\n");
+    s.push_str("|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
+    for (level, r) in means {
+        let m = &r.metrics;
+        let cells = [
+            level.map_or_else(|| "all".to_owned(), |l| format!("{:.0}%", l * 100.0)),
+            pct1(Some(r.input.occupied)),
+            pct1(Some(r.input.empty)),
+            pct1(Some(r.input.unknown)),
+            pct1(Some(r.input.conflict)),
+            r.method.clone(),
+            pct1(m.cor_d),
+            pct1(m.wro_d),
+            pct1(m.not_d),
+            pct1(m.acc),
+            pct1(m.tp),
+            pct1(m.fp),
+            pct1(m.tn),
+            pct1(m.fn_),
+            pct1(m.tpr),
+            pct1(m.tnr),
+        ];
+        s.push_str("| ");
+        s.push_str(&cells.join(" | "));
+        s.push_str(" |\n");
+    }
+    s
+}

@@ -1,7 +1,9 @@
 //! Seeded insertion of uncertainty into a ground-truth map (Section 6.2):
-//! single cells and small adjacent areas become Θ or ∅, ∅ more likely next to
-//! walls (where real measurements conflict through sensor noise), so that ∅
-//! is more frequent than Θ overall.
+//! single cells and small adjacent areas become Θ or ∅. Areas start more
+//! often on the floor next to walls, and uncertain cells at a wall (the wall
+//! cells and the floor touching them, where real measurements conflict
+//! through sensor noise) are more likely ∅, so that ∅ is more frequent than
+//! Θ overall.
 
 use super::rng::Rng;
 use crate::map::{CategoricalMap, Cell, State};
@@ -9,16 +11,19 @@ use crate::map::{CategoricalMap, Cell, State};
 /// The paper's three settings: about 5 %, 15 % and 25 % of all cells.
 pub const LEVELS: [f64; 3] = [0.05, 0.15, 0.25];
 
-/// How uncertainty is inserted. The defaults were chosen to resemble the
-/// input columns of the paper's Table 2 (∅ about three to five times as
-/// frequent as Θ, wall cells hit about twice as often as floor cells).
+/// How uncertainty is inserted. The defaults reproduce the input columns of
+/// the paper's Table 2: ∅ about three to five times as frequent as Θ, and
+/// the occupied fraction falling with the level only in proportion to the
+/// walls' share of the map (the paper's mean o: 21.6, 19.6, 17.4 % at 5, 15,
+/// 25 %), which means wall cells are hit about as often as floor cells.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
     /// Fraction of all cells to make uncertain (rounded to whole cells).
     pub fraction: f64,
-    /// Relative chance of a near-wall cell to start an uncertain area.
-    pub near_wall_weight: f64,
-    /// Probability that an uncertain near-wall cell is ∅ (else Θ).
+    /// Relative chance of a floor cell next to a wall ([`wall_front`]) to
+    /// start an uncertain area; every other cell has weight 1.
+    pub wall_front_weight: f64,
+    /// Probability that an uncertain cell at a wall ([`near_wall`]) is ∅ (else Θ).
     pub conflict_near_wall: f64,
     /// Probability that an uncertain cell away from walls is ∅ (else Θ).
     pub conflict_elsewhere: f64,
@@ -32,7 +37,7 @@ impl Params {
     pub fn with_fraction(fraction: f64) -> Params {
         Params {
             fraction,
-            near_wall_weight: 3.0,
+            wall_front_weight: 3.0,
             conflict_near_wall: 0.92,
             conflict_elsewhere: 0.6,
             single_cell_share: 0.4,
@@ -45,6 +50,14 @@ impl Params {
 pub fn near_wall(truth: &CategoricalMap, c: Cell) -> bool {
     let (x, y) = (c.x as i64, c.y as i64);
     (-1..=1).any(|dy| (-1..=1).any(|dx| truth.at(x + dx, y + dy) == Some(&State::Occupied)))
+}
+
+/// True for a floor cell next to a wall: empty in the ground truth with an
+/// occupied N8 neighbour. The paper's "grid cells next to walls"; weighting
+/// the wall cells themselves as well would hit walls out of proportion
+/// (the occupied fraction would fall to 14.8 % at 25 %, the paper's 17.4 %).
+pub fn wall_front(truth: &CategoricalMap, c: Cell) -> bool {
+    *truth.get(c) == State::Empty && near_wall(truth, c)
 }
 
 /// The number of cells [`insert`] makes uncertain: `round(fraction · cells)`,
@@ -63,13 +76,14 @@ pub fn insert(truth: &CategoricalMap, params: &Params, seed: u64) -> Categorical
     let mut y = truth.clone();
     let target = target_count(truth, params.fraction);
     let near: Vec<bool> = truth.positions().map(|c| near_wall(truth, c)).collect();
+    let front: Vec<bool> = truth.positions().map(|c| wall_front(truth, c)).collect();
 
     // Weighted random order of area seeds without replacement
     // (Efraimidis–Spirakis: key u^(1/w), largest first), O(n log n).
     let mut order: Vec<(f64, usize)> = (0..truth.len())
         .filter(|&i| truth.cells()[i].is_fixed())
         .map(|i| {
-            let w = if near[i] { params.near_wall_weight } else { 1.0 };
+            let w = if front[i] { params.wall_front_weight } else { 1.0 };
             (rng.next_f64().powf(1.0 / w.max(f64::MIN_POSITIVE)), i)
         })
         .collect();

@@ -138,8 +138,9 @@ pub fn run(args: Args) -> miette::Result<()> {
     let rows = bench::summarise(&results);
     let reset = results.iter().flat_map(|r| &r.runs).all(|r| r.memory.reset);
     let text = format!(
-        "{}\n{}{}",
+        "{}\nMeans over the structures, each counting once:\n\n{}\n{}{}",
         table::markdown(&rows),
+        table::means_markdown(&bench::means(&rows)),
         table::legend(args.seeds, reset, process_peak(&rows)),
         configuration(wall_len, &overrides)
     );
