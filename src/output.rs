@@ -15,6 +15,35 @@ pub fn write_atomically<F>(path: &Path, write: F) -> io::Result<()>
 where
     F: FnOnce(&mut BufWriter<File>) -> io::Result<()>,
 {
+    let tmp = write_temporary(path, write)?;
+    rename_all(&[(tmp, path)]).map_err(|(_, e)| e)
+}
+
+/// Writes several files that belong together (a ROS map's YAML and image):
+/// every file goes to its temporary sibling first, and only when all are on
+/// disk are they renamed, in the order given, under the registry's lock, so
+/// a signal never leaves one new file beside an old partner. On an error
+/// before the renames nothing is replaced; the failing path is returned.
+pub fn write_together(files: &[(&Path, &[u8])]) -> Result<(), (PathBuf, io::Error)> {
+    let mut written: Vec<(PathBuf, &Path)> = Vec::with_capacity(files.len());
+    for &(path, bytes) in files {
+        match write_temporary(path, |w| w.write_all(bytes)) {
+            Ok(tmp) => written.push((tmp, path)),
+            Err(e) => {
+                discard(written.into_iter().map(|(tmp, _)| tmp));
+                return Err((path.to_owned(), e));
+            }
+        }
+    }
+    rename_all(&written)
+}
+
+/// Writes `path`'s temporary sibling and syncs it; registered in the pending
+/// list until renamed or discarded. On error it is already removed.
+fn write_temporary<F>(path: &Path, write: F) -> io::Result<PathBuf>
+where
+    F: FnOnce(&mut BufWriter<File>) -> io::Result<()>,
+{
     let tmp = temporary_sibling(path);
     pending().push(tmp.clone());
     let result = (|| {
@@ -22,19 +51,44 @@ where
         let mut out = BufWriter::new(file);
         write(&mut out)?;
         out.flush()?;
-        out.get_ref().sync_all()?;
-        // Renamed under the registry's lock: a signal handler in
-        // `remove_pending` either waits for the rename or deletes the file first.
-        let mut pending = pending();
-        let renamed = fs::rename(&tmp, path);
-        pending.retain(|p| p != &tmp);
-        renamed
+        out.get_ref().sync_all()
     })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-        pending().retain(|p| p != &tmp);
+    match result {
+        Ok(()) => Ok(tmp),
+        Err(e) => {
+            discard([tmp]);
+            Err(e)
+        }
+    }
+}
+
+/// Renames every temporary file over its target under the registry's lock: a
+/// signal handler in [`remove_pending`] either waits for all the renames or
+/// deletes the files first. Stops at the first failure, removing the rest.
+fn rename_all<P: AsRef<Path>>(files: &[(PathBuf, P)]) -> Result<(), (PathBuf, io::Error)> {
+    let mut pending = pending();
+    let mut result = Ok(());
+    for (tmp, path) in files {
+        if result.is_ok() {
+            if let Err(e) = fs::rename(tmp, path.as_ref()) {
+                result = Err((path.as_ref().to_owned(), e));
+                let _ = fs::remove_file(tmp);
+            }
+        } else {
+            let _ = fs::remove_file(tmp);
+        }
+        pending.retain(|p| p != tmp);
     }
     result
+}
+
+/// Removes temporary files and forgets them.
+fn discard(tmps: impl IntoIterator<Item = PathBuf>) {
+    let mut pending = pending();
+    for tmp in tmps {
+        let _ = fs::remove_file(&tmp);
+        pending.retain(|p| p != &tmp);
+    }
 }
 
 /// Temporary files being written now.
@@ -90,5 +144,25 @@ mod tests {
         assert_eq!(fs::read_to_string(&path).expect("read"), "old\n");
         let leftovers: Vec<_> = fs::read_dir(dir.path()).expect("dir").collect();
         assert_eq!(leftovers.len(), 1, "the temporary file is removed");
+    }
+
+    #[test]
+    fn files_written_together_replace_both_or_neither() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let (a, b) = (dir.path().join("a.yaml"), dir.path().join("a.pgm"));
+        write_together(&[(&b, b"old image"), (&a, b"old yaml")]).expect("first write");
+        write_together(&[(&b, b"new image"), (&a, b"new yaml")]).expect("second write");
+        assert_eq!(fs::read(&b).expect("b"), b"new image");
+        assert_eq!(fs::read(&a).expect("a"), b"new yaml");
+        // The second file cannot be created (its folder is missing): the first is not replaced.
+        let missing = dir.path().join("no_such_dir").join("a.yaml");
+        let (failed, _) = write_together(&[(&b, b"newer image"), (&missing, b"x")]).expect_err("must fail");
+        assert_eq!(failed, missing);
+        assert_eq!(fs::read(&b).expect("b"), b"new image", "nothing replaced");
+        let names: Vec<String> = fs::read_dir(dir.path())
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into())
+            .collect();
+        assert_eq!(names.len(), 2, "no temporary file left: {names:?}");
     }
 }

@@ -151,7 +151,7 @@ pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) 
     run(program, map, options).map(|r| r.derivation)
 }
 
-/// [`derive`], keeping the grounding, the CNF and the model.
+/// [`derive()`], keeping the grounding, the CNF and the model.
 pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Run, DeriveError> {
     check_size(program, map, options.memory_limit)?;
     let t0 = Instant::now();

@@ -1,7 +1,37 @@
-//! splitmix64 (Steele, Lea, Flood 2014): a tiny deterministic generator, so
-//! that generated maps are the same for a seed on every platform and version.
-//! A crate would add a dependency for twenty lines.
+//! Small deterministic generators, so that generated maps are the same for a
+//! seed on every platform and Rust version; a crate would add a dependency
+//! (and its version's stream) for a few dozen lines.
+//!
+//! - [`Rng`]: splitmix64 (Steele, Lea, Flood 2014), for the synthetic and
+//!   simulated maps and the randomised tests.
+//! - [`Xoshiro256`]: xoshiro256** (Blackman, Vigna, ACM TOMS 47 (4), 2021;
+//!   <https://prng.di.unimi.it/>), with unbiased bounded integers, for the
+//!   basic-structures benchmark.
+//!
+//! Each keeps its own stream: the documented benchmark maps depend on it.
 
+/// One step of splitmix64: advances `state` and returns the next output.
+pub fn splitmix64(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Mixes several words into one seed (for per-map seeds derived from
+/// structure, level and repetition).
+pub fn mix_seed(parts: &[u64]) -> u64 {
+    let mut state = 0x6772_6964_6C6F_7265; // "gridlore"
+    let mut out = 0;
+    for &p in parts {
+        state ^= p;
+        out = splitmix64(&mut state);
+    }
+    out
+}
+
+/// splitmix64 as a generator.
 #[derive(Clone, Debug)]
 pub struct Rng(u64);
 
@@ -11,11 +41,7 @@ impl Rng {
     }
 
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        splitmix64(&mut self.0)
     }
 
     /// Uniform in `lo..=hi`.
@@ -30,5 +56,93 @@ impl Rng {
 
     pub fn chance(&mut self, p: f64) -> bool {
         self.unit() < p
+    }
+}
+
+/// xoshiro256**: 256 bits of state, period 2^256 − 1.
+#[derive(Clone, Debug)]
+pub struct Xoshiro256 {
+    s: [u64; 4],
+}
+
+impl Xoshiro256 {
+    /// Seeds the four state words from splitmix64, as the authors recommend
+    /// (this can never produce the all-zero state).
+    pub fn seed_from_u64(seed: u64) -> Xoshiro256 {
+        let mut sm = seed;
+        let s = [splitmix64(&mut sm), splitmix64(&mut sm), splitmix64(&mut sm), splitmix64(&mut sm)];
+        Xoshiro256 { s }
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        let result = self.s[1].wrapping_mul(5).rotate_left(7).wrapping_mul(9);
+        let t = self.s[1] << 17;
+        self.s[2] ^= self.s[0];
+        self.s[3] ^= self.s[1];
+        self.s[1] ^= self.s[2];
+        self.s[0] ^= self.s[3];
+        self.s[2] ^= t;
+        self.s[3] = self.s[3].rotate_left(45);
+        result
+    }
+
+    /// A uniform float in [0, 1) with 53 random bits.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// True with probability `p`.
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.next_f64() < p
+    }
+
+    /// A uniform integer in `0..n` without modulo bias (Lemire's method with
+    /// rejection); `n` must be positive.
+    pub fn below(&mut self, n: u64) -> u64 {
+        assert!(n > 0, "Xoshiro256::below(0)");
+        let threshold = n.wrapping_neg() % n;
+        loop {
+            let m = (self.next_u64() as u128) * (n as u128);
+            if (m as u64) >= threshold {
+                return (m >> 64) as u64;
+            }
+        }
+    }
+
+    /// A uniform index into a slice of length `len` (> 0).
+    pub fn index(&mut self, len: usize) -> usize {
+        self.below(len as u64) as usize
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Outputs of an independent Python transcription of the reference C code
+    /// (splitmix64.c and xoshiro256starstar.c from prng.di.unimi.it).
+    #[test]
+    fn matches_reference_outputs() {
+        let mut sm = 0u64;
+        assert_eq!(splitmix64(&mut sm), SPLITMIX_0[0]);
+        assert_eq!(splitmix64(&mut sm), SPLITMIX_0[1]);
+        let mut rng = Xoshiro256::seed_from_u64(42);
+        let got: Vec<u64> = (0..3).map(|_| rng.next_u64()).collect();
+        assert_eq!(got, XOSHIRO_42);
+    }
+
+    const SPLITMIX_0: [u64; 2] = [16294208416658607535, 7960286522194355700];
+    const XOSHIRO_42: [u64; 3] = [1546998764402558742, 6990951692964543102, 12544586762248559009];
+
+    #[test]
+    fn below_stays_in_range_and_hits_every_value() {
+        let mut rng = Xoshiro256::seed_from_u64(7);
+        let mut seen = [false; 5];
+        for _ in 0..200 {
+            let v = rng.below(5);
+            assert!(v < 5);
+            seen[v as usize] = true;
+        }
+        assert!(seen.iter().all(|&s| s));
     }
 }

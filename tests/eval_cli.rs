@@ -135,7 +135,10 @@ fn bench_basic_passes_overrides_to_bk() {
 
 #[test]
 fn bench_rejects_malformed_overrides() {
+    // A usage error like every other command's malformed `--set`: exit 2, nothing run.
     let out = gridlore(&["bench", "basic", "--seeds", "1", "--set", "wall_len"]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("malformed `--set wall_len`"));
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("expected NAME=VALUE, found `wall_len`"), "{stderr}");
+    assert!(out.stdout.is_empty());
 }

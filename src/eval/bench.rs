@@ -4,9 +4,9 @@
 use super::memory::{self, MemoryUse};
 use super::method::{Method, MethodError};
 use super::metrics::{self, Metrics};
-use super::rng::mix_seed;
 use super::uncertainty::{self, Params};
 use crate::map::{CategoricalMap, Fractions};
+use crate::rng::mix_seed;
 use std::time::Instant;
 
 /// One benchmark map: a ground truth with seeded uncertainty inserted.

@@ -5,11 +5,11 @@
 //! | concern | module |
 //! |---|---|
 //! | CorD, WroD, NotD, ACC, confusion matrix | [`metrics`] |
-//! | baseline filter (BL) | [`baseline`] |
+//! | baseline filter (BL) | [`mod@baseline`] |
 //! | methods as values | [`method`] |
 //! | 15 × 15 ground truths | [`basic`] |
-//! | seeded Θ/∅ insertion | [`uncertainty`], [`rng`] |
-//! | running and averaging | [`bench`], [`memory`] |
+//! | seeded Θ/∅ insertion | [`uncertainty`], [`crate::rng`] |
+//! | running and averaging | [`mod@bench`], [`memory`] |
 //! | Markdown table | [`table`] |
 //! | sheets, plot, output folder | [`sheet`], [`font`], [`plot`], [`artifacts`] |
 
@@ -22,7 +22,6 @@ pub mod memory;
 pub mod method;
 pub mod metrics;
 pub mod plot;
-pub mod rng;
 pub mod sheet;
 pub mod table;
 pub mod uncertainty;

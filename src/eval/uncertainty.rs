@@ -5,8 +5,8 @@
 //! through sensor noise) are more likely ∅, so that ∅ is more frequent than
 //! Θ overall.
 
-use super::rng::Rng;
 use crate::map::{CategoricalMap, Cell, State};
+use crate::rng::Xoshiro256;
 
 /// The paper's three settings: about 5 %, 15 % and 25 % of all cells.
 pub const LEVELS: [f64; 3] = [0.05, 0.15, 0.25];
@@ -72,7 +72,7 @@ pub fn target_count(truth: &CategoricalMap, fraction: f64) -> usize {
 /// replaced by Θ or ∅. The same `truth`, `params` and `seed` give the same map
 /// on every platform.
 pub fn insert(truth: &CategoricalMap, params: &Params, seed: u64) -> CategoricalMap {
-    let mut rng = Rng::seed_from_u64(seed);
+    let mut rng = Xoshiro256::seed_from_u64(seed);
     let mut y = truth.clone();
     let target = target_count(truth, params.fraction);
     let near: Vec<bool> = truth.positions().map(|c| near_wall(truth, c)).collect();
@@ -109,7 +109,7 @@ pub fn insert(truth: &CategoricalMap, params: &Params, seed: u64) -> Categorical
 }
 
 /// Up to `size` N4-connected still-fixed cells of `y` grown at random from `start`.
-fn grow_area(y: &CategoricalMap, start: usize, size: usize, rng: &mut Rng) -> Vec<usize> {
+fn grow_area(y: &CategoricalMap, start: usize, size: usize, rng: &mut Xoshiro256) -> Vec<usize> {
     let mut area = vec![start];
     let mut frontier: Vec<usize> = Vec::new();
     let mut last = start;

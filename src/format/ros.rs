@@ -11,8 +11,7 @@ use super::error::{FormatError, YamlProblem};
 use super::pgm::{self, Pgm};
 use super::yaml::{self, Entry};
 use crate::map::{CategoricalMap, Grid, State};
-use crate::output::write_atomically;
-use std::io::Write;
+use crate::output::write_together;
 use std::path::{Path, PathBuf};
 
 /// map_saver's values: 0 occupied, 254 free, 205 unknown.
@@ -71,12 +70,12 @@ pub fn write(path: &Path, map: &CategoricalMap) -> Result<Vec<String>, FormatErr
         }
     }
     let pgm = pgm::encode_p5(w, h, &pixels);
-    write_atomically(&image_path, |out| out.write_all(&pgm)).map_err(|e| FormatError::write(&image_path, e))?;
     let image_name = image_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let yaml = format!(
         "image: {image_name}\nmode: trinary\nresolution: {DEFAULT_RESOLUTION}\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: {DEFAULT_OCCUPIED_THRESH}\nfree_thresh: {DEFAULT_FREE_THRESH}\n"
     );
-    write_atomically(path, |out| out.write_all(yaml.as_bytes())).map_err(|e| FormatError::write(path, e))?;
+    // The image first: a reader following the YAML never finds an older image.
+    write_together(&[(&image_path, &pgm), (path, yaml.as_bytes())]).map_err(|(p, e)| FormatError::write(&p, e))?;
     let mut warnings = Vec::new();
     if conflicts > 0 {
         warnings.push(format!(

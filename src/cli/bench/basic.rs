@@ -22,8 +22,8 @@ pub struct Args {
     out: Option<PathBuf>,
     /// Rule parameter override for BK, `name=value` (repeatable); applied after the
     /// bench's default `wall_len` = half the grid width, rounded up (8 on 15 × 15).
-    #[arg(long = "set", value_name = "K=V")]
-    set: Vec<String>,
+    #[arg(long = "set", value_name = "K=V", value_parser = super::parse_override)]
+    set: Vec<(String, String)>,
     /// Use the `.map` ground truths in this folder instead of the built-in structures.
     #[arg(long)]
     truth_dir: Option<PathBuf>,
@@ -71,15 +71,6 @@ fn configuration(wall_len: u32, overrides: &[(String, String)]) -> String {
     )
 }
 
-fn parse_overrides(set: &[String]) -> miette::Result<Vec<(String, String)>> {
-    set.iter()
-        .map(|s| match s.split_once('=') {
-            Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_owned(), v.trim().to_owned())),
-            _ => Err(miette!(help = "write it as `name=value`, e.g. `--set wall_len=5`", "malformed `--set {s}`")),
-        })
-        .collect()
-}
-
 /// The `.map` files of `dir`, sorted by name, as (file stem, map).
 fn read_truths(dir: &Path) -> miette::Result<Vec<(String, CategoricalMap)>> {
     let entries = std::fs::read_dir(dir)
@@ -121,7 +112,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         None => basic::structures().into_iter().map(|s| (s.name.to_owned(), s.truth)).collect(),
     };
     let wall_len = default_wall_len(&truths);
-    let overrides = bk_overrides(wall_len, &parse_overrides(&args.set)?);
+    let overrides = bk_overrides(wall_len, &args.set);
     let methods = methods(&overrides)?;
     let method_refs: Vec<&dyn Method> = methods.iter().map(|m| m.as_ref()).collect();
 
