@@ -5,6 +5,7 @@ use super::program::parse_override;
 
 mod basic;
 mod data;
+mod derive_run;
 mod intel;
 mod io;
 mod office;
@@ -39,6 +40,9 @@ enum What {
     /// One measured run of `bench solve`, in a child process so that its peak memory is its own.
     #[command(hide = true)]
     SolveRun(solve_run::Args),
+    /// One derivation of `bench office` / `bench intel`, in a child process so that its peak memory is its own.
+    #[command(hide = true)]
+    DeriveRun(derive_run::Args),
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
@@ -49,5 +53,6 @@ pub fn run(args: Args) -> miette::Result<()> {
         What::Intel(a) => intel::run(a),
         What::Solve(a) => solve::run(a),
         What::SolveRun(a) => solve_run::run(a),
+        What::DeriveRun(a) => derive_run::run(a),
     }
 }

@@ -102,15 +102,17 @@ pub fn run(
         for method in methods {
             let probe = memory::start();
             let started = Instant::now();
-            let derived = method.derive(&case.input).map_err(|source| BenchError::Method {
+            let (derived, own) = method.derive_measured(&case.input).map_err(|source| BenchError::Method {
                 method: method.name().to_owned(),
                 structure: case.structure.clone(),
                 level_pct: case.level * 100.0,
                 repetition: case.repetition,
                 source,
             })?;
-            let seconds = started.elapsed().as_secs_f64();
-            let memory = probe.finish();
+            let (seconds, memory) = match own {
+                Some(m) => (m.seconds, m.memory),
+                None => (started.elapsed().as_secs_f64(), probe.finish()),
+            };
             let metrics = metrics::evaluate(&case.input, &derived, &case.truth).map_err(|source| {
                 BenchError::Shape { method: method.name().to_owned(), structure: case.structure.clone(), source }
             })?;

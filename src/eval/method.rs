@@ -4,6 +4,7 @@
 //! shape. The baseline filter is one; the MaxSAT solver over the office rules
 //! is another (wired in by the command line).
 
+use super::memory::MemoryUse;
 use crate::map::CategoricalMap;
 
 /// The error a method may return; boxed so any method's own error type fits.
@@ -15,6 +16,19 @@ pub trait Method {
     fn name(&self) -> &str;
     /// Derives D from Y; D must have Y's shape.
     fn derive(&self, input: &CategoricalMap) -> Result<CategoricalMap, MethodError>;
+    /// Derives D and, for a method that runs where the caller cannot measure
+    /// it (a child process), its own seconds and memory. By default the
+    /// caller measures: `None`.
+    fn derive_measured(&self, input: &CategoricalMap) -> Result<(CategoricalMap, Option<SelfMeasured>), MethodError> {
+        self.derive(input).map(|d| (d, None))
+    }
+}
+
+/// Time and memory a method measured of itself.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SelfMeasured {
+    pub seconds: f64,
+    pub memory: MemoryUse,
 }
 
 /// The paper's baseline filter (`BL`).

@@ -16,7 +16,8 @@ pub struct MapRun {
     /// Wall-clock seconds of `derive`.
     pub seconds: f64,
     /// Peak RSS of the process during the run, and how far the run raised it
-    /// (the peak is reset before each run where Linux allows it).
+    /// (the peak is reset before each run where Linux allows it); for a method
+    /// run in a child process, that process's own figures.
     pub memory: MemoryUse,
 }
 
@@ -53,9 +54,12 @@ pub fn run_methods(
         progress(&name);
         let probe = memory::start();
         let started = Instant::now();
-        let derived = method.derive(input).map_err(|source| RunError::Method { method: name.clone(), source })?;
-        let seconds = started.elapsed().as_secs_f64();
-        let memory = probe.finish();
+        let (derived, own) =
+            method.derive_measured(input).map_err(|source| RunError::Method { method: name.clone(), source })?;
+        let (seconds, memory) = match own {
+            Some(m) => (m.seconds, m.memory),
+            None => (started.elapsed().as_secs_f64(), probe.finish()),
+        };
         let metrics = metrics::evaluate(input, &derived, truth)
             .map_err(|source| RunError::Shape { method: name.clone(), source })?;
         runs.push(MapRun { method: name, derived, metrics, seconds, memory });

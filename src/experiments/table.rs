@@ -78,13 +78,13 @@ pub fn legend(configs: &[Config], width: u32, runs: &[MapRun]) -> String {
     s.push_str(&format!(
         "Criteria over the {evaluated} cells with input Θ/∅ and ground truth e/o (SEMANTICS §5). \
          sec: wall-clock seconds of one derivation (ground, lower, solve). MB: peak resident set size of \
-         the whole process during the run ({}), comparable with the paper's whole-process figures; it \
-         includes the maps held by the benchmark (the baseline's row) and memory the allocator kept from \
-         earlier runs. summary.json also has each run's growth of the peak above its starting size.\n",
+         the child process that ran the derivation alone, {}, comparable with the paper's whole-process figures; it \
+         includes that process's copy of the input map. summary.json also has each run's growth of the \
+         peak above its size at the start of the derivation.\n",
         if runs.iter().all(|r| r.memory.reset) {
-            "the peak is reset before each run"
+            "during the derivation"
         } else {
-            "the peak could not be reset: a lifetime peak"
+            "over the whole process, reading the map included (the peak could not be reset)"
         }
     ));
     s.push_str("Baseline: the paper's neighbourhood-majority filter. Configurations (built-in office rules):\n");

@@ -2,7 +2,7 @@
 //! configurations on one map, the table on stdout, the files in `--out`.
 
 use super::solver;
-use gridlore::eval::{Baseline, Method};
+use gridlore::eval::Method;
 use gridlore::experiments::artifacts::{self, Experiment};
 use gridlore::experiments::{run_methods, table, Config};
 use gridlore::map::CategoricalMap;
@@ -47,11 +47,12 @@ pub fn run(bench: Bench, out: Option<&Path>, inputs: &[&Path]) -> miette::Result
             }
         }
     }
-    let mut methods: Vec<Box<dyn Method>> = vec![Box::new(Baseline)];
+    // Each run in its own child process: its time and peak memory are its own.
+    let mut methods: Vec<Box<dyn Method>> = vec![solver::isolated("BL", None)?];
     for c in &bench.configs {
         let mut overrides = c.overrides();
         overrides.extend_from_slice(bench.extra);
-        methods.push(solver::bk(&c.name, &overrides)?);
+        methods.push(solver::isolated(&c.name, Some(&overrides))?);
     }
     let refs: Vec<&dyn Method> = methods.iter().map(|m| m.as_ref()).collect();
     let progress = bar(refs.len());
