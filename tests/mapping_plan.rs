@@ -1,6 +1,7 @@
 //! Floor plans to ground truth, and the simulated office experiment, on small synthetic plans.
 
 use gridlore::map::{Mass, State};
+use gridlore::mapping::carmen;
 use gridlore::mapping::plan::{classify, load_plan, plan_frame, truth_map, PlanPixel, PlanStyle};
 use gridlore::mapping::simulate::{office_experiment, SimOptions};
 use gridlore::mapping::{FusionOptions, SensorModel};
@@ -121,4 +122,29 @@ fn simulated_office_maps_the_plan() {
     let ex2 = office_experiment(&plan, &other, 0.05, &SensorModel::default(), &FusionOptions::default(), &|_| {})
         .expect("simulation runs");
     assert_ne!(ex2.input, ex.input);
+}
+
+/// A simulated drive written as a CARMEN log reads back as the same scans
+/// (bit for bit: shortest round-trip numbers), with one TRUEPOS line per scan.
+#[test]
+fn simulated_scans_round_trip_through_a_carmen_log() {
+    let (w, h, g) = grey_plan();
+    let plan = classify(w, h, &g, &PlanStyle::default());
+    let options = SimOptions { waypoint_spacing: 1.0, clearance: 0.3, ..SimOptions::default() };
+    let d = gridlore::mapping::simulate::drive(&plan, &options).expect("drive");
+    let mut log = Vec::new();
+    carmen::write_log(&mut log, &d.scans, &d.true_poses, "test").expect("write");
+    let back = carmen::read_scans(log.as_slice(), "mem.log").expect("reads back");
+    assert_eq!(back, d.scans);
+    let text = String::from_utf8(log).expect("utf-8");
+    let truepos: Vec<&str> = text.lines().filter(|l| l.starts_with("TRUEPOS ")).collect();
+    assert_eq!(truepos.len(), d.true_poses.len());
+    let first: Vec<f64> = truepos[0].split(' ').skip(1).take(3).map(|v| v.parse().expect("number")).collect();
+    assert_eq!(first, [d.true_poses[0].x, d.true_poses[0].y, d.true_poses[0].theta]);
+
+    // A scan whose beams are not the FLASER layout of its count cannot be written.
+    let mut odd = d.scans[0].clone();
+    odd.angle_step *= 0.5;
+    let err = carmen::write_log(&mut Vec::new(), &[odd], &[], "test").expect_err("refused");
+    assert!(err.to_string().contains("not the FLASER layout"), "{err}");
 }

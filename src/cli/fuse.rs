@@ -1,8 +1,9 @@
 //! `gridlore fuse`: combine mass maps with the conjunctive rule.
 
-use super::outputs::{ensure_not_input, print_warnings, read_mass_shown};
-use gridlore::format::{self, Format};
-use gridlore::map::{categorize, Fusion};
+use super::mapfile;
+use super::outputs::{ensure_not_input, read_mass_shown};
+use gridlore::format::Format;
+use gridlore::map::Fusion;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -18,7 +19,7 @@ pub struct Args {
 pub fn run(args: Args) -> miette::Result<()> {
     let inputs: Vec<&std::path::Path> = args.inputs.iter().map(PathBuf::as_path).collect();
     ensure_not_input(&args.output, &inputs)?;
-    let format = Format::of(&args.output)?;
+    Format::of(&args.output)?;
     let mut fusion = Fusion::new();
     for path in &args.inputs {
         fusion.add(path, read_mass_shown(path)?)?;
@@ -26,10 +27,5 @@ pub fn run(args: Args) -> miette::Result<()> {
     let Some(fused) = fusion.finish() else {
         return Ok(());
     };
-    if format == Format::Npy {
-        format::write_mass(&args.output, &fused)?;
-    } else {
-        print_warnings(&format::write_categorical(&args.output, &categorize(&fused))?);
-    }
-    Ok(())
+    mapfile::write_mass(&args.output, &fused, &inputs)
 }

@@ -1,8 +1,9 @@
 //! `gridlore map-log LOG -o MASS.npy`: the evidential map of a CARMEN log with known poses.
 
+use super::mapfile;
 use super::outputs::ensure_not_input;
 use super::sensor_args::{fractions_line, scan_progress, SensorArgs};
-use gridlore::format;
+use gridlore::format::Format;
 use gridlore::mapping::{build_mass_map, read_log, GridFrame};
 use std::path::PathBuf;
 
@@ -10,7 +11,7 @@ use std::path::PathBuf;
 pub struct Args {
     /// The log (`FLASER` lines with corrected poses; `.gz` accepted).
     log: PathBuf,
-    /// The mass map to write (`.npy`).
+    /// The map to write: `.npy` keeps the masses, `.map`, `.png` and `.yaml` get the categorical map.
     #[arg(short, long)]
     output: PathBuf,
     /// Cell size in metres.
@@ -42,13 +43,14 @@ pub fn run(args: Args) -> miette::Result<()> {
     }
     let (model, fusion) = args.sensor.model()?;
     ensure_not_input(&args.output, &[&args.log])?;
+    Format::of(&args.output)?;
     let scans = read_log(&args.log)?;
     let frame = GridFrame::around_scans(&scans, args.resolution, args.trim, args.margin, |r| model.is_hit(r))
         .ok_or_else(|| MapLogError::NoScans(args.log.clone()))?;
     let bar = scan_progress(scans.len(), "mapping");
     let mass = build_mass_map(&scans, &frame, &model, &fusion, &|done| bar.set_position(done as u64));
     bar.finish_and_clear();
-    format::write_mass(&args.output, &mass)?;
+    mapfile::write_mass(&args.output, &mass, &[&args.log])?;
     let fractions = mass.map(|m| m.categorize()).fractions();
     eprintln!(
         "{} scans → {}×{} cells at {} m, origin ({:.3}, {:.3}); {}",

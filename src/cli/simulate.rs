@@ -4,9 +4,12 @@ use super::outputs::{ensure_not_input, print_warnings};
 use super::sensor_args::{fractions_line, scan_progress, SensorArgs};
 use gridlore::format::{self, picture};
 use gridlore::map::State;
+use gridlore::mapping::carmen;
 use gridlore::mapping::plan::{load_plan, PlanStyle};
 use gridlore::mapping::simulate::{office_experiment, SimOptions};
+use gridlore::output::write_atomically;
 use gridlore::render::{categorical_image, mass_image};
+use miette::{IntoDiagnostic, WrapErr};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -17,6 +20,10 @@ pub struct Args {
     /// The folder to write input.npy, input.map, truth.map and their pictures into.
     #[arg(short, long)]
     output: PathBuf,
+    /// Also write the scans as a CARMEN log, `scans.log` (FLASER lines with the
+    /// estimated poses, TRUEPOS lines with the true ones), for `map-log` or other mappers.
+    #[arg(long)]
+    log: bool,
     /// Cell size (m) of the maps.
     #[arg(long, default_value_t = 0.05)]
     resolution: f64,
@@ -74,7 +81,8 @@ pub fn run(args: Args) -> miette::Result<()> {
     std::fs::create_dir_all(&args.output).map_err(|source| Folder { path: args.output.clone(), source })?;
     let files = ["input.npy", "input.map", "truth.map", "input.png", "input_mass.png", "truth.png"]
         .map(|name| args.output.join(name));
-    for file in &files {
+    let log_path = args.log.then(|| args.output.join("scans.log"));
+    for file in files.iter().chain(&log_path) {
         ensure_not_input(file, &[&args.plan])?;
     }
     let bar = scan_progress(0, "mapping");
@@ -88,6 +96,12 @@ pub fn run(args: Args) -> miette::Result<()> {
     picture::write_png(&files[3], &categorical_image(&input, 1))?;
     picture::write_png(&files[4], &mass_image(&ex.input, 1))?;
     picture::write_png(&files[5], &categorical_image(&ex.truth, 1))?;
+    if let Some(path) = &log_path {
+        let source = format!("gridlore simulate --plan {} --seed {}", args.plan.display(), args.seed);
+        write_atomically(path, |w| carmen::write_log(w, &ex.drive.scans, &ex.drive.true_poses, &source))
+            .into_diagnostic()
+            .wrap_err_with(|| format!("cannot write `{}`", path.display()))?;
+    }
     // The fractions over the environment skip the outside (unknown in the truth).
     let inside: Vec<State> =
         input.cells().iter().zip(ex.truth.cells()).filter(|(_, t)| **t != State::Unknown).map(|(i, _)| *i).collect();

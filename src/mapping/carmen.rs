@@ -1,4 +1,5 @@
-//! Streaming reader of CARMEN laser logs (`FLASER` lines with corrected poses).
+//! Streaming reader of CARMEN laser logs (`FLASER` lines with corrected poses),
+//! and a writer of such logs for simulated scans ([`write_log`]).
 //!
 //! Line layout: `FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_timestamp
 //! ipc_hostname logger_timestamp`. Every other line (`ODOM`, `NEFF`, `PARAM`, comments)
@@ -6,7 +7,7 @@
 
 use std::f64::consts::PI;
 use std::fs::File;
-use std::io::{self, BufRead, BufReader, Read};
+use std::io::{self, BufRead, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
 
 /// A robot pose in the world frame: metres and radians (counter-clockwise from +x).
@@ -162,4 +163,42 @@ fn parse_flaser(line: &str) -> Result<Scan, LineError> {
     let timestamp = number(&|| "ipc_timestamp".into()).unwrap_or(f64::NAN);
     let (start_angle, angle_step) = beam_layout(n);
     Ok(Scan { pose: Pose { x, y, theta }, start_angle, angle_step, ranges, timestamp })
+}
+
+/// Writes `scans` as a CARMEN log that [`read_scans`] reads back exactly:
+/// one `FLASER` line per scan (its pose as both the corrected and the
+/// odometry pose), preceded by a `TRUEPOS` line with the true pose where
+/// `true_poses` has one (CARMEN's simulator message; readers that do not know
+/// it skip it). Numbers are written in Rust's shortest round-trip form.
+/// Scans must use the FLASER beam layout of their beam count ([`beam_layout`]).
+pub fn write_log(out: &mut impl Write, scans: &[Scan], true_poses: &[Pose], source: &str) -> io::Result<()> {
+    writeln!(out, "# CARMEN log written by gridlore: {source}")?;
+    writeln!(out, "# FLASER num_readings [range_readings] x y theta odom_x odom_y odom_theta ipc_timestamp ipc_hostname logger_timestamp")?;
+    writeln!(
+        out,
+        "# TRUEPOS true_x true_y true_theta odom_x odom_y odom_theta ipc_timestamp ipc_hostname logger_timestamp"
+    )?;
+    for (k, scan) in scans.iter().enumerate() {
+        let (start, step) = beam_layout(scan.ranges.len());
+        if (start, step) != (scan.start_angle, scan.angle_step) {
+            return Err(io::Error::other(format!(
+                "scan {k}: its beams ({} from {:.2}°, {:.3}° apart) are not the FLASER layout of {} readings",
+                scan.ranges.len(),
+                scan.start_angle.to_degrees(),
+                scan.angle_step.to_degrees(),
+                scan.ranges.len()
+            )));
+        }
+        let ts = if scan.timestamp.is_finite() { scan.timestamp } else { k as f64 };
+        let Pose { x, y, theta } = scan.pose;
+        if let Some(t) = true_poses.get(k) {
+            writeln!(out, "TRUEPOS {} {} {} {x} {y} {theta} {ts} gridlore {ts}", t.x, t.y, t.theta)?;
+        }
+        write!(out, "FLASER {}", scan.ranges.len())?;
+        for r in &scan.ranges {
+            write!(out, " {r}")?;
+        }
+        writeln!(out, " {x} {y} {theta} {x} {y} {theta} {ts} gridlore {ts}")?;
+    }
+    Ok(())
 }

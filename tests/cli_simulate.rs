@@ -1,0 +1,75 @@
+//! `gridlore simulate` end to end on a tiny floor plan, and its CARMEN log
+//! read back by `gridlore map-log`.
+
+use std::path::Path;
+use std::process::Command;
+
+/// A 4 m × 3 m room (5 cm pixels) with walls two pixels thick and a grey
+/// outside margin. Rows top-down, as in a PNG.
+fn write_plan(dir: &Path) -> std::path::PathBuf {
+    let (w, h) = (100u32, 80u32);
+    let mut g = vec![190u8; (w * h) as usize];
+    for y in 10..h - 10 {
+        for x in 10..w - 10 {
+            let border = x < 12 || x >= w - 12 || y < 12 || y >= h - 12;
+            g[(y * w + x) as usize] = if border { 0 } else { 255 };
+        }
+    }
+    let path = dir.join("plan.png");
+    image::GrayImage::from_raw(w, h, g).expect("plan buffer").save(&path).expect("write plan");
+    path
+}
+
+fn gridlore(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gridlore")).args(args).output().expect("run gridlore")
+}
+
+fn text_map(path: &Path) -> Vec<String> {
+    std::fs::read_to_string(path).expect("map").lines().filter(|l| !l.starts_with(';')).map(str::to_owned).collect()
+}
+
+#[test]
+fn simulate_writes_maps_and_a_log_that_map_log_reads() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let plan = write_plan(dir.path());
+    let out = dir.path().join("sim");
+    let (plan_s, out_s) = (plan.to_string_lossy().into_owned(), out.to_string_lossy().into_owned());
+    let args =
+        ["simulate", "--plan", &plan_s, "-o", &out_s, "--log", "--waypoint-spacing", "1.0", "--clearance", "0.3"];
+    let run = gridlore(&args);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    for f in ["input.npy", "input.map", "truth.map", "input.png", "input_mass.png", "truth.png", "scans.log"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let log = std::fs::read_to_string(out.join("scans.log")).expect("log");
+    let flaser = log.lines().filter(|l| l.starts_with("FLASER 181 ")).count();
+    assert!(flaser > 10, "{flaser} scans");
+    assert_eq!(log.lines().filter(|l| l.starts_with("TRUEPOS ")).count(), flaser);
+
+    // The same seed gives the same log, byte for byte.
+    let again = gridlore(&args);
+    assert!(again.status.success());
+    assert_eq!(std::fs::read_to_string(out.join("scans.log")).expect("log"), log);
+
+    // map-log maps the room from the log: free space inside, walls around it.
+    let mapped = dir.path().join("mapped.map");
+    let m = gridlore(&["map-log", &out.join("scans.log").to_string_lossy(), "-o", &mapped.to_string_lossy()]);
+    assert!(m.status.success(), "{}", String::from_utf8_lossy(&m.stderr));
+    let rows = text_map(&mapped);
+    let count = |c: char| rows.iter().map(|r| r.chars().filter(|&x| x == c).count()).sum::<usize>();
+    let (free, walls, cells) = (count('.'), count('#'), rows.iter().map(String::len).sum::<usize>());
+    // The room's inside is 3.8 m × 2.8 m of a map sized to the hits plus a margin.
+    assert!(free as f64 > 0.6 * cells as f64, "{free} free of {cells}");
+    assert!(walls > 100, "{walls} wall cells");
+    // An output format it cannot write fails before any work, naming the file.
+    let bad = dir.path().join("mapped.txt");
+    let b = gridlore(&["map-log", &out.join("scans.log").to_string_lossy(), "-o", &bad.to_string_lossy()]);
+    assert_eq!(b.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&b.stderr).contains("mapped.txt"));
+    assert!(!bad.exists());
+
+    // The simulated input map agrees: mostly free where map-log found free space.
+    let input = text_map(&out.join("input.map"));
+    let input_free = input.iter().map(|r| r.chars().filter(|&x| x == '.').count()).sum::<usize>();
+    assert!((free as f64 - input_free as f64).abs() < 0.1 * input_free as f64, "{free} vs {input_free}");
+}
