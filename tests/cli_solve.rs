@@ -33,6 +33,14 @@ fn no_arguments_solve_the_shipped_example() {
     let out = ok(&[]);
     assert!(out.contains("examples/office.map: 240 × 180 cells"), "{out}");
     assert!(out.contains("(optimal)"), "{out}");
+    // Scored against the shipped ground truth, next to the baseline.
+    assert!(out.contains("against the ground truth (examples/office_truth.map)"), "{out}");
+    let accuracy = |method: &str| -> u32 {
+        let line = out.lines().find(|l| l.split_whitespace().take(2).eq([method, "derived"])).expect("a score line");
+        let tail = line.rsplit("accuracy ").next().expect("accuracy");
+        tail.trim_end_matches(" %").parse().expect("a percentage")
+    };
+    assert!(accuracy("gridlore") > accuracy("baseline"), "{out}");
 }
 
 #[test]
