@@ -127,8 +127,10 @@ pub fn write_all(
             written.push(write(&path, crate::format::to_text_map(map).as_bytes())?);
         }
         if r.case.repetition == 0 {
+            // The paper's Fig. 5 order: input | the rules | the baseline | ground truth.
             let mut panels = vec![("input", &r.case.input)];
-            panels.extend(r.runs.iter().map(|run| (run.method.as_str(), &run.derived)));
+            let (baselines, others): (Vec<_>, Vec<_>) = r.runs.iter().partition(|run| run.method == "BL");
+            panels.extend(others.iter().chain(&baselines).map(|run| (run.method.as_str(), &run.derived)));
             panels.push(("ground truth", &r.case.truth));
             let side = r.case.truth.width().max(r.case.truth.height()).max(1);
             let scale = (PANEL_PIXELS / side).max(1);
