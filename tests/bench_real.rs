@@ -1,9 +1,9 @@
 //! `bench office` and `bench intel` end to end on tiny synthetic inputs: a
 //! small floor plan and a CARMEN log simulated in it.
 
+use gridlore::mapping::carmen;
 use gridlore::mapping::plan::{classify, PlanStyle};
 use gridlore::mapping::simulate::{drive, SimOptions};
-use std::fmt::Write as _;
 use std::path::Path;
 use std::process::Command;
 
@@ -29,7 +29,7 @@ fn write_plan(dir: &Path) -> std::path::PathBuf {
     path
 }
 
-/// The scans of a simulated drive through the plan, as CARMEN `FLASER` lines.
+/// The scans of a simulated drive through the plan, as a CARMEN log.
 fn write_log(dir: &Path) -> std::path::PathBuf {
     let (w, h, g) = plan_grey();
     // classify wants the bottom row first.
@@ -37,15 +37,10 @@ fn write_log(dir: &Path) -> std::path::PathBuf {
     let plan = classify(w, h, &bottom_up, &PlanStyle::default());
     let options = SimOptions { waypoint_spacing: 1.0, clearance: 0.3, ..SimOptions::default() };
     let d = drive(&plan, &options).expect("drive");
-    let mut text = String::from("# a synthetic log\n");
-    for (k, s) in d.scans.iter().enumerate() {
-        let ranges: Vec<String> = s.ranges.iter().map(|r| format!("{r:.3}")).collect();
-        let (x, y, t) = (s.pose.x, s.pose.y, s.pose.theta);
-        writeln!(text, "FLASER {} {} {x} {y} {t} {x} {y} {t} {k} test {k}", ranges.len(), ranges.join(" "))
-            .expect("format");
-    }
+    let mut log = Vec::new();
+    carmen::write_log(&mut log, &d.scans, &d.true_poses, "a synthetic log").expect("format");
     let path = dir.join("tiny.log");
-    std::fs::write(&path, text).expect("write log");
+    std::fs::write(&path, log).expect("write log");
     path
 }
 

@@ -1,13 +1,12 @@
 //! Running every method on every benchmark map and averaging over seeds, as
 //! the paper's Table 2 does.
 
-use super::memory::{self, MemoryUse};
-use super::method::{Method, MethodError};
+use super::memory::MemoryUse;
+use super::method::{measure, Measurement, Method, MethodError};
 use super::metrics::{self, Metrics};
 use super::uncertainty::{self, Params};
 use crate::map::{CategoricalMap, Fractions};
 use crate::rng::mix_seed;
-use std::time::Instant;
 
 /// One benchmark map: a ground truth with seeded uncertainty inserted.
 #[derive(Clone, Debug)]
@@ -100,22 +99,17 @@ pub fn run(
     for case in cases {
         let mut runs = Vec::with_capacity(methods.len());
         for method in methods {
-            let probe = memory::start();
-            let started = Instant::now();
-            let (derived, own) = method.derive_measured(&case.input).map_err(|source| BenchError::Method {
+            let (derived, measured) = measure(*method, &case.input).map_err(|source| BenchError::Method {
                 method: method.name().to_owned(),
                 structure: case.structure.clone(),
                 level_pct: case.level * 100.0,
                 repetition: case.repetition,
                 source,
             })?;
-            let (seconds, memory) = match own {
-                Some(m) => (m.seconds, m.memory),
-                None => (started.elapsed().as_secs_f64(), probe.finish()),
-            };
             let metrics = metrics::evaluate(&case.input, &derived, &case.truth).map_err(|source| {
                 BenchError::Shape { method: method.name().to_owned(), structure: case.structure.clone(), source }
             })?;
+            let Measurement { seconds, memory } = measured;
             runs.push(Run { method: method.name().to_owned(), derived, metrics, seconds, memory });
         }
         results.push(CaseResult { case, runs });
@@ -157,20 +151,11 @@ fn mean(values: impl Iterator<Item = f64>) -> f64 {
 /// Each criterion's mean over the metrics where it is defined; the mean
 /// count of uncertain cells, rounded down.
 fn mean_metrics(all: &[&Metrics]) -> Metrics {
-    let field = |f: fn(&Metrics) -> Option<f64>| mean_defined(all.iter().map(|m| f(m)));
-    Metrics {
-        cor_d: field(|m| m.cor_d),
-        wro_d: field(|m| m.wro_d),
-        not_d: field(|m| m.not_d),
-        acc: field(|m| m.acc),
-        tp: field(|m| m.tp),
-        fp: field(|m| m.fp),
-        tn: field(|m| m.tn),
-        fn_: field(|m| m.fn_),
-        tpr: field(|m| m.tpr),
-        tnr: field(|m| m.tnr),
-        uncertain: all.iter().map(|m| m.uncertain).sum::<usize>() / all.len().max(1),
-    }
+    let criteria: Vec<[Option<f64>; 10]> = all.iter().map(|m| m.criteria()).collect();
+    Metrics::from_criteria(
+        std::array::from_fn(|i| mean_defined(criteria.iter().map(|c| c[i]))),
+        all.iter().map(|m| m.uncertain).sum::<usize>() / all.len().max(1),
+    )
 }
 
 /// Averages the results per (structure, level, method), in the order the

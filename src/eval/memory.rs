@@ -11,7 +11,7 @@
 use std::fs;
 
 /// Memory figures of one run, in bytes; `None` where `/proc` is unavailable.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct MemoryUse {
     /// Peak RSS of the process while the run was going on.
     pub peak_rss: Option<u64>,

@@ -4,8 +4,9 @@
 //! shape. The baseline filter is one; the MaxSAT solver over the office rules
 //! is another (wired in by the command line).
 
-use super::memory::MemoryUse;
+use super::memory::{self, MemoryUse};
 use crate::map::CategoricalMap;
+use std::time::Instant;
 
 /// The error a method may return; boxed so any method's own error type fits.
 pub type MethodError = Box<dyn std::error::Error + Send + Sync + 'static>;
@@ -19,16 +20,31 @@ pub trait Method {
     /// Derives D and, for a method that runs where the caller cannot measure
     /// it (a child process), its own seconds and memory. By default the
     /// caller measures: `None`.
-    fn derive_measured(&self, input: &CategoricalMap) -> Result<(CategoricalMap, Option<SelfMeasured>), MethodError> {
+    fn derive_self_measured(
+        &self,
+        input: &CategoricalMap,
+    ) -> Result<(CategoricalMap, Option<Measurement>), MethodError> {
         self.derive(input).map(|d| (d, None))
     }
 }
 
-/// Time and memory a method measured of itself.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SelfMeasured {
+/// What one derivation took: wall-clock seconds and peak memory.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Measurement {
     pub seconds: f64,
     pub memory: MemoryUse,
+}
+
+/// Derives with `method` and measures the derivation: the method's own
+/// figures where it reports them, else the time and peak memory of this
+/// process around the call (the peak reset before it where Linux allows).
+pub fn measure(method: &dyn Method, input: &CategoricalMap) -> Result<(CategoricalMap, Measurement), MethodError> {
+    let probe = memory::start();
+    let started = Instant::now();
+    let (derived, own) = method.derive_self_measured(input)?;
+    let measured =
+        own.unwrap_or_else(|| Measurement { seconds: started.elapsed().as_secs_f64(), memory: probe.finish() });
+    Ok((derived, measured))
 }
 
 /// The paper's baseline filter (`BL`).

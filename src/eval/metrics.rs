@@ -68,6 +68,20 @@ pub struct Metrics {
     pub uncertain: usize,
 }
 
+impl Metrics {
+    /// The ten criteria in the column order of the paper's tables:
+    /// CorD, WroD, NotD, ACC, TP, FP, TN, FN, TPR, TNR.
+    pub fn criteria(&self) -> [Option<f64>; 10] {
+        [self.cor_d, self.wro_d, self.not_d, self.acc, self.tp, self.fp, self.tn, self.fn_, self.tpr, self.tnr]
+    }
+
+    /// The inverse of [`Metrics::criteria`].
+    pub fn from_criteria(c: [Option<f64>; 10], uncertain: usize) -> Metrics {
+        let [cor_d, wro_d, not_d, acc, tp, fp, tn, fn_, tpr, tnr] = c;
+        Metrics { cor_d, wro_d, not_d, acc, tp, fp, tn, fn_, tpr, tnr, uncertain }
+    }
+}
+
 /// Counts the evaluated cells of `input` (Y), `derived` (D) and `truth` (GT).
 pub fn count(
     input: &CategoricalMap,

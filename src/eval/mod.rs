@@ -27,5 +27,5 @@ pub mod table;
 pub mod uncertainty;
 
 pub use baseline::baseline;
-pub use method::{Baseline, FnMethod, Method, MethodError, SelfMeasured};
+pub use method::{measure, Baseline, FnMethod, Measurement, Method, MethodError};
 pub use metrics::{evaluate, Counts, Metrics, ShapeMismatch};

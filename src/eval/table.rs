@@ -2,9 +2,24 @@
 
 use super::bench::Row;
 
-/// Formats a fraction as a whole percentage, `–` when undefined.
+/// Formats a fraction as a percentage with `decimals` decimals, `–` when undefined.
+pub(crate) fn percent(v: Option<f64>, decimals: usize) -> String {
+    v.map_or_else(|| "–".to_owned(), |v| format!("{:.*}%", decimals, v * 100.0))
+}
+
 fn pct(v: Option<f64>) -> String {
-    v.map_or_else(|| "–".to_owned(), |v| format!("{:.0}%", v * 100.0))
+    percent(v, 0)
+}
+
+/// Appends one Markdown table row.
+pub(crate) fn push_row(s: &mut String, cells: impl IntoIterator<Item = String>) {
+    s.push('|');
+    for cell in cells {
+        s.push(' ');
+        s.push_str(&cell);
+        s.push_str(" |");
+    }
+    s.push('\n');
 }
 
 /// Seconds as the paper prints them (three decimals), `<0.001` below that.
@@ -41,30 +56,10 @@ pub fn markdown(rows: &[Row]) -> String {
         } else {
             Default::default()
         };
-        let m = &r.metrics;
-        let cells = [
-            bench,
-            o,
-            e,
-            t,
-            c,
-            r.method.clone(),
-            pct(m.cor_d),
-            pct(m.wro_d),
-            pct(m.not_d),
-            pct(m.acc),
-            pct(m.tp),
-            pct(m.fp),
-            pct(m.tn),
-            pct(m.fn_),
-            pct(m.tpr),
-            pct(m.tnr),
-            seconds(r.seconds),
-            megabytes(r.peak_increase),
-        ];
-        s.push_str("| ");
-        s.push_str(&cells.join(" | "));
-        s.push_str(" |\n");
+        let mut cells = vec![bench, o, e, t, c, r.method.clone()];
+        cells.extend(r.metrics.criteria().map(pct));
+        cells.extend([seconds(r.seconds), megabytes(r.peak_increase)]);
+        push_row(&mut s, cells);
     }
     s
 }
@@ -89,40 +84,20 @@ pub fn legend(repetitions: u32, memory_reset: bool, process_peak: Option<f64>) -
     )
 }
 
-/// A percentage with one decimal, `–` when undefined.
-fn pct1(v: Option<f64>) -> String {
-    v.map_or_else(|| "–".to_owned(), |v| format!("{:.1}%", v * 100.0))
-}
-
 /// The means per level and over all levels ([`super::bench::means`]), one
 /// decimal so that close methods can be told apart.
 pub fn means_markdown(means: &[(Option<f64>, Row)]) -> String {
+    let pct1 = |v: Option<f64>| percent(v, 1);
     let mut s = String::new();
     s.push_str("| Level | o | e | Θ | ∅ | Meth. | CorD | WroD | NotD | ACC | TP | FP | TN | FN | TPR | TNR |\n");
     s.push_str("|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
     for (level, r) in means {
-        let m = &r.metrics;
-        let cells = [
-            level.map_or_else(|| "all".to_owned(), |l| format!("{:.0}%", l * 100.0)),
-            pct1(Some(r.input.occupied)),
-            pct1(Some(r.input.empty)),
-            pct1(Some(r.input.unknown)),
-            pct1(Some(r.input.conflict)),
-            r.method.clone(),
-            pct1(m.cor_d),
-            pct1(m.wro_d),
-            pct1(m.not_d),
-            pct1(m.acc),
-            pct1(m.tp),
-            pct1(m.fp),
-            pct1(m.tn),
-            pct1(m.fn_),
-            pct1(m.tpr),
-            pct1(m.tnr),
-        ];
-        s.push_str("| ");
-        s.push_str(&cells.join(" | "));
-        s.push_str(" |\n");
+        let f = &r.input;
+        let mut cells = vec![level.map_or_else(|| "all".to_owned(), |l| format!("{:.0}%", l * 100.0))];
+        cells.extend([f.occupied, f.empty, f.unknown, f.conflict].map(|x| pct1(Some(x))));
+        cells.push(r.method.clone());
+        cells.extend(r.metrics.criteria().map(pct1));
+        push_row(&mut s, cells);
     }
     s
 }

@@ -76,7 +76,8 @@ pub fn insert(truth: &CategoricalMap, params: &Params, seed: u64) -> Categorical
     let mut y = truth.clone();
     let target = target_count(truth, params.fraction);
     let near: Vec<bool> = truth.positions().map(|c| near_wall(truth, c)).collect();
-    let front: Vec<bool> = truth.positions().map(|c| wall_front(truth, c)).collect();
+    // `wall_front`, from `near` without scanning the neighbourhoods again.
+    let front: Vec<bool> = near.iter().zip(truth.cells()).map(|(&n, &s)| n && s == State::Empty).collect();
 
     // Weighted random order of area seeds without replacement
     // (Efraimidis–Spirakis: key u^(1/w), largest first), O(n log n).

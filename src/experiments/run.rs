@@ -1,11 +1,10 @@
 //! Every method on one map, one run at a time, so that the time and the peak
 //! memory of a run belong to it alone.
 
-use crate::eval::memory::{self, MemoryUse};
+use crate::eval::memory::MemoryUse;
 use crate::eval::metrics::{self, Metrics, ShapeMismatch};
-use crate::eval::{Method, MethodError};
+use crate::eval::{measure, Measurement, Method, MethodError};
 use crate::map::CategoricalMap;
-use std::time::Instant;
 
 /// One method's result on the map.
 #[derive(Clone, Debug)]
@@ -52,14 +51,8 @@ pub fn run_methods(
     for method in methods {
         let name = method.name().to_owned();
         progress(&name);
-        let probe = memory::start();
-        let started = Instant::now();
-        let (derived, own) =
-            method.derive_measured(input).map_err(|source| RunError::Method { method: name.clone(), source })?;
-        let (seconds, memory) = match own {
-            Some(m) => (m.seconds, m.memory),
-            None => (started.elapsed().as_secs_f64(), probe.finish()),
-        };
+        let (derived, Measurement { seconds, memory }) =
+            measure(*method, input).map_err(|source| RunError::Method { method: name.clone(), source })?;
         let metrics = metrics::evaluate(input, &derived, truth)
             .map_err(|source| RunError::Shape { method: name.clone(), source })?;
         runs.push(MapRun { method: name, derived, metrics, seconds, memory });

@@ -3,10 +3,11 @@
 
 use super::configs::Config;
 use super::run::MapRun;
+use crate::eval::table::{percent, push_row};
 use crate::map::Fractions;
 
 fn pct(v: Option<f64>) -> String {
-    v.map_or_else(|| "–".to_owned(), |v| format!("{:.0}%", v * 100.0))
+    percent(v, 0)
 }
 
 /// Seconds with two significant decimals below 10 s, whole seconds above.
@@ -37,25 +38,10 @@ pub fn markdown(runs: &[MapRun]) -> String {
     s.push_str("| Benchmark | CorD | WroD | NotD | ACC | TP | FP | TN | FN | TPR | TNR | sec | MB |\n");
     s.push_str("|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
     for r in runs {
-        let m = &r.metrics;
-        let cells = [
-            label(&r.method).to_owned(),
-            pct(m.cor_d),
-            pct(m.wro_d),
-            pct(m.not_d),
-            pct(m.acc),
-            pct(m.tp),
-            pct(m.fp),
-            pct(m.tn),
-            pct(m.fn_),
-            pct(m.tpr),
-            pct(m.tnr),
-            seconds(r.seconds),
-            megabytes(r.memory.peak_rss),
-        ];
-        s.push_str("| ");
-        s.push_str(&cells.join(" | "));
-        s.push_str(" |\n");
+        let mut cells = vec![label(&r.method).to_owned()];
+        cells.extend(r.metrics.criteria().map(pct));
+        cells.extend([seconds(r.seconds), megabytes(r.memory.peak_rss)]);
+        push_row(&mut s, cells);
     }
     s
 }

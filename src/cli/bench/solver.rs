@@ -1,10 +1,8 @@
 //! The MaxSAT method (BK) of the benchmark tables: the built-in office rules with
 //! `--set` overrides, solved to the proven optimum.
 
-use super::derive_run::Measured;
 use gridlore::check;
-use gridlore::eval::memory::MemoryUse;
-use gridlore::eval::{FnMethod, Method, MethodError, SelfMeasured};
+use gridlore::eval::{FnMethod, Measurement, Method, MethodError};
 use gridlore::map::CategoricalMap;
 use gridlore::pipeline::{derive, DeriveOptions};
 use std::process::{Command, Stdio};
@@ -44,7 +42,7 @@ struct Isolated {
 }
 
 impl Isolated {
-    fn child(&self, input: &CategoricalMap) -> Result<(CategoricalMap, SelfMeasured), MethodError> {
+    fn child(&self, input: &CategoricalMap) -> Result<(CategoricalMap, Measurement), MethodError> {
         let dir = tempfile::Builder::new().prefix(".gridlore-bench").tempdir()?;
         let (input_path, output_path) = (dir.path().join("input.map"), dir.path().join("derived.map"));
         gridlore::format::write_categorical(&input_path, input)?;
@@ -65,10 +63,8 @@ impl Isolated {
             let stderr = String::from_utf8_lossy(&out.stderr);
             return Err(format!("the child process failed ({}): {}", out.status, stderr.trim()).into());
         }
-        let m: Measured = serde_json::from_slice(&out.stdout)?;
-        let derived = gridlore::format::read_categorical(&output_path)?;
-        let memory = MemoryUse { peak_rss: m.peak_rss, increase: m.increase, reset: m.reset };
-        Ok((derived, SelfMeasured { seconds: m.seconds, memory }))
+        let measured: Measurement = serde_json::from_slice(&out.stdout)?;
+        Ok((gridlore::format::read_categorical(&output_path)?, measured))
     }
 }
 
@@ -81,7 +77,10 @@ impl Method for Isolated {
         self.child(input).map(|(d, _)| d)
     }
 
-    fn derive_measured(&self, input: &CategoricalMap) -> Result<(CategoricalMap, Option<SelfMeasured>), MethodError> {
+    fn derive_self_measured(
+        &self,
+        input: &CategoricalMap,
+    ) -> Result<(CategoricalMap, Option<Measurement>), MethodError> {
         self.child(input).map(|(d, m)| (d, Some(m)))
     }
 }
