@@ -2,6 +2,7 @@
 //! figures a user asks for (weights kept and given up per rule, sizes, seconds).
 
 use crate::check::ir::{Program, RuleWeight};
+use crate::explain::reasons::Reasoner;
 use crate::ground::cells::CellVars;
 use crate::ground::estimate::{estimate, quick_estimate, SizeEstimate};
 use crate::ground::{ground, GroundError, Grounding};
@@ -59,6 +60,8 @@ pub struct StageSeconds {
     pub ground: f64,
     pub lower: f64,
     pub solve: f64,
+    /// Judging every rule on the derived map, to check the solver's result.
+    pub certify: f64,
 }
 
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
@@ -72,6 +75,43 @@ pub enum DeriveError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     TooLarge(#[from] Box<TooLarge>),
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Uncertified(Box<Uncertified>),
+}
+
+/// An internal error: the result failed the check against the rule semantics.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error("internal error, the result is not trustworthy: {problem}")]
+#[diagnostic(
+    code(gridlore::pipeline::uncertified),
+    help("this is a bug in gridlore; please report it with the map and the rules")
+)]
+pub struct Uncertified {
+    pub problem: String,
+}
+
+/// The weight of the soft rule instances that do not hold on `derived`, each
+/// rule judged at every cell of the map straight from the checked program
+/// ([`Reasoner::holds`]), independently of grounding, lowering and solving.
+pub fn semantic_falsified_weight(program: &Program, fused: &CategoricalMap, derived: &CategoricalMap) -> u64 {
+    use rayon::prelude::*;
+    let reasoner = Reasoner { program, fused, assumed: derived };
+    (0..fused.height())
+        .into_par_iter()
+        .map(|y| {
+            let mut sum = 0u64;
+            for x in 0..fused.width() {
+                let c = crate::map::Cell::new(x, y);
+                for rule in &program.rules {
+                    if let (RuleWeight::Soft(w), Some(false)) = (rule.weight, reasoner.holds(rule, c)) {
+                        sum += w;
+                    }
+                }
+            }
+            sum
+        })
+        .sum()
 }
 
 /// A job whose size estimate is above the memory limit, refused before grounding.
@@ -197,14 +237,39 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
             ground: (t1 - t0).as_secs_f64(),
             lower: (t2 - t1).as_secs_f64(),
             solve: (t3 - t2).as_secs_f64(),
+            certify: 0.0,
         },
     };
+    // The certificate: the rules judged on the derived map directly, without formulas or CNF.
+    let t4 = Instant::now();
+    let judged = semantic_falsified_weight(program, map, &derived);
+    let certify_seconds = t4.elapsed().as_secs_f64();
+    let unsound = |problem: String| DeriveError::Uncertified(Box::new(Uncertified { problem }));
+    if judged != falsified_weight {
+        return Err(unsound(format!(
+            "the rules judged on the derived map falsify weight {judged}, the ground formulas {falsified_weight}"
+        )));
+    }
+    if sol.lower_bound > falsified_weight {
+        return Err(unsound(format!(
+            "the solver's lower bound {} is above the weight {falsified_weight} its model falsifies",
+            sol.lower_bound
+        )));
+    }
+    if sol.optimal && sol.cost != falsified_weight {
+        return Err(unsound(format!(
+            "the solver proved cost {} optimal, but its model falsifies weight {falsified_weight}",
+            sol.cost
+        )));
+    }
+    let mut stats = stats;
+    stats.seconds.certify = certify_seconds;
     let derivation = Derivation {
         derived,
-        optimal: sol.optimal && falsified_weight == sol.cost,
+        optimal: sol.lower_bound == falsified_weight,
         satisfied_weight,
         falsified_weight,
-        lower_bound: sol.lower_bound.min(falsified_weight),
+        lower_bound: sol.lower_bound,
         per_rule,
         stats,
     };

@@ -1,16 +1,15 @@
-//! Maps of the shared real logs; `#[ignore]`d because they read the shared data folder
-//! and take seconds: `cargo test --release --test mapping_real_data -- --ignored --nocapture`.
+//! Maps of the real logs in `data/`; `#[ignore]`d because they take seconds: `cargo test --release --test mapping_real_data -- --ignored --nocapture`.
 
 use gridlore::map::CategoricalMap;
 use gridlore::mapping::{build_mass_map, read_log, FusionOptions, GridFrame, SensorModel};
 use std::path::Path;
 
-const LOGS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/logs");
+const LOGS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/logs");
 
 fn map_log(name: &str) -> Option<CategoricalMap> {
     let path = Path::new(LOGS).join(name);
     if !path.exists() {
-        eprintln!("skipped: shared data {} is absent", path.display());
+        eprintln!("skipped: {} is absent", path.display());
         return None;
     }
     let start = std::time::Instant::now();
@@ -35,7 +34,7 @@ fn map_log(name: &str) -> Option<CategoricalMap> {
 }
 
 #[test]
-#[ignore = "reads the shared data folder; run with --ignored"]
+#[ignore = "takes seconds; run with --ignored"]
 fn intel_map_resembles_the_papers_input() {
     let Some(map) = map_log("intel.gfs.log") else {
         return;
@@ -48,7 +47,7 @@ fn intel_map_resembles_the_papers_input() {
 }
 
 #[test]
-#[ignore = "reads the shared data folder; run with --ignored"]
+#[ignore = "takes seconds; run with --ignored"]
 fn aces_and_freiburg_map() {
     for name in ["aces-corrected.log.gz", "freiburg-101-corrected.log.gz"] {
         if let Some(map) = map_log(name) {
@@ -59,11 +58,11 @@ fn aces_and_freiburg_map() {
 }
 
 #[test]
-#[ignore = "reads the shared data folder; run with --ignored"]
+#[ignore = "takes seconds; run with --ignored"]
 fn lab_plan_aligns_to_the_intel_map() {
     use gridlore::mapping::align::{align_plan, AlignOptions};
     use gridlore::mapping::plan::{load_plan, PlanStyle};
-    let plan_path = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/plans/lab_intel.png");
+    let plan_path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/plans/lab_intel.png");
     let Some(map) = map_log("intel.gfs.log") else {
         return;
     };

@@ -19,6 +19,7 @@ mod fuse;
 mod info;
 mod map_log;
 mod mapfile;
+mod maxsat;
 mod memory;
 mod outputs;
 mod program;
@@ -48,6 +49,8 @@ enum Command {
     Solve(solve::Args),
     /// Write the weighted CNF of rules over a map, for any MaxSAT solver.
     Compile(compile::Args),
+    /// Solve any WCNF file with gridlore's exact MaxSAT solver (MaxSAT Evaluation output).
+    Maxsat(maxsat::Args),
     /// Why a cell of the derived map has its state (or, with --all, every changed cell).
     Explain(explain::Args),
     /// Print the built-in rule program (the paper's four office rules).
@@ -81,14 +84,16 @@ enum Command {
 }
 
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // Handlers first, so that a signal during argument parsing already cleans up and exits 130/143.
     signals::install();
+    let cli = Cli::parse();
     let Some(command) = cli.command else {
         return finish(demo::run());
     };
     let result = match command {
         Command::Solve(args) => solve::run(args),
         Command::Compile(args) => compile::run(args),
+        Command::Maxsat(args) => maxsat::run(args),
         Command::Explain(args) => explain::run(args),
         Command::Rules(args) => rules::run(args),
         Command::Check(args) => check::run(args),

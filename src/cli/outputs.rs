@@ -57,3 +57,16 @@ pub fn print_warnings(warnings: &[String]) {
         eprintln!("warning: {w}");
     }
 }
+
+/// Writes `text` to standard output. A closed pipe ends the process quietly
+/// (as `head` expects); any other failure, such as a full disk, is an error
+/// instead of a panic.
+pub fn print_stdout(text: &str) -> miette::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => Err(miette::miette!("cannot write to standard output: {e}")),
+    }
+}

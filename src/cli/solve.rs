@@ -7,6 +7,7 @@ use gridlore::format;
 use gridlore::lower::card::CardEncoding;
 use gridlore::map::CategoricalMap;
 use gridlore::pipeline::{derive, Derivation, DeriveOptions, RuleOutcome};
+use gridlore::solve::sat::Backend;
 use gridlore::solve::SolveOptions;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -42,19 +43,53 @@ pub struct SolverArgs {
     /// Solve the whole map as one problem instead of independent components (slower; same optimum).
     #[arg(long)]
     pub no_decompose: bool,
+    /// The SAT solver under the MaxSAT loop (same optimum).
+    #[arg(long, value_name = "BACKEND", default_value = "cadical", value_parser = parse_backend)]
+    pub sat: Backend,
     #[command(flatten)]
     pub memory: MemoryArgs,
 }
 
+pub fn parse_backend(name: &str) -> Result<Backend, String> {
+    Backend::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = Backend::all().iter().map(|b| b.name()).collect();
+        format!("this build has the SAT back-ends {} (BatSat needs the `batsat` feature)", names.join(", "))
+    })
+}
+
+/// A number of seconds as a timeout: `None` for no timeout, also when the
+/// value is beyond what the clock can add (more than about 10^11 years).
+pub fn timeout_of(flag: &str, seconds: Option<f64>) -> miette::Result<Option<Duration>> {
+    match seconds {
+        None => Ok(None),
+        Some(s) if s.is_nan() || s < 0.0 => {
+            Err(miette::miette!(help = "give a number of seconds ≥ 0", "invalid {flag} `{s}`"))
+        }
+        Some(s) => Ok(Duration::try_from_secs_f64(s).ok()),
+    }
+}
+
+/// `requested` worker threads capped at the machine's parallelism (0: one per core).
+pub fn capped_threads(requested: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if requested > cores {
+        eprintln!("warning: --threads {requested} is more than the {cores} cores here; using {cores}");
+        cores
+    } else {
+        requested
+    }
+}
+
 impl SolverArgs {
     pub fn options(&self) -> miette::Result<DeriveOptions> {
-        let timeout = match self.timeout {
-            None => None,
-            Some(s) if s.is_finite() && s >= 0.0 => Some(Duration::from_secs_f64(s)),
-            Some(s) => return Err(miette::miette!(help = "give a number of seconds ≥ 0", "invalid --timeout `{s}`")),
-        };
+        let timeout = timeout_of("--timeout", self.timeout)?;
         Ok(DeriveOptions {
-            solve: SolveOptions { threads: self.threads, timeout, decompose: !self.no_decompose },
+            solve: SolveOptions {
+                threads: capped_threads(self.threads),
+                timeout,
+                decompose: !self.no_decompose,
+                backend: self.sat,
+            },
             encoding: self.encoding,
             memory_limit: Some(self.memory.limit()),
         })

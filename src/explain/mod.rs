@@ -8,7 +8,7 @@ use crate::check::ir::{Expr, Family, Pattern, Program, RuleWeight};
 use crate::ground::cells::CellVars;
 use crate::map::{CategoricalMap, Cell, State};
 use crate::pipeline::Run;
-use crate::solve::{components, solve_component, Deadline};
+use crate::solve::{components, sat, solve_component, Deadline};
 use reasons::Reasoner;
 use rustsat::types::{Lit, Var};
 
@@ -157,7 +157,10 @@ pub fn counterfactuals(run: &Run, fused: &CategoricalMap, c: Cell) -> Vec<Counte
     let Some(comp) = comps.into_iter().find(|k| k.vars.binary_search(&e.idx32()).is_ok()) else { return Vec::new() };
     let local = |v: Var| comp.vars.binary_search(&v.idx32()).ok().map(|i| Var::new(i as u32));
     let deadline = Deadline::after(None);
-    let Ok(base) = solve_component(&comp, &deadline) else { return Vec::new() };
+    let Ok(base) = solve_component(&comp, &deadline, sat::Backend::default()) else { return Vec::new() };
+    if base.lower_bound != base.cost {
+        return Vec::new();
+    }
     let current = *run.derivation.derived.get(c);
     State::ALL
         .into_iter()
@@ -172,7 +175,9 @@ pub fn counterfactuals(run: &Run, fused: &CategoricalMap, c: Cell) -> Vec<Counte
                         let l = local(v)?;
                         forced.hard.push(vec![if bit { l.pos_lit() } else { l.neg_lit() }]);
                     }
-                    let out = solve_component(&forced, &deadline).ok()?;
+                    let out = solve_component(&forced, &deadline, sat::Backend::default()).ok()?;
+                    // Only a proven optimum gives a true difference.
+                    (out.lower_bound == out.cost).then_some(())?;
                     Some(out.cost.saturating_sub(base.cost))
                 })
                 .flatten();

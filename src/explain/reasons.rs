@@ -6,7 +6,7 @@
 
 use crate::check::ir::{Bound, Cmp, Expr, Family, Pattern, Pos, Program, Rule, VarId, View};
 use crate::ground::eval::compare;
-use crate::ground::patterns::{family_windows, pattern_cells, Env, Window};
+use crate::ground::patterns::{family_windows, pattern_cells, pattern_cells_unordered, Env, Window};
 use crate::map::{CategoricalMap, Cell};
 
 pub struct Reasoner<'a> {
@@ -25,33 +25,90 @@ pub struct Judgement {
     pub body: Vec<String>,
 }
 
+/// Reasons being collected, or not: the certificate check after every solve
+/// judges every instance and has no use for the text.
+pub struct Notes(Option<Vec<String>>);
+
+impl Notes {
+    fn on() -> Notes {
+        Notes(Some(Vec::new()))
+    }
+
+    fn off() -> Notes {
+        Notes(None)
+    }
+
+    fn push(&mut self, note: impl FnOnce() -> String) {
+        if let Some(v) = &mut self.0 {
+            Self::record(v, note);
+        }
+    }
+
+    /// Out of line, so that the formatting stays out of the evaluator's hot loop.
+    #[cold]
+    #[inline(never)]
+    fn record(notes: &mut Vec<String>, note: impl FnOnce() -> String) {
+        notes.push(note());
+    }
+
+    fn take(self) -> Vec<String> {
+        self.0.unwrap_or_default()
+    }
+}
+
 impl Reasoner<'_> {
     /// `None` when the rule has no instance at `c`.
     pub fn judge(&self, rule: &Rule, c: Cell) -> Option<Judgement> {
+        self.judge_with(rule, c, Notes::on)
+    }
+
+    /// Whether the rule's instance at `c` holds on the assumed map (`None`: no instance there).
+    pub fn holds(&self, rule: &Rule, c: Cell) -> Option<bool> {
+        self.judge_with(rule, c, Notes::off).map(|j| j.satisfied)
+    }
+
+    fn judge_with(&self, rule: &Rule, c: Cell, notes: fn() -> Notes) -> Option<Judgement> {
         if !rule.scope.contains(*self.fused.get(c)) {
             return None;
         }
         let mut env = Env::new(c, rule.vars.len());
         match &rule.binder {
             None => {
-                let mut guard = Vec::new();
+                let mut guard = notes();
                 if !self.eval(rule, &mut env, &rule.guard, &mut guard) {
                     return None;
                 }
-                let mut body = Vec::new();
+                let mut body = notes();
                 let satisfied = self.eval(rule, &mut env, &rule.body, &mut body);
-                Some(Judgement { satisfied, guard, body })
+                Some(Judgement { satisfied, guard: guard.take(), body: body.take() })
+            }
+            Some(b) if notes().0.is_none() => {
+                // Without reasons: a window settles the instance once it both qualifies and holds;
+                // the guard of a window whose body fails matters only until one window qualifies.
+                let slot = b.var.0 as usize;
+                let mut instance = false;
+                for w in family_windows(self.program, self.fused, c, &b.family) {
+                    env.windows[slot] = Some(w);
+                    let body = self.truth(rule, &mut env, &rule.body);
+                    if (body || !instance) && self.truth(rule, &mut env, &rule.guard) {
+                        if body {
+                            return Some(Judgement { satisfied: true, guard: vec![], body: vec![] });
+                        }
+                        instance = true;
+                    }
+                }
+                instance.then_some(Judgement { satisfied: false, guard: vec![], body: vec![] })
             }
             Some(b) => {
                 let slot = b.var.0 as usize;
                 let mut eligible = Vec::new();
                 for w in family_windows(self.program, self.fused, c, &b.family) {
                     env.windows[slot] = Some(w);
-                    let mut notes = Vec::new();
-                    if self.eval(rule, &mut env, &rule.guard, &mut notes) {
-                        let mut body = Vec::new();
+                    let mut guard_notes = notes();
+                    if self.eval(rule, &mut env, &rule.guard, &mut guard_notes) {
+                        let mut body = notes();
                         let holds = self.eval(rule, &mut env, &rule.body, &mut body);
-                        eligible.push((w, notes, holds, body));
+                        eligible.push((w, guard_notes.take(), holds, body.take()));
                     }
                 }
                 if eligible.is_empty() {
@@ -91,10 +148,30 @@ impl Reasoner<'_> {
         }
     }
 
-    fn eval(&self, rule: &Rule, env: &mut Env, e: &Expr, notes: &mut Vec<String>) -> bool {
+    /// The truth of `e` without reasons: the same semantics as [`Self::eval`],
+    /// kept small and stopping each count once it is settled, for judging every
+    /// instance of a map.
+    fn truth(&self, rule: &Rule, env: &mut Env, e: &Expr) -> bool {
         match e {
             Expr::Bool(b) => *b,
-            Expr::Not(inner) => !self.eval(rule, env, inner, &mut Vec::new()),
+            Expr::Not(inner) => !self.truth(rule, env, inner),
+            Expr::And(es) => es.iter().all(|e| self.truth(rule, env, e)),
+            Expr::Or(es) => es.iter().any(|e| self.truth(rule, env, e)),
+            Expr::Is { view, at, states, .. } => states.contains(*self.view(*view).get(self.pos(env, *at))),
+            Expr::IsFused { at, of, .. } => self.assumed.get(self.pos(env, *at)) == self.fused.get(self.pos(env, *of)),
+            Expr::Count { var, over, cond, cmp, bound, .. } => {
+                self.decide(rule, env, (*var, over, cond), CountTest::Compare(*cmp, *bound))
+            }
+            Expr::All { var, over, cond, .. } => self.decide(rule, env, (*var, over, cond), CountTest::All),
+            Expr::Any { var, over, cond, .. } => self.decide(rule, env, (*var, over, cond), CountTest::Any),
+            Expr::Some { .. } => self.eval(rule, env, e, &mut Notes::off()),
+        }
+    }
+
+    fn eval(&self, rule: &Rule, env: &mut Env, e: &Expr, notes: &mut Notes) -> bool {
+        match e {
+            Expr::Bool(b) => *b,
+            Expr::Not(inner) => !self.eval(rule, env, inner, &mut Notes::off()),
             Expr::And(es) => {
                 let mut all = true;
                 for e in es {
@@ -114,44 +191,51 @@ impl Reasoner<'_> {
                 let s = *self.view(*view).get(c);
                 let holds = states.contains(s);
                 if *at == Pos::Here {
-                    notes.push(format!("the cell is {} {s} (needs {states})", view_text(*view)));
+                    notes.push(|| format!("the cell is {} {s} (needs {states})", view_text(*view)));
                 }
                 holds
             }
             Expr::IsFused { at, of, .. } => {
                 let (a, f) = (*self.assumed.get(self.pos(env, *at)), *self.fused.get(self.pos(env, *of)));
                 if *at == Pos::Here {
-                    notes.push(format!("the cell is assumed {a} (fused {f})"));
+                    notes.push(|| format!("the cell is assumed {a} (fused {f})"));
                 }
                 a == f
             }
+            Expr::Count { .. } | Expr::All { .. } | Expr::Any { .. } if notes.0.is_none() => self.truth(rule, env, e),
             Expr::Count { var, over, cond, cmp, bound, .. } => {
                 let (hits, k) = self.count(rule, env, *var, over, cond);
                 let holds = compare(hits, *cmp, *bound, k);
-                notes.push(format!(
-                    "{hits} of {k} {} {} (needs {})",
-                    pattern_text(self.program, rule, over),
-                    cond_text(cond, *var),
-                    needs_text(*cmp, *bound, k)
-                ));
+                notes.push(|| {
+                    format!(
+                        "{hits} of {k} {} {} (needs {})",
+                        pattern_text(self.program, rule, over),
+                        cond_text(cond, *var),
+                        needs_text(*cmp, *bound, k)
+                    )
+                });
                 holds
             }
             Expr::All { var, over, cond, .. } => {
                 let (hits, k) = self.count(rule, env, *var, over, cond);
-                notes.push(format!(
-                    "{hits} of {k} {} {} (needs all)",
-                    pattern_text(self.program, rule, over),
-                    cond_text(cond, *var)
-                ));
+                notes.push(|| {
+                    format!(
+                        "{hits} of {k} {} {} (needs all)",
+                        pattern_text(self.program, rule, over),
+                        cond_text(cond, *var)
+                    )
+                });
                 hits == k
             }
             Expr::Any { var, over, cond, .. } => {
                 let (hits, k) = self.count(rule, env, *var, over, cond);
-                notes.push(format!(
-                    "{hits} of {k} {} {} (needs one)",
-                    pattern_text(self.program, rule, over),
-                    cond_text(cond, *var)
-                ));
+                notes.push(|| {
+                    format!(
+                        "{hits} of {k} {} {} (needs one)",
+                        pattern_text(self.program, rule, over),
+                        cond_text(cond, *var)
+                    )
+                });
                 hits > 0
             }
             Expr::Some { var, over, cond, .. } => {
@@ -161,23 +245,106 @@ impl Reasoner<'_> {
                 let windows = family_windows(self.program, self.fused, env.here, over);
                 for w in &windows {
                     env.windows[slot] = Some(*w);
-                    if self.eval(rule, env, cond, &mut Vec::new()) {
+                    if self.eval(rule, env, cond, &mut Notes::off()) {
                         found = Some(*w);
                         break;
                     }
                 }
                 env.windows[slot] = saved;
                 match found {
-                    Some(w) => notes.push(format!("{} holds", window_text(&w))),
-                    None => notes.push(format!(
-                        "none of {} windows in {} holds",
-                        windows.len(),
-                        family_text(self.program, over)
-                    )),
+                    Some(w) => notes.push(|| format!("{} holds", window_text(&w))),
+                    None => notes.push(|| {
+                        format!("none of {} windows in {} holds", windows.len(), family_text(self.program, over))
+                    }),
                 }
                 found.is_some()
             }
         }
+    }
+
+    /// `test` on the number of cells `var` of `over` meeting `cond`, stopping
+    /// as soon as the remaining cells cannot change the answer.
+    fn decide(&self, rule: &Rule, env: &mut Env, counted: Counted<'_>, test: CountTest) -> bool {
+        if let Some(result) = self.decide_on_line(rule, env, counted, test) {
+            return result;
+        }
+        let (var, over, cond) = counted;
+        // One list per nesting depth, reused: judging every instance of a map
+        // would otherwise allocate once per window and pattern.
+        thread_local!(static SCRATCH: std::cell::RefCell<Vec<Vec<Cell>>> = const { std::cell::RefCell::new(Vec::new()) });
+        let mut cells = SCRATCH.with(|s| s.borrow_mut().pop()).unwrap_or_default();
+        pattern_cells_unordered(self.program, self.fused, env, over, &mut cells);
+        let k = cells.len() as u64;
+        let turn = Turn::of(test, k);
+        let slot = var.0 as usize;
+        let saved = env.cells[slot];
+        let mut hits = 0;
+        let mut result = None;
+        for (i, c) in cells.iter().enumerate() {
+            if let Some(settled) = turn.settled(hits, k - i as u64) {
+                result = Some(settled);
+                break;
+            }
+            env.cells[slot] = Some(*c);
+            hits += self.truth(rule, env, cond) as u64;
+        }
+        env.cells[slot] = saved;
+        SCRATCH.with(|s| s.borrow_mut().push(cells));
+        result.unwrap_or_else(|| test.holds(hits, k))
+    }
+
+    /// [`Self::decide`] over a line window (`w` or `w except here`), walking the
+    /// line in place: the common case of wall-like rules, judged at every cell.
+    fn decide_on_line(&self, rule: &Rule, env: &mut Env, counted: Counted<'_>, test: CountTest) -> Option<bool> {
+        let (var, over, cond) = counted;
+        let (window, skip_here) = match over {
+            Pattern::Window(v) => (env.windows[v.0 as usize]?, false),
+            Pattern::Except(a, b) if **b == Pattern::Here => match **a {
+                Pattern::Window(v) => (env.windows[v.0 as usize]?, true),
+                _ => return None,
+            },
+            _ => return None,
+        };
+        let Window::Line { x, y, sx, sy, len } = window else { return None };
+        let here = env.here;
+        let at = |i: i64| Cell::new((x + i * sx) as u32, (y + i * sy) as u32);
+        // Where `here` lies on the line, if it does: solved from the coordinate that moves.
+        let (hx, hy) = (here.x as i64, here.y as i64);
+        let step_of = |from: i64, to: i64, step: i64| if step == 0 { None } else { Some((to - from) / step) };
+        let index = step_of(x, hx, sx).or_else(|| step_of(y, hy, sy));
+        let contains_here =
+            skip_here && index.is_some_and(|i| (0..len as i64).contains(&i) && x + i * sx == hx && y + i * sy == hy);
+        let k = len as u64 - contains_here as u64;
+        let slot = var.0 as usize;
+        let saved = env.cells[slot];
+        let direct = match cond {
+            Expr::Is { view, at: Pos::Var(v), states, .. } if *v == var => Some((self.view(*view), *states)),
+            _ => None,
+        };
+        let turn = Turn::of(test, k);
+        let (mut hits, mut seen) = (0u64, 0u64);
+        let mut result = None;
+        for i in 0..len as i64 {
+            let c = at(i);
+            if contains_here && c == here {
+                continue;
+            }
+            if let Some(settled) = turn.settled(hits, k - seen) {
+                result = Some(settled);
+                break;
+            }
+            hits += match direct {
+                // `view(n) is STATES` on the bound cell: read the map straight away.
+                Some((map, states)) => states.contains(*map.get(c)),
+                None => {
+                    env.cells[slot] = Some(c);
+                    self.truth(rule, env, cond)
+                }
+            } as u64;
+            seen += 1;
+        }
+        env.cells[slot] = saved;
+        Some(result.unwrap_or_else(|| test.holds(hits, k)))
     }
 
     fn count(&self, rule: &Rule, env: &mut Env, var: VarId, over: &Pattern, cond: &Expr) -> (u64, u64) {
@@ -187,10 +354,92 @@ impl Reasoner<'_> {
         let mut hits = 0;
         for c in &cells {
             env.cells[slot] = Some(*c);
-            hits += self.eval(rule, env, cond, &mut Vec::new()) as u64;
+            hits += self.eval(rule, env, cond, &mut Notes::off()) as u64;
         }
         env.cells[slot] = saved;
         (hits, cells.len() as u64)
+    }
+}
+
+/// What is counted: the cell variable, the pattern it ranges over, the condition.
+type Counted<'e> = (VarId, &'e Pattern, &'e Expr);
+
+/// The test a count is put to.
+#[derive(Clone, Copy)]
+enum CountTest {
+    Compare(Cmp, Bound),
+    All,
+    Any,
+}
+
+impl CountTest {
+    fn holds(self, hits: u64, k: u64) -> bool {
+        match self {
+            CountTest::Compare(cmp, bound) => compare(hits, cmp, bound, k),
+            CountTest::All => hits == k,
+            CountTest::Any => hits > 0,
+        }
+    }
+
+    /// True when the answer changes at most once as the count grows.
+    fn monotone(self) -> bool {
+        match self {
+            CountTest::Compare(cmp, _) => matches!(cmp, Cmp::Ge | Cmp::Gt | Cmp::Le | Cmp::Lt),
+            CountTest::All | CountTest::Any => true,
+        }
+    }
+}
+
+/// Where a count test over `k` cells changes its answer, found once per
+/// pattern so that each counted cell costs two integer comparisons.
+enum Turn {
+    /// Not known to change at most once: count to the end.
+    Unknown,
+    /// The same answer for every count.
+    Constant(bool),
+    /// True exactly from `hits ≥ .0` on.
+    From(u64),
+    /// True exactly below `hits < .0`.
+    Below(u64),
+}
+
+impl Turn {
+    fn of(test: CountTest, k: u64) -> Turn {
+        if !test.monotone() {
+            return Turn::Unknown;
+        }
+        let (first, last) = (test.holds(0, k), test.holds(k, k));
+        if first == last {
+            return Turn::Constant(first);
+        }
+        // The least count whose answer is `last`, by bisection.
+        let (mut lo, mut hi) = (0, k);
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if test.holds(mid, k) == last {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        if last {
+            Turn::From(hi)
+        } else {
+            Turn::Below(hi)
+        }
+    }
+
+    /// The answer, if `hits` so far and `remaining` cells to count settle it.
+    fn settled(&self, hits: u64, remaining: u64) -> Option<bool> {
+        match *self {
+            Turn::Unknown => None,
+            Turn::Constant(answer) => Some(answer),
+            Turn::From(t) if hits >= t => Some(true),
+            Turn::From(t) if hits + remaining < t => Some(false),
+            Turn::Below(t) if hits >= t => Some(false),
+            Turn::Below(t) if hits + remaining < t => Some(true),
+            _ => None,
+        }
     }
 }
 

@@ -66,11 +66,17 @@ fn offset(map: &CategoricalMap, c: Cell, dx: i64, dy: i64) -> Option<Cell> {
 /// The in-grid cells of a pattern, distinct, in a fixed order.
 pub fn pattern_cells(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern) -> Vec<Cell> {
     let mut cells = Vec::new();
-    collect(program, map, env, p, &mut cells);
+    collect(program, map, env, p, &mut cells, true);
     cells
 }
 
-fn collect(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cells: &mut Vec<Cell>) {
+/// The in-grid cells of a pattern, distinct, in no particular order (for counting).
+pub fn pattern_cells_unordered(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cells: &mut Vec<Cell>) {
+    cells.clear();
+    collect(program, map, env, p, cells, false);
+}
+
+fn collect(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cells: &mut Vec<Cell>, sorted: bool) {
     let here = env.here;
     match p {
         Pattern::Here => cells.push(here),
@@ -117,9 +123,16 @@ fn collect(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cell
         }
         Pattern::Except(a, b) => {
             let start = cells.len();
-            collect(program, map, env, a, cells);
+            collect(program, map, env, a, cells, sorted);
+            if !sorted && **b == Pattern::Here {
+                // The common `except here`, without a second list.
+                if let Some(i) = cells[start..].iter().position(|c| *c == here) {
+                    cells.swap_remove(start + i);
+                }
+                return;
+            }
             let mut minus = Vec::new();
-            collect(program, map, env, b, &mut minus);
+            collect(program, map, env, b, &mut minus, sorted);
             let mut i = start;
             while i < cells.len() {
                 if minus.contains(&cells[i]) {
@@ -128,7 +141,9 @@ fn collect(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cell
                     i += 1;
                 }
             }
-            cells[start..].sort_unstable();
+            if sorted {
+                cells[start..].sort_unstable();
+            }
         }
     }
 }

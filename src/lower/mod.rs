@@ -10,6 +10,7 @@
 
 pub mod card;
 pub mod names;
+pub mod read_wcnf;
 pub mod seqcounter;
 pub mod wcnf;
 

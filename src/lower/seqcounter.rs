@@ -43,15 +43,21 @@ impl CardinalityEncoding for SequentialCounter {
 #[cfg(test)]
 mod tests {
     use super::super::card::{at_most, CardEncoding, Sink};
+    use crate::solve::sat::{Answer, Backend, SatSolver};
+    use crate::solve::Deadline;
     use rustsat::instances::{BasicVarManager, Cnf, ManageVars};
-    use rustsat::solvers::{Solve, SolveIncremental, SolverResult};
     use rustsat::types::Lit;
-    use rustsat_cadical::CaDiCaL;
 
     /// Exhaustive truth tables: for every n ≤ 8, every bound 0 ≤ k ≤ n and every
     /// assignment of the inputs, the clauses are satisfiable with `cond` true
     /// exactly when at most k inputs are true, and always with `cond` false.
     fn exhaustive(enc: CardEncoding) {
+        for backend in Backend::all() {
+            crate::with_backend!(*backend, S => exhaustive_on::<S>(enc));
+        }
+    }
+
+    fn exhaustive_on<S: SatSolver>(enc: CardEncoding) {
         for n in 1..=8usize {
             for k in 0..=n {
                 let mut vars = BasicVarManager::default();
@@ -59,17 +65,19 @@ mod tests {
                 let cond = vars.new_var().pos_lit();
                 let mut cnf = Cnf::new();
                 at_most(enc.encoder(), &x, k, cond, &mut Sink { cnf: &mut cnf, vars: &mut vars });
-                let mut solver = CaDiCaL::default();
-                solver.add_cnf(cnf).expect("add clauses");
+                let mut solver = S::new(0, Deadline::after(None));
+                for clause in cnf.iter() {
+                    solver.add(&clause[..]);
+                }
                 for bits in 0u32..(1 << n) {
                     let mut assumps: Vec<Lit> =
                         x.iter().enumerate().map(|(i, l)| if bits >> i & 1 == 1 { *l } else { !*l }).collect();
                     assumps.push(cond);
                     let expect = bits.count_ones() as usize <= k;
-                    let got = solver.solve_assumps(&assumps).expect("solve") == SolverResult::Sat;
+                    let got = solver.solve_under(&assumps) == Answer::Sat;
                     assert_eq!(got, expect, "{} n={n} k={k} inputs={bits:b}", enc.encoder().name());
                     *assumps.last_mut().expect("cond") = !cond;
-                    assert_eq!(solver.solve_assumps(&assumps).expect("solve"), SolverResult::Sat);
+                    assert_eq!(solver.solve_under(&assumps), Answer::Sat);
                 }
             }
         }

@@ -2,12 +2,13 @@
 //!
 //! The problem is split into independent components ([`components`]); tiny
 //! components are enumerated ([`exhaustive`]), the others solved by OLL
-//! ([`oll`]) on CaDiCaL, in parallel. The sum of the component optima is the
-//! optimum of the whole, exactly.
+//! ([`oll`]) on a SAT back-end ([`sat`]), in parallel. The sum of the
+//! component optima is the optimum of the whole, exactly.
 
 pub mod components;
 pub mod exhaustive;
 pub mod oll;
+pub mod sat;
 
 use crate::lower::WeightedCnf;
 use rayon::prelude::*;
@@ -22,11 +23,13 @@ pub struct SolveOptions {
     pub timeout: Option<Duration>,
     /// Solve independent components separately (exact either way).
     pub decompose: bool,
+    /// The SAT solver under OLL.
+    pub backend: sat::Backend,
 }
 
 impl Default for SolveOptions {
     fn default() -> Self {
-        SolveOptions { threads: 0, timeout: None, decompose: true }
+        SolveOptions { threads: 0, timeout: None, decompose: true, backend: sat::Backend::default() }
     }
 }
 
@@ -35,8 +38,15 @@ impl Default for SolveOptions {
 pub struct Deadline(Option<Arc<Instant>>);
 
 impl Deadline {
+    /// The point `timeout` from now; a timeout beyond what the clock can
+    /// represent (hundreds of years) means no deadline.
     pub fn after(timeout: Option<Duration>) -> Deadline {
-        Deadline(timeout.map(|t| Arc::new(Instant::now() + t)))
+        Deadline(timeout.and_then(|t| Instant::now().checked_add(t)).map(Arc::new))
+    }
+
+    /// True when there is a deadline at all.
+    pub fn is_set(&self) -> bool {
+        self.0.is_some()
     }
 
     pub fn passed(&self) -> bool {
@@ -45,14 +55,27 @@ impl Deadline {
 }
 
 /// Solves one component: by enumeration when it is tiny, else by OLL.
-pub fn solve_component(c: &components::Component, deadline: &Deadline) -> Result<oll::Outcome, oll::Infeasible> {
+pub fn solve_component(
+    c: &components::Component,
+    deadline: &Deadline,
+    backend: sat::Backend,
+) -> Result<oll::Outcome, oll::Infeasible> {
     if c.vars.len() <= exhaustive::MAX_VARS {
         exhaustive::solve(c)
             .map(|(model, cost)| oll::Outcome { model: Some(model), cost, lower_bound: cost })
             .ok_or(oll::Infeasible)
     } else {
-        oll::solve(c, deadline)
+        solve_by_oll(c, deadline, backend)
     }
+}
+
+/// Solves one component by OLL on the chosen back-end.
+pub fn solve_by_oll(
+    c: &components::Component,
+    deadline: &Deadline,
+    backend: sat::Backend,
+) -> Result<oll::Outcome, oll::Infeasible> {
+    crate::with_backend!(backend, S => oll::solve::<S>(c, deadline))
 }
 
 /// The solution of a weighted CNF.
@@ -80,6 +103,13 @@ pub enum SolveError {
     Infeasible,
     #[error("could not start {0} worker threads")]
     Threads(usize),
+    /// An internal error: a lower bound above the cost of a model.
+    #[error("internal error: the solver proved a lower bound of {lower_bound} for a model of cost {cost}")]
+    #[diagnostic(
+        code(gridlore::solve::unsound),
+        help("this is a bug in gridlore; please report it with the map and the rules")
+    )]
+    Unsound { cost: u64, lower_bound: u64 },
 }
 
 /// Solves `cnf` to optimality, or until the timeout. `fallback` gives the
@@ -106,7 +136,13 @@ pub fn solve(cnf: &WeightedCnf, fallback: &[bool], options: &SolveOptions) -> Re
     let results: Vec<Result<oll::Outcome, oll::Infeasible>> = pool.install(|| {
         comps
             .par_iter()
-            .map(|c| if options.decompose { solve_component(c, &deadline) } else { oll::solve(c, &deadline) })
+            .map(|c| {
+                if options.decompose {
+                    solve_component(c, &deadline, options.backend)
+                } else {
+                    solve_by_oll(c, &deadline, options.backend)
+                }
+            })
             .collect()
     });
     let mut model = fallback.to_vec();
@@ -122,11 +158,9 @@ pub fn solve(cnf: &WeightedCnf, fallback: &[bool], options: &SolveOptions) -> Re
         lower_bound += r.lower_bound;
     }
     let cost = cnf.cost(&|l: rustsat::types::Lit| model[l.var().idx()] != l.is_neg());
-    Ok(Solution {
-        optimal: cost == lower_bound,
-        model,
-        cost,
-        lower_bound: lower_bound.min(cost),
-        components: comps.len(),
-    })
+    // A bound above a model's cost cannot be: the solver's bookkeeping is wrong.
+    if lower_bound > cost {
+        return Err(SolveError::Unsound { cost, lower_bound });
+    }
+    Ok(Solution { optimal: cost == lower_bound, model, cost, lower_bound, components: comps.len() })
 }

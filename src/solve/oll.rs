@@ -11,19 +11,23 @@
 //! constraints wait until the current assumptions are satisfiable.
 //!
 //! Each soft literal is an assumption; a core (a set of assumptions that
-//! cannot hold together) raises the lower bound by its least weight and is
-//! replaced by a totalizer over its violations, whose outputs "at most k
-//! violated" become new soft literals. When the assumptions of all
-//! remaining weight are satisfiable, the model's cost equals the lower bound:
-//! it is optimal.
+//! cannot hold together) raises the lower bound by its least weight `w` and is
+//! replaced by a totalizer over its violations, whose output "at most 1
+//! violated" becomes a new soft literal of weight `w`. Whenever an output "at
+//! most k" of a totalizer is itself in a core of least weight `w`, the output
+//! "at most k+1" of the same totalizer gains weight `w` — every time, also
+//! when "at most k" keeps weight and shows up in later cores (losing that
+//! weight made the bound, and so the model, too weak: the wrong optima of
+//! issues 23, 24 and 26). When the assumptions of all remaining weight are
+//! satisfiable, the model's cost equals the lower bound: it is optimal. The
+//! lower bound comes from cores alone, never from a model's cost.
 
 use super::components::Component;
+use super::sat::{Answer, SatSolver};
 use super::Deadline;
 use rustsat::encodings::card::{BoundUpper, BoundUpperIncremental, Totalizer};
 use rustsat::instances::BasicVarManager;
-use rustsat::solvers::{ControlSignal, Solve, SolveIncremental, SolverResult, Terminate};
-use rustsat::types::{Lit, TernaryVal, Var};
-use rustsat_cadical::CaDiCaL;
+use rustsat::types::{Lit, Var};
 use std::collections::BTreeMap;
 
 /// The result on one component.
@@ -33,52 +37,38 @@ pub struct Outcome {
     pub model: Option<Vec<bool>>,
     /// Its cost (an upper bound on the optimum).
     pub cost: u64,
-    /// A proven lower bound on the optimum.
+    /// A proven lower bound on the optimum, from cores alone.
     pub lower_bound: u64,
 }
 
 /// The hard clauses are unsatisfiable.
 pub struct Infeasible;
 
-/// A soft cardinality constraint: "at most `bound` of the totalizer's inputs hold".
+/// A totalizer over the violations of one core, with the outputs encoded so far.
 struct Card {
     tot: Totalizer,
-    bound: usize,
-    weight: u64,
+    /// Assumption literal of "at most k violated", per k encoded.
+    outputs: BTreeMap<usize, Lit>,
 }
 
-pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> {
+/// Solves one component with the SAT back-end `S`.
+pub fn solve<S: SatSolver>(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> {
     let n = c.vars.len() as u32;
-    let mut solver = CaDiCaL::default();
-    let deadline_at = deadline.clone();
-    solver.attach_terminator(
-        move || {
-            if deadline_at.passed() {
-                ControlSignal::Terminate
-            } else {
-                ControlSignal::Continue
-            }
-        },
-    );
+    let mut solver = S::new(n, deadline.clone());
     for clause in &c.hard {
-        // Adding clauses only fails when memory runs out.
-        solver.add_clause(clause.iter().copied().collect()).map_err(|_| Infeasible)?;
+        solver.add(clause);
     }
     let mut vars = BasicVarManager::from_next_free(Var::new(n));
-    let model_of = |s: &CaDiCaL| -> Vec<bool> {
-        (0..n).map(|v| s.var_val(Var::new(v)).map(|t| t == TernaryVal::True).unwrap_or(false)).collect()
-    };
+    let model_of = |s: &S| -> Vec<bool> { (0..n).map(|v| s.value(Var::new(v).pos_lit())).collect() };
     let cost_of =
         |m: &[bool]| -> u64 { c.soft.iter().filter(|(l, _)| m[l.var().idx()] == l.is_neg()).map(|(_, w)| w).sum() };
 
     // A first model gives an upper bound and proves the hard clauses satisfiable.
-    let mut best = match solver.solve() {
-        Ok(SolverResult::Sat) => model_of(&solver),
-        Ok(SolverResult::Unsat) => return Err(Infeasible),
-        _ => {
-            // Timed out before any model: every soft counts as falsified.
-            return Ok(Outcome { model: None, cost: u64::MAX, lower_bound: 0 });
-        }
+    let mut best = match solver.solve_under(&[]) {
+        Answer::Sat => model_of(&solver),
+        Answer::Unsat => return Err(Infeasible),
+        // Timed out before any model: every soft counts as falsified.
+        Answer::Interrupted => return Ok(Outcome { model: None, cost: u64::MAX, lower_bound: 0 }),
     };
     let mut ub = cost_of(&best);
     let mut lb = 0u64;
@@ -89,21 +79,23 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
         *weights.entry(*l).or_insert(0) += w;
     }
     let mut cards: Vec<Card> = Vec::new();
-    let mut card_of: BTreeMap<Lit, usize> = BTreeMap::new();
-    // Cores waiting for their cardinality constraints (weight-aware core extraction).
+    // Which totalizer output an assumption is: (card, k) for "at most k violated". Kept for good.
+    let mut output_of: BTreeMap<Lit, (usize, usize)> = BTreeMap::new();
+    // Work waiting until the current assumptions are satisfiable (weight-aware
+    // core extraction): new totalizers, and weight for outputs "at most k+1".
     let mut pending_cores: Vec<(Vec<Lit>, u64)> = Vec::new();
-    let mut pending_bumps: Vec<(usize, u64)> = Vec::new();
+    let mut pending_bumps: BTreeMap<(usize, usize), u64> = BTreeMap::new();
     let mut threshold = next_threshold(&weights, u64::MAX);
 
     while lb < ub {
-        // The terminator only interrupts CaDiCaL's search; encoding and
+        // The terminator only interrupts the SAT search; encoding and
         // bookkeeping between calls are checked here.
         if deadline.passed() {
             break;
         }
         let assumps: Vec<Lit> = weights.iter().filter(|(_, w)| **w >= threshold).map(|(l, _)| *l).collect();
-        match solver.solve_assumps(&assumps) {
-            Ok(SolverResult::Sat) => {
+        match solver.solve_under(&assumps) {
+            Answer::Sat => {
                 let m = model_of(&solver);
                 let cost = cost_of(&m);
                 if cost < ub {
@@ -112,20 +104,20 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
                 }
                 if !pending_cores.is_empty() || !pending_bumps.is_empty() {
                     for (core, w) in pending_cores.drain(..) {
-                        let mut tot: Totalizer = core.iter().map(|a| !*a).collect();
-                        let Some(out) = encode_bound(&mut tot, 1, &mut solver, &mut vars) else {
-                            continue;
-                        };
-                        card_of.insert(out, cards.len());
-                        *weights.entry(out).or_insert(0) += w;
-                        cards.push(Card { tot, bound: 1, weight: w });
+                        let idx = cards.len();
+                        cards.push(Card { tot: core.iter().map(|a| !*a).collect(), outputs: BTreeMap::new() });
+                        pending_bumps.insert((idx, 1), w);
                     }
-                    for (idx, w) in pending_bumps.drain(..) {
+                    for ((idx, k), w) in std::mem::take(&mut pending_bumps) {
                         let card = &mut cards[idx];
-                        card.bound += 1;
-                        card.weight = w;
-                        if let Some(out) = encode_bound(&mut card.tot, card.bound, &mut solver, &mut vars) {
-                            card_of.insert(out, idx);
+                        let out = match card.outputs.get(&k) {
+                            Some(out) => Some(*out),
+                            None => encode_bound(&mut card.tot, k, &mut solver, &mut vars),
+                        };
+                        // None: "at most k" holds trivially (k ≥ the core's size), nothing to pay.
+                        if let Some(out) = out {
+                            card.outputs.insert(k, out);
+                            output_of.insert(out, (idx, k));
                             *weights.entry(out).or_insert(0) += w;
                         }
                     }
@@ -133,17 +125,14 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
                 }
                 let lower = next_threshold(&weights, threshold);
                 if lower == 0 {
-                    // Every assumption with weight left holds: this model's cost is the lower bound.
-                    lb = ub.min(lb.max(cost));
+                    // Every assumption with weight left holds. By the OLL invariant the
+                    // model's cost is the lower bound; if not, the result stays unproven.
                     break;
                 }
                 threshold = lower;
             }
-            Ok(SolverResult::Unsat) => {
-                let core: Vec<Lit> = match solver.core() {
-                    Ok(core) => core.into_iter().map(|l| !l).collect(),
-                    Err(_) => break,
-                };
+            Answer::Unsat => {
+                let core = solver.failed(&assumps);
                 if core.is_empty() {
                     return Err(Infeasible);
                 }
@@ -156,26 +145,31 @@ pub fn solve(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> 
                             weights.remove(a);
                         }
                     }
-                    // A violated "at most k" output asks for "at most k+1" (OLL).
-                    if let Some(idx) = card_of.remove(a) {
-                        pending_bumps.push((idx, wmin));
+                    // A violated "at most k" output asks for "at most k+1" (OLL), each time.
+                    if let Some(&(idx, k)) = output_of.get(a) {
+                        *pending_bumps.entry((idx, k + 1)).or_insert(0) += wmin;
                     }
                 }
                 if core.len() == 1 {
-                    let _ = solver.add_clause([!core[0]].into_iter().collect());
+                    solver.add(&[!core[0]]);
                 } else {
                     pending_cores.push((core, wmin));
                 }
             }
-            _ => break, // interrupted by the deadline
+            Answer::Interrupted => break,
         }
     }
-    Ok(Outcome { model: Some(best), cost: ub, lower_bound: lb.min(ub) })
+    Ok(Outcome { model: Some(best), cost: ub, lower_bound: lb })
 }
 
 /// Encodes "at most `bound`" on the totalizer and returns its assumption
 /// literal, or `None` when the bound is trivially true.
-fn encode_bound(tot: &mut Totalizer, bound: usize, solver: &mut CaDiCaL, vars: &mut BasicVarManager) -> Option<Lit> {
+fn encode_bound<S: SatSolver>(
+    tot: &mut Totalizer,
+    bound: usize,
+    solver: &mut S,
+    vars: &mut BasicVarManager,
+) -> Option<Lit> {
     if tot.encode_ub_change(bound..=bound, solver, vars).is_err() {
         return None;
     }

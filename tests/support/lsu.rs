@@ -1,13 +1,11 @@
 //! An exact MaxSAT solver independent of gridlore's: it reads a WCNF file
 //! back from text, splits it into variable-disjoint parts with its own union-find,
-//! and runs linear SAT-UNSAT search on each (tighten "cost < best" with a
-//! generalized totalizer until unsatisfiable) — no cores, no OLL.
+//! and solves each by weighted Fu–Malik (WPM1) — not OLL, and no cardinality
+//! encodings from rustsat.
 
-use rustsat::encodings::pb::{BoundUpper, GeneralizedTotalizer};
-use rustsat::instances::{BasicVarManager, ManageVars};
-use rustsat::solvers::{Solve, SolveIncremental, SolverResult};
-use rustsat::types::{Lit, TernaryVal, Var};
-use rustsat_cadical::CaDiCaL;
+use gridlore::solve::sat::{Answer, Cadical, SatSolver};
+use gridlore::solve::Deadline;
+use rustsat::types::{Lit, Var};
 
 pub struct Wcnf {
     pub n_vars: u32,
@@ -89,8 +87,17 @@ pub fn optimum(w: &Wcnf) -> u64 {
     w.offset + parts.values().map(lsu).sum::<u64>()
 }
 
-/// Linear SAT-UNSAT search on one part (its offset is not included), on
-/// variables renumbered densely so each part's solver stays small.
+/// Weighted Fu–Malik (WPM1: C. Ansótegui, M. L. Bonet, J. Levy, "Solving
+/// (Weighted) Partial MaxSAT through Satisfiability Testing", SAT 2009) on one
+/// part (its offset is not included), on variables renumbered densely.
+///
+/// Each soft clause `C` gets a blocker `a` (hard `C ∨ a`, assumed `¬a`). A
+/// core of least weight `w` adds `w` to the bound; each clause of the core
+/// heavier than `w` is split into a copy of weight `w` and one of the rest;
+/// every copy in the core gains a fresh relaxation variable, with at most one
+/// of them true. When the assumptions hold, the bound is the optimum. A
+/// different algorithm and different bookkeeping from gridlore's OLL, so the
+/// two do not share a bug.
 fn lsu(part: &Wcnf) -> u64 {
     let mut local: std::collections::BTreeMap<Var, Var> = std::collections::BTreeMap::new();
     let mut rename = |l: &Lit| {
@@ -104,42 +111,63 @@ fn lsu(part: &Wcnf) -> u64 {
     };
     let hard: Vec<Vec<Lit>> = part.hard.iter().map(|c| c.iter().map(&mut rename).collect()).collect();
     let soft: Vec<(Vec<Lit>, u64)> = part.soft.iter().map(|(c, w)| (c.iter().map(&mut rename).collect(), *w)).collect();
-    let w = &Wcnf { n_vars: local.len() as u32, hard, soft, offset: 0 };
-    let mut solver = CaDiCaL::default();
-    let mut vars = BasicVarManager::from_next_free(Var::new(w.n_vars));
-    for c in &w.hard {
-        solver.add_clause(c.iter().copied().collect()).expect("clause");
+    let mut next_var = local.len() as u32;
+    let mut fresh = || {
+        next_var += 1;
+        Var::new(next_var - 1).pos_lit()
+    };
+    let mut solver = Cadical::new(next_var_hint(&soft, local.len() as u32), Deadline::after(None));
+    for c in &hard {
+        solver.add(c);
     }
-    // Relax every soft clause C by a fresh r: C ∨ r, and pay w when r holds.
-    let relax: Vec<(Lit, u64)> = w
-        .soft
-        .iter()
-        .map(|(c, weight)| {
-            let r = vars.new_var().pos_lit();
-            let mut clause = c.clone();
-            clause.push(r);
-            solver.add_clause(clause.into_iter().collect()).expect("clause");
-            (r, *weight)
-        })
-        .collect();
-    let mut assumps: Vec<Lit> = Vec::new();
-    let mut best = u64::MAX;
+    // Active soft clauses: (clause, weight, blocker).
+    let mut active: Vec<(Vec<Lit>, u64, Lit)> = Vec::new();
+    for (c, w) in soft {
+        let a = fresh();
+        solver.add(&c.iter().copied().chain([a]).collect::<Vec<_>>());
+        active.push((c, w, a));
+    }
+    let mut bound = 0u64;
     loop {
-        match solver.solve_assumps(&assumps).expect("solve") {
-            SolverResult::Sat => {
-                let value = |l: Lit| solver.lit_val(l).expect("value") == TernaryVal::True;
-                let cost: u64 = w.soft.iter().filter(|(c, _)| !c.iter().any(|l| value(*l))).map(|(_, w)| w).sum();
-                best = best.min(cost);
-                if best == 0 {
-                    return 0;
-                }
-                let mut gte: GeneralizedTotalizer = relax.iter().map(|(r, w)| (*r, *w as usize)).collect();
-                let ub = best as usize - 1;
-                gte.encode_ub(ub..=ub, &mut solver, &mut vars).expect("encode");
-                assumps = gte.enforce_ub(ub).expect("enforce");
+        let assumps: Vec<Lit> = active.iter().map(|(_, _, a)| !*a).collect();
+        match solver.solve_under(&assumps) {
+            Answer::Sat => return bound,
+            Answer::Unsat => {}
+            Answer::Interrupted => unreachable!("no limits are set"),
+        }
+        let failed = solver.failed(&assumps);
+        assert!(!failed.is_empty(), "the hard clauses are unsatisfiable");
+        let in_core: Vec<usize> = (0..active.len()).filter(|i| failed.contains(&!active[*i].2)).collect();
+        let wmin = in_core.iter().map(|i| active[*i].1).min().expect("a core");
+        bound += wmin;
+        let mut relax = Vec::new();
+        for &i in &in_core {
+            let (clause, w, a) = active[i].clone();
+            // The old blocker is set for good: its clause is replaced below.
+            solver.add(&[a]);
+            if w > wmin {
+                let rest = fresh();
+                solver.add(&clause.iter().copied().chain([rest]).collect::<Vec<_>>());
+                active.push((clause.clone(), w - wmin, rest));
             }
-            SolverResult::Unsat => return best,
-            SolverResult::Interrupted => unreachable!("no limits are set"),
+            let r = fresh();
+            relax.push(r);
+            let mut relaxed = clause;
+            relaxed.push(r);
+            let b = fresh();
+            solver.add(&relaxed.iter().copied().chain([b]).collect::<Vec<_>>());
+            active[i] = (relaxed, wmin, b);
+        }
+        // At most one relaxation variable of the core: pairwise (cores are small).
+        for (j, x) in relax.iter().enumerate() {
+            for y in &relax[j + 1..] {
+                solver.add(&[!*x, !*y]);
+            }
         }
     }
+}
+
+/// Variables to reserve up front: the part's own and one blocker per soft clause.
+fn next_var_hint(soft: &[(Vec<Lit>, u64)], own: u32) -> u32 {
+    own + soft.len() as u32
 }

@@ -1,4 +1,4 @@
-//! Finding the shared data (`../shared/data`) when no path is given.
+//! Finding the repository's data (`data/`) when no path is given.
 
 use std::path::{Path, PathBuf};
 
@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 #[error("cannot find the default {what} `{relative}`; looked in {}", tried.iter().map(|p| format!("`{}`", p.display())).collect::<Vec<_>>().join(" and "))]
 #[diagnostic(
     code(cli::bench::no_data),
-    help("pass the file with `{flag}`, or run from the repository root beside `../shared/data`")
+    help("pass the file with `{flag}`, or run from the repository root, which holds `data/`")
 )]
 pub struct NoData {
     what: &'static str,
@@ -16,8 +16,8 @@ pub struct NoData {
     tried: Vec<PathBuf>,
 }
 
-/// `given` when present; otherwise `../shared/data/<relative>` from the current
-/// folder, then beside this repository's checkout.
+/// `given` when present; otherwise `data/<relative>` from the current folder,
+/// then in this repository's checkout.
 pub fn resolve(
     given: Option<PathBuf>,
     relative: &'static str,
@@ -27,10 +27,8 @@ pub fn resolve(
     if let Some(path) = given {
         return Ok(path);
     }
-    let tried = vec![
-        Path::new("../shared/data").join(relative),
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data").join(relative),
-    ];
+    let tried =
+        vec![Path::new("data").join(relative), Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(relative)];
     match tried.iter().find(|p| p.is_file()) {
         Some(found) => Ok(found.clone()),
         None => Err(NoData { what, relative, flag, tried }),

@@ -17,10 +17,10 @@ const RESOLUTION: f64 = 0.05;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The CARMEN log with corrected poses (default: `../shared/data/logs/intel.gfs.log`).
+    /// The CARMEN log with corrected poses (default: `data/logs/intel.gfs.log`).
     #[arg(long)]
     log: Option<PathBuf>,
-    /// The floor plan giving the estimated ground truth (default: `../shared/data/plans/lab_intel.png`).
+    /// The floor plan giving the estimated ground truth (default: `data/plans/lab_intel.png`).
     #[arg(long)]
     plan: Option<PathBuf>,
     /// Folder for the table, JSON summary, maps and the picture sheet.

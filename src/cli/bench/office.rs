@@ -13,7 +13,7 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The floor plan, 5 cm per pixel (default: `../shared/data/plans/office_a.png`).
+    /// The floor plan, 5 cm per pixel (default: `data/plans/office_a.png`).
     #[arg(long)]
     plan: Option<PathBuf>,
     /// Seed of the simulated sensor and pose noise.

@@ -9,7 +9,7 @@ use gridlore::solve::SolveOptions;
 use gridlore::synth::{office, Uncertainty};
 use miette::IntoDiagnostic;
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -25,6 +25,9 @@ pub struct Args {
     pub no_decompose: bool,
     #[arg(long)]
     pub timeout: Option<f64>,
+    /// The SAT back-end.
+    #[arg(long, default_value = "cadical", value_parser = crate::cli::solve::parse_backend)]
+    pub sat: gridlore::solve::sat::Backend,
     /// Also write the WCNF (old format) here, for an external solver.
     #[arg(long)]
     pub wcnf: Option<PathBuf>,
@@ -35,6 +38,8 @@ pub struct Measured {
     pub ground: f64,
     pub lower: f64,
     pub solve: f64,
+    #[serde(default)]
+    pub certify: f64,
     pub total: f64,
     pub peak_mb: f64,
     pub optimal: bool,
@@ -64,8 +69,9 @@ pub fn run(args: Args) -> miette::Result<()> {
     let options = DeriveOptions {
         solve: SolveOptions {
             threads: 0,
-            timeout: args.timeout.map(Duration::from_secs_f64),
+            timeout: crate::cli::solve::timeout_of("--timeout", args.timeout)?,
             decompose: !args.no_decompose,
+            backend: args.sat,
         },
         ..DeriveOptions::default()
     };
@@ -85,6 +91,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         ground: s.seconds.ground,
         lower: s.seconds.lower,
         solve: s.seconds.solve,
+        certify: s.seconds.certify,
         total,
         peak_mb: peak,
         optimal: d.optimal,
