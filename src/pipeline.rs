@@ -19,6 +19,22 @@ pub struct DeriveOptions {
     pub encoding: CardEncoding,
     /// Refuse jobs whose size estimate ([`estimate`]) exceeds this many bytes; `None`: no limit.
     pub memory_limit: Option<u64>,
+    /// How the result is checked before it is reported.
+    pub certify: Certify,
+}
+
+/// The check every derivation passes before it is reported: the falsified
+/// weight recomputed without the CNF must equal the solver's cost when it is
+/// proven optimal, and the lower bound may never exceed it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Certify {
+    /// Recompute from the ground formulas evaluated on the model (milliseconds).
+    #[default]
+    Formulas,
+    /// Also judge every rule at every cell of the derived map straight from the
+    /// checked program, independently of grounding (seconds on large maps with
+    /// long windows: about as long as grounding at wall_len 23, ten times longer at 143).
+    Rules,
 }
 
 /// What the rules did to one map.
@@ -242,7 +258,10 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
     };
     // The certificate: the rules judged on the derived map directly, without formulas or CNF.
     let t4 = Instant::now();
-    let judged = semantic_falsified_weight(program, map, &derived);
+    let judged = match options.certify {
+        Certify::Formulas => falsified_weight,
+        Certify::Rules => semantic_falsified_weight(program, map, &derived),
+    };
     let certify_seconds = t4.elapsed().as_secs_f64();
     let unsound = |problem: String| DeriveError::Uncertified(Box::new(Uncertified { problem }));
     if judged != falsified_weight {

@@ -101,6 +101,10 @@ const CASES: &[(&str, i32, &[&str])] = &[
     ("solve good.map --set wall_len=-4 -o {OUT}/d.map", 1, &["wall_len"]),
     // bad flags
     ("solve good.map --timeout=-1 -o {OUT}/d.map", 1, &["--timeout"]),
+    ("solve good.map --timeout NaN -o {OUT}/d.map", 1, &["--timeout"]),
+    ("solve good.map --timeout=-inf -o {OUT}/d.map", 1, &["--timeout"]),
+    ("explain good.map --cell 0,0 --timeout NaN", 1, &["--timeout"]),
+    ("solve good.map --sat minisat -o {OUT}/d.map", 2, &["--sat", "cadical"]),
     ("solve good.map --max-memory 2X -o {OUT}/d.map", 2, &["--max-memory", "unknown size unit"]),
     ("solve good.map --threads many -o {OUT}/d.map", 2, &["--threads"]),
     ("explain good.map --cell 9,9", 1, &["cell (9,9) is outside the map"]),

@@ -157,3 +157,71 @@ fn road_rules_close_the_boundaries_and_clear_the_lanes() {
         assert_eq!(*d.get(Cell::new(x, y)), State::Empty, "lane cell ({x},{y})");
     }
 }
+
+#[test]
+fn maxsat_solves_a_wcnf_file_with_the_evaluation_output() {
+    let out = ok(&["maxsat", "tests/regressions/wcnf/oll-lost-weight.wcnf"]);
+    let lines: Vec<&str> = out.lines().filter(|l| !l.starts_with('c')).collect();
+    assert_eq!(lines[..2], ["o 36", "s OPTIMUM FOUND"], "{out}");
+    let model = lines[2].strip_prefix("v ").expect("a v line");
+    assert!(model.chars().all(|c| c == '0' || c == '1'), "{out}");
+    // The model satisfies every hard clause and costs what `o` says.
+    let text = std::fs::read_to_string("tests/regressions/wcnf/oll-lost-weight.wcnf").expect("file");
+    let holds = |l: i64| model.as_bytes()[l.unsigned_abs() as usize - 1] == if l > 0 { b'1' } else { b'0' };
+    let mut cost = 0;
+    for line in text.lines().filter(|l| !l.starts_with('c')) {
+        let tokens: Vec<i64> = line.split_whitespace().skip(1).map(|t| t.parse().expect("lit")).collect();
+        let satisfied = tokens.iter().take_while(|l| **l != 0).any(|l| holds(*l));
+        if line.starts_with('h') {
+            assert!(satisfied, "hard clause `{line}` is false");
+        } else if !satisfied {
+            cost += line.split_whitespace().next().and_then(|w| w.parse::<u64>().ok()).expect("weight");
+        }
+    }
+    assert_eq!(cost, 36);
+}
+
+#[test]
+fn maxsat_reports_a_bad_file_with_its_line() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("bad.wcnf");
+    std::fs::write(&path, "h 1 2 0\n3 1 zwei 0\n").expect("write");
+    let o = gridlore(&["maxsat", path.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("line 2, column 5"), "{err}");
+}
+
+#[test]
+fn completions_and_manual_page_are_printed() {
+    for shell in ["bash", "zsh", "fish", "powershell"] {
+        let script = ok(&["completions", shell]);
+        assert!(script.contains("maxsat") && script.contains("solve"), "{shell}: {script}");
+    }
+    let page = ok(&["man"]);
+    assert!(page.starts_with(".ie") && page.contains(".TH gridlore 1"), "{page}");
+}
+
+/// Timeouts beyond what the clock can add mean no timeout; thread counts above
+/// the machine's cores are capped with a warning. None of them may panic.
+#[test]
+fn numbers_at_the_edge_are_no_panic() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("d.map");
+    let out = out.to_str().expect("utf-8");
+    for timeout in ["1e19", "9223372036854775807", "18446744073709551616", "1e308", "inf", "0"] {
+        let o = gridlore(&["solve", "examples/fig1/fig1d.map", "--timeout", timeout, "-o", out, "--json"]);
+        assert!(o.status.success(), "--timeout {timeout}: {}", String::from_utf8_lossy(&o.stderr));
+        let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+        if timeout != "0" {
+            assert_eq!(report["optimal"], true, "--timeout {timeout}");
+        }
+    }
+    let o = gridlore(&["explain", "examples/fig1/fig1d.map", "--cell", "2,1", "--timeout", "1e308"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for threads in ["100000", "4294967296"] {
+        let o = gridlore(&["solve", "examples/fig1/fig1d.map", "--threads", threads, "-o", out]);
+        assert!(o.status.success(), "--threads {threads}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("warning: --threads"), "--threads {threads}");
+    }
+}

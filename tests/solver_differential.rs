@@ -13,7 +13,7 @@ use gridlore::lower::card::CardEncoding;
 use gridlore::lower::read_wcnf::read_wcnf;
 use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
 use gridlore::map::{CategoricalMap, Grid, State};
-use gridlore::pipeline::{compile, derive, DeriveOptions};
+use gridlore::pipeline::{compile, derive, Certify, DeriveOptions};
 use gridlore::rng::Rng;
 use gridlore::solve::components::{split, Component};
 use gridlore::solve::sat::Backend;
@@ -38,7 +38,7 @@ fn variants() -> Vec<DeriveOptions> {
     for backend in Backend::all() {
         for encoding in [CardEncoding::SeqCounter, CardEncoding::Totalizer] {
             for decompose in [true, false] {
-                let mut o = DeriveOptions { encoding, ..DeriveOptions::default() };
+                let mut o = DeriveOptions { encoding, certify: Certify::Rules, ..DeriveOptions::default() };
                 o.solve.decompose = decompose;
                 o.solve.backend = *backend;
                 all.push(o);

@@ -2,7 +2,7 @@
 //! returns `miette::Result`; errors are printed here with exit code 1
 //! (clap's usage errors exit with 2).
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;
 
 mod align;
@@ -81,6 +81,13 @@ enum Command {
     Simulate(simulate::Args),
     /// Align a floor plan to a map: the estimated ground truth in the map's frame.
     Align(align::Args),
+    /// Print a shell completion script: `gridlore completions bash > /etc/bash_completion.d/gridlore`.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff): `gridlore man | man -l -`.
+    Man,
 }
 
 pub fn main() -> ExitCode {
@@ -109,6 +116,18 @@ pub fn main() -> ExitCode {
         Command::MapLog(args) => map_log::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Align(args) => align::run(args),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "gridlore", &mut script);
+            outputs::print_stdout(&String::from_utf8_lossy(&script))
+        }
+        Command::Man => {
+            let mut page = Vec::new();
+            match clap_mangen::Man::new(Cli::command()).render(&mut page) {
+                Ok(()) => outputs::print_stdout(&String::from_utf8_lossy(&page)),
+                Err(e) => Err(miette::miette!("cannot render the manual page: {e}")),
+            }
+        }
     };
     finish(result)
 }

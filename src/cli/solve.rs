@@ -6,7 +6,7 @@ use super::program::RulesArgs;
 use gridlore::format;
 use gridlore::lower::card::CardEncoding;
 use gridlore::map::CategoricalMap;
-use gridlore::pipeline::{derive, Derivation, DeriveOptions, RuleOutcome};
+use gridlore::pipeline::{derive, Certify, Derivation, DeriveOptions, RuleOutcome};
 use gridlore::solve::sat::Backend;
 use gridlore::solve::SolveOptions;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -43,6 +43,10 @@ pub struct SolverArgs {
     /// Solve the whole map as one problem instead of independent components (slower; same optimum).
     #[arg(long)]
     pub no_decompose: bool,
+    /// Also check the result by judging every rule at every cell of the derived map
+    /// from the rules themselves, independently of grounding (slower on long windows).
+    #[arg(long)]
+    pub certify_rules: bool,
     /// The SAT solver under the MaxSAT loop (same optimum).
     #[arg(long, value_name = "BACKEND", default_value = "cadical", value_parser = parse_backend)]
     pub sat: Backend,
@@ -92,6 +96,7 @@ impl SolverArgs {
             },
             encoding: self.encoding,
             memory_limit: Some(self.memory.limit()),
+            certify: if self.certify_rules { Certify::Rules } else { Certify::Formulas },
         })
     }
 }
