@@ -5,9 +5,15 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard};
 
-/// Writes `path` through a temporary file in the same folder that is renamed
-/// over `path` only once `write` has succeeded and the data is on disk. On any
-/// error the temporary file is removed and a previous `path` is left intact.
+/// Writes `path` so that no reader ever sees half of it:
+/// - a regular file (or a new one) through a temporary file in the same folder,
+///   created exclusively under an unpredictable name, synced, and renamed over
+///   `path` only once `write` has succeeded; on any error the temporary file is
+///   removed and a previous `path` is left intact;
+/// - a symbolic link: the same for the file it points to (the link stays);
+/// - `-`, a character device or a FIFO: written straight through as a stream
+///   (`-o /dev/null` must not replace the device);
+/// - a directory, socket or block device: an error, before anything is written.
 ///
 /// While it runs the temporary file is listed in [`remove_pending`]'s
 /// registry, so a signal handler can delete it before the process exits.
@@ -15,8 +21,84 @@ pub fn write_atomically<F>(path: &Path, write: F) -> io::Result<()>
 where
     F: FnOnce(&mut BufWriter<File>) -> io::Result<()>,
 {
-    let tmp = write_temporary(path, write)?;
-    rename_all(&[(tmp, path)]).map_err(|(_, e)| e)
+    match target_of(path)? {
+        Target::File(target) => {
+            let tmp = write_temporary(&target, write)?;
+            rename_all(&[(tmp, target)]).map_err(|(_, e)| e)
+        }
+        Target::Stream(file) => {
+            let mut out = BufWriter::new(file);
+            write(&mut out)?;
+            out.flush()
+        }
+    }
+}
+
+/// Where the bytes for an output path go.
+enum Target {
+    /// A regular file, replaced atomically (the final target of any links).
+    File(PathBuf),
+    /// A stream opened for writing: standard output, a character device or a FIFO.
+    Stream(File),
+}
+
+/// What writing `path` means; see [`write_atomically`].
+fn target_of(path: &Path) -> io::Result<Target> {
+    use std::os::unix::fs::FileTypeExt;
+    if path.as_os_str() == "-" {
+        use std::os::fd::AsFd;
+        return Ok(Target::Stream(File::from(io::stdout().as_fd().try_clone_to_owned()?)));
+    }
+    // The kind of what the path finally names (links followed, `/dev/stdout` too).
+    match fs::metadata(path) {
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(Target::File(resolve_links(path)?)),
+        Err(e) => Err(e),
+        Ok(m) if m.is_file() => Ok(Target::File(resolve_links(path)?)),
+        Ok(m) if m.file_type().is_char_device() || m.file_type().is_fifo() => {
+            Ok(Target::Stream(fs::OpenOptions::new().write(true).open(path)?))
+        }
+        Ok(m) => {
+            let kind = if m.is_dir() { "a folder" } else { "not a regular file, device or FIFO" };
+            Err(io::Error::other(format!("`{}` is {kind}", path.display())))
+        }
+    }
+}
+
+/// The path a chain of symbolic links ends at (which may not exist yet).
+fn resolve_links(path: &Path) -> io::Result<PathBuf> {
+    let mut current = path.to_owned();
+    for _ in 0..40 {
+        match fs::symlink_metadata(&current) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let next = fs::read_link(&current)?;
+                current = match current.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                };
+            }
+            _ => return Ok(current),
+        }
+    }
+    Err(io::Error::other(format!("`{}`: too many levels of symbolic links", path.display())))
+}
+
+/// Checks before any work that `path` can be written by [`write_atomically`]:
+/// not a folder or socket, and its folder exists.
+pub fn check_writable(path: &Path) -> io::Result<()> {
+    match target_of(path)? {
+        Target::File(target) => {
+            let dir = match target.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
+                _ => PathBuf::from("."),
+            };
+            if dir.is_dir() {
+                Ok(())
+            } else {
+                Err(io::Error::new(io::ErrorKind::NotFound, format!("the folder `{}` does not exist", dir.display())))
+            }
+        }
+        Target::Stream(_) => Ok(()),
+    }
 }
 
 /// Writes several files that belong together (a ROS map's YAML and image):
@@ -25,10 +107,25 @@ where
 /// a signal never leaves one new file beside an old partner. On an error
 /// before the renames nothing is replaced; the failing path is returned.
 pub fn write_together(files: &[(&Path, &[u8])]) -> Result<(), (PathBuf, io::Error)> {
-    let mut written: Vec<(PathBuf, &Path)> = Vec::with_capacity(files.len());
+    let mut written: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
     for &(path, bytes) in files {
-        match write_temporary(path, |w| w.write_all(bytes)) {
-            Ok(tmp) => written.push((tmp, path)),
+        let target = match target_of(path) {
+            Ok(Target::File(target)) => target,
+            Ok(Target::Stream(file)) => {
+                let mut out = BufWriter::new(file);
+                if let Err(e) = out.write_all(bytes).and_then(|()| out.flush()) {
+                    discard(written.into_iter().map(|(tmp, _)| tmp));
+                    return Err((path.to_owned(), e));
+                }
+                continue;
+            }
+            Err(e) => {
+                discard(written.into_iter().map(|(tmp, _)| tmp));
+                return Err((path.to_owned(), e));
+            }
+        };
+        match write_temporary(&target, |w| w.write_all(bytes)) {
+            Ok(tmp) => written.push((tmp, target)),
             Err(e) => {
                 discard(written.into_iter().map(|(tmp, _)| tmp));
                 return Err((path.to_owned(), e));
@@ -44,10 +141,11 @@ fn write_temporary<F>(path: &Path, write: F) -> io::Result<PathBuf>
 where
     F: FnOnce(&mut BufWriter<File>) -> io::Result<()>,
 {
-    let tmp = temporary_sibling(path);
+    // Created exclusively (O_EXCL) under a random name: a link planted beside the
+    // output can neither be followed nor guessed.
+    let (file, tmp) = temporary_sibling(path)?;
     pending().push(tmp.clone());
     let result = (|| {
-        let file = File::create(&tmp)?;
         let mut out = BufWriter::new(file);
         write(&mut out)?;
         out.flush()?;
@@ -109,14 +207,23 @@ pub fn remove_pending() -> MutexGuard<'static, Vec<PathBuf>> {
     pending
 }
 
-/// `dir/.name.gridlore-<pid>.tmp`: hidden, unique per process, same file system as `path`.
-fn temporary_sibling(path: &Path) -> PathBuf {
+/// A new file `dir/.name.XXXXXX.gridlore.tmp` beside `path` (same file system,
+/// so the rename is atomic), created exclusively under a random name.
+fn temporary_sibling(path: &Path) -> io::Result<(File, PathBuf)> {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp_name = format!(".{name}.gridlore-{}.tmp", std::process::id());
-    match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir.join(tmp_name),
-        _ => PathBuf::from(tmp_name),
-    }
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir.to_owned(),
+        _ => PathBuf::from("."),
+    };
+    use std::os::unix::fs::PermissionsExt;
+    // The mode `File::create` would give (0666 less the umask), or the replaced file's own.
+    let mode = fs::metadata(path).map_or(fs::Permissions::from_mode(0o666), |m| m.permissions());
+    let tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(".gridlore.tmp")
+        .permissions(mode)
+        .tempfile_in(dir)?;
+    tmp.keep().map_err(|e| e.error)
 }
 
 /// True when `output` names the same file as one of `inputs` (so writing it would destroy an input).
@@ -164,5 +271,51 @@ mod tests {
             .map(|e| e.expect("entry").file_name().to_string_lossy().into())
             .collect();
         assert_eq!(names.len(), 2, "no temporary file left: {names:?}");
+    }
+
+    #[test]
+    fn a_symlink_is_followed_and_its_target_replaced() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().expect("tempdir");
+        let target = dir.path().join("victim.txt");
+        fs::write(&target, "old").expect("write");
+        fs::set_permissions(&target, fs::Permissions::from_mode(0o640)).expect("chmod");
+        let link = dir.path().join("out.map");
+        std::os::unix::fs::symlink("victim.txt", &link).expect("symlink");
+        write_atomically(&link, |w| w.write_all(b"new")).expect("write");
+        assert!(fs::symlink_metadata(&link).expect("link").file_type().is_symlink(), "the link stays");
+        assert_eq!(fs::read_to_string(&target).expect("read"), "new");
+        assert_eq!(fs::metadata(&target).expect("meta").permissions().mode() & 0o777, 0o640, "mode kept");
+        assert_eq!(fs::read_dir(dir.path()).expect("dir").count(), 2, "no temporary file left");
+    }
+
+    #[test]
+    fn devices_and_fifos_are_streams_and_folders_are_errors() {
+        use std::os::unix::fs::FileTypeExt;
+        write_atomically(Path::new("/dev/null"), |w| w.write_all(b"gone")).expect("write");
+        assert!(fs::metadata("/dev/null").expect("meta").file_type().is_char_device());
+        let dir = tempfile::tempdir().expect("tempdir");
+        let fifo = dir.path().join("f.map");
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().expect("mkfifo").success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || fs::read_to_string(fifo).expect("read fifo"))
+        };
+        write_atomically(&fifo, |w| w.write_all(b"through")).expect("write fifo");
+        assert_eq!(reader.join().expect("reader"), "through");
+        assert!(fs::metadata(&fifo).expect("meta").file_type().is_fifo(), "the FIFO stays");
+        let err = write_atomically(dir.path(), |w| w.write_all(b"x")).expect_err("a folder");
+        assert!(err.to_string().contains("is a folder"), "{err}");
+        assert!(check_writable(&dir.path().join("no/such/dir/x.map")).is_err());
+    }
+
+    #[test]
+    fn temporary_names_are_unpredictable_and_exclusive() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("d.map");
+        let (_, a) = temporary_sibling(&path).expect("first");
+        let (_, b) = temporary_sibling(&path).expect("second");
+        assert_ne!(a, b);
+        assert!(a.file_name().expect("name").to_string_lossy().starts_with(".d.map."));
     }
 }

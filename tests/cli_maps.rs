@@ -30,7 +30,7 @@ fn fails_cleanly(args: &[&str], needle: &str, output: &Path) {
         let leftovers: Vec<PathBuf> = std::fs::read_dir(dir)
             .expect("dir")
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.to_string_lossy().contains(".gridlore-"))
+            .filter(|p| p.to_string_lossy().ends_with(".gridlore.tmp"))
             .collect();
         assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
     }

@@ -227,3 +227,31 @@ fn large_real_components_match_an_independent_solver() {
     assert!(checked > 50, "only {checked} large components");
     eprintln!("{checked} components of ≥ 100 variables agree");
 }
+
+/// Weights near the top of the 64-bit range, whose sums just fit: the optimum
+/// still equals enumeration (no wrapped arithmetic anywhere on the way).
+#[test]
+fn weights_at_the_edge_of_64_bits() {
+    let mut rng = Rng::new(64);
+    for i in 0..40 {
+        let (w, h) = (rng.range(3, 5) as u32, rng.range(2, 4) as u32);
+        let mut cells: Vec<State> =
+            (0..w * h).map(|_| if rng.chance(0.4) { State::Occupied } else { State::Empty }).collect();
+        for _ in 0..rng.range(1, 4) {
+            let c = rng.range(0, (w * h) as u64 - 1) as usize;
+            cells[c] = if rng.chance(0.5) { State::Unknown } else { State::Conflict };
+        }
+        let map = Grid::from_cells(w, h, cells).expect("shape");
+        // Instances stand only at the ≤ 4 uncertain cells, ≤ 4 each: 16 · 2^58 stays below 2^64.
+        let big = |rng: &mut Rng| ((1u64 << 58) - rng.range(0, 1000)).to_string();
+        let p = office(&[
+            ("w_default", big(&mut rng)),
+            ("w_empty", big(&mut rng)),
+            ("w_wall", big(&mut rng)),
+            ("w_unexplored", big(&mut rng)),
+            ("wall_len", "3".into()),
+        ]);
+        let optimum = agreed_optimum(&p, &map, &format!("map {i}"));
+        assert_eq!(brute_force_ir(&p, &map), optimum, "map {i}\n{}", gridlore::format::to_text_map(&map));
+    }
+}

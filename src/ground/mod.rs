@@ -36,16 +36,49 @@ pub struct Grounding {
     pub instances: Vec<Instance>,
 }
 
-/// A ground program that cannot be satisfied: a hard rule is false whatever the assumed states.
+/// A ground program that cannot be solved.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
-#[error("hard rule `{rule}` cannot hold at cell {cell}: the fused map already contradicts it")]
-#[diagnostic(
-    code(gridlore::ground::hard_rule_violated),
-    help("turn the rule into a soft rule with a weight, or narrow its guard")
-)]
-pub struct GroundError {
-    pub rule: String,
-    pub cell: Cell,
+pub enum GroundError {
+    /// A hard rule is false whatever the assumed states: `rule r { when true then false }`.
+    #[error(
+        "hard rule `{rule}` cannot hold at {}: the fused map already contradicts it",
+        cells_text(cells, *total)
+    )]
+    #[diagnostic(
+        code(gridlore::ground::hard_rule_violated),
+        help("turn the rule into a soft rule with a weight, or narrow its guard")
+    )]
+    HardRuleViolated {
+        /// The first rule violated.
+        rule: String,
+        /// Its violated cells, the first [`MAX_LISTED`] of them.
+        cells: Vec<Cell>,
+        /// How many instances of hard rules are violated in all.
+        total: usize,
+    },
+    /// The weights of all instances add up beyond 64 bits: `param w: weight = 9223372036854775808`.
+    #[error(
+        "the rule instances weigh {total} in all, more than the largest weight gridlore can add up \
+         ({}); rule `{rule}` alone weighs {rule_total}",
+        u64::MAX
+    )]
+    #[diagnostic(
+        code(gridlore::ground::weight_overflow),
+        help("use smaller weights: only their ratios matter (a weight above the sum of all lighter ones acts as a priority)")
+    )]
+    WeightOverflow { rule: String, rule_total: u128, total: u128 },
+}
+
+/// Violated cells listed in an error, at most.
+pub const MAX_LISTED: usize = 20;
+
+fn cells_text(cells: &[Cell], total: usize) -> String {
+    let listed: Vec<String> = cells.iter().map(|c| c.to_string()).collect();
+    match total {
+        1 => format!("cell {}", listed.join(", ")),
+        n if n > listed.len() => format!("{n} cells, among them {}", listed.join(", ")),
+        n => format!("{n} cells: {}", listed.join(", ")),
+    }
 }
 
 /// Grounds every rule of `program` over `map`.
@@ -54,15 +87,30 @@ pub fn ground(program: &Program, map: &CategoricalMap) -> Result<Grounding, Grou
     let mut formulas = Formulas::new();
     let mut instances = Vec::new();
     let eval = Evaluator::new(program, map, &cells);
+    let mut violated: Vec<(u32, Cell)> = Vec::new();
+    let mut weight_of_rule = vec![0u128; program.rules.len()];
     for c in map.positions() {
         for (r, rule) in program.rules.iter().enumerate() {
             if let Some(body) = instance_at(&eval, &mut formulas, rule, c) {
-                if rule.weight == RuleWeight::Hard && body == NodeId::FALSE {
-                    return Err(GroundError { rule: rule.name.clone(), cell: c });
+                match rule.weight {
+                    RuleWeight::Hard if body == NodeId::FALSE => violated.push((r as u32, c)),
+                    RuleWeight::Hard => {}
+                    RuleWeight::Soft(w) => weight_of_rule[r] += w as u128,
                 }
                 instances.push(Instance { rule: r as u32, cell: c, body });
             }
         }
+    }
+    if let Some((first, _)) = violated.first() {
+        let rule = program.rules[*first as usize].name.clone();
+        let cells = violated.iter().filter(|(r, _)| r == first).map(|(_, c)| *c).take(MAX_LISTED).collect();
+        return Err(GroundError::HardRuleViolated { rule, cells, total: violated.len() });
+    }
+    let total: u128 = weight_of_rule.iter().sum();
+    if total > u64::MAX as u128 {
+        let (heaviest, rule_total) =
+            weight_of_rule.iter().enumerate().max_by_key(|(_, w)| **w).map(|(r, w)| (r, *w)).unwrap_or_default();
+        return Err(GroundError::WeightOverflow { rule: program.rules[heaviest].name.clone(), rule_total, total });
     }
     Ok(Grounding { formulas, cells, instances })
 }
