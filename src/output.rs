@@ -85,19 +85,27 @@ fn resolve_links(path: &Path) -> io::Result<PathBuf> {
 /// Checks before any work that `path` can be written by [`write_atomically`]:
 /// not a folder or socket, and its folder exists.
 pub fn check_writable(path: &Path) -> io::Result<()> {
-    match target_of(path)? {
-        Target::File(target) => {
-            let dir = match target.parent() {
-                Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
-                _ => PathBuf::from("."),
-            };
-            if dir.is_dir() {
-                Ok(())
-            } else {
-                Err(io::Error::new(io::ErrorKind::NotFound, format!("the folder `{}` does not exist", dir.display())))
-            }
+    use std::os::unix::fs::FileTypeExt;
+    if path.as_os_str() == "-" {
+        return Ok(());
+    }
+    match fs::metadata(path) {
+        Ok(m) if m.file_type().is_char_device() || m.file_type().is_fifo() => return Ok(()),
+        Ok(m) if m.is_dir() => return Err(io::Error::other(format!("`{}` is a folder", path.display()))),
+        Ok(m) if !m.is_file() => {
+            return Err(io::Error::other(format!("`{}` is not a regular file, device or FIFO", path.display())))
         }
-        Target::Stream(_) => Ok(()),
+        _ => {}
+    }
+    let target = resolve_links(path)?;
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
+        _ => PathBuf::from("."),
+    };
+    if dir.is_dir() {
+        Ok(())
+    } else {
+        Err(io::Error::new(io::ErrorKind::NotFound, format!("the folder `{}` does not exist", dir.display())))
     }
 }
 

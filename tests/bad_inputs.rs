@@ -102,6 +102,8 @@ const CASES: &[(&str, i32, &[&str])] = &[
     // bad flags
     ("solve good.map --timeout=-1 -o {OUT}/d.map", 1, &["--timeout"]),
     ("solve good.map --timeout NaN -o {OUT}/d.map", 1, &["--timeout"]),
+    ("solve good.map -o {OUT}/nodir/d.map", 1, &["nodir", "does not exist"]),
+    ("compile good.map -o {OUT}", 1, &["is a folder"]),
     ("solve --rules rules_weight_overflow.rules good.map -o {OUT}/d.map", 1, &["more than the largest weight", "rule `wall`"]),
     ("compile --rules rules_weight_overflow.rules good.map -o {OUT}/d.wcnf", 1, &["more than the largest weight"]),
     ("solve good.map --set w_default=18446744073709551615 -o {OUT}/d.map", 1, &["more than the largest weight", "rule `default`"]),

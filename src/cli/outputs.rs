@@ -2,26 +2,35 @@
 
 use gridlore::format::{self, Format, FormatError};
 use gridlore::map::MassMap;
-use gridlore::output::is_same_file;
+use gridlore::output::{check_writable, is_same_file};
 use indicatif::{ProgressBar, ProgressStyle};
 use miette::Diagnostic;
 use std::path::{Path, PathBuf};
 
-/// Writing the output would destroy an input.
+/// An output path that cannot be written, found before any work.
 #[derive(Debug, thiserror::Error, Diagnostic)]
-#[error("refusing to overwrite the input `{}`", path.display())]
-#[diagnostic(code(cli::output_is_input), help("choose another output file with `-o`"))]
-pub struct OutputIsInput {
-    path: PathBuf,
+pub enum OutputProblem {
+    /// Writing the output would destroy an input: `solve in.map -o in.map`.
+    #[error("refusing to overwrite the input `{}`", path.display())]
+    #[diagnostic(code(cli::output_is_input), help("choose another output file with `-o`"))]
+    IsInput { path: PathBuf },
+    /// The output is a folder, or its folder does not exist: `solve in.map -o nodir/d.map`.
+    #[error("cannot write `{}`: {reason}", path.display())]
+    #[diagnostic(code(cli::output_unwritable), help("choose an output file in an existing folder with `-o`"))]
+    Unwritable { path: PathBuf, reason: String },
 }
 
-/// Fails when any file that writing `output` creates is one of the files `inputs` read.
-pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), OutputIsInput> {
+/// Fails when any file that writing `output` creates is one of the files `inputs` read,
+/// or cannot be written at all (checked before any work is done).
+pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), OutputProblem> {
     let read: Vec<PathBuf> = inputs.iter().flat_map(|i| format::input_files(i)).collect();
     let read: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     for file in format::output_files(output) {
         if is_same_file(&file, &read) {
-            return Err(OutputIsInput { path: file });
+            return Err(OutputProblem::IsInput { path: file });
+        }
+        if let Err(e) = check_writable(&file) {
+            return Err(OutputProblem::Unwritable { path: file, reason: e.to_string() });
         }
     }
     Ok(())

@@ -128,10 +128,21 @@ fn lsu(part: &Wcnf) -> u64 {
         active.push((c, w, a));
     }
     let mut bound = 0u64;
+    // Stratified (Ansótegui, Bonet, Gabàs, Levy, "Improving SAT-based weighted
+    // MaxSAT solvers", CP 2012): the heavy clauses first, the threshold lowered
+    // when they hold; complete once it is at the lightest weight.
+    let next_below = |active: &[(Vec<Lit>, u64, Lit)], t: u64| active.iter().map(|c| c.1).filter(|w| *w < t).max();
+    let mut threshold = next_below(&active, u64::MAX).unwrap_or(0);
     loop {
-        let assumps: Vec<Lit> = active.iter().map(|(_, _, a)| !*a).collect();
+        let assumps: Vec<Lit> = active.iter().filter(|c| c.1 >= threshold).map(|(_, _, a)| !*a).collect();
         match solver.solve_under(&assumps) {
-            Answer::Sat => return bound,
+            Answer::Sat => match next_below(&active, threshold) {
+                None => return bound,
+                Some(t) => {
+                    threshold = t;
+                    continue;
+                }
+            },
             Answer::Unsat => {}
             Answer::Interrupted => unreachable!("no limits are set"),
         }
