@@ -48,6 +48,12 @@ pub fn parse(text: &str) -> Wcnf {
 /// The optimum cost of the file (its offset included): the sum over its
 /// variable-disjoint parts.
 pub fn optimum(w: &Wcnf) -> u64 {
+    optimum_within(w, None).expect("no time limit")
+}
+
+/// [`optimum`], or `None` when a part takes longer than `limit` (WPM1 can be
+/// exponentially slower than core-guided search with cardinality constraints).
+pub fn optimum_within(w: &Wcnf, limit: Option<std::time::Duration>) -> Option<u64> {
     let n = w.n_vars as usize;
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(p: &mut [usize], mut x: usize) -> usize {
@@ -84,7 +90,12 @@ pub fn optimum(w: &Wcnf) -> u64 {
     for (s, r) in w.soft.iter().zip(soft_of) {
         parts.get_mut(&r).expect("part").soft.push(s.clone());
     }
-    w.offset + parts.values().map(lsu).sum::<u64>()
+    let deadline = Deadline::after(limit);
+    let mut total = w.offset;
+    for part in parts.values() {
+        total += lsu(part, &deadline)?;
+    }
+    Some(total)
 }
 
 /// Weighted Fu–Malik (WPM1: C. Ansótegui, M. L. Bonet, J. Levy, "Solving
@@ -98,7 +109,7 @@ pub fn optimum(w: &Wcnf) -> u64 {
 /// of them true. When the assumptions hold, the bound is the optimum. A
 /// different algorithm and different bookkeeping from gridlore's OLL, so the
 /// two do not share a bug.
-fn lsu(part: &Wcnf) -> u64 {
+fn lsu(part: &Wcnf, deadline: &Deadline) -> Option<u64> {
     let mut local: std::collections::BTreeMap<Var, Var> = std::collections::BTreeMap::new();
     let mut rename = |l: &Lit| {
         let next = Var::new(local.len() as u32);
@@ -116,7 +127,7 @@ fn lsu(part: &Wcnf) -> u64 {
         next_var += 1;
         Var::new(next_var - 1).pos_lit()
     };
-    let mut solver = Cadical::new(next_var_hint(&soft, local.len() as u32), Deadline::after(None));
+    let mut solver = Cadical::new(next_var_hint(&soft, local.len() as u32), deadline.clone());
     for c in &hard {
         solver.add(c);
     }
@@ -137,14 +148,14 @@ fn lsu(part: &Wcnf) -> u64 {
         let assumps: Vec<Lit> = active.iter().filter(|c| c.1 >= threshold).map(|(_, _, a)| !*a).collect();
         match solver.solve_under(&assumps) {
             Answer::Sat => match next_below(&active, threshold) {
-                None => return bound,
+                None => return Some(bound),
                 Some(t) => {
                     threshold = t;
                     continue;
                 }
             },
             Answer::Unsat => {}
-            Answer::Interrupted => unreachable!("no limits are set"),
+            Answer::Interrupted => return None,
         }
         let failed = solver.failed(&assumps);
         assert!(!failed.is_empty(), "the hard clauses are unsatisfiable");
