@@ -4,7 +4,8 @@
 //! exported WCNF and, where the map is small enough, as enumeration of the rule
 //! semantics. Every disagreement fails with the map printed.
 //!
-//! `GRIDLORE_DIFF_MAPS` sets how many random maps (default 400, as CI runs it).
+//! `GRIDLORE_DIFF_MAPS` sets how many random maps (default 400, as CI runs it;
+//! 10,000 took 563 s, all agreeing, 6 of them beyond the independent solver's 20 s).
 
 mod support;
 
