@@ -1,7 +1,8 @@
 //! Differential tests of the exact solver: every way gridlore can solve a map
 //! (sequential counter or totalizer, decomposed or monolithic, each SAT
-//! back-end) must find the same optimum as an independent linear search on the
-//! exported WCNF and, where the map is small enough, as enumeration of the rule
+//! back-end) must find the same optimum as an independent solver (weighted
+//! Fu–Malik, `support::lsu`) on the exported WCNF and, where the map is small
+//! enough, as enumeration of the rule
 //! semantics. Every disagreement fails with the map printed.
 //!
 //! `GRIDLORE_DIFF_MAPS` sets how many random maps (default 400, as CI runs it;
