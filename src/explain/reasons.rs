@@ -57,56 +57,57 @@ impl Notes {
 }
 
 impl Reasoner<'_> {
+    /// Whether the rule's instance at `c` holds on the assumed map (`None`: no
+    /// instance there), without reasons: a window settles the instance once it
+    /// both qualifies and holds; the guard of a window whose body fails matters
+    /// only until one window qualifies.
+    pub fn holds(&self, rule: &Rule, c: Cell) -> Option<bool> {
+        if !rule.scope.contains(*self.fused.get(c)) {
+            return None;
+        }
+        let mut env = Env::new(c, rule.vars.len());
+        let Some(b) = &rule.binder else {
+            return self.truth(rule, &mut env, &rule.guard).then(|| self.truth(rule, &mut env, &rule.body));
+        };
+        let slot = b.var.0 as usize;
+        let mut instance = false;
+        for w in family_windows(self.program, self.fused, c, &b.family) {
+            env.windows[slot] = Some(w);
+            let body = self.truth(rule, &mut env, &rule.body);
+            if (body || !instance) && self.truth(rule, &mut env, &rule.guard) {
+                if body {
+                    return Some(true);
+                }
+                instance = true;
+            }
+        }
+        instance.then_some(false)
+    }
+
     /// `None` when the rule has no instance at `c`.
     pub fn judge(&self, rule: &Rule, c: Cell) -> Option<Judgement> {
-        self.judge_with(rule, c, Notes::on)
-    }
-
-    /// Whether the rule's instance at `c` holds on the assumed map (`None`: no instance there).
-    pub fn holds(&self, rule: &Rule, c: Cell) -> Option<bool> {
-        self.judge_with(rule, c, Notes::off).map(|j| j.satisfied)
-    }
-
-    fn judge_with(&self, rule: &Rule, c: Cell, notes: fn() -> Notes) -> Option<Judgement> {
         if !rule.scope.contains(*self.fused.get(c)) {
             return None;
         }
         let mut env = Env::new(c, rule.vars.len());
         match &rule.binder {
             None => {
-                let mut guard = notes();
+                let mut guard = Notes::on();
                 if !self.eval(rule, &mut env, &rule.guard, &mut guard) {
                     return None;
                 }
-                let mut body = notes();
+                let mut body = Notes::on();
                 let satisfied = self.eval(rule, &mut env, &rule.body, &mut body);
                 Some(Judgement { satisfied, guard: guard.take(), body: body.take() })
-            }
-            Some(b) if notes().0.is_none() => {
-                // Without reasons: a window settles the instance once it both qualifies and holds;
-                // the guard of a window whose body fails matters only until one window qualifies.
-                let slot = b.var.0 as usize;
-                let mut instance = false;
-                for w in family_windows(self.program, self.fused, c, &b.family) {
-                    env.windows[slot] = Some(w);
-                    let body = self.truth(rule, &mut env, &rule.body);
-                    if (body || !instance) && self.truth(rule, &mut env, &rule.guard) {
-                        if body {
-                            return Some(Judgement { satisfied: true, guard: vec![], body: vec![] });
-                        }
-                        instance = true;
-                    }
-                }
-                instance.then_some(Judgement { satisfied: false, guard: vec![], body: vec![] })
             }
             Some(b) => {
                 let slot = b.var.0 as usize;
                 let mut eligible = Vec::new();
                 for w in family_windows(self.program, self.fused, c, &b.family) {
                     env.windows[slot] = Some(w);
-                    let mut guard_notes = notes();
+                    let mut guard_notes = Notes::on();
                     if self.eval(rule, &mut env, &rule.guard, &mut guard_notes) {
-                        let mut body = notes();
+                        let mut body = Notes::on();
                         let holds = self.eval(rule, &mut env, &rule.body, &mut body);
                         eligible.push((w, guard_notes.take(), holds, body.take()));
                     }
