@@ -80,10 +80,10 @@ fn main() -> miette::Result<()> {
             cell.validate().map_err(|e| miette::miette!("cell {}: {e}", m.cell_at(i)))?;
         }
     }
-    write_mass(&dir.join("m1.npy"), &m1)?;
-    write_mass(&dir.join("m2.npy"), &m2)?;
+    write_mass(&dir.join("m1.npy"), &m1, None)?;
+    write_mass(&dir.join("m2.npy"), &m2, None)?;
     let fused = fuse([("m1.npy", m1), ("m2.npy", m2)])?.ok_or_else(|| miette::miette!("nothing fused"))?;
-    write_mass(&dir.join("fused.npy"), &fused)?;
-    write_categorical(&dir.join("fig1d.map"), &categorize(&fused))?;
+    write_mass(&dir.join("fused.npy"), &fused, None)?;
+    write_categorical(&dir.join("fig1d.map"), &categorize(&fused), None)?;
     Ok(())
 }

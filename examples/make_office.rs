@@ -245,12 +245,12 @@ fn main() -> miette::Result<()> {
     let fused = fuse([("drive-1", m1), ("drive-2", m2)])?.ok_or_else(|| miette::miette!("nothing fused"))?;
     let map = categorize(&fused);
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
-    write_categorical(&dir.join("office.map"), &map)?;
-    write_categorical(&dir.join("office.png"), &map)?;
+    write_categorical(&dir.join("office.map"), &map, None)?;
+    write_categorical(&dir.join("office.png"), &map, None)?;
     let truth_map: CategoricalMap = truth.map(|&o| if o { State::Occupied } else { State::Empty });
-    write_categorical(&dir.join("office_truth.map"), &truth_map)?;
+    write_categorical(&dir.join("office_truth.map"), &truth_map, None)?;
     if std::env::args().any(|a| a == "--masses") {
-        write_mass(&dir.join("office_fused.npy"), &fused)?;
+        write_mass(&dir.join("office_fused.npy"), &fused, None)?;
     }
     let f = map.fractions();
     println!(

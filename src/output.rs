@@ -109,19 +109,23 @@ pub fn check_writable(path: &Path) -> io::Result<()> {
     }
 }
 
-/// Writes several files that belong together (a ROS map's YAML and image):
-/// every file goes to its temporary sibling first, and only when all are on
-/// disk are they renamed, in the order given, under the registry's lock, so
-/// a signal never leaves one new file beside an old partner. On an error
-/// before the renames nothing is replaced; the failing path is returned.
-pub fn write_together(files: &[(&Path, &[u8])]) -> Result<(), (PathBuf, io::Error)> {
+/// Writes one file of a group given to [`write_together`].
+pub type Writer<'a> = Box<dyn FnOnce(&mut BufWriter<File>) -> io::Result<()> + 'a>;
+
+/// Writes several files that belong together (a ROS map's YAML and image, a
+/// `.npy` and its frame): every file goes to its temporary sibling first, and
+/// only when all are on disk are they renamed, in the order given, under the
+/// registry's lock, so a signal never leaves one new file beside an old
+/// partner. On an error before the renames nothing is replaced; the failing
+/// path is returned.
+pub fn write_together(files: Vec<(&Path, Writer<'_>)>) -> Result<(), (PathBuf, io::Error)> {
     let mut written: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
-    for &(path, bytes) in files {
+    for (path, write) in files {
         let target = match target_of(path) {
             Ok(Target::File(target)) => target,
             Ok(Target::Stream(file)) => {
                 let mut out = BufWriter::new(file);
-                if let Err(e) = out.write_all(bytes).and_then(|()| out.flush()) {
+                if let Err(e) = write(&mut out).and_then(|()| out.flush()) {
                     discard(written.into_iter().map(|(tmp, _)| tmp));
                     return Err((path.to_owned(), e));
                 }
@@ -132,7 +136,7 @@ pub fn write_together(files: &[(&Path, &[u8])]) -> Result<(), (PathBuf, io::Erro
                 return Err((path.to_owned(), e));
             }
         };
-        match write_temporary(&target, |w| w.write_all(bytes)) {
+        match write_temporary(&target, write) {
             Ok(tmp) => written.push((tmp, target)),
             Err(e) => {
                 discard(written.into_iter().map(|(tmp, _)| tmp));
@@ -143,6 +147,11 @@ pub fn write_together(files: &[(&Path, &[u8])]) -> Result<(), (PathBuf, io::Erro
     rename_all(&written)
 }
 
+/// The bytes of one file for [`write_together`].
+pub fn bytes_writer(bytes: &[u8]) -> Writer<'_> {
+    Box::new(move |w: &mut BufWriter<File>| w.write_all(bytes))
+}
+
 /// Writes `path`'s temporary sibling and syncs it; registered in the pending
 /// list until renamed or discarded. On error it is already removed.
 fn write_temporary<F>(path: &Path, write: F) -> io::Result<PathBuf>
@@ -151,8 +160,14 @@ where
 {
     // Created exclusively (O_EXCL) under a random name: a link planted beside the
     // output can neither be followed nor guessed.
-    let (file, tmp) = temporary_sibling(path)?;
-    pending().push(tmp.clone());
+    // Created and registered under the registry's lock: a signal handler
+    // either runs before the file exists or sees it in the list.
+    let (file, tmp) = {
+        let mut pending = pending();
+        let (file, tmp) = temporary_sibling(path)?;
+        pending.push(tmp.clone());
+        (file, tmp)
+    };
     let result = (|| {
         let mut out = BufWriter::new(file);
         write(&mut out)?;
@@ -265,13 +280,14 @@ mod tests {
     fn files_written_together_replace_both_or_neither() {
         let dir = tempfile::tempdir().expect("tempdir");
         let (a, b) = (dir.path().join("a.yaml"), dir.path().join("a.pgm"));
-        write_together(&[(&b, b"old image"), (&a, b"old yaml")]).expect("first write");
-        write_together(&[(&b, b"new image"), (&a, b"new yaml")]).expect("second write");
+        write_together(vec![(&b, bytes_writer(b"old image")), (&a, bytes_writer(b"old yaml"))]).expect("first write");
+        write_together(vec![(&b, bytes_writer(b"new image")), (&a, bytes_writer(b"new yaml"))]).expect("second write");
         assert_eq!(fs::read(&b).expect("b"), b"new image");
         assert_eq!(fs::read(&a).expect("a"), b"new yaml");
         // The second file cannot be created (its folder is missing): the first is not replaced.
         let missing = dir.path().join("no_such_dir").join("a.yaml");
-        let (failed, _) = write_together(&[(&b, b"newer image"), (&missing, b"x")]).expect_err("must fail");
+        let (failed, _) = write_together(vec![(&b, bytes_writer(b"newer image")), (&missing, bytes_writer(b"x"))])
+            .expect_err("must fail");
         assert_eq!(failed, missing);
         assert_eq!(fs::read(&b).expect("b"), b"new image", "nothing replaced");
         let names: Vec<String> = fs::read_dir(dir.path())

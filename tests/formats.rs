@@ -54,7 +54,7 @@ proptest! {
         let d = dir();
         for name in ["m.map", "m.png", "m.npy"] {
             let p = d.path().join(name);
-            let warnings = write_categorical(&p, &map).expect("write");
+            let warnings = write_categorical(&p, &map, None).expect("write");
             prop_assert!(warnings.is_empty());
             prop_assert_eq!(&read_categorical(&p).expect("read"), &map, "{}", name);
         }
@@ -65,7 +65,7 @@ proptest! {
     fn ros_round_trips_maps_without_conflicts(map in arb_categorical(false)) {
         let d = dir();
         let p = d.path().join("m.yaml");
-        prop_assert!(write_categorical(&p, &map).expect("write").is_empty());
+        prop_assert!(write_categorical(&p, &map, None).expect("write").is_empty());
         prop_assert_eq!(read_categorical(&p).expect("read"), map);
     }
 
@@ -73,7 +73,7 @@ proptest! {
     fn npy_round_trips_masses_bit_for_bit(map in arb_mass_map()) {
         let d = dir();
         let p = d.path().join("m.npy");
-        write_mass(&p, &map).expect("write");
+        write_mass(&p, &map, None).expect("write");
         prop_assert_eq!(read_mass(&p).expect("read"), map);
     }
 }
@@ -83,7 +83,7 @@ fn ros_writes_conflicts_as_unknown_with_a_warning() {
     let d = dir();
     let map = categorical(3, 1, vec![0, 1, 0]);
     let p = d.path().join("m.yaml");
-    let warnings = write_categorical(&p, &map).expect("write");
+    let warnings = write_categorical(&p, &map, None).expect("write");
     assert_eq!(warnings.len(), 1);
     assert!(warnings[0].starts_with("2 conflict cell(s)"), "{warnings:?}");
     assert_eq!(read_categorical(&p).expect("read"), categorical(3, 1, vec![3, 1, 3]));
@@ -391,7 +391,7 @@ fn npy_written_with_numpy_layout() {
     let map = Grid::from_cells(1, 2, vec![Mass::new(0.125, 0.625, 0.0, 0.25), Mass::new(0.0, 0.25, 0.5, 0.25)])
         .expect("shape");
     let p = d.path().join("m.npy");
-    write_mass(&p, &map).expect("write");
+    write_mass(&p, &map, None).expect("write");
     let data: Vec<u8> = VALUES.iter().flat_map(|v| v.to_le_bytes()).collect();
     let expected = npy_bytes(&dict("<f8", "(2, 1, 4)"), &data);
     assert_eq!(std::fs::read(&p).expect("read"), expected);

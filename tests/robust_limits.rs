@@ -104,7 +104,7 @@ fn small_timeout_on_a_large_map_returns_a_valid_map() {
     let dir = tempfile::tempdir().expect("tempdir");
     let input = dir.path().join("office.map");
     let s = office(569, 567, 11, Uncertainty::INTEL_LIKE);
-    write_categorical(&input, &s.fused).expect("write map");
+    write_categorical(&input, &s.fused, None).expect("write map");
     for timeout in ["0.05", "0.5"] {
         solve_with_timeout(&input, timeout);
     }

@@ -38,9 +38,10 @@ pub fn run(args: Args) -> miette::Result<()> {
     ensure_not_input(&picture_path, &[&args.plan, &args.map])?;
     let plan = load_plan(&args.plan, &PlanStyle::default())?;
     let map = format::read_map(&args.map)?.into_categorical();
+    let frame = format::read_frame(&args.map, map.width(), map.height())?;
     let options = AlignOptions { allow_mirror: !args.no_mirror, ..AlignOptions::default() };
     let found = align_plan(&plan, &map, &options).ok_or(NoWalls)?;
-    print_warnings(&format::write_categorical(&args.output, &found.truth)?);
+    print_warnings(&format::write_categorical(&args.output, &found.truth, frame.as_ref())?);
     if picture_path != args.output {
         picture::write_png(&picture_path, &categorical_image(&found.truth, 1))?;
     }

@@ -1,6 +1,8 @@
 //! `gridlore baseline`: the paper's baseline filter (majority of N8 neighbours).
 
+use super::frame_args::FrameArgs;
 use super::mapfile;
+use super::outputs::ensure_not_input;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -10,10 +12,16 @@ pub struct Args {
     /// Where to write the derived map.
     #[arg(short, long)]
     output: PathBuf,
+    #[command(flatten)]
+    frame: FrameArgs,
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let input = mapfile::read(&args.map)?;
+    ensure_not_input(&args.output, &[&args.map])?;
+    gridlore::format::Format::of(&args.output)?;
+    args.frame.check()?;
+    let (input, frame) = mapfile::read_with_frame(&args.map)?;
+    let frame = args.frame.frame_for(frame)?;
     let derived = gridlore::eval::baseline(&input);
-    mapfile::write(&args.output, &derived, &[&args.map])
+    mapfile::write(&args.output, &derived, frame.as_ref(), &[&args.map])
 }

@@ -1,8 +1,9 @@
 //! `gridlore fuse`: combine mass maps with the conjunctive rule.
 
+use super::frame_args::{common_frame, FrameArgs};
 use super::mapfile;
 use super::outputs::{ensure_not_input, read_mass_shown};
-use gridlore::format::Format;
+use gridlore::format::{self, Format};
 use gridlore::map::Fusion;
 use std::path::PathBuf;
 
@@ -14,18 +15,25 @@ pub struct Args {
     /// The fused map: `.npy` keeps the masses, other formats get the categorical map.
     #[arg(short, long)]
     output: PathBuf,
+    #[command(flatten)]
+    frame: FrameArgs,
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
     let inputs: Vec<&std::path::Path> = args.inputs.iter().map(PathBuf::as_path).collect();
     ensure_not_input(&args.output, &inputs)?;
     Format::of(&args.output)?;
+    args.frame.check()?;
     let mut fusion = Fusion::new();
-    for path in &args.inputs {
-        fusion.add(path, read_mass_shown(path)?)?;
+    let mut frames = Vec::with_capacity(inputs.len());
+    for &path in &inputs {
+        let map = read_mass_shown(path)?;
+        frames.push((path, format::read_frame(path, map.width(), map.height())?));
+        fusion.add(path, map)?;
     }
+    let frame = args.frame.frame_for(common_frame(&frames)?)?;
     let Some(fused) = fusion.finish() else {
         return Ok(());
     };
-    mapfile::write_mass(&args.output, &fused, &inputs)
+    mapfile::write_mass(&args.output, &fused, frame.as_ref(), &inputs)
 }

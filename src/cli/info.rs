@@ -1,14 +1,14 @@
-//! `gridlore info`: size and state fractions of a map.
+//! `gridlore info`: size, frame and state fractions of a map.
 
 use gridlore::format::{self, AnyMap};
-use gridlore::map::Fractions;
+use gridlore::map::{Fractions, MapFrame};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
     /// Any map file (a mass map is categorized for the fractions).
     input: PathBuf,
-    /// Print `{"width": W, "height": H, "fractions": {...}}`.
+    /// Print `{"width": W, "height": H, "fractions": {...}, "frame": {...} or null}`.
     #[arg(long)]
     json: bool,
 }
@@ -20,12 +20,16 @@ pub fn run(args: Args) -> miette::Result<()> {
         AnyMap::Mass(_) => "mass map (fractions after categorical conversion)",
     };
     let (w, h) = (map.width(), map.height());
+    let frame = format::read_frame(&args.input, w, h)?;
     let f = map.into_categorical().fractions();
     if args.json {
-        println!("{}", json(w, h, &f));
+        println!("{}", json(w, h, &f, frame.as_ref()));
     } else {
         println!("{}: {kind}", args.input.display());
         println!("size      {w} × {h} = {} cells", w as u64 * h as u64);
+        if let Some(MapFrame { resolution, origin: [x, y, yaw] }) = frame {
+            println!("frame     {resolution} m cells, origin ({x}, {y}), yaw {yaw} rad");
+        }
         for (name, v) in
             [("empty", f.empty), ("occupied", f.occupied), ("unknown", f.unknown), ("conflict", f.conflict)]
         {
@@ -37,10 +41,19 @@ pub fn run(args: Args) -> miette::Result<()> {
 }
 
 /// The JSON line, keys in the documented order.
-fn json(w: u32, h: u32, f: &Fractions) -> String {
+fn json(w: u32, h: u32, f: &Fractions, frame: Option<&MapFrame>) -> String {
     let n = |v: f64| serde_json::Value::from(v).to_string();
+    let frame = frame.map_or("null".to_string(), |fr| {
+        format!(
+            "{{\"resolution\": {}, \"origin\": [{}, {}, {}]}}",
+            n(fr.resolution),
+            n(fr.origin[0]),
+            n(fr.origin[1]),
+            n(fr.origin[2])
+        )
+    });
     format!(
-        "{{\"width\": {w}, \"height\": {h}, \"fractions\": {{\"empty\": {}, \"occupied\": {}, \"unknown\": {}, \"conflict\": {}}}}}",
+        "{{\"width\": {w}, \"height\": {h}, \"fractions\": {{\"empty\": {}, \"occupied\": {}, \"unknown\": {}, \"conflict\": {}}}, \"frame\": {frame}}}",
         n(f.empty),
         n(f.occupied),
         n(f.unknown),

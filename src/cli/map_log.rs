@@ -50,7 +50,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let bar = scan_progress(scans.len(), "mapping");
     let mass = build_mass_map(&scans, &frame, &model, &fusion, &|done| bar.set_position(done as u64));
     bar.finish_and_clear();
-    mapfile::write_mass(&args.output, &mass, &[&args.log])?;
+    mapfile::write_mass(&args.output, &mass, Some(&frame.map_frame()), &[&args.log])?;
     let fractions = mass.map(|m| m.categorize()).fractions();
     eprintln!(
         "{} scans → {}×{} cells at {} m, origin ({:.3}, {:.3}); {}",

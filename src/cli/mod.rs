@@ -15,6 +15,7 @@ mod convert;
 mod demo;
 mod eval;
 mod explain;
+mod frame_args;
 mod fuse;
 mod info;
 mod map_log;

@@ -90,9 +90,10 @@ pub fn run(args: Args) -> miette::Result<()> {
         office_experiment(&plan, &options, args.resolution, &model, &fusion, &|done| bar.set_position(done as u64))?;
     bar.finish_and_clear();
     let input = ex.input.map(|m| m.categorize());
-    format::write_mass(&files[0], &ex.input)?;
-    print_warnings(&format::write_categorical(&files[1], &input)?);
-    print_warnings(&format::write_categorical(&files[2], &ex.truth)?);
+    let frame = ex.frame.map_frame();
+    format::write_mass(&files[0], &ex.input, Some(&frame))?;
+    print_warnings(&format::write_categorical(&files[1], &input, Some(&frame))?);
+    print_warnings(&format::write_categorical(&files[2], &ex.truth, Some(&frame))?);
     picture::write_png(&files[3], &categorical_image(&input, 1))?;
     picture::write_png(&files[4], &mass_image(&ex.input, 1))?;
     picture::write_png(&files[5], &categorical_image(&ex.truth, 1))?;

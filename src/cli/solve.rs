@@ -1,5 +1,6 @@
 //! `gridlore solve`: derive a map with the exact MaxSAT optimum of the rules.
 
+use super::frame_args::FrameArgs;
 use super::memory::MemoryArgs;
 use super::outputs::{ensure_not_input, print_warnings};
 use super::program::RulesArgs;
@@ -22,6 +23,8 @@ pub struct Args {
     /// Write the derived map here (format by extension: .map, .png, .yaml, .npy).
     #[arg(short, long, value_name = "DERIVED")]
     pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub frame: FrameArgs,
     #[command(flatten)]
     pub solver: SolverArgs,
     /// Print the summary as one JSON object.
@@ -109,13 +112,16 @@ pub fn run(args: Args) -> miette::Result<()> {
             inputs.push(r);
         }
         ensure_not_input(out, &inputs)?;
+        format::Format::of(out)?;
     }
+    args.frame.check()?;
     let map = format::read_categorical(&args.map)?;
+    let frame = args.frame.frame_for(format::read_frame(&args.map, map.width(), map.height())?)?;
     let options = args.solver.options()?;
     let d = with_spinner(&map, || derive(&program, &map, &options))?;
     let t = Instant::now();
     if let Some(out) = &args.output {
-        print_warnings(&format::write_categorical(out, &d.derived)?);
+        print_warnings(&format::write_categorical(out, &d.derived, frame.as_ref())?);
     }
     let write = t.elapsed().as_secs_f64();
     if args.json {

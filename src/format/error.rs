@@ -83,6 +83,20 @@ pub enum FormatError {
     #[diagnostic(code(format::empty_map))]
     EmptyMap { path: PathBuf },
 
+    #[error("`{}`: line {line}, column {column}: {problem}", path.display())]
+    #[diagnostic(
+        code(format::frame),
+        help("a frame file is JSON: {{\"resolution\": 0.05, \"origin\": [x, y, yaw], \"width\": W, \"height\": H}}")
+    )]
+    Frame { path: PathBuf, line: usize, column: usize, problem: String },
+
+    #[error("`{}` is the frame of a {frame_width} × {frame_height} map, but `{}` has {width} × {height} cells", frame.display(), map.display())]
+    #[diagnostic(
+        code(format::frame_mismatch),
+        help("the frame file is left from another map: delete it, or write the map again with its frame")
+    )]
+    FrameMismatch { frame: PathBuf, map: PathBuf, frame_width: u32, frame_height: u32, width: u32, height: u32 },
+
     #[error("`{}`: {width} × {height} cells is too large", path.display())]
     #[diagnostic(code(format::too_large))]
     TooLarge { path: PathBuf, width: u64, height: u64 },

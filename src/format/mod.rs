@@ -7,10 +7,14 @@
 //! | `.yaml`, `.yml` | ROS map_server map (YAML + PGM/PNG image) | [`ros`], [`pgm`] |
 //! | `.npy` | mass map, float array (h, w, 4) | [`npy`] |
 //!
+//! A map's metric frame (resolution, origin) lives in the ROS YAML, or for
+//! `.npy` in a sidecar `X.frame.json` ([`frame`]); `.map` and `.png` have none.
+//!
 //! Every file stores rows top-down (the first row is y = h−1, SEMANTICS §2);
 //! the grids in memory are bottom row first. Readers and writers translate.
 
 mod error;
+pub mod frame;
 pub mod npy;
 pub mod pgm;
 pub mod picture;
@@ -21,7 +25,7 @@ mod yaml;
 pub use error::{FormatError, NpyProblem, PgmProblem, TextError, TextProblem, YamlProblem};
 pub use text::{parse_text_map, to_text_map};
 
-use crate::map::{CategoricalMap, Mass, MassMap};
+use crate::map::{CategoricalMap, MapFrame, Mass, MassMap};
 use crate::output::write_atomically;
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -108,10 +112,27 @@ pub fn read_mass(path: &Path) -> Result<MassMap, FormatError> {
     read_map(path).map(AnyMap::into_mass)
 }
 
+/// The metric frame of the `width` × `height` map at `path`, if its format
+/// keeps one: a ROS YAML's resolution and origin, a `.npy`'s sidecar.
+pub fn read_frame(path: &Path, width: u32, height: u32) -> Result<Option<MapFrame>, FormatError> {
+    match Format::of(path)? {
+        Format::Text | Format::Picture => Ok(None),
+        Format::Ros => {
+            let meta = ros::parse_yaml(&read_text(path)?, path)?;
+            Ok(Some(MapFrame { resolution: meta.resolution, origin: meta.origin }))
+        }
+        Format::Npy => frame::read_sidecar(path, width, height),
+    }
+}
+
 /// Writes a categorical map in the format of `path`'s extension (`.npy` gets
-/// categorical masses). Returns warnings for the user, e.g. cells the format
-/// cannot hold.
-pub fn write_categorical(path: &Path, map: &CategoricalMap) -> Result<Vec<String>, FormatError> {
+/// categorical masses), with its frame where the format keeps one. Returns
+/// warnings for the user, e.g. cells the format cannot hold.
+pub fn write_categorical(
+    path: &Path,
+    map: &CategoricalMap,
+    frame: Option<&MapFrame>,
+) -> Result<Vec<String>, FormatError> {
     match Format::of(path)? {
         Format::Text => {
             let text = to_text_map(map);
@@ -120,21 +141,24 @@ pub fn write_categorical(path: &Path, map: &CategoricalMap) -> Result<Vec<String
             Ok(Vec::new())
         }
         Format::Picture => picture::write(path, map).map(|()| Vec::new()),
-        Format::Ros => ros::write(path, map),
-        Format::Npy => npy::write(path, &map.map(|s| Mass::categorical(*s))).map(|()| Vec::new()),
+        Format::Ros => ros::write(path, map, frame),
+        Format::Npy => npy::write(path, &map.map(|s| Mass::categorical(*s)), frame).map(|()| Vec::new()),
     }
 }
 
-/// Writes a mass map as `.npy` float64.
-pub fn write_mass(path: &Path, map: &MassMap) -> Result<(), FormatError> {
-    npy::write(path, map)
+/// Writes a mass map as `.npy` float64 (and its frame's sidecar, if given).
+pub fn write_mass(path: &Path, map: &MassMap, frame: Option<&MapFrame>) -> Result<(), FormatError> {
+    npy::write(path, map, frame)
 }
 
-/// Every file that writing a map to `path` creates (a ROS map also writes its image).
+/// Every file that writing a map to `path` may create (a ROS map also writes
+/// its image, a `.npy` its frame's sidecar).
 pub fn output_files(path: &Path) -> Vec<PathBuf> {
     let mut files = vec![path.to_path_buf()];
-    if matches!(Format::of(path), Ok(Format::Ros)) {
-        files.push(ros::image_path_for(path));
+    match Format::of(path) {
+        Ok(Format::Ros) => files.push(ros::image_path_for(path)),
+        Ok(Format::Npy) => files.push(frame::sidecar_for(path)),
+        _ => {}
     }
     files
 }
@@ -142,10 +166,14 @@ pub fn output_files(path: &Path) -> Vec<PathBuf> {
 /// Every file that reading the map at `path` reads (a ROS map also reads its image).
 pub fn input_files(path: &Path) -> Vec<PathBuf> {
     let mut files = vec![path.to_path_buf()];
-    if matches!(Format::of(path), Ok(Format::Ros)) {
-        if let Ok(meta) = read_text(path).and_then(|t| ros::parse_yaml(&t, path)) {
-            files.push(meta.image);
+    match Format::of(path) {
+        Ok(Format::Ros) => {
+            if let Ok(meta) = read_text(path).and_then(|t| ros::parse_yaml(&t, path)) {
+                files.push(meta.image);
+            }
         }
+        Ok(Format::Npy) if frame::sidecar_for(path).exists() => files.push(frame::sidecar_for(path)),
+        _ => {}
     }
     files
 }

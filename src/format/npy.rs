@@ -9,10 +9,11 @@
 //! (3.2 GB of f64) never exists twice in memory. Every cell is validated.
 
 use super::error::{FormatError, NpyProblem};
-use crate::map::{Cell, Grid, Mass, MassError, MassMap};
-use crate::output::write_atomically;
+use crate::map::{Cell, Grid, MapFrame, Mass, MassError, MassMap};
+use crate::output::{bytes_writer, write_atomically, write_together, Writer};
 use rayon::prelude::*;
-use std::io::{BufReader, Read, Write};
+use std::fs::File;
+use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::Path;
 
 const MAGIC: &[u8; 6] = b"\x93NUMPY";
@@ -340,32 +341,42 @@ fn header_bytes(width: u32, height: u32) -> Vec<u8> {
     out
 }
 
-/// Writes a mass map as little-endian float64, top row first, atomically.
-pub fn write(path: &Path, map: &MassMap) -> Result<(), FormatError> {
+/// Writes a mass map as little-endian float64, top row first, atomically;
+/// with a frame, its sidecar (see [`super::frame`]) is written together with it.
+pub fn write(path: &Path, map: &MassMap, frame: Option<&MapFrame>) -> Result<(), FormatError> {
+    let Some(frame) = frame else {
+        return write_atomically(path, |out| write_array(out, map)).map_err(|e| FormatError::write(path, e));
+    };
+    let sidecar = super::frame::sidecar_for(path);
+    let bytes = super::frame::sidecar_bytes(frame, map.width(), map.height());
+    let files: Vec<(&Path, Writer<'_>)> =
+        vec![(path, Box::new(|out: &mut BufWriter<File>| write_array(out, map))), (&sidecar, bytes_writer(&bytes))];
+    write_together(files).map_err(|(p, e)| FormatError::write(&p, e))
+}
+
+/// The array's bytes: header, then the rows top-down, converted in parallel batches.
+fn write_array(out: &mut impl Write, map: &MassMap) -> std::io::Result<()> {
     let (w, h) = (map.width() as usize, map.height() as usize);
     let row_bytes = w * 32;
     let rows_per_batch = (BATCH_BYTES / row_bytes.max(1)).max(1);
-    write_atomically(path, |out| {
-        out.write_all(&header_bytes(map.width(), map.height()))?;
-        let mut buf = vec![0u8; rows_per_batch.min(h) * row_bytes];
-        let mut file_row = 0;
-        while file_row < h {
-            let n = rows_per_batch.min(h - file_row);
-            let y_low = h - file_row - n;
-            let source = &map.cells()[y_low * w..(h - file_row) * w];
-            buf[..n * row_bytes].par_chunks_mut(row_bytes).zip(source.par_chunks(w).rev()).for_each(|(bytes, row)| {
-                for (b, m) in bytes.chunks_exact_mut(32).zip(row) {
-                    for (c, v) in b.chunks_exact_mut(8).zip(m.0) {
-                        c.copy_from_slice(&v.to_le_bytes());
-                    }
+    out.write_all(&header_bytes(map.width(), map.height()))?;
+    let mut buf = vec![0u8; rows_per_batch.min(h) * row_bytes];
+    let mut file_row = 0;
+    while file_row < h {
+        let n = rows_per_batch.min(h - file_row);
+        let y_low = h - file_row - n;
+        let source = &map.cells()[y_low * w..(h - file_row) * w];
+        buf[..n * row_bytes].par_chunks_mut(row_bytes).zip(source.par_chunks(w).rev()).for_each(|(bytes, row)| {
+            for (b, m) in bytes.chunks_exact_mut(32).zip(row) {
+                for (c, v) in b.chunks_exact_mut(8).zip(m.0) {
+                    c.copy_from_slice(&v.to_le_bytes());
                 }
-            });
-            out.write_all(&buf[..n * row_bytes])?;
-            file_row += n;
-        }
-        Ok(())
-    })
-    .map_err(|e| FormatError::write(path, e))
+            }
+        });
+        out.write_all(&buf[..n * row_bytes])?;
+        file_row += n;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -4,22 +4,21 @@
 //! maxval the image's maximum, p = (maxval − v)/maxval (p = v/maxval when
 //! `negate`), and p > occupied_thresh → o, p < free_thresh → e, else Θ.
 //! `scale` mode thresholds the same way; its in-between shades are Θ here,
-//! since a categorical map has no grades. Resolution and origin are checked
-//! but not kept: a `CategoricalMap` has no metric frame.
+//! since a categorical map has no grades. Resolution and origin are the
+//! map's [`MapFrame`], read by [`super::read_frame`] and written back.
 
 use super::error::{FormatError, YamlProblem};
 use super::pgm::{self, Pgm};
 use super::yaml::{self, Entry};
-use crate::map::{CategoricalMap, Grid, State};
-use crate::output::write_together;
+use crate::map::{CategoricalMap, Grid, MapFrame, State};
+use crate::output::{bytes_writer, write_together};
 use std::path::{Path, PathBuf};
 
 /// map_saver's values: 0 occupied, 254 free, 205 unknown.
 const OCCUPIED_VALUE: u8 = 0;
 const FREE_VALUE: u8 = 254;
 const UNKNOWN_VALUE: u8 = 205;
-/// Written into new YAML files: the paper's 5 cm cells and map_saver's thresholds.
-const DEFAULT_RESOLUTION: f64 = 0.05;
+/// Written into new YAML files: map_saver's thresholds.
 const DEFAULT_OCCUPIED_THRESH: f64 = 0.65;
 const DEFAULT_FREE_THRESH: f64 = 0.196;
 
@@ -49,9 +48,11 @@ pub fn image_path_for(yaml: &Path) -> PathBuf {
     yaml.with_extension("pgm")
 }
 
-/// Writes the PGM (P5) and then the YAML that names it. A conflict has no
-/// ROS value: such cells are written as unknown, with a warning.
-pub fn write(path: &Path, map: &CategoricalMap) -> Result<Vec<String>, FormatError> {
+/// Writes the PGM (P5) and then the YAML that names it, with the map's frame
+/// (or [`MapFrame::DEFAULT`]). A conflict has no ROS value: such cells are
+/// written as unknown, with a warning.
+pub fn write(path: &Path, map: &CategoricalMap, frame: Option<&MapFrame>) -> Result<Vec<String>, FormatError> {
+    let frame = frame.unwrap_or(&MapFrame::DEFAULT);
     let image_path = image_path_for(path);
     let (w, h) = (map.width(), map.height());
     let mut pixels = Vec::with_capacity(map.len());
@@ -71,11 +72,14 @@ pub fn write(path: &Path, map: &CategoricalMap) -> Result<Vec<String>, FormatErr
     }
     let pgm = pgm::encode_p5(w, h, &pixels);
     let image_name = image_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let (resolution, [x, y, yaw]) = (frame.resolution, frame.origin);
+    // `{:?}` prints the shortest text that reads back as the same f64, always with a decimal point.
     let yaml = format!(
-        "image: {image_name}\nmode: trinary\nresolution: {DEFAULT_RESOLUTION}\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: {DEFAULT_OCCUPIED_THRESH}\nfree_thresh: {DEFAULT_FREE_THRESH}\n"
+        "image: {image_name}\nmode: trinary\nresolution: {resolution:?}\norigin: [{x:?}, {y:?}, {yaw:?}]\nnegate: 0\noccupied_thresh: {DEFAULT_OCCUPIED_THRESH}\nfree_thresh: {DEFAULT_FREE_THRESH}\n"
     );
     // The image first: a reader following the YAML never finds an older image.
-    write_together(&[(&image_path, &pgm), (path, yaml.as_bytes())]).map_err(|(p, e)| FormatError::write(&p, e))?;
+    write_together(vec![(&image_path, bytes_writer(&pgm)), (path, bytes_writer(yaml.as_bytes()))])
+        .map_err(|(p, e)| FormatError::write(&p, e))?;
     let mut warnings = Vec::new();
     if conflicts > 0 {
         warnings.push(format!(

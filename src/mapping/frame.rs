@@ -1,6 +1,7 @@
 //! Where a grid lies in the world: origin, resolution and size.
 
 use super::carmen::Scan;
+use crate::map::MapFrame;
 
 /// The placement of a grid in the world frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,6 +19,11 @@ impl GridFrame {
     pub fn covering(min: [f64; 2], max: [f64; 2], resolution: f64) -> GridFrame {
         let cells = |axis: usize| (((max[axis] - min[axis]) / resolution).ceil() as u32).max(1);
         GridFrame { origin: min, resolution, width: cells(0), height: cells(1) }
+    }
+
+    /// The frame as map files keep it (no yaw: the grid is axis-aligned with the world).
+    pub fn map_frame(&self) -> MapFrame {
+        MapFrame { resolution: self.resolution, origin: [self.origin[0], self.origin[1], 0.0] }
     }
 
     /// A world point in cell units: cell (x, y) covers [x, x+1) × [y, y+1).

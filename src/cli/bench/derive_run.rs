@@ -27,7 +27,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let input = mapfile::read(&args.input)?;
     let method: Box<dyn Method> = if args.baseline { Box::new(Baseline) } else { solver::bk("BK", &args.set)? };
     let (derived, measured) = measure(method.as_ref(), &input).map_err(|e| miette!("{e}"))?;
-    mapfile::write(&args.output, &derived, &[&args.input])?;
+    mapfile::write(&args.output, &derived, None, &[&args.input])?;
     println!("{}", serde_json::to_string(&measured).map_err(|e| miette!("{e}"))?);
     Ok(())
 }

@@ -46,8 +46,8 @@ pub fn run(args: Args) -> miette::Result<()> {
     let (a, b, out) = (dir.0.join("a.npy"), dir.0.join("b.npy"), dir.0.join("fused.npy"));
     let n = args.size as u64 * args.size as u64;
     let bar = progress("generating two mass maps".into());
-    format::write_mass(&a, &generated(args.size, 1))?;
-    format::write_mass(&b, &generated(args.size, 2))?;
+    format::write_mass(&a, &generated(args.size, 1), None)?;
+    format::write_mass(&b, &generated(args.size, 2), None)?;
     bar.finish_and_clear();
 
     let mut times: Vec<[Duration; 5]> = Vec::new();
@@ -65,7 +65,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         let Some(fused) = fused else { break };
         let (cat, categorical) = timed_value(|| Ok::<_, miette::Report>(categorize(&fused)))?;
         std::hint::black_box(&categorical);
-        let write = timed(|| Ok::<_, miette::Report>(format::write_mass(&out, &fused)?))?;
+        let write = timed(|| Ok::<_, miette::Report>(format::write_mass(&out, &fused, None)?))?;
         bar.finish_and_clear();
         // Both reads cover two maps; fusing combines one pair.
         times.push([raw / 2, load / 2, fuse, cat, write]);

@@ -45,7 +45,7 @@ impl Isolated {
     fn child(&self, input: &CategoricalMap) -> Result<(CategoricalMap, Measurement), MethodError> {
         let dir = tempfile::Builder::new().prefix(".gridlore-bench").tempdir()?;
         let (input_path, output_path) = (dir.path().join("input.map"), dir.path().join("derived.map"));
-        gridlore::format::write_categorical(&input_path, input)?;
+        gridlore::format::write_categorical(&input_path, input, None)?;
         let mut cmd = Command::new(std::env::current_exe()?);
         cmd.args(["bench", "derive-run", "--input"]).arg(&input_path).arg("--output").arg(&output_path);
         match &self.overrides {
