@@ -115,6 +115,16 @@ const CASES: &[(&str, i32, &[&str])] = &[
     ("explain good.map --cell 9,9", 1, &["cell (9,9) is outside the map"]),
     ("solve good.map -o {OUT}/d.txt", 1, &["d.txt", "no known map format"]),
     ("solve good.map -o good.map", 1, &["refusing to overwrite the input", "good.map"]),
+    // laser logs whose grid would not fit: named by file and line, before any allocation
+    ("map-log log_far_pose.log -o {OUT}/m.npy", 1, &["log_far_pose.log", "line 3", "pose (1e300, 0)", "--max-memory"]),
+    ("map-log log_two_scans.log --resolution 1e-300 -o {OUT}/m.npy", 1, &["--resolution 1e-300", "log_two_scans.log", "more than"]),
+    ("map-log log_two_scans.log --resolution 5e-324 -o {OUT}/m.npy", 1, &["--resolution 5e-324"]),
+    ("map-log log_two_scans.log --max-memory 1K -o {OUT}/m.npy", 1, &["more than the 25"]),
+    // frames of .npy maps
+    ("info stale_frame.npy", 1, &["stale_frame.frame.json", "3 × 2 map", "2 × 1 cells"]),
+    ("info bad_frame.npy", 1, &["bad_frame.frame.json", "line 3, column 22", "expected an array of length 3"]),
+    ("solve good.map --origin 1,2,3,4 -o {OUT}/d.yaml", 2, &["--origin", "X,Y[,YAW]"]),
+    ("solve good.map --resolution=-0.05 -o {OUT}/d.yaml", 1, &["--resolution", "-0.05"]),
 ];
 
 #[test]
@@ -172,8 +182,9 @@ fn corpus_is_complete() {
         .collect();
     files.sort();
     let used = |f: &str| CASES.iter().any(|(args, _, _)| args.split_whitespace().any(|a| a == f));
-    // PGM images are read through the YAML files that name them.
-    let unused: Vec<&String> = files.iter().filter(|f| !(used(f) || f.ends_with(".pgm"))).collect();
+    // PGM images are read through the YAML files that name them, frames beside their arrays.
+    let unused: Vec<&String> =
+        files.iter().filter(|f| !(used(f) || f.ends_with(".pgm") || f.ends_with(".frame.json"))).collect();
     assert!(unused.is_empty(), "files in tests/bad no case uses: {unused:?}");
     assert!(files.len() >= 40, "only {} files", files.len());
 }

@@ -1,24 +1,9 @@
 //! `gridlore simulate` end to end on a tiny floor plan, and its CARMEN log
 //! read back by `gridlore map-log`.
 
+mod support;
 use std::path::Path;
 use std::process::Command;
-
-/// A 4 m × 3 m room (5 cm pixels) with walls two pixels thick and a grey
-/// outside margin. Rows top-down, as in a PNG.
-fn write_plan(dir: &Path) -> std::path::PathBuf {
-    let (w, h) = (100u32, 80u32);
-    let mut g = vec![190u8; (w * h) as usize];
-    for y in 10..h - 10 {
-        for x in 10..w - 10 {
-            let border = x < 12 || x >= w - 12 || y < 12 || y >= h - 12;
-            g[(y * w + x) as usize] = if border { 0 } else { 255 };
-        }
-    }
-    let path = dir.join("plan.png");
-    image::GrayImage::from_raw(w, h, g).expect("plan buffer").save(&path).expect("write plan");
-    path
-}
 
 fn gridlore(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_gridlore")).args(args).output().expect("run gridlore")
@@ -31,7 +16,7 @@ fn text_map(path: &Path) -> Vec<String> {
 #[test]
 fn simulate_writes_maps_and_a_log_that_map_log_reads() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let plan = write_plan(dir.path());
+    let plan = support::write_room_plan(dir.path(), 100, 80, 10);
     let out = dir.path().join("sim");
     let (plan_s, out_s) = (plan.to_string_lossy().into_owned(), out.to_string_lossy().into_owned());
     let args =

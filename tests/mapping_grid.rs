@@ -37,7 +37,7 @@ fn room_range(x: f64, y: f64, angle: f64) -> f64 {
 fn room_scan(x: f64, y: f64, theta: f64) -> Scan {
     let (start_angle, angle_step) = beam_layout(181);
     let ranges = (0..181).map(|i| room_range(x, y, theta + start_angle + angle_step * i as f64)).collect();
-    Scan { pose: Pose { x, y, theta }, start_angle, angle_step, ranges, timestamp: 0.0 }
+    Scan { pose: Pose { x, y, theta }, start_angle, angle_step, ranges, timestamp: 0.0, line: 0 }
 }
 
 /// Writes the scans as a CARMEN log into a temporary folder and reads them back, so the
@@ -205,7 +205,8 @@ fn fused_mass_follows_the_closed_form() {
 fn automatic_extent_covers_poses_and_hits() {
     let scans = room_scans();
     let model = SensorModel::default();
-    let f = GridFrame::around_scans(&scans, 0.05, 0.0, 0.1, |r| model.is_hit(r)).expect("frame");
+    let f =
+        GridFrame::around_scans(&scans, 0.05, 0.0, 0.1, u64::MAX, |r| model.is_hit(r)).expect("size").expect("frame");
     // The hits lie on the walls at ±2.025 m (up to the log's 0.1 mm rounding); with the
     // 0.1 m margin the grid spans ±2.125 m, 85 cells (86 when rounding tips it over).
     assert!((f.origin[0] + 2.125).abs() < 1e-3 && (f.origin[1] + 2.125).abs() < 1e-3, "{f:?}");

@@ -44,13 +44,13 @@ fn plan_pixels_are_classified() {
 fn truth_maps_at_plan_and_coarser_resolution() {
     let (w, h, g) = grey_plan();
     let plan = classify(w, h, &g, &PlanStyle::default());
-    let fine = truth_map(&plan, 0.05, &plan_frame(&plan, 0.05, 0.05));
+    let fine = truth_map(&plan, 0.05, &plan_frame(&plan, 0.05, 0.05, u64::MAX).expect("frame"));
     assert_eq!((fine.width(), fine.height()), (100, 60));
     assert_eq!(*fine.get(gridlore::map::Cell::new(3, 3)), State::Unknown);
     assert_eq!(*fine.get(gridlore::map::Cell::new(11, 30)), State::Occupied);
     assert_eq!(*fine.get(gridlore::map::Cell::new(30, 30)), State::Empty);
     // At 10 cm a cell holds 2 × 2 pixels; any wall pixel makes it occupied.
-    let coarse = truth_map(&plan, 0.05, &plan_frame(&plan, 0.05, 0.1));
+    let coarse = truth_map(&plan, 0.05, &plan_frame(&plan, 0.05, 0.1, u64::MAX).expect("frame"));
     assert_eq!((coarse.width(), coarse.height()), (50, 30));
     assert_eq!(*coarse.get(gridlore::map::Cell::new(25, 10)), State::Occupied, "pixels 50-51");
     assert_eq!(*coarse.get(gridlore::map::Cell::new(5, 5)), State::Occupied, "pixels 10-11: outer wall");
@@ -135,6 +135,9 @@ fn simulated_scans_round_trip_through_a_carmen_log() {
     let mut log = Vec::new();
     carmen::write_log(&mut log, &d.scans, &d.true_poses, "test").expect("write");
     let back = carmen::read_scans(log.as_slice(), "mem.log").expect("reads back");
+    // The same scans, each knowing its line of the log.
+    assert!(back.iter().all(|s| s.line > 0));
+    let back: Vec<carmen::Scan> = back.into_iter().map(|s| carmen::Scan { line: 0, ..s }).collect();
     assert_eq!(back, d.scans);
     let text = String::from_utf8(log).expect("utf-8");
     let truepos: Vec<&str> = text.lines().filter(|l| l.starts_with("TRUEPOS ")).collect();

@@ -15,7 +15,9 @@ fn map_log(name: &str) -> Option<CategoricalMap> {
     let start = std::time::Instant::now();
     let scans = read_log(&path).expect("log parses");
     let model = SensorModel::default();
-    let frame = GridFrame::around_scans(&scans, 0.05, 0.001, 0.05, |r| model.is_hit(r)).expect("log has hits");
+    let frame = GridFrame::around_scans(&scans, 0.05, 0.001, 0.05, u64::MAX, |r| model.is_hit(r))
+        .expect("size")
+        .expect("log has hits");
     let mass = build_mass_map(&scans, &frame, &model, &FusionOptions::default(), &|_| {});
     let map = mass.map(|m| m.categorize());
     let f = map.fractions();

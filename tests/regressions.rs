@@ -49,6 +49,23 @@ fn ros(data: &[u8]) {
     let _ = gridlore::format::read_map(&path);
 }
 
+/// A CARMEN log, read as bytes and as a file (gzip by its magic), then the grid sized from it.
+fn carmen(data: &[u8]) {
+    use gridlore::mapping::carmen::{open_log, read_scans};
+    use gridlore::mapping::{build_mass_map, FusionOptions, GridFrame, SensorModel};
+    let _ = read_scans(data, "case.log");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("case.log");
+    std::fs::write(&path, data).expect("write case");
+    let Ok(reader) = open_log(&path) else { return };
+    let Ok(scans) = reader.take(16).collect::<Result<Vec<_>, _>>() else { return };
+    let model = SensorModel::default();
+    if let Ok(Some(frame)) = GridFrame::around_scans(&scans, 0.05, 0.001, 0.05, 1 << 20, |r| model.is_hit(r)) {
+        let map = build_mass_map(&scans, &frame, &model, &FusionOptions::default(), &|_| {});
+        assert!(map.cells().iter().all(|m| m.validate().is_ok()));
+    }
+}
+
 #[test]
 fn every_regression_case_returns() {
     let mut cases = 0;
@@ -58,6 +75,7 @@ fn every_regression_case_returns() {
         ("png", |d| read_as(d, "png")),
         ("ros", ros),
         ("npy", |d| read_as(d, "npy")),
+        ("carmen", carmen),
     ] {
         let Ok(entries) = std::fs::read_dir(Path::new(DIR).join(folder)) else { continue };
         let mut files: Vec<_> = entries.filter_map(|e| e.ok()).map(|e| e.path()).collect();

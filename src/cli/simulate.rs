@@ -1,12 +1,13 @@
 //! `gridlore simulate --plan PLAN.png -o DIR`: the office experiment with known ground truth.
 
+use super::memory::MemoryArgs;
 use super::outputs::{ensure_not_input, print_warnings};
 use super::sensor_args::{fractions_line, scan_progress, SensorArgs};
 use gridlore::format::{self, picture};
 use gridlore::map::State;
-use gridlore::mapping::carmen;
 use gridlore::mapping::plan::{load_plan, PlanStyle};
-use gridlore::mapping::simulate::{office_experiment, SimOptions};
+use gridlore::mapping::simulate::{experiment_frame, office_experiment, SimOptions};
+use gridlore::mapping::{carmen, BYTES_PER_CELL};
 use gridlore::output::write_atomically;
 use gridlore::render::{categorical_image, mass_image};
 use miette::{IntoDiagnostic, WrapErr};
@@ -53,6 +54,8 @@ pub struct Args {
     scan_spacing: f64,
     #[command(flatten)]
     sensor: SensorArgs,
+    #[command(flatten)]
+    memory: MemoryArgs,
 }
 
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
@@ -75,9 +78,11 @@ pub fn run(args: Args) -> miette::Result<()> {
         clearance: args.clearance,
         waypoint_spacing: args.waypoint_spacing,
         scan_spacing: args.scan_spacing,
+        max_cells: args.memory.limit() / BYTES_PER_CELL,
         ..SimOptions::default()
     };
     let plan = load_plan(&args.plan, &PlanStyle::default())?;
+    experiment_frame(&plan, &options, args.resolution)?;
     std::fs::create_dir_all(&args.output).map_err(|source| Folder { path: args.output.clone(), source })?;
     let files = ["input.npy", "input.map", "truth.map", "input.png", "input_mass.png", "truth.png"]
         .map(|name| args.output.join(name));

@@ -38,7 +38,12 @@ pub fn read_sidecar(npy: &Path, width: u32, height: u32) -> Result<Option<MapFra
     let text = super::read_text(&path)?;
     let bad =
         |line: usize, column: usize, problem: String| FormatError::Frame { path: path.clone(), line, column, problem };
-    let sidecar: Sidecar = serde_json::from_str(&text).map_err(|e| bad(e.line(), e.column(), e.to_string()))?;
+    let sidecar: Sidecar = serde_json::from_str(&text).map_err(|e| {
+        // serde_json ends its message with the position, which the error already names.
+        let message = e.to_string();
+        let position = format!(" at line {} column {}", e.line(), e.column());
+        bad(e.line(), e.column(), message.strip_suffix(&position).unwrap_or(&message).to_string())
+    })?;
     let frame = MapFrame::checked(sidecar.resolution, sidecar.origin)
         .ok_or_else(|| bad(1, 1, "the resolution must be a positive number and the origin finite".to_string()))?;
     if (sidecar.width, sidecar.height) != (width, height) {

@@ -31,6 +31,8 @@ pub struct Scan {
     pub ranges: Vec<f64>,
     /// The `ipc_timestamp` field (seconds), NaN when the line has none.
     pub timestamp: f64,
+    /// The line of the log it was read from (1-based; 0 for a scan made in memory).
+    pub line: usize,
 }
 
 impl Scan {
@@ -109,6 +111,7 @@ impl<R: BufRead> Iterator for CarmenReader<R> {
                 continue;
             }
             let parsed = std::str::from_utf8(&self.buf).map_err(|_| LineError::NotUtf8).and_then(parse_flaser);
+            let parsed = parsed.map(|scan| Scan { line: self.line, ..scan });
             return Some(parsed.map_err(|reason| CarmenError::BadLine {
                 path: self.path.clone(),
                 line: self.line,
@@ -162,7 +165,7 @@ fn parse_flaser(line: &str) -> Result<Scan, LineError> {
     // The timestamps are informative only; old logs may lack them.
     let timestamp = number(&|| "ipc_timestamp".into()).unwrap_or(f64::NAN);
     let (start_angle, angle_step) = beam_layout(n);
-    Ok(Scan { pose: Pose { x, y, theta }, start_angle, angle_step, ranges, timestamp })
+    Ok(Scan { pose: Pose { x, y, theta }, start_angle, angle_step, ranges, timestamp, line: 0 })
 }
 
 /// Writes `scans` as a CARMEN log that [`read_scans`] reads back exactly:

@@ -14,11 +14,45 @@ pub struct GridFrame {
     pub height: u32,
 }
 
+/// A grid that would have more cells than allowed (or than a `u32` side can
+/// count), found before anything is allocated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GridTooLarge {
+    /// The grid's sides in cells, as computed (possibly beyond `u32`, or infinite).
+    pub width: f64,
+    pub height: f64,
+    /// The bound it is over.
+    pub max_cells: u64,
+    /// The index of the scan whose pose stretched the grid past the bound,
+    /// when the hits alone would have fitted.
+    pub culprit: Option<usize>,
+}
+
+/// The number of cells of `extent` metres at `resolution`, at least one (f64: it may be huge).
+fn cells_along(extent: f64, resolution: f64) -> f64 {
+    (extent / resolution).ceil().max(1.0)
+}
+
+/// The sides as `u32` when the grid has at most `max_cells` cells.
+pub fn checked_size(width: f64, height: f64, max_cells: u64) -> Result<(u32, u32), GridTooLarge> {
+    let side_ok = |s: f64| s.is_finite() && s <= u32::MAX as f64;
+    if side_ok(width) && side_ok(height) && width * height <= max_cells as f64 {
+        Ok((width as u32, height as u32))
+    } else {
+        Err(GridTooLarge { width, height, max_cells, culprit: None })
+    }
+}
+
 impl GridFrame {
-    /// The smallest frame of the given resolution that covers the box [min, max].
-    pub fn covering(min: [f64; 2], max: [f64; 2], resolution: f64) -> GridFrame {
-        let cells = |axis: usize| (((max[axis] - min[axis]) / resolution).ceil() as u32).max(1);
-        GridFrame { origin: min, resolution, width: cells(0), height: cells(1) }
+    /// The smallest frame of the given resolution that covers the box [min, max],
+    /// if it has at most `max_cells` cells.
+    pub fn covering(min: [f64; 2], max: [f64; 2], resolution: f64, max_cells: u64) -> Result<GridFrame, GridTooLarge> {
+        let (width, height) = checked_size(
+            cells_along(max[0] - min[0], resolution),
+            cells_along(max[1] - min[1], resolution),
+            max_cells,
+        )?;
+        Ok(GridFrame { origin: min, resolution, width, height })
     }
 
     /// The frame as map files keep it (no yaw: the grid is axis-aligned with the world).
@@ -46,14 +80,17 @@ impl GridFrame {
     /// The frame around everything the scans observed: the poses and the hit points,
     /// leaving out the fraction `trim` of outlying hits on each side of each axis (a few
     /// beams through windows or open doors would otherwise blow up the grid), plus
-    /// `margin` metres. `is_hit` says which readings are hits.
+    /// `margin` metres. `is_hit` says which readings are hits. `None` when no
+    /// scan has a hit; an error when the frame would have more than `max_cells`
+    /// cells (a pose far from the rest, or a tiny resolution).
     pub fn around_scans(
         scans: &[Scan],
         resolution: f64,
         trim: f64,
         margin: f64,
+        max_cells: u64,
         is_hit: impl Fn(f64) -> bool,
-    ) -> Option<GridFrame> {
+    ) -> Result<Option<GridFrame>, GridTooLarge> {
         let mut xs = Vec::new();
         let mut ys = Vec::new();
         for scan in scans {
@@ -81,12 +118,33 @@ impl GridFrame {
             }
         }
         if !(min[0].is_finite() && min[1].is_finite() && max[0].is_finite() && max[1].is_finite()) {
-            return None;
+            return Ok(None);
         }
         let lo = [min[0] - margin, min[1] - margin];
         let hi = [max[0] + margin, max[1] + margin];
-        Some(GridFrame::covering(lo, hi, resolution))
+        GridFrame::covering(lo, hi, resolution, max_cells).map(Some).map_err(|mut e| {
+            // Blame the scan farthest from the median pose if the grid fits without it.
+            let far = farthest_from_median(scans);
+            let rest: Vec<Scan> =
+                scans.iter().enumerate().filter(|&(i, _)| Some(i) != far).map(|(_, s)| s.clone()).collect();
+            if !rest.is_empty() && GridFrame::around_scans(&rest, resolution, trim, margin, max_cells, is_hit).is_ok() {
+                e.culprit = far;
+            }
+            e
+        })
     }
+}
+
+/// The index of the scan whose pose is farthest (in x or y) from the median pose.
+fn farthest_from_median(scans: &[Scan]) -> Option<usize> {
+    let median = |coord: fn(&Scan) -> f64| {
+        let mut v: Vec<f64> = scans.iter().map(coord).collect();
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(0.0)
+    };
+    let (mx, my) = (median(|s| s.pose.x), median(|s| s.pose.y));
+    let off = |s: &Scan| (s.pose.x - mx).abs().max((s.pose.y - my).abs());
+    (0..scans.len()).max_by(|&a, &b| off(&scans[a]).total_cmp(&off(&scans[b])))
 }
 
 /// The value at quantile `trim` from the low (or high) end of sorted `values`.

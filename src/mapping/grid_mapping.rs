@@ -62,6 +62,10 @@ pub fn scan_evidence(scan: &Scan, frame: &GridFrame, model: &SensorModel) -> Vec
     keys
 }
 
+/// Memory per cell of a mapping job: the mass map's four f64 (32 bytes), the
+/// categorical map written from it (1), and room for the per-scan evidence.
+pub const BYTES_PER_CELL: u64 = 40;
+
 /// How many scans are rasterised in parallel before they are fused in order.
 const BATCH: usize = 64;
 

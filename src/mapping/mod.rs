@@ -13,6 +13,6 @@ pub mod simulate;
 pub mod tour;
 
 pub use carmen::{read_log, Pose, Scan};
-pub use frame::GridFrame;
-pub use grid_mapping::{build_mass_map, FusionOptions};
+pub use frame::{GridFrame, GridTooLarge};
+pub use grid_mapping::{build_mass_map, FusionOptions, BYTES_PER_CELL};
 pub use sensor::SensorModel;

@@ -2,7 +2,7 @@
 //! light grey drawn around (and inside inaccessible parts of) the building is outside
 //! the environment.
 
-use super::frame::GridFrame;
+use super::frame::{checked_size, GridFrame, GridTooLarge};
 use crate::map::{CategoricalMap, Grid, State};
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
@@ -181,9 +181,16 @@ pub fn truth_map(plan: &FloorPlan, plan_resolution: f64, frame: &GridFrame) -> C
 }
 
 /// The frame of a plan at `resolution`: origin at the plan's bottom-left corner.
-pub fn plan_frame(plan: &FloorPlan, plan_resolution: f64, resolution: f64) -> GridFrame {
+/// An error when it would have more than `max_cells` cells.
+pub fn plan_frame(
+    plan: &FloorPlan,
+    plan_resolution: f64,
+    resolution: f64,
+    max_cells: u64,
+) -> Result<GridFrame, GridTooLarge> {
     let size = [plan.width() as f64 * plan_resolution, plan.height() as f64 * plan_resolution];
     // Round so that equal resolutions give exactly the plan's size.
-    let cells = |s: f64| ((s / resolution - 1e-9).ceil() as u32).max(1);
-    GridFrame { origin: [0.0, 0.0], resolution, width: cells(size[0]), height: cells(size[1]) }
+    let cells = |s: f64| (s / resolution - 1e-9).ceil().max(1.0);
+    let (width, height) = checked_size(cells(size[0]), cells(size[1]), max_cells)?;
+    Ok(GridFrame { origin: [0.0, 0.0], resolution, width, height })
 }

@@ -3,7 +3,7 @@
 //! noisy pose estimates, are mapped like a real log, and the plan gives the truth.
 
 use super::carmen::{beam_layout, Pose, Scan};
-use super::frame::GridFrame;
+use super::frame::{GridFrame, GridTooLarge};
 use super::grid_mapping::{build_mass_map, FusionOptions};
 use super::plan::{plan_frame, truth_map, FloorPlan, PlanPixel};
 use super::raycast::traverse;
@@ -43,6 +43,8 @@ pub struct SimOptions {
     /// Correlation of the pose error from one scan to the next (0 = independent): the
     /// error of a SLAM estimate drifts rather than jumps.
     pub noise_correlation: f64,
+    /// The most cells the map may have (a tiny resolution is refused before allocating).
+    pub max_cells: u64,
 }
 
 impl Default for SimOptions {
@@ -64,6 +66,7 @@ impl Default for SimOptions {
             position_noise: 0.01,
             heading_noise: 0.1f64.to_radians(),
             noise_correlation: 0.9,
+            max_cells: u64::MAX,
         }
     }
 }
@@ -80,6 +83,9 @@ pub enum SimError {
     #[error("`{name}` must be a positive number, not {value}")]
     #[diagnostic(code(gridlore::simulate::option))]
     BadOption { name: &'static str, value: f64 },
+    #[error("at {resolution} m per cell the map would be {:.3e} × {:.3e} cells, more than the {} cells allowed", too_large.width, too_large.height, too_large.max_cells)]
+    #[diagnostic(code(gridlore::simulate::too_large), help("use a coarser --resolution, or raise --max-memory"))]
+    TooLarge { resolution: f64, too_large: GridTooLarge },
 }
 
 /// The simulated drive: true poses and the scans as the mapper sees them.
@@ -142,14 +148,22 @@ pub fn office_experiment(
     fusion: &FusionOptions,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Experiment, SimError> {
-    if !(resolution.is_finite() && resolution > 0.0) {
-        return Err(SimError::BadOption { name: "resolution", value: resolution });
-    }
+    let frame = experiment_frame(plan, options, resolution)?;
     let drive = drive(plan, options)?;
-    let frame = plan_frame(plan, options.plan_resolution, resolution);
     let input = build_mass_map(&drive.scans, &frame, model, fusion, progress);
     let truth = truth_map(plan, options.plan_resolution, &frame);
     Ok(Experiment { frame, drive, input, truth })
+}
+
+/// The frame the experiment maps into, after checking every option: errors
+/// come here, before any work (or any output folder) is made.
+pub fn experiment_frame(plan: &FloorPlan, options: &SimOptions, resolution: f64) -> Result<GridFrame, SimError> {
+    options.validate()?;
+    if !(resolution.is_finite() && resolution > 0.0) {
+        return Err(SimError::BadOption { name: "resolution", value: resolution });
+    }
+    plan_frame(plan, options.plan_resolution, resolution, options.max_cells)
+        .map_err(|too_large| SimError::TooLarge { resolution, too_large })
 }
 
 /// Drives the robot through the plan and records its scans.
@@ -197,7 +211,7 @@ pub fn drive(plan: &FloorPlan, options: &SimOptions) -> Result<Drive, SimError> 
                     }
                 })
                 .collect();
-            Scan { pose: *estimate, start_angle, angle_step, ranges, timestamp: k as f64 * 0.2 }
+            Scan { pose: *estimate, start_angle, angle_step, ranges, timestamp: k as f64 * 0.2, line: 0 }
         })
         .collect();
     Ok(Drive { true_poses, scans })

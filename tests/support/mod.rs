@@ -74,3 +74,19 @@ pub fn brute_force_ir(program: &gridlore::check::ir::Program, map: &CategoricalM
         }
     }
 }
+
+/// A floor plan picture of one room, `w × h` pixels (5 cm each in the tests):
+/// walls two pixels thick at `margin` pixels from the edge, white inside, the
+/// grey outside margin around it. Rows top-down, as in a PNG.
+pub fn write_room_plan(dir: &std::path::Path, w: u32, h: u32, margin: u32) -> std::path::PathBuf {
+    let mut g = vec![190u8; (w * h) as usize];
+    for y in margin..h - margin {
+        for x in margin..w - margin {
+            let border = x < margin + 2 || x >= w - margin - 2 || y < margin + 2 || y >= h - margin - 2;
+            g[(y * w + x) as usize] = if border { 0 } else { 255 };
+        }
+    }
+    let path = dir.join("plan.png");
+    image::GrayImage::from_raw(w, h, g).expect("plan buffer").save(&path).expect("write plan");
+    path
+}

@@ -45,7 +45,9 @@ pub enum IntelError {
 fn map_log(path: &Path) -> miette::Result<(CategoricalMap, usize)> {
     let model = SensorModel::default();
     let scans = read_log(path)?;
-    let frame = GridFrame::around_scans(&scans, RESOLUTION, 0.001, 0.05, |r| model.is_hit(r))
+    // The shipped log: its grid is known to be small, so no bound.
+    let frame = GridFrame::around_scans(&scans, RESOLUTION, 0.001, 0.05, u64::MAX, |r| model.is_hit(r))
+        .map_err(|e| miette::miette!("the Intel grid is {} × {} cells", e.width, e.height))?
         .ok_or_else(|| IntelError::NoScans(path.to_path_buf()))?;
     let bar = scan_progress(scans.len(), "mapping");
     let mass = build_mass_map(&scans, &frame, &model, &FusionOptions::default(), &|done| bar.set_position(done as u64));
