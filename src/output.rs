@@ -219,34 +219,95 @@ fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
     PENDING.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-/// Deletes every temporary file a [`write_atomically`] is writing now, and
-/// keeps the registry locked (so no write can rename one afterwards) until
-/// the returned guard is dropped. For a signal handler about to exit.
+/// Deletes every temporary file a [`write_atomically`] is writing now and
+/// every folder given to [`remove_on_signal`], and keeps the registry locked
+/// (so no write can rename one afterwards) until the returned guard is
+/// dropped. For a signal handler about to exit.
 pub fn remove_pending() -> MutexGuard<'static, Vec<PathBuf>> {
     let mut pending = pending();
     for tmp in pending.drain(..) {
         let _ = fs::remove_file(tmp);
     }
+    let mut folders = SCRATCH.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    for folder in folders.drain(..) {
+        let _ = fs::remove_dir_all(folder);
+    }
     pending
 }
 
-/// A new file `dir/.name.XXXXXX.gridlore.tmp` beside `path` (same file system,
-/// so the rename is atomic), created exclusively under a random name.
+/// Scratch folders to delete if a signal ends the process.
+static SCRATCH: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// A scratch folder of this process, deleted when dropped, on a signal
+/// ([`remove_pending`]) and on any error path: benchmarks write gigabytes there.
+pub struct ScratchDir(tempfile::TempDir);
+
+impl ScratchDir {
+    /// A new folder `PREFIX-XXXXXX` (random) in `base`.
+    pub fn new_in(base: &Path, prefix: &str) -> io::Result<ScratchDir> {
+        let dir = tempfile::Builder::new().prefix(&format!("{prefix}-")).tempdir_in(base)?;
+        remove_on_signal(dir.path());
+        Ok(ScratchDir(dir))
+    }
+
+    pub fn path(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl Drop for ScratchDir {
+    fn drop(&mut self) {
+        let mut folders = SCRATCH.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        folders.retain(|f| f != self.0.path());
+    }
+}
+
+fn remove_on_signal(folder: &Path) {
+    SCRATCH.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).push(folder.to_owned());
+}
+
+/// A new file `dir/.name.PID.XXXXXX.gridlore.tmp` beside `path` (same file
+/// system, so the rename is atomic), created exclusively under a random name.
+/// Temporary files of `path` left by gridlore processes that are gone (killed
+/// by SIGKILL, a power cut) are deleted first.
 fn temporary_sibling(path: &Path) -> io::Result<(File, PathBuf)> {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let dir = match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir.to_owned(),
         _ => PathBuf::from("."),
     };
+    remove_stale_siblings(&dir, &name);
     use std::os::unix::fs::PermissionsExt;
     // The mode `File::create` would give (0666 less the umask), or the replaced file's own.
     let mode = fs::metadata(path).map_or(fs::Permissions::from_mode(0o666), |m| m.permissions());
     let tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
+        .prefix(&format!(".{name}.{}.", std::process::id()))
         .suffix(".gridlore.tmp")
         .permissions(mode)
         .tempfile_in(dir)?;
     tmp.keep().map_err(|e| e.error)
+}
+
+/// Deletes `dir/.name.PID.*.gridlore.tmp` files whose process no longer runs
+/// (told by `/proc/PID`; without `/proc` nothing is deleted). Unlinking a
+/// planted symbolic link removes the link, never its target.
+fn remove_stale_siblings(dir: &Path, name: &str) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    let prefix = format!(".{name}.");
+    for entry in entries.flatten() {
+        let file = entry.file_name();
+        let Some(rest) = file.to_str().and_then(|f| f.strip_prefix(&prefix)?.strip_suffix(".gridlore.tmp")) else {
+            continue;
+        };
+        let Some(pid) = rest.split_once('.').and_then(|(pid, _)| pid.parse::<u32>().ok()) else { continue };
+        if pid != std::process::id() && !proc.join(pid.to_string()).exists() {
+            let _ = fs::remove_file(entry.path());
+        }
+    }
 }
 
 /// True when `output` names the same file as one of `inputs` (so writing it would destroy an input).
@@ -341,5 +402,44 @@ mod tests {
         let (_, b) = temporary_sibling(&path).expect("second");
         assert_ne!(a, b);
         assert!(a.file_name().expect("name").to_string_lossy().starts_with(".d.map."));
+    }
+
+    #[test]
+    fn a_link_planted_at_a_temporary_name_is_never_followed() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let victim = dir.path().join("victim.txt");
+        fs::write(&victim, "precious").expect("write");
+        let path = dir.path().join("d.map");
+        // The old predictable name, and this process's prefix with guessed endings.
+        let mut planted = vec![dir.path().join(format!(".d.map.gridlore-{}.tmp", std::process::id()))];
+        planted.extend(
+            ["AAAAAA", "000000", "aaaaaa"]
+                .map(|g| dir.path().join(format!(".d.map.{}.{g}.gridlore.tmp", std::process::id()))),
+        );
+        for link in &planted {
+            std::os::unix::fs::symlink(&victim, link).expect("symlink");
+        }
+        write_atomically(&path, |w| w.write_all(b"derived\n")).expect("write");
+        assert_eq!(fs::read_to_string(&victim).expect("victim"), "precious");
+        assert!(fs::symlink_metadata(&path).expect("meta").file_type().is_file(), "the output is a plain file");
+        assert_eq!(fs::read(&path).expect("read"), b"derived\n");
+    }
+
+    #[test]
+    fn temporary_files_of_dead_processes_are_removed() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("d.map");
+        // PID 4194305 is above Linux's largest PID (2^22): no such process.
+        let dead = dir.path().join(".d.map.4194305.AbCdEf.gridlore.tmp");
+        let alive = dir.path().join(format!(".d.map.{}.AbCdEf.gridlore.tmp", std::process::id()));
+        let other = dir.path().join(".e.map.4194305.AbCdEf.gridlore.tmp");
+        for f in [&dead, &alive, &other] {
+            fs::write(f, b"half").expect("plant");
+        }
+        write_atomically(&path, |w| w.write_all(b"new\n")).expect("write");
+        assert!(!dead.exists(), "a dead process's temporary file is removed");
+        assert!(alive.exists(), "a running process's temporary file stays");
+        assert!(other.exists(), "another output's temporary file stays");
+        assert_eq!(fs::read(&path).expect("read"), b"new\n");
     }
 }

@@ -4,7 +4,7 @@
 use crate::check::ir::{Program, RuleWeight};
 use crate::explain::reasons::Reasoner;
 use crate::ground::cells::CellVars;
-use crate::ground::estimate::{estimate, quick_estimate, SizeEstimate};
+use crate::ground::estimate::{estimate_within, quick_estimate, SizeEstimate};
 use crate::ground::{ground, GroundError, Grounding};
 use crate::lower::card::CardEncoding;
 use crate::lower::{lower, WeightedCnf};
@@ -17,7 +17,7 @@ use std::time::Instant;
 pub struct DeriveOptions {
     pub solve: SolveOptions,
     pub encoding: CardEncoding,
-    /// Refuse jobs whose size estimate ([`estimate`]) exceeds this many bytes; `None`: no limit.
+    /// Refuse jobs whose size estimate ([`crate::ground::estimate::estimate`]) exceeds this many bytes; `None`: no limit.
     pub memory_limit: Option<u64>,
     /// How the result is checked before it is reported.
     pub certify: Certify,
@@ -133,9 +133,11 @@ pub fn semantic_falsified_weight(program: &Program, fused: &CategoricalMap, deri
 /// A job whose size estimate is above the memory limit, refused before grounding.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[error(
-    "grounding these rules over the {width} × {height} map may need up to {} (limit {}): \
-     up to {} instances, {} formula nodes, {} clauses",
-    human_bytes(estimate.bytes), human_bytes(*limit), estimate.instances, estimate.nodes, estimate.clauses
+    "grounding these rules over the {width} × {height} map may need {}{} (limit {}): \
+     {} instances, {} formula nodes, {} clauses{}",
+    if *complete { "up to " } else { "more than " }, human_bytes(estimate.bytes), human_bytes(*limit),
+    estimate.instances, estimate.nodes, estimate.clauses,
+    if *complete { "" } else { " before the whole map was counted" }
 )]
 #[diagnostic(
     code(gridlore::pipeline::too_large),
@@ -147,8 +149,10 @@ pub fn semantic_falsified_weight(program: &Program, fused: &CategoricalMap, deri
 pub struct TooLarge {
     pub width: u32,
     pub height: u32,
+    /// The estimate, or when not `complete` the part counted before it passed the limit.
     pub estimate: SizeEstimate,
     pub limit: u64,
+    pub complete: bool,
 }
 
 /// Bytes as `1.5 GiB`, `20.0 MiB`, `512 B`.
@@ -175,9 +179,9 @@ pub fn check_size(program: &Program, map: &CategoricalMap, limit: Option<u64>) -
     if quick.bytes <= limit {
         return Ok(quick);
     }
-    let estimate = estimate(program, map);
+    let (estimate, complete) = estimate_within(program, map, limit);
     if estimate.bytes > limit {
-        return Err(Box::new(TooLarge { width: map.width(), height: map.height(), estimate, limit }));
+        return Err(Box::new(TooLarge { width: map.width(), height: map.height(), estimate, limit, complete }));
     }
     Ok(estimate)
 }

@@ -42,7 +42,10 @@ fn too_large_job_fails_early_with_the_estimate() {
             let o = gridlore(&args);
             let t = text(&o);
             assert_eq!(o.status.code(), Some(1), "{command} {extra:?}: {t}");
-            assert!(t.contains("mayneedupto") && t.contains("instances"), "{command}: no estimate in {t}");
+            assert!(
+                (t.contains("mayneedupto") || t.contains("mayneedmorethan")) && t.contains("instances"),
+                "{command}: no estimate in {t}"
+            );
             assert!(t.contains("--max-memory"), "{command}: no help in {t}");
             if !extra.is_empty() {
                 assert!(t.contains("(limit1.0GiB)"), "{command}: {t}");
@@ -50,6 +53,27 @@ fn too_large_job_fails_early_with_the_estimate() {
             assert!(!std::path::Path::new(out).exists(), "{command} wrote an output");
         }
     }
+}
+
+/// The default limit honours `ulimit -v`: under 2 GiB of address space it is at most 1 GiB.
+#[test]
+fn the_default_limit_honours_the_address_space_limit() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let input = dir.path().join("office.map");
+    write_categorical(&input, &office(1000, 1000, 1, Uncertainty::INTEL_LIKE).fused, None).expect("write map");
+    let out = dir.path().join("derived.map");
+    let script = format!(
+        "ulimit -v 2097152 && exec {} solve {} --set wall_len=23 -o {}",
+        env!("CARGO_BIN_EXE_gridlore"),
+        input.display(),
+        out.display()
+    );
+    let o = Command::new("sh").args(["-c", &script]).output().expect("sh");
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    let limit = t.split("(limit").nth(1).and_then(|r| r.split("GiB)").next()).and_then(|v| v.parse::<f64>().ok());
+    assert!(limit.is_some_and(|l| l <= 1.0), "the limit is not at most 1 GiB: {t}");
+    assert!(!out.exists());
 }
 
 #[test]

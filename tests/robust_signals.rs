@@ -52,7 +52,11 @@ impl Drop for Load {
 /// installed (nothing written yet), by the signal itself, which shells report
 /// as the same 128 + n.
 fn ended_by(status: ExitStatus, signal: &str) -> bool {
-    let n = if signal == "INT" { 2 } else { 15 };
+    let n = match signal {
+        "INT" => 2,
+        "HUP" => 1,
+        _ => 15,
+    };
     status.code() == Some(128 + n) || status.signal() == Some(n)
 }
 
@@ -76,7 +80,7 @@ fn killed_writes_leave_the_old_file_or_a_complete_new_one() {
     let out = dir.path().join("fused.npy");
     let previous = Grid::filled(3, 2, Mass::categorical(State::Empty));
     let mut outcomes = Vec::new();
-    for signal in ["INT", "TERM"] {
+    for signal in ["INT", "TERM", "HUP"] {
         for delay_ms in [20u64, 120, 300, 600, 1200] {
             write_mass(&out, &previous, None).expect("previous output");
             let old = std::fs::read(&out).expect("read");
@@ -99,7 +103,7 @@ fn killed_writes_leave_the_old_file_or_a_complete_new_one() {
                 assert_eq!((m.width(), m.height()), (1200, 1200), "SIG{signal} at {delay_ms} ms");
                 true
             };
-            // Killed: 128 + SIGINT (2) = 130, 128 + SIGTERM (15) = 143; or it had finished.
+            // Killed: 128 + SIGINT (2) = 130, 128 + SIGTERM (15) = 143, 128 + SIGHUP (1) = 129; or it had finished.
             let code = status.code();
             assert!(status.success() || ended_by(status, signal), "SIG{signal} at {delay_ms} ms: {status:?}");
             let leftovers = temporary_files(dir.path());
@@ -147,4 +151,36 @@ fn a_signal_ends_a_solve_with_many_threads_at_once() {
     let leftovers = temporary_files(dir.path());
     assert!(leftovers.is_empty(), "left {leftovers:?}");
     assert!(interrupted > 0, "every solve finished before its signal");
+}
+
+#[test]
+fn a_signal_removes_the_scratch_folder_of_a_benchmark() {
+    let _load = Load::start();
+    let base = tempfile::tempdir().expect("tempdir");
+    let mut interrupted = 0;
+    for signal in ["INT", "TERM", "HUP"] {
+        // 2000² cells: two 128 MB map files are written into the scratch folder first.
+        let mut child = Command::new(env!("CARGO_BIN_EXE_gridlore"))
+            .args(["bench", "io", "--size", "2000", "--runs", "3", "--dir"])
+            .arg(base.path())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("spawn");
+        // Wait until the scratch folder exists, then signal.
+        let start = Instant::now();
+        while std::fs::read_dir(base.path()).expect("dir").next().is_none() && start.elapsed() < Duration::from_secs(20)
+        {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        std::thread::sleep(Duration::from_millis(300));
+        assert!(Command::new("kill").arg(format!("-{signal}")).arg(child.id().to_string()).status().is_ok());
+        let status = child.wait().expect("wait");
+        assert!(status.success() || ended_by(status, signal), "SIG{signal}: {status:?}");
+        interrupted += usize::from(!status.success());
+        let left: Vec<_> =
+            std::fs::read_dir(base.path()).expect("dir").filter_map(|e| e.ok()).map(|e| e.path()).collect();
+        assert!(left.is_empty(), "SIG{signal} left {left:?}");
+    }
+    assert!(interrupted > 0, "every benchmark finished before its signal");
 }

@@ -1,7 +1,8 @@
 //! `gridlore align --plan PLAN.png --map MAP -o TRUTH.map`: estimated ground truth for a
 //! real map from a floor plan aligned to it.
 
-use super::outputs::{ensure_not_input, print_warnings};
+use super::outputs::errln;
+use super::outputs::{ensure_outputs, print_warnings};
 use gridlore::format::{self, picture};
 use gridlore::mapping::align::{align_plan, AlignOptions};
 use gridlore::mapping::plan::{load_plan, PlanStyle};
@@ -34,19 +35,17 @@ struct NoWalls;
 
 pub fn run(args: Args) -> miette::Result<()> {
     let picture_path = args.picture.clone().unwrap_or_else(|| args.output.with_extension("png"));
-    ensure_not_input(&args.output, &[&args.plan, &args.map])?;
-    ensure_not_input(&picture_path, &[&args.plan, &args.map])?;
+    ensure_outputs(&[&args.output, &picture_path], &[&args.plan, &args.map])?;
+    format::Format::of(&args.output)?;
     let plan = load_plan(&args.plan, &PlanStyle::default())?;
     let map = format::read_map(&args.map)?.into_categorical();
     let frame = format::read_frame(&args.map, map.width(), map.height())?;
     let options = AlignOptions { allow_mirror: !args.no_mirror, ..AlignOptions::default() };
     let found = align_plan(&plan, &map, &options).ok_or(NoWalls)?;
     print_warnings(&format::write_categorical(&args.output, &found.truth, frame.as_ref())?);
-    if picture_path != args.output {
-        picture::write_png(&picture_path, &categorical_image(&found.truth, 1))?;
-    }
+    picture::write_png(&picture_path, &categorical_image(&found.truth, 1))?;
     let t = found.transform;
-    eprintln!(
+    errln!(
         "plan → map: scale {:.4} cells/pixel, rotation {:.2}°{}, translation ({:.1}, {:.1}) cells; chamfer {:.2} cells; \
          agreement {:.1} % of the map's fixed cells",
         t.scale,

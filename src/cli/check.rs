@@ -1,6 +1,7 @@
 //! `gridlore check [RULES] [--format human|json] [--set NAME=VALUE]...`:
 //! parse and check a rule program, reporting every error and warning.
 
+use super::outputs::{errln, outln};
 use super::program::{failed, ProgramArgs};
 use gridlore::check::{self, report::Record};
 
@@ -34,17 +35,17 @@ pub fn run(args: Args) -> miette::Result<()> {
     if args.format == Format::Human {
         let checked = check::load(&source.name, &source.text, overrides)?;
         for w in checked.warnings.iter().cloned() {
-            eprintln!("{:?}", source.report(w));
+            errln!("{:?}", source.report(w));
         }
         let p = &checked.program;
-        println!(
+        outln!(
             "{}: {} rules, {} parameters, {} stencils, {} warnings",
             source.name,
             p.rules.len(),
             p.params.len(),
             p.stencils.len(),
             checked.warnings.len()
-        );
+        )?;
         return Ok(());
     }
     let outcome = check::analyse(&source.text, overrides);
@@ -63,7 +64,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     };
     let doc = JsonReport { file: &source.name, errors, warnings, diagnostics };
     let text = serde_json::to_string_pretty(&doc).map_err(|e| miette::miette!("cannot write the JSON report: {e}"))?;
-    println!("{text}");
+    outln!("{text}")?;
     if errors > 0 {
         return Err(failed(&source.name, errors));
     }

@@ -1,14 +1,17 @@
 //! `gridlore compile`: the weighted CNF of rules over a map, for any MaxSAT solver.
 
 use super::memory::MemoryArgs;
-use super::outputs::ensure_not_input;
+use super::outputs::ensure_outputs;
+use super::outputs::outln;
 use super::program::RulesArgs;
 use gridlore::format;
 use gridlore::lower::card::CardEncoding;
 use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
-use gridlore::output::write_atomically;
+use gridlore::output::{write_atomically, write_together, Writer};
 use gridlore::pipeline::{check_size, compile};
 use miette::{IntoDiagnostic, WrapErr};
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -39,41 +42,45 @@ pub fn run(args: Args) -> miette::Result<()> {
     if let Some(r) = &args.rules.rules {
         inputs.push(r);
     }
-    ensure_not_input(&args.output, &inputs)?;
-    if let Some(n) = &args.names {
-        ensure_not_input(n, &inputs)?;
-    }
+    let mut outputs: Vec<&Path> = vec![&args.output];
+    outputs.extend(args.names.as_deref());
+    ensure_outputs(&outputs, &inputs)?;
     let map = format::read_categorical(&args.map)?;
     check_size(&program, &map, Some(args.memory.limit())).map_err(|e| miette::Report::new(*e))?;
     let (g, cnf) = compile(&program, &map, args.encoding)?;
     let wrote = |path: &Path| format!("cannot write `{}`", path.display());
     match &args.names {
         Some(names_path) => {
-            let mut names = Vec::new();
-            write_atomically(&args.output, |w| write_wcnf(w, &program, &g, &cnf, args.format, Names::File(&mut names)))
-                .into_diagnostic()
-                .wrap_err_with(|| wrote(&args.output))?;
-            write_atomically(names_path, |w| std::io::Write::write_all(w, &names))
-                .into_diagnostic()
-                .wrap_err_with(|| wrote(names_path))?;
+            // The names are collected while the WCNF streams out; both files are renamed together.
+            let names = std::cell::RefCell::new(Vec::new());
+            let files: Vec<(&Path, Writer<'_>)> = vec![
+                (
+                    &args.output,
+                    Box::new(|w: &mut BufWriter<File>| {
+                        write_wcnf(w, &program, &g, &cnf, args.format, Names::File(&mut *names.borrow_mut()))
+                    }),
+                ),
+                (names_path, Box::new(|w: &mut BufWriter<File>| w.write_all(&names.borrow()))),
+            ];
+            write_together(files).map_err(|(path, e)| miette::miette!("{}: {e}", wrote(&path)))?;
         }
         None => write_atomically(&args.output, |w| write_wcnf(w, &program, &g, &cnf, args.format, Names::Comments))
             .into_diagnostic()
             .wrap_err_with(|| wrote(&args.output))?,
     }
-    println!("{}: {} × {} cells", args.map.display(), map.width(), map.height());
-    println!("{:<14} {:>10}", "rule", "instances");
+    outln!("{}: {} × {} cells", args.map.display(), map.width(), map.height())?;
+    outln!("{:<14} {:>10}", "rule", "instances")?;
     for (r, n) in program.rules.iter().zip(g.counts_per_rule(program.rules.len())) {
-        println!("{:<14} {:>10}", r.name, n);
+        outln!("{:<14} {:>10}", r.name, n)?;
     }
-    println!(
+    outln!(
         "{} variables, {} hard clauses, {} soft clauses, offset {} ({})",
         cnf.n_vars,
         cnf.hard.len(),
         cnf.soft.len(),
         cnf.offset,
         args.encoding.encoder().name()
-    );
-    println!("wrote {}", args.output.display());
+    )?;
+    outln!("wrote {}", args.output.display())?;
     Ok(())
 }

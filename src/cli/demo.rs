@@ -2,6 +2,7 @@
 //! shipped example office map, solved with the built-in paper rules, and
 //! scored against its ground truth next to the baseline filter.
 
+use super::outputs::{out, outln};
 use super::solve::{summary_text, with_spinner};
 use gridlore::eval::{baseline, evaluate, Metrics};
 use gridlore::format::parse_text_map;
@@ -28,21 +29,21 @@ pub fn run() -> miette::Result<()> {
     let map = parse_text_map(EXAMPLE_MAP)?;
     let program = gridlore::check::load("office.rules (built in)", gridlore::OFFICE_RULES, &[])?.program;
     let d = with_spinner(&map, || derive(&program, &map, &DeriveOptions::default()))?;
-    println!("gridlore: the paper's office rules on the shipped example map (examples/office.map)\n");
-    print!("{}", summary_text("examples/office.map", &map, &d, 0.0));
+    outln!("gridlore: the paper's office rules on the shipped example map (examples/office.map)\n")?;
+    out!("{}", summary_text("examples/office.map", &map, &d, 0.0))?;
     let truth = parse_text_map(EXAMPLE_TRUTH)?;
     let (bk, bl) = (evaluate(&map, &d.derived, &truth)?, evaluate(&map, &baseline(&map), &truth)?);
-    println!(
+    outln!(
         "\nagainst the ground truth (examples/office_truth.map), of the {} uncertain cells \
          (most unexplored, which the rules keep unknown):",
         bk.uncertain
-    );
-    println!("{}\n{}", score_line("gridlore", &bk), score_line("baseline", &bl));
-    println!(
+    )?;
+    outln!("{}\n{}", score_line("gridlore", &bk), score_line("baseline", &bl))?;
+    outln!(
         "\nnext: gridlore solve examples/office.map -o derived.png    (write the derived map)\n      \
          gridlore explain examples/office.map --cell X,Y           (why a cell got its state)\n      \
          gridlore rules > my.rules                               (start your own rules)\n      \
          gridlore --help                                         (every command)"
-    );
+    )?;
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `gridlore eval`: the paper's quality criteria of a derived map.
 
 use super::mapfile;
+use super::outputs::outln;
 use gridlore::eval::metrics;
 use std::path::PathBuf;
 
@@ -27,13 +28,13 @@ pub fn run(args: Args) -> miette::Result<()> {
     let m = metrics::evaluate(&input, &derived, &truth)?;
     if args.json {
         let text = serde_json::to_string(&m).map_err(|e| miette::miette!("{e}"))?;
-        println!("{text}");
+        outln!("{text}")?;
         return Ok(());
     }
-    println!("{} cells evaluated (input Θ or ∅, ground truth e or o)", m.uncertain);
+    outln!("{} cells evaluated (input Θ or ∅, ground truth e or o)", m.uncertain)?;
     for (name, value) in m.named() {
         let shown = value.map_or_else(|| "undefined".to_owned(), |v| format!("{:.1} %", v * 100.0));
-        println!("{name:>5}  {shown}");
+        outln!("{name:>5}  {shown}")?;
     }
     Ok(())
 }

@@ -1,14 +1,15 @@
 //! `gridlore explain`: why a cell of the derived map has its state.
 
-use super::outputs::ensure_not_input;
+use super::outputs::{ensure_outputs, prefixed};
+use super::outputs::{out, outln};
 use super::program::RulesArgs;
 use super::solve::{with_spinner, SolverArgs};
 use gridlore::explain::{decisions, explain_cell, CellReport, Decision};
 use gridlore::format;
 use gridlore::map::{CategoricalMap, Cell, State};
-use gridlore::output::write_atomically;
+use gridlore::output::{bytes_writer, write_together};
 use gridlore::pipeline::run as run_pipeline;
-use miette::{miette, IntoDiagnostic, WrapErr};
+use miette::{miette, IntoDiagnostic};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -38,32 +39,38 @@ pub fn parse_cell(text: &str) -> Result<(u32, u32), String> {
 
 pub fn run(args: Args) -> miette::Result<()> {
     let program = args.rules.load()?;
+    // The outputs are checked before the work.
+    let all_paths = match &args.all {
+        Some(prefix) => {
+            let paths = prefixed(prefix, &["json", "png"])?;
+            let mut inputs: Vec<&Path> = vec![&args.map];
+            inputs.extend(args.rules.rules.as_deref());
+            ensure_outputs(&[&paths[0], &paths[1]], &inputs)?;
+            Some(paths)
+        }
+        None => None,
+    };
     let map = format::read_categorical(&args.map)?;
     let options = args.solver.options()?;
     let run = with_spinner(&map, || run_pipeline(&program, &map, &options))?;
-    if let Some(prefix) = &args.all {
-        let (json_path, png_path) = (prefix.with_extension("json"), prefix.with_extension("png"));
-        let mut inputs: Vec<&Path> = vec![&args.map];
-        inputs.extend(args.rules.rules.as_deref());
-        ensure_not_input(&json_path, &inputs)?;
-        ensure_not_input(&png_path, &inputs)?;
+    if let Some(paths) = &all_paths {
+        let (json_path, png_path) = (&paths[0], &paths[1]);
         let ds = decisions(&program, &map, &run);
         let text = serde_json::to_string_pretty(&ds).into_diagnostic()?;
-        write_atomically(&json_path, |w| std::io::Write::write_all(w, text.as_bytes()))
-            .into_diagnostic()
-            .wrap_err_with(|| format!("cannot write `{}`", json_path.display()))?;
         let names: Vec<&str> = program.rules.iter().map(|r| r.name.as_str()).collect();
         let picture = decision_image(&map, &ds, &names);
         let mut png = Vec::new();
         picture.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).into_diagnostic()?;
-        write_atomically(&png_path, |w| std::io::Write::write_all(w, &png))
-            .into_diagnostic()
-            .wrap_err_with(|| format!("cannot write `{}`", png_path.display()))?;
-        println!("{} changed cells; wrote {} and {}", ds.len(), json_path.display(), png_path.display());
+        write_together(vec![
+            (json_path.as_path(), bytes_writer(text.as_bytes())),
+            (png_path.as_path(), bytes_writer(&png)),
+        ])
+        .map_err(|(path, e)| miette!("cannot write `{}`: {e}", path.display()))?;
+        outln!("{} changed cells; wrote {} and {}", ds.len(), json_path.display(), png_path.display())?;
         for (i, name) in names.iter().enumerate() {
             let n = ds.iter().filter(|d| d.rule.as_deref() == Some(*name)).count();
             let [r, g, b] = rule_colour(i);
-            println!("  {name:<14} {n:>8} cells  colour #{r:02x}{g:02x}{b:02x}");
+            outln!("  {name:<14} {n:>8} cells  colour #{r:02x}{g:02x}{b:02x}")?;
         }
         return Ok(());
     }
@@ -82,9 +89,9 @@ pub fn run(args: Args) -> miette::Result<()> {
     }
     let report = explain_cell(&program, &map, &run, Cell::new(x, y));
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).into_diagnostic()?);
+        outln!("{}", serde_json::to_string_pretty(&report).into_diagnostic()?)?;
     } else {
-        print!("{}", report_text(&report));
+        out!("{}", report_text(&report))?;
     }
     Ok(())
 }

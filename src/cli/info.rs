@@ -1,5 +1,6 @@
 //! `gridlore info`: size, frame and state fractions of a map.
 
+use super::outputs::outln;
 use gridlore::format::{self, AnyMap};
 use gridlore::map::{Fractions, MapFrame};
 use std::path::PathBuf;
@@ -23,19 +24,19 @@ pub fn run(args: Args) -> miette::Result<()> {
     let frame = format::read_frame(&args.input, w, h)?;
     let f = map.into_categorical().fractions();
     if args.json {
-        println!("{}", json(w, h, &f, frame.as_ref()));
+        outln!("{}", json(w, h, &f, frame.as_ref()))?;
     } else {
-        println!("{}: {kind}", args.input.display());
-        println!("size      {w} × {h} = {} cells", w as u64 * h as u64);
+        outln!("{}: {kind}", args.input.display())?;
+        outln!("size      {w} × {h} = {} cells", w as u64 * h as u64)?;
         if let Some(MapFrame { resolution, origin: [x, y, yaw] }) = frame {
-            println!("frame     {resolution} m cells, origin ({x}, {y}), yaw {yaw} rad");
+            outln!("frame     {resolution} m cells, origin ({x}, {y}), yaw {yaw} rad")?;
         }
         for (name, v) in
             [("empty", f.empty), ("occupied", f.occupied), ("unknown", f.unknown), ("conflict", f.conflict)]
         {
-            println!("{name:<9} {:6.2} %", v * 100.0);
+            outln!("{name:<9} {:6.2} %", v * 100.0)?;
         }
-        println!("uncertain {:6.2} %", (f.unknown + f.conflict) * 100.0);
+        outln!("uncertain {:6.2} %", (f.unknown + f.conflict) * 100.0)?;
     }
     Ok(())
 }

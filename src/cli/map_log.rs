@@ -3,6 +3,7 @@
 use super::mapfile;
 use super::memory::MemoryArgs;
 use super::outputs::ensure_not_input;
+use super::outputs::errln;
 use super::sensor_args::{fractions_line, scan_progress, SensorArgs};
 use gridlore::format::Format;
 use gridlore::mapping::{build_mass_map, read_log, GridFrame, GridTooLarge, BYTES_PER_CELL};
@@ -96,7 +97,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     bar.finish_and_clear();
     mapfile::write_mass(&args.output, &mass, Some(&frame.map_frame()), &[&args.log])?;
     let fractions = mass.map(|m| m.categorize()).fractions();
-    eprintln!(
+    errln!(
         "{} scans → {}×{} cells at {} m, origin ({:.3}, {:.3}); {}",
         scans.len(),
         frame.width,

@@ -3,6 +3,7 @@
 //! (clap's usage errors exit with 2).
 
 use clap::{CommandFactory, Parser, Subcommand};
+use outputs::errln;
 use std::process::ExitCode;
 
 mod align;
@@ -94,7 +95,10 @@ enum Command {
 pub fn main() -> ExitCode {
     // Handlers first, so that a signal during argument parsing already cleans up and exits 130/143.
     signals::install();
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return parse_failure(e),
+    };
     let Some(command) = cli.command else {
         return finish(demo::run());
     };
@@ -133,11 +137,28 @@ pub fn main() -> ExitCode {
     finish(result)
 }
 
+/// Help and version go to standard output (exit 0, or 1 when it cannot take
+/// them), usage errors to standard error (exit 2), as `Cli::parse` would,
+/// but without ignoring a failed write.
+fn parse_failure(e: clap::Error) -> ExitCode {
+    let printed = e.print();
+    if e.use_stderr() {
+        return ExitCode::from(2);
+    }
+    match printed {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            errln!("cannot write to standard output: {error}");
+            ExitCode::from(1)
+        }
+    }
+}
+
 fn finish(result: miette::Result<()>) -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(report) => {
-            eprintln!("{report:?}");
+            errln!("{report:?}");
             ExitCode::from(1)
         }
     }

@@ -7,6 +7,28 @@ use indicatif::{ProgressBar, ProgressStyle};
 use miette::Diagnostic;
 use std::path::{Path, PathBuf};
 
+/// `print!` to standard output that returns an error instead of panicking
+/// when the output fails (a full disk, `/dev/full`): use with `?`.
+macro_rules! out {
+    ($($arg:tt)*) => { $crate::cli::outputs::print_stdout(&format!($($arg)*)) };
+}
+
+/// `println!` that returns an error instead of panicking: use with `?`.
+macro_rules! outln {
+    ($($arg:tt)*) => { $crate::cli::outputs::print_stdout(&format!("{}\n", format_args!($($arg)*))) };
+}
+
+/// `eprintln!` that never panics: a message to a standard error that cannot
+/// take it (full, closed) is dropped, since there is nowhere left to report it.
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+pub(crate) use {errln, out, outln};
+
 /// An output path that cannot be written, found before any work.
 #[derive(Debug, thiserror::Error, Diagnostic)]
 pub enum OutputProblem {
@@ -18,6 +40,54 @@ pub enum OutputProblem {
     #[error("cannot write `{}`: {reason}", path.display())]
     #[diagnostic(code(cli::output_unwritable), help("choose an output file in an existing folder with `-o`"))]
     Unwritable { path: PathBuf, reason: String },
+    /// Two outputs of one command are the same file: `compile -o o.wcnf --names o.wcnf`.
+    #[error("`{}` and `{}` are the same file", first.display(), second.display())]
+    #[diagnostic(code(cli::outputs_overlap), help("give each output its own file"))]
+    Overlap { first: PathBuf, second: PathBuf },
+    /// A file prefix that is a folder: `explain --all out/`.
+    #[error("`{}` is a folder, not a file prefix", path.display())]
+    #[diagnostic(code(cli::prefix_is_folder), help("give a prefix inside it, e.g. `{}`", path.join("why").display()))]
+    PrefixIsFolder { path: PathBuf },
+}
+
+/// [`ensure_not_input`] for every output of one command, and that no two of
+/// them (with the files they bring: a ROS image, a `.npy` frame) are one file.
+pub fn ensure_outputs(outputs: &[&Path], inputs: &[&Path]) -> Result<(), OutputProblem> {
+    let mut seen: Vec<(PathBuf, PathBuf)> = Vec::new();
+    for &output in outputs {
+        ensure_not_input(output, inputs)?;
+        for file in format::output_files(output) {
+            let key = identity(&file);
+            if let Some((first, _)) = seen.iter().find(|(_, k)| *k == key) {
+                return Err(OutputProblem::Overlap { first: first.clone(), second: file });
+            }
+            seen.push((file, key));
+        }
+    }
+    Ok(())
+}
+
+/// What a path names, also when the file does not exist yet: its folder made
+/// canonical, then its name (`-` and devices are their own names).
+fn identity(path: &Path) -> PathBuf {
+    if let Ok(canonical) = std::fs::canonicalize(path) {
+        return canonical;
+    }
+    let folder = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let folder = std::fs::canonicalize(folder).unwrap_or_else(|_| folder.to_owned());
+    path.file_name().map_or(folder.clone(), |name| folder.join(name))
+}
+
+/// The files `PREFIX.a`, `PREFIX.b`, … of an output prefix; an error when the prefix is a folder.
+pub fn prefixed(prefix: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, OutputProblem> {
+    let text = prefix.as_os_str().to_string_lossy();
+    if prefix.is_dir() || text.ends_with('/') {
+        return Err(OutputProblem::PrefixIsFolder { path: prefix.to_owned() });
+    }
+    Ok(extensions.iter().map(|e| prefix.with_extension(e)).collect())
 }
 
 /// Fails when any file that writing `output` creates is one of the files `inputs` read,
@@ -63,7 +133,7 @@ pub fn read_mass_shown(path: &Path) -> Result<MassMap, FormatError> {
 /// Prints a writer's warnings.
 pub fn print_warnings(warnings: &[String]) {
     for w in warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
 }
 

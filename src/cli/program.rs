@@ -2,6 +2,7 @@
 //! `show`, `--rules` for the commands that also take a map) or the built-in
 //! office rules, plus `--set NAME=VALUE` overrides.
 
+use super::outputs::errln;
 use gridlore::check::{self, ir::Program};
 use miette::{miette, IntoDiagnostic, NamedSource, Report, WrapErr};
 use std::path::{Path, PathBuf};
@@ -74,7 +75,7 @@ impl RulesArgs {
         let source = read_source(self.rules.as_deref())?;
         let checked = check::load(&source.name, &source.text, &self.overrides)?;
         for w in checked.warnings {
-            eprintln!("{:?}", source.report(w));
+            errln!("{:?}", source.report(w));
         }
         Ok(checked.program)
     }

@@ -1,9 +1,10 @@
 //! `gridlore rules`: print the built-in rule program, to copy and adapt.
 
+use super::outputs::out;
 #[derive(clap::Args)]
 pub struct Args {}
 
 pub fn run(_args: Args) -> miette::Result<()> {
-    print!("{}", gridlore::OFFICE_RULES);
+    out!("{}", gridlore::OFFICE_RULES)?;
     Ok(())
 }

@@ -5,6 +5,7 @@
 //! that cell, their formulas and their clauses with readable names.
 
 use super::explain::parse_cell;
+use super::outputs::{errln, out};
 use super::program::{ProgramArgs, RulesArgs};
 use gridlore::check;
 use gridlore::format;
@@ -44,15 +45,15 @@ pub fn run(args: Args) -> miette::Result<()> {
             return Err(miette!("cell ({x},{y}) is outside the {} × {} map", map.width(), map.height()));
         }
         let (g, cnf) = compile(&program, &map, args.encoding)?;
-        print!("{}", cell_listing(&program, &g, &cnf, Cell::new(x, y)));
+        out!("{}", cell_listing(&program, &g, &cnf, Cell::new(x, y)))?;
         return Ok(());
     }
     let program = ProgramArgs { rules: args.file, overrides: args.overrides };
     let source = program.read()?;
     let checked = check::load(&source.name, &source.text, &program.overrides)?;
     for w in checked.warnings.iter().cloned() {
-        eprintln!("{:?}", source.report(w));
+        errln!("{:?}", source.report(w));
     }
-    print!("{}", checked.program);
+    out!("{}", checked.program)?;
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `gridlore simulate --plan PLAN.png -o DIR`: the office experiment with known ground truth.
 
 use super::memory::MemoryArgs;
+use super::outputs::errln;
 use super::outputs::{ensure_not_input, print_warnings};
 use super::sensor_args::{fractions_line, scan_progress, SensorArgs};
 use gridlore::format::{self, picture};
@@ -112,7 +113,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let inside: Vec<State> =
         input.cells().iter().zip(ex.truth.cells()).filter(|(_, t)| **t != State::Unknown).map(|(i, _)| *i).collect();
     let share = |s: State| inside.iter().filter(|&&c| c == s).count() as f64 / inside.len().max(1) as f64;
-    eprintln!(
+    errln!(
         "{} scans → {}×{} cells; all cells: {}; inside the building: {}",
         ex.drive.scans.len(),
         input.width(),

@@ -3,6 +3,7 @@
 use super::frame_args::FrameArgs;
 use super::memory::MemoryArgs;
 use super::outputs::{ensure_not_input, print_warnings};
+use super::outputs::{errln, out, outln};
 use super::program::RulesArgs;
 use gridlore::format;
 use gridlore::lower::card::CardEncoding;
@@ -80,7 +81,7 @@ pub fn timeout_of(flag: &str, seconds: Option<f64>) -> miette::Result<Option<Dur
 pub fn capped_threads(requested: usize) -> usize {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     if requested > cores {
-        eprintln!("warning: --threads {requested} is more than the {cores} cores here; using {cores}");
+        errln!("warning: --threads {requested} is more than the {cores} cores here; using {cores}");
         cores
     } else {
         requested
@@ -125,11 +126,11 @@ pub fn run(args: Args) -> miette::Result<()> {
     }
     let write = t.elapsed().as_secs_f64();
     if args.json {
-        println!("{}", summary_json(&map, &d, write));
+        outln!("{}", summary_json(&map, &d, write))?;
     } else {
-        print!("{}", summary_text(&args.map.display().to_string(), &map, &d, write));
+        out!("{}", summary_text(&args.map.display().to_string(), &map, &d, write))?;
         if let Some(out) = &args.output {
-            println!("wrote {}", out.display());
+            outln!("wrote {}", out.display())?;
         }
     }
     Ok(())

@@ -17,6 +17,7 @@ use super::eval::Evaluator;
 use super::patterns::{family_windows as windows_at, Env};
 use crate::check::ir::{Cmp, Expr, Family, Pattern, Program, Rule, VarId, View};
 use crate::map::{CategoricalMap, State};
+use rayon::prelude::*;
 
 /// Upper bounds on the sizes of one job. Saturating: a bound never wraps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -77,48 +78,86 @@ pub fn quick_estimate(program: &Program, map: &CategoricalMap) -> SizeEstimate {
 /// The upper bound for `program` over `map`, in time linear in the cells
 /// (times the windows per cell of each rule).
 pub fn estimate(program: &Program, map: &CategoricalMap) -> SizeEstimate {
-    let vars = CellVars::new(map);
-    let uncertain = vars.uncertain().len() as u64;
-    let eval = Evaluator::new(program, map, &vars);
-    let bodies: Vec<Option<Cost>> = program.rules.iter().map(|r| body_cost(program, r)).collect();
+    estimate_within(program, map, u64::MAX).0
+}
+
+/// Rows estimated in parallel between two checks against the limit.
+const ROWS_PER_STEP: u32 = 64;
+
+/// [`estimate`], stopped as soon as it passes `limit` bytes: then the
+/// estimate so far (already above the limit) and `false`; otherwise the whole
+/// estimate and `true`. Refusing a job far over the limit takes a fraction of
+/// the full count, since the rows are summed in order.
+pub fn estimate_within(program: &Program, map: &CategoricalMap, limit: u64) -> (SizeEstimate, bool) {
+    let uncertain = map.cells().iter().filter(|s| s.is_uncertain()).count() as u64;
     let mut instances = 0u64;
     let mut total = CELL_NODES.times(uncertain);
     // The "no new conflicts" clauses, two literals each.
     total = total.plus(Cost { nodes: 0, clauses: uncertain, literals: 2 * uncertain });
-    for c in map.positions() {
-        for (rule, body) in program.rules.iter().zip(&bodies) {
-            if !rule.scope.contains(*map.get(c)) {
-                continue;
-            }
-            let mut env = Env::new(c, rule.vars.len());
-            let accepted = match &rule.binder {
-                None => u64::from(eval.decide(&mut env, &rule.guard)),
-                Some(b) => {
-                    let mut n = 0;
-                    for w in windows_at(program, map, c, &b.family) {
-                        env.windows[b.var.0 as usize] = Some(w);
-                        n += u64::from(eval.decide(&mut env, &rule.guard));
-                    }
-                    n
-                }
-            };
-            if accepted == 0 {
-                continue;
-            }
-            instances += 1;
-            if uncertain == 0 {
-                continue;
-            }
-            let cost = match (&rule.binder, body) {
-                (_, None) => None,
-                (None, Some(b)) => Some(*b),
-                (Some(_), Some(b)) => Cost::connective(Some(*b), accepted),
-            };
-            // A soft instance's unit clause.
-            total = total.plus(cost.unwrap_or(Cost::ZERO)).plus(Cost { nodes: 0, clauses: 1, literals: 1 });
-        }
+    // The cells alone may be over the limit: then refuse before building the
+    // evaluator's tables, which for a huge map take gigabytes themselves.
+    let cells_only = finish(total, 0, map);
+    if cells_only.bytes > limit {
+        return (cells_only, false);
     }
-    finish(total, instances, map)
+    let vars = CellVars::new(map);
+    let eval = Evaluator::new(program, map, &vars);
+    let bodies: Vec<Option<Cost>> = program.rules.iter().map(|r| body_cost(program, r)).collect();
+    let row = |y: u32| -> (Cost, u64) {
+        let mut total = Cost::ZERO;
+        let mut instances = 0u64;
+        for x in 0..map.width() {
+            let c = crate::map::Cell::new(x, y);
+            for (rule, body) in program.rules.iter().zip(&bodies) {
+                if !rule.scope.contains(*map.get(c)) {
+                    continue;
+                }
+                let mut env = Env::new(c, rule.vars.len());
+                let accepted = match &rule.binder {
+                    None => u64::from(eval.decide(&mut env, &rule.guard)),
+                    Some(b) => {
+                        let mut n = 0;
+                        for w in windows_at(program, map, c, &b.family) {
+                            env.windows[b.var.0 as usize] = Some(w);
+                            n += u64::from(eval.decide(&mut env, &rule.guard));
+                        }
+                        n
+                    }
+                };
+                if accepted == 0 {
+                    continue;
+                }
+                instances += 1;
+                if uncertain == 0 {
+                    continue;
+                }
+                let cost = match (&rule.binder, body) {
+                    (_, None) => None,
+                    (None, Some(b)) => Some(*b),
+                    (Some(_), Some(b)) => Cost::connective(Some(*b), accepted),
+                };
+                // A soft instance's unit clause.
+                total = total.plus(cost.unwrap_or(Cost::ZERO)).plus(Cost { nodes: 0, clauses: 1, literals: 1 });
+            }
+        }
+        (total, instances)
+    };
+    let mut y0 = 0;
+    while y0 < map.height() {
+        let y1 = y0.saturating_add(ROWS_PER_STEP).min(map.height());
+        let (cost, n) = (y0..y1)
+            .into_par_iter()
+            .map(row)
+            .reduce(|| (Cost::ZERO, 0), |(a, m), (b, n)| (a.plus(b), m.saturating_add(n)));
+        total = total.plus(cost);
+        instances = instances.saturating_add(n);
+        let so_far = finish(total, instances, map);
+        if so_far.bytes > limit {
+            return (so_far, y1 == map.height());
+        }
+        y0 = y1;
+    }
+    (finish(total, instances, map), true)
 }
 
 /// The estimate with its bytes.

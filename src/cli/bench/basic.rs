@@ -5,6 +5,7 @@
 
 use super::solver;
 use crate::cli::mapfile;
+use crate::cli::outputs::{errln, out};
 use gridlore::eval::{artifacts, basic, bench, table, uncertainty, Baseline, Method};
 use gridlore::map::CategoricalMap;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -135,10 +136,10 @@ pub fn run(args: Args) -> miette::Result<()> {
         table::legend(args.seeds, reset, process_peak(&rows)),
         configuration(wall_len, &overrides)
     );
-    print!("{text}");
+    out!("{text}")?;
     if let Some(dir) = &args.out {
         let written = artifacts::write_all(dir, &results, &rows, &text)?;
-        eprintln!("wrote {} files to `{}`", written.len(), dir.display());
+        errln!("wrote {} files to `{}`", written.len(), dir.display());
     }
     Ok(())
 }

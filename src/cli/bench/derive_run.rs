@@ -6,6 +6,7 @@
 
 use super::solver;
 use crate::cli::mapfile;
+use crate::cli::outputs::outln;
 use gridlore::eval::{measure, Baseline, Method};
 use miette::miette;
 use std::path::PathBuf;
@@ -28,6 +29,6 @@ pub fn run(args: Args) -> miette::Result<()> {
     let method: Box<dyn Method> = if args.baseline { Box::new(Baseline) } else { solver::bk("BK", &args.set)? };
     let (derived, measured) = measure(method.as_ref(), &input).map_err(|e| miette!("{e}"))?;
     mapfile::write(&args.output, &derived, None, &[&args.input])?;
-    println!("{}", serde_json::to_string(&measured).map_err(|e| miette!("{e}"))?);
+    outln!("{}", serde_json::to_string(&measured).map_err(|e| miette!("{e}"))?)?;
     Ok(())
 }

@@ -4,6 +4,7 @@
 //! the uncertain cells.
 
 use super::{data, real};
+use crate::cli::outputs::errln;
 use crate::cli::sensor_args::{fractions_line, scan_progress};
 use gridlore::experiments::{intel_configs, table};
 use gridlore::map::CategoricalMap;
@@ -59,7 +60,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let log = data::resolve(args.log, "logs/intel.gfs.log", "laser log", "--log")?;
     let plan_path = data::resolve(args.plan, "plans/lab_intel.png", "floor plan", "--plan")?;
     let (input, scans) = map_log(&log)?;
-    eprintln!("mapped {}×{} cells: {}", input.width(), input.height(), fractions_line(&input.fractions()));
+    errln!("mapped {}×{} cells: {}", input.width(), input.height(), fractions_line(&input.fractions()));
     let plan = load_plan(&plan_path, &PlanStyle::default())?;
     let aligned = align_plan(&plan, &input, &AlignOptions::default()).ok_or(IntelError::NoWalls)?;
     let t = aligned.transform;

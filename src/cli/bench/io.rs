@@ -4,9 +4,11 @@
 //! are read, so both reads come from the page cache: the ratio measures the
 //! parsing and validation overhead, not the disk.
 
+use crate::cli::outputs::outln;
 use crate::cli::outputs::progress;
 use gridlore::format;
 use gridlore::map::{categorize, Fusion, Grid, Mass, MassMap};
+use gridlore::output::ScratchDir;
 use miette::{Context, IntoDiagnostic};
 use rayon::prelude::*;
 use std::io::Read;
@@ -26,24 +28,15 @@ pub struct Args {
     dir: Option<PathBuf>,
 }
 
-/// Removes the benchmark folder however the run ends.
-struct TempDir(PathBuf);
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
 const STEPS: [&str; 5] = ["plain read", "load", "fuse", "categorize", "write"];
 
 pub fn run(args: Args) -> miette::Result<()> {
     let base = args.dir.clone().unwrap_or_else(std::env::temp_dir);
-    let dir = TempDir(base.join(format!("gridlore-bench-{}", std::process::id())));
-    std::fs::create_dir_all(&dir.0)
+    // Removed however the run ends: returned errors, panics (unwinding) and signals.
+    let dir = ScratchDir::new_in(&base, "gridlore-bench")
         .into_diagnostic()
-        .wrap_err_with(|| format!("cannot create `{}`", dir.0.display()))?;
-    let (a, b, out) = (dir.0.join("a.npy"), dir.0.join("b.npy"), dir.0.join("fused.npy"));
+        .wrap_err_with(|| format!("cannot create a folder in `{}`", base.display()))?;
+    let (a, b, out) = (dir.path().join("a.npy"), dir.path().join("b.npy"), dir.path().join("fused.npy"));
     let n = args.size as u64 * args.size as u64;
     let bar = progress("generating two mass maps".into());
     format::write_mass(&a, &generated(args.size, 1), None)?;
@@ -70,32 +63,31 @@ pub fn run(args: Args) -> miette::Result<()> {
         // Both reads cover two maps; fusing combines one pair.
         times.push([raw / 2, load / 2, fuse, cat, write]);
     }
-    report(&args, n, &times);
-    Ok(())
+    report(&args, n, &times)
 }
 
-fn report(args: &Args, cells: u64, times: &[[Duration; 5]]) {
+fn report(args: &Args, cells: u64, times: &[[Duration; 5]]) -> miette::Result<()> {
     let gb = cells as f64 * 32.0 / 1e9;
-    println!(
+    outln!(
         "bench io: {s} × {s} = {cells} cells, {gb:.2} GB per map file, {} threads, median of {} runs",
         rayon::current_num_threads(),
         times.len(),
         s = args.size
-    );
-    println!("{:<12} {:>10} {:>16}", "step", "seconds", "cells/s");
+    )?;
+    outln!("{:<12} {:>10} {:>16}", "step", "seconds", "cells/s")?;
     let mut medians = [0.0f64; 5];
     for (i, step) in STEPS.iter().enumerate() {
         let mut t: Vec<f64> = times.iter().map(|r| r[i].as_secs_f64()).collect();
         t.sort_by(f64::total_cmp);
         medians[i] = t[t.len() / 2];
-        println!("{step:<12} {:>10.3} {:>16.0}", medians[i], cells as f64 / medians[i].max(1e-12));
+        outln!("{step:<12} {:>10.3} {:>16.0}", medians[i], cells as f64 / medians[i].max(1e-12))?;
     }
-    println!(
+    outln!(
         "load takes {:.2}× the time of a plain read of the same file ({:.2} GB/s plain, {:.2} GB/s load)",
         medians[1] / medians[0].max(1e-12),
         gb / medians[0].max(1e-12),
         gb / medians[1].max(1e-12)
-    );
+    )
 }
 
 fn timed<E>(f: impl FnOnce() -> Result<(), E>) -> Result<Duration, E> {

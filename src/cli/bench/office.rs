@@ -3,6 +3,7 @@
 //! baseline and C1_a..C5_a, C1_b..C5_b derive the uncertain cells.
 
 use super::{data, real};
+use crate::cli::outputs::errln;
 use crate::cli::sensor_args::{fractions_line, scan_progress};
 use gridlore::experiments::{office_configs, table};
 use gridlore::map::{Fractions, State};
@@ -71,7 +72,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         "Paper (Table 3, Evidential FastSLAM, 188×259 cells): 5% occupied, 90% empty, 1% unknown, 4% conflicting."
             .to_owned(),
     ];
-    eprintln!("mapped {}×{} cells: {}", width, input.height(), fractions_line(&input.fractions()));
+    errln!("mapped {}×{} cells: {}", width, input.height(), fractions_line(&input.fractions()));
     let bench = real::Bench {
         name: "office",
         input: &input,

@@ -2,6 +2,7 @@
 //! configurations on one map, the table on stdout, the files in `--out`.
 
 use super::solver;
+use crate::cli::outputs::{errln, out};
 use gridlore::eval::Method;
 use gridlore::experiments::artifacts::{self, Experiment};
 use gridlore::experiments::{run_methods, table, Config};
@@ -73,7 +74,7 @@ pub fn run(bench: Bench, out: Option<&Path>, inputs: &[&Path]) -> miette::Result
         let set: Vec<String> = bench.extra.iter().map(|(k, v)| format!("{k}={v}")).collect();
         text.push_str(&format!("Every configuration also sets {}.\n", set.join(", ")));
     }
-    print!("{text}");
+    out!("{text}")?;
     if let Some(dir) = out {
         let ex = Experiment {
             name: bench.name,
@@ -85,7 +86,7 @@ pub fn run(bench: Bench, out: Option<&Path>, inputs: &[&Path]) -> miette::Result
             sheet_methods: bench.sheet_methods,
         };
         let written = artifacts::write_all(dir, &ex)?;
-        eprintln!("wrote {} files to `{}`", written.len(), dir.display());
+        errln!("wrote {} files to `{}`", written.len(), dir.display());
     }
     Ok(())
 }

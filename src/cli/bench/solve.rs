@@ -8,6 +8,8 @@
 //! the peak resident memory of the child.
 
 use super::solve_run::Measured;
+use crate::cli::outputs::outln;
+use gridlore::output::ScratchDir;
 use miette::{miette, IntoDiagnostic, WrapErr};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -108,9 +110,11 @@ pub fn run(args: Args) -> miette::Result<()> {
         return Err(miette!("--runs must be at least 1"));
     }
     let sizes: Vec<(u32, u32)> = args.sizes.iter().map(|s| parse_size(s)).collect::<Result<_, _>>()?;
-    let dir = tempfile_dir()?;
-    println!("| map | uncertain | wall_len | decomposition | ground s | lower s | solve s | total s | peak MB | components | variables | clauses | optimum | proven | external s | external optimum |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    // Removed however the run ends, signals included.
+    let scratch = ScratchDir::new_in(&std::env::temp_dir(), "gridlore-bench-solve").into_diagnostic()?;
+    let dir = scratch.path();
+    outln!("| map | uncertain | wall_len | decomposition | ground s | lower s | solve s | total s | peak MB | components | variables | clauses | optimum | proven | external s | external optimum |")?;
+    outln!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")?;
     for (w, h) in &sizes {
         for wall_len in &args.wall_len {
             let modes: &[bool] = if args.no_mono { &[true] } else { &[true, false] };
@@ -139,7 +143,7 @@ pub fn run(args: Args) -> miette::Result<()> {
                     }
                     _ => ("–".to_owned(), "–".to_owned()),
                 };
-                println!(
+                outln!(
                     "| {w}×{h} | {:.0} % | {wall_len} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.0} | {} | {} | {} | {} | {} | {ext_s} | {ext_opt} |",
                     first.uncertain * 100.0,
                     if decompose { "on" } else { "off" },
@@ -153,21 +157,13 @@ pub fn run(args: Args) -> miette::Result<()> {
                     first.clauses,
                     if first.optimal { first.falsified_weight.to_string() } else { format!("{}..{}", first.lower_bound, first.falsified_weight) },
                     if runs.iter().all(|r| r.optimal) { "yes" } else { "no" },
-                );
+                )?;
             }
         }
     }
-    println!(
+    outln!(
         "\nmedians of {} runs per row, each in its own process (peak MB = its VmHWM); decomposition off stops after {} s",
         args.runs, args.mono_timeout
-    );
-    let _ = std::fs::remove_dir_all(&dir);
+    )?;
     Ok(())
-}
-
-/// A private scratch folder for the exported WCNF files.
-fn tempfile_dir() -> miette::Result<std::path::PathBuf> {
-    let dir = std::env::temp_dir().join(format!("gridlore-bench-solve-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).into_diagnostic()?;
-    Ok(dir)
 }

@@ -2,6 +2,7 @@
 //! what `bench solve` runs in a child process per configuration, so that the
 //! peak resident memory it reports (VmHWM) belongs to that run alone.
 
+use crate::cli::outputs::outln;
 use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
 use gridlore::output::write_atomically;
 use gridlore::pipeline::{run as run_pipeline, DeriveOptions};
@@ -103,6 +104,6 @@ pub fn run(args: Args) -> miette::Result<()> {
         components: s.components,
         uncertain: f.unknown + f.conflict,
     };
-    println!("{}", serde_json::to_string(&m).into_diagnostic()?);
+    outln!("{}", serde_json::to_string(&m).into_diagnostic()?)?;
     Ok(())
 }

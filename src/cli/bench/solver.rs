@@ -1,6 +1,7 @@
 //! The MaxSAT method (BK) of the benchmark tables: the built-in office rules with
 //! `--set` overrides, solved to the proven optimum.
 
+use crate::cli::outputs::errln;
 use gridlore::check;
 use gridlore::eval::{FnMethod, Measurement, Method, MethodError};
 use gridlore::map::CategoricalMap;
@@ -12,7 +13,7 @@ use std::process::{Command, Stdio};
 pub fn bk(label: &str, overrides: &[(String, String)]) -> miette::Result<Box<dyn Method>> {
     let checked = check::load("office.rules (built in)", gridlore::OFFICE_RULES, overrides)?;
     for w in &checked.warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let program = checked.program;
     let options = DeriveOptions::default();
@@ -43,7 +44,7 @@ struct Isolated {
 
 impl Isolated {
     fn child(&self, input: &CategoricalMap) -> Result<(CategoricalMap, Measurement), MethodError> {
-        let dir = tempfile::Builder::new().prefix(".gridlore-bench").tempdir()?;
+        let dir = gridlore::output::ScratchDir::new_in(&std::env::temp_dir(), ".gridlore-bench")?;
         let (input_path, output_path) = (dir.path().join("input.map"), dir.path().join("derived.map"));
         gridlore::format::write_categorical(&input_path, input, None)?;
         let mut cmd = Command::new(std::env::current_exe()?);
