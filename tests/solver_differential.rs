@@ -275,3 +275,49 @@ fn weights_at_the_edge_of_64_bits() {
         assert_eq!(brute_force_ir(&p, &map), optimum, "map {i}\n{}", gridlore::format::to_text_map(&map));
     }
 }
+
+/// The benchmark of the wrong-optimum issue: every component of a generated
+/// 1000² office map (wall_len 6 and 23) solved by OLL and, within a budget
+/// per component, by the independent solver; the costs must agree, and the
+/// sum over the components plus the offset must be `derive`'s proven optimum.
+/// Minutes of work, so not part of `cargo test`: run it with
+/// `cargo test --release --test solver_differential thousand -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn thousand_square_map_per_component_benchmark() {
+    let map = gridlore::synth::office(1000, 1000, 1, gridlore::synth::Uncertainty::INTEL_LIKE).fused;
+    for wall_len in [6, 23] {
+        let p = office(&[("wall_len", wall_len.to_string())]);
+        let (_, cnf) = compile(&p, &map, CardEncoding::SeqCounter).expect("compile");
+        let comps = split(cnf.n_vars, cnf.hard.iter().map(|c| &c[..]), &cnf.soft);
+        let (mut ours_total, mut checked, mut unchecked, mut largest) = (0u64, 0usize, 0usize, 0usize);
+        let (mut ours_s, mut independent_s) = (0.0f64, 0.0f64);
+        for c in &comps {
+            let t = std::time::Instant::now();
+            let Ok(out) = solve_by_oll(c, &Deadline::after(None), Backend::Cadical) else { panic!("infeasible") };
+            ours_s += t.elapsed().as_secs_f64();
+            assert_eq!(out.cost, out.lower_bound, "wall_len {wall_len}: a component not proven");
+            ours_total += out.cost;
+            let t = std::time::Instant::now();
+            match lsu::optimum_within(&as_lsu(c), Some(Duration::from_secs(20))) {
+                Some(independent) => {
+                    assert_eq!(out.cost, independent, "wall_len {wall_len}: component of {} variables", c.vars.len());
+                    checked += 1;
+                    largest = largest.max(c.vars.len());
+                }
+                None => unchecked += 1,
+            }
+            independent_s += t.elapsed().as_secs_f64();
+        }
+        let options = DeriveOptions { certify: Certify::Formulas, ..DeriveOptions::default() };
+        let d = derive(&p, &map, &options).expect("derive");
+        assert!(d.optimal);
+        assert_eq!(ours_total + cnf.offset, d.falsified_weight, "wall_len {wall_len}: components sum to the optimum");
+        eprintln!(
+            "1000² wall_len {wall_len}: optimum {}; {} components, {checked} checked by the independent solver \
+             (largest {largest} variables), {unchecked} beyond its 20 s; OLL {ours_s:.1} s, independent {independent_s:.1} s",
+            d.falsified_weight,
+            comps.len()
+        );
+    }
+}
