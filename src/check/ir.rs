@@ -51,14 +51,17 @@ impl Ratio {
         Some(Ratio { num: num / g, den: den / g })
     }
 
-    /// ⌈self · k⌉, exactly.
+    /// ⌈self · k⌉, exactly (in u128: `num · k` may pass u64; a result past
+    /// u64, possible only for ratios above 1, saturates).
     pub fn ceil_of(self, k: u64) -> u64 {
-        (self.num * k).div_ceil(self.den)
+        let exact = (self.num as u128 * k as u128).div_ceil(self.den as u128);
+        u64::try_from(exact).unwrap_or(u64::MAX)
     }
 
-    /// ⌊self · k⌋, exactly.
+    /// ⌊self · k⌋, exactly (in u128, as [`Ratio::ceil_of`]).
     pub fn floor_of(self, k: u64) -> u64 {
-        self.num * k / self.den
+        let exact = self.num as u128 * k as u128 / self.den as u128;
+        u64::try_from(exact).unwrap_or(u64::MAX)
     }
 }
 
@@ -335,5 +338,10 @@ mod tests {
         assert_eq!(three_eighths.ceil_of(8), 3);
         assert_eq!(three_eighths.ceil_of(5), 2);
         assert_eq!(Ratio::new(3, 4).expect("ratio").ceil_of(5), 4);
+        // An 18-digit ratio times a window length: the product passes u64, the result does not.
+        let fine = Ratio::new(999_999_999_999_999_999, 1_000_000_000_000_000_000).expect("ratio");
+        assert_eq!(fine.ceil_of(23), 23);
+        assert_eq!(fine.floor_of(23), 22);
+        assert_eq!(Ratio::new(u64::MAX, 1).expect("ratio").ceil_of(3), u64::MAX);
     }
 }
