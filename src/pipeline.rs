@@ -94,6 +94,26 @@ pub enum DeriveError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Uncertified(Box<Uncertified>),
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    HardRuleUnmet(Box<HardRuleUnmet>),
+}
+
+/// The timeout cut off a part of the map before any model of it was found,
+/// and the fused states kept there break a hard rule: no map is given, since
+/// a derived map must satisfy every hard rule.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error(
+    "the timeout passed before a map satisfying every hard rule was found: \
+     {falsified} instance(s) of the hard rule `{rule}` are falsified by the fused states kept where solving stopped"
+)]
+#[diagnostic(
+    code(gridlore::pipeline::hard_rule_unmet),
+    help("raise --timeout (or drop it): with time to finish, the solver finds a map that satisfies the hard rules")
+)]
+pub struct HardRuleUnmet {
+    pub rule: String,
+    pub falsified: u64,
 }
 
 /// An internal error: the result failed the check against the rule semantics.
@@ -284,6 +304,15 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
             "the solver proved cost {} optimal, but its model falsifies weight {falsified_weight}",
             sol.cost
         )));
+    }
+    // A proven model satisfies every hard clause; a cut-off one may keep fused states that break a hard rule.
+    let hard_unmet =
+        program.rules.iter().zip(&per_rule).find(|(r, out)| r.weight == RuleWeight::Hard && out.falsified > 0);
+    if let Some((rule, out)) = hard_unmet {
+        return Err(DeriveError::HardRuleUnmet(Box::new(HardRuleUnmet {
+            rule: rule.name.clone(),
+            falsified: out.falsified as u64,
+        })));
     }
     let mut stats = stats;
     stats.seconds.certify = certify_seconds;

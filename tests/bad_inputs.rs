@@ -115,6 +115,9 @@ const CASES: &[(&str, i32, &[&str])] = &[
     ("explain good.map --cell 9,9", 1, &["cell (9,9) is outside the map"]),
     ("solve good.map -o {OUT}/d.txt", 1, &["d.txt", "no known map format"]),
     ("solve good.map -o good.map", 1, &["refusing to overwrite the input", "good.map"]),
+    // a timeout that leaves fused states breaking a hard rule: no map, not a silently wrong one
+    ("solve --rules rules_hard_after_timeout.rules map_uncertain.map --timeout 0 --no-decompose -o {OUT}/d.map", 1, &["hard rule `h`", "raise --timeout"]),
+    ("solve --rules rules_hard_after_timeout.rules map_uncertain.map -o {OUT}/d.map", 0, &["(optimal)"]),
     // laser logs whose grid would not fit: named by file and line, before any allocation
     ("map-log log_far_pose.log -o {OUT}/m.npy", 1, &["log_far_pose.log", "line 3", "pose (1e300, 0)", "--max-memory"]),
     ("map-log log_two_scans.log --resolution 1e-300 -o {OUT}/m.npy", 1, &["--resolution 1e-300", "log_two_scans.log", "more than"]),
