@@ -57,4 +57,25 @@ fn simulate_writes_maps_and_a_log_that_map_log_reads() {
     let input = text_map(&out.join("input.map"));
     let input_free = input.iter().map(|r| r.chars().filter(|&x| x == '.').count()).sum::<usize>();
     assert!((free as f64 - input_free as f64).abs() < 0.1 * input_free as f64, "{free} vs {input_free}");
+
+    // align writes the truth and its picture; a `.png` truth is its own picture.
+    let input_map = out.join("input.map");
+    let aligned = dir.path().join("aligned");
+    std::fs::create_dir(&aligned).expect("mkdir");
+    for (output, files) in [("t.map", &["t.map", "t.png"][..]), ("u.png", &["u.png"][..])] {
+        let a = gridlore(&[
+            "align",
+            "--plan",
+            &plan_s,
+            "--map",
+            &input_map.to_string_lossy(),
+            "-o",
+            &aligned.join(output).to_string_lossy(),
+        ]);
+        assert!(a.status.success(), "align -o {output}: {}", String::from_utf8_lossy(&a.stderr));
+        for f in files {
+            assert!(aligned.join(f).is_file(), "align -o {output}: {f} missing");
+        }
+    }
+    assert_eq!(std::fs::read_dir(&aligned).expect("dir").count(), 3, "no other file written");
 }

@@ -20,7 +20,7 @@ pub struct Args {
     /// The ground truth to write, in the map's frame.
     #[arg(short, long)]
     output: PathBuf,
-    /// A picture of the truth (default: the output with `.png`).
+    /// A picture of the truth (default: the output with `.png`, unless the output is a `.png` itself).
     #[arg(long)]
     picture: Option<PathBuf>,
     /// Do not try mirrored plans.
@@ -34,8 +34,13 @@ pub struct Args {
 struct NoWalls;
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let picture_path = args.picture.clone().unwrap_or_else(|| args.output.with_extension("png"));
-    ensure_outputs(&[&args.output, &picture_path], &[&args.plan, &args.map])?;
+    // A `.png` output is its own picture, unless another one is asked for.
+    let default_picture = (format::Format::of(&args.output).ok() != Some(format::Format::Picture))
+        .then(|| args.output.with_extension("png"));
+    let picture_path = args.picture.clone().or(default_picture);
+    let mut outputs: Vec<&std::path::Path> = vec![&args.output];
+    outputs.extend(picture_path.as_deref());
+    ensure_outputs(&outputs, &[&args.plan, &args.map])?;
     format::Format::of(&args.output)?;
     let plan = load_plan(&args.plan, &PlanStyle::default())?;
     let map = format::read_map(&args.map)?.into_categorical();
@@ -43,7 +48,9 @@ pub fn run(args: Args) -> miette::Result<()> {
     let options = AlignOptions { allow_mirror: !args.no_mirror, ..AlignOptions::default() };
     let found = align_plan(&plan, &map, &options).ok_or(NoWalls)?;
     print_warnings(&format::write_categorical(&args.output, &found.truth, frame.as_ref())?);
-    picture::write_png(&picture_path, &categorical_image(&found.truth, 1))?;
+    if let Some(path) = &picture_path {
+        picture::write_png(path, &categorical_image(&found.truth, 1))?;
+    }
     let t = found.transform;
     errln!(
         "plan → map: scale {:.4} cells/pixel, rotation {:.2}°{}, translation ({:.1}, {:.1}) cells; chamfer {:.2} cells; \
