@@ -3,7 +3,7 @@
 //!
 //! Both dialects are read: the MaxSAT Evaluation 2022 one (`h` before hard
 //! clauses, a weight before soft ones) and the old one (`p wcnf VARS CLAUSES
-//! [TOP]`, hard clauses weighted `TOP`). `c offset W`, as `compile` writes it,
+//! [TOP]`, hard clauses weighted `TOP`). `c offset W`, as `compile` writes it (or rustsat's `c objective offset: W`),
 //! adds a constant. A soft clause of several literals becomes a hard clause
 //! with a fresh relaxation variable `b` and the unit soft literal `¬b`.
 
@@ -41,7 +41,9 @@ pub fn read_wcnf(text: &str) -> Result<(WeightedCnf, u32), WcnfError> {
             continue;
         }
         if let Some(rest) = line.strip_prefix('c') {
-            if let Some(w) = rest.trim().strip_prefix("offset ") {
+            // `c offset W` as `compile` writes it, `c objective offset: W` as rustsat does.
+            let rest = rest.trim();
+            if let Some(w) = rest.strip_prefix("offset ").or_else(|| rest.strip_prefix("objective offset:")) {
                 let w: u64 = w.trim().parse().map_err(|_| at(1, format!("bad offset `{}`", w.trim())))?;
                 offset = offset.checked_add(w).ok_or_else(|| at(1, "the offsets overflow 64 bits".into()))?;
             }
@@ -138,7 +140,8 @@ mod tests {
     fn reads_both_dialects_alike() {
         let new = "c offset 3\nh 1 2 0\n4 -1 0\n5 -2 0\n2 1 2 -3 0\n";
         let old = "p wcnf 3 4 100\nc offset 3\n100 1 2 0\n4 -1 0\n5 -2 0\n2 1 2 -3 0\n";
-        for text in [new, old] {
+        let rustsat = "c objective offset: 3\nh 1 2 0\n4 -1 0\n5 -2 0\n2 1 2 -3 0\n";
+        for text in [new, old, rustsat] {
             let (w, file_vars) = read_wcnf(text).expect("reads");
             assert_eq!(file_vars, 3);
             assert_eq!(w.offset, 3);
