@@ -7,6 +7,7 @@
 
 use gridlore::format::{read_mass, write_categorical, write_mass};
 use gridlore::map::{Grid, Mass, State};
+use std::ffi::OsStr;
 use std::os::unix::process::ExitStatusExt;
 use std::process::{Command, ExitStatus};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -60,6 +61,26 @@ fn ended_by(status: ExitStatus, signal: &str) -> bool {
     status.code() == Some(128 + n) || status.signal() == Some(n)
 }
 
+/// `gridlore ARGS` running with its output streams discarded.
+fn spawn_quiet<I, S>(args: I) -> std::process::Child
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    Command::new(env!("CARGO_BIN_EXE_gridlore"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn")
+}
+
+/// Sends `SIG<signal>` to `child` with kill(1).
+fn send(signal: &str, child: &std::process::Child) {
+    let sent = Command::new("kill").arg(format!("-{signal}")).arg(child.id().to_string()).status();
+    assert!(sent.is_ok(), "kill -{signal} could not run");
+}
+
 /// The temporary files left in `dir`.
 fn temporary_files(dir: &std::path::Path) -> Vec<String> {
     std::fs::read_dir(dir)
@@ -84,17 +105,12 @@ fn killed_writes_leave_the_old_file_or_a_complete_new_one() {
         for delay_ms in [20u64, 120, 300, 600, 1200] {
             write_mass(&out, &previous, None).expect("previous output");
             let old = std::fs::read(&out).expect("read");
-            let mut child = Command::new(env!("CARGO_BIN_EXE_gridlore"))
-                .args(["fuse", input.to_str().expect("path"), input.to_str().expect("path"), "-o"])
-                .arg(&out)
-                .stdout(std::process::Stdio::null())
-                .stderr(std::process::Stdio::null())
-                .spawn()
-                .expect("spawn");
+            let fuse = OsStr::new("fuse");
+            let mut child =
+                spawn_quiet([fuse, input.as_os_str(), input.as_os_str(), OsStr::new("-o"), out.as_os_str()]);
             std::thread::sleep(Duration::from_millis(delay_ms));
-            let killed = Command::new("kill").arg(format!("-{signal}")).arg(child.id().to_string()).status();
+            send(signal, &child);
             let status = child.wait().expect("wait");
-            assert!(killed.is_ok());
             let now = std::fs::read(&out).expect("the output path still holds a file");
             let replaced = if now == old {
                 false
@@ -127,16 +143,11 @@ fn a_signal_ends_a_solve_with_many_threads_at_once() {
     let _load = Load::start();
     let mut interrupted = 0;
     for (signal, delay_ms) in [("INT", 1500u64), ("TERM", 3000)] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_gridlore"))
-            .args(["solve", map.to_str().expect("path"), "--set", "wall_len=23", "--threads", "2", "-o"])
-            .arg(&out)
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .expect("spawn");
+        let args = ["solve", "--set", "wall_len=23", "--threads", "2", "-o"].map(OsStr::new);
+        let mut child = spawn_quiet(args.iter().copied().chain([out.as_os_str(), map.as_os_str()]));
         std::thread::sleep(Duration::from_millis(delay_ms));
         let sent = Instant::now();
-        assert!(Command::new("kill").arg(format!("-{signal}")).arg(child.id().to_string()).status().is_ok());
+        send(signal, &child);
         let status = child.wait().expect("wait");
         let latency = sent.elapsed();
         if status.success() {
@@ -160,13 +171,8 @@ fn a_signal_removes_the_scratch_folder_of_a_benchmark() {
     let mut interrupted = 0;
     for signal in ["INT", "TERM", "HUP"] {
         // 2000² cells: two 128 MB map files are written into the scratch folder first.
-        let mut child = Command::new(env!("CARGO_BIN_EXE_gridlore"))
-            .args(["bench", "io", "--size", "2000", "--runs", "3", "--dir"])
-            .arg(base.path())
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .expect("spawn");
+        let bench = ["bench", "io", "--size", "2000", "--runs", "3", "--dir"].map(OsStr::new);
+        let mut child = spawn_quiet(bench.iter().copied().chain([base.path().as_os_str()]));
         // Wait until the scratch folder exists, then signal.
         let start = Instant::now();
         while std::fs::read_dir(base.path()).expect("dir").next().is_none() && start.elapsed() < Duration::from_secs(20)
@@ -174,7 +180,7 @@ fn a_signal_removes_the_scratch_folder_of_a_benchmark() {
             std::thread::sleep(Duration::from_millis(20));
         }
         std::thread::sleep(Duration::from_millis(300));
-        assert!(Command::new("kill").arg(format!("-{signal}")).arg(child.id().to_string()).status().is_ok());
+        send(signal, &child);
         let status = child.wait().expect("wait");
         assert!(status.success() || ended_by(status, signal), "SIG{signal}: {status:?}");
         interrupted += usize::from(!status.success());
