@@ -4,12 +4,12 @@
 use crate::check::ir::{Program, RuleWeight};
 use crate::explain::reasons::Reasoner;
 use crate::ground::cells::CellVars;
-use crate::ground::estimate::{estimate_within, quick_estimate, SizeEstimate};
-use crate::ground::{ground, GroundError, Grounding};
+use crate::ground::estimate::map_bytes;
+use crate::ground::{ground_within, Budget, GroundError, Grounding};
 use crate::lower::card::CardEncoding;
 use crate::lower::{lower, WeightedCnf};
 use crate::map::{CategoricalMap, State};
-use crate::solve::{solve, SolveError, SolveOptions};
+use crate::solve::{solve_until, Deadline, SolveError, SolveOptions};
 use rustsat::types::Lit;
 use std::time::Instant;
 
@@ -17,7 +17,8 @@ use std::time::Instant;
 pub struct DeriveOptions {
     pub solve: SolveOptions,
     pub encoding: CardEncoding,
-    /// Refuse jobs whose size estimate ([`crate::ground::estimate::estimate`]) exceeds this many bytes; `None`: no limit.
+    /// Stop jobs that would need more than this many bytes ([`check_size`], then
+    /// accounting while grounding); `None`: no limit.
     pub memory_limit: Option<u64>,
     /// How the result is checked before it is reported.
     pub certify: Certify,
@@ -150,29 +151,27 @@ pub fn semantic_falsified_weight(program: &Program, fused: &CategoricalMap, deri
         .sum()
 }
 
-/// A job whose size estimate is above the memory limit, refused before grounding.
+/// A map too large for the memory limit whatever the rules, refused before grounding.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[error(
-    "grounding these rules over the {width} × {height} map may need {}{} (limit {}): \
-     {} instances, {} formula nodes, {} clauses{}",
-    if *complete { "up to " } else { "more than " }, human_bytes(estimate.bytes), human_bytes(*limit),
-    estimate.instances, estimate.nodes, estimate.clauses,
-    if *complete { "" } else { " before the whole map was counted" }
+    "the {width} × {height} map alone needs {} (limit {}): the map, its derived copy and the index of \
+     its {uncertain} uncertain cells, before any rule is ground",
+    human_bytes(*bytes), human_bytes(*limit)
 )]
 #[diagnostic(
     code(gridlore::pipeline::too_large),
     help(
-        "the estimate is an upper bound; raise the limit with `--max-memory SIZE` (e.g. `--max-memory 32G`) \
-         if the machine has the memory, or crop the map, or use smaller patterns and windows"
+        "raise the limit with `--max-memory SIZE` (e.g. `--max-memory 32G`) if the machine has the memory, \
+         or crop the map, or map it at a coarser resolution"
     )
 )]
 pub struct TooLarge {
     pub width: u32,
     pub height: u32,
-    /// The estimate, or when not `complete` the part counted before it passed the limit.
-    pub estimate: SizeEstimate,
+    pub uncertain: u64,
+    /// What the map alone needs ([`crate::ground::estimate::map_bytes`]).
+    pub bytes: u64,
     pub limit: u64,
-    pub complete: bool,
 }
 
 /// Bytes as `1.5 GiB`, `20.0 MiB`, `512 B`.
@@ -190,20 +189,21 @@ pub fn human_bytes(bytes: u64) -> String {
     format!("{value:.1} {}", UNITS[unit])
 }
 
-/// An upper bound on the size of `program` over `map`, or an error when it is above `limit` bytes.
-/// The coarse bound comes first, since it takes one pass over the cells; only
-/// when it is above the limit are the guards decided for the finer one.
-pub fn check_size(program: &Program, map: &CategoricalMap, limit: Option<u64>) -> Result<SizeEstimate, Box<TooLarge>> {
-    let Some(limit) = limit else { return Ok(quick_estimate(program, map)) };
-    let quick = quick_estimate(program, map);
-    if quick.bytes <= limit {
-        return Ok(quick);
+/// Refuses a map whose cells alone are above `limit` bytes. Everything else
+/// is accounted for while grounding ([`ground_within`]), from what is really
+/// built: the upper bound of [`crate::ground::estimate::estimate`] is 2.7–4.3
+/// times the real peak on the shipped and simulated maps, and would refuse jobs that fit.
+///
+/// # Errors
+/// [`TooLarge`] when the map alone needs more than `limit`.
+pub fn check_size(map: &CategoricalMap, limit: Option<u64>) -> Result<(), Box<TooLarge>> {
+    let Some(limit) = limit else { return Ok(()) };
+    let bytes = map_bytes(map);
+    if bytes > limit {
+        let uncertain = map.cells().iter().filter(|s| s.is_uncertain()).count() as u64;
+        return Err(Box::new(TooLarge { width: map.width(), height: map.height(), uncertain, bytes, limit }));
     }
-    let (estimate, complete) = estimate_within(program, map, limit);
-    if estimate.bytes > limit {
-        return Err(Box::new(TooLarge { width: map.width(), height: map.height(), estimate, limit, complete }));
-    }
-    Ok(estimate)
+    Ok(())
 }
 
 /// Grounds and lowers: the weighted CNF of a program over a map.
@@ -212,7 +212,20 @@ pub fn compile(
     map: &CategoricalMap,
     encoding: CardEncoding,
 ) -> Result<(Grounding, WeightedCnf), GroundError> {
-    let g = ground(program, map)?;
+    compile_within(program, map, encoding, &Budget::default())
+}
+
+/// [`compile`], stopped when `budget` runs out while grounding.
+///
+/// # Errors
+/// Those of [`ground_within`].
+pub fn compile_within(
+    program: &Program,
+    map: &CategoricalMap,
+    encoding: CardEncoding,
+    budget: &Budget,
+) -> Result<(Grounding, WeightedCnf), GroundError> {
+    let g = ground_within(program, map, budget)?;
     let cnf = lower(program, &g, encoding);
     Ok((g, cnf))
 }
@@ -233,14 +246,20 @@ pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) 
 
 /// [`derive()`], keeping the grounding, the CNF and the model.
 pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Run, DeriveError> {
-    check_size(program, map, options.memory_limit)?;
+    // The timeout covers the whole job: the clock starts before the size check.
+    let start = Instant::now();
+    let deadline = options.solve.timeout.and_then(|t| start.checked_add(t).map(|at| (at, t)));
+    check_size(map, options.memory_limit)?;
     let t0 = Instant::now();
-    let g = ground(program, map)?;
+    let budget = Budget { deadline, memory: options.memory_limit };
+    let g = ground_within(program, map, &budget)?;
     let t1 = Instant::now();
+    // Lowering is one pass over the nodes and is not cut; past the deadline
+    // the solver keeps the fused states at once.
     let cnf = lower(program, &g, options.encoding);
     let t2 = Instant::now();
     let fallback = keep_fused(&g, map);
-    let sol = solve(&cnf, &fallback, &options.solve)?;
+    let sol = solve_until(&cnf, &fallback, &options.solve, &Deadline::at(deadline.map(|(at, _)| at)))?;
     let t3 = Instant::now();
 
     let derived = derived_map(&g, map, &sol.model);

@@ -61,7 +61,8 @@ const CASES: &[(&str, i32, &[&str])] = &[
     ("info png_empty.png", 1, &["png_empty.png", "PNG"]),
     ("info png_truncated.png", 1, &["png_truncated.png", "PNG"]),
     ("info png_wrong_magic.png", 1, &["png_wrong_magic.png", "PNG"]),
-    ("info png_huge_dims.png", 1, &["png_huge_dims.png", "limit"]),
+    // a header claiming 10¹² pixels: refused before any allocation
+    ("info png_huge_dims.png", 1, &["png_huge_dims.png", "1000000 × 1000000 cells is too large"]),
     ("info png_unknown_colour.png", 1, &["png_unknown_colour.png", "pixel (1, 0)", "(0, 255, 0)"]),
     ("convert png_unknown_colour.png -o {OUT}/c.map", 1, &["png_unknown_colour.png", "pixel (1, 0)"]),
     // text maps

@@ -396,3 +396,23 @@ fn npy_written_with_numpy_layout() {
     let expected = npy_bytes(&dict("<f8", "(2, 1, 4)"), &data);
     assert_eq!(std::fs::read(&p).expect("read"), expected);
 }
+
+/// A picture whose RGB pixels need more than the image crate's default 512 MB
+/// allocation limit (13500² × 3 B = 547 MB, above 512 MiB) is read like any other.
+#[test]
+fn pictures_above_the_image_crates_default_limit_are_read() {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let side = 13_500u32;
+    let grey: Vec<u8> = vec![128; side as usize * side as usize * 3];
+    let mut png = Vec::new();
+    PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::NoFilter)
+        .write_image(&grey, side, side, image::ExtendedColorType::Rgb8)
+        .expect("encode");
+    drop(grey);
+    let d = dir();
+    let path = write(d.path(), "big.png", &png);
+    let map = read_categorical(&path).expect("a big picture reads");
+    assert_eq!((map.width(), map.height()), (side, side));
+    assert!(map.cells().iter().all(|s| *s == State::Unknown));
+}

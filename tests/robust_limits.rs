@@ -1,5 +1,7 @@
-//! Resource limits: a job too large for memory fails before grounding with
-//! its size estimate; `--timeout` always returns a complete, valid map.
+//! Resource limits: a job too large for memory stops before grounding (the
+//! map alone) or while grounding (the job projected from what is built), with
+//! the figures; `--timeout` covers grounding too: it returns a complete, valid
+//! map, or fails with `ground::timeout` and writes nothing.
 
 use gridlore::format::{read_categorical, write_categorical};
 use gridlore::synth::{office, Uncertainty};
@@ -22,7 +24,7 @@ fn text(o: &Output) -> String {
 const HUGE_RULES: &str = "rule wide weight 1 {\n  then count(n in moore(50): cell(n) is empty) >= 50%\n}\n";
 
 #[test]
-fn too_large_job_fails_early_with_the_estimate() {
+fn too_large_job_stops_while_grounding_with_the_projection() {
     let dir = tempfile::tempdir().expect("tempdir");
     let rules = dir.path().join("wide.rules");
     std::fs::write(&rules, HUGE_RULES).expect("rules");
@@ -42,10 +44,9 @@ fn too_large_job_fails_early_with_the_estimate() {
             let o = gridlore(&args);
             let t = text(&o);
             assert_eq!(o.status.code(), Some(1), "{command} {extra:?}: {t}");
-            assert!(
-                (t.contains("mayneedupto") || t.contains("mayneedmorethan")) && t.contains("instances"),
-                "{command}: no estimate in {t}"
-            );
+            // Stopped after the first row: one row of instances already projects past the limit.
+            assert!(t.contains("gridlore::ground::too_large"), "{command}: {t}");
+            assert!(t.contains("after1of60rows") && t.contains("itwouldnotfit"), "{command}: no figures in {t}");
             assert!(t.contains("--max-memory"), "{command}: no help in {t}");
             if !extra.is_empty() {
                 assert!(t.contains("(limit1.0GiB)"), "{command}: {t}");
@@ -55,7 +56,8 @@ fn too_large_job_fails_early_with_the_estimate() {
     }
 }
 
-/// The default limit honours `ulimit -v`: under 2 GiB of address space it is at most 1 GiB.
+/// The default limit honours `ulimit -v`: under 768 MiB of address space it
+/// is at most 384 MiB, which this job (about 510 MiB) does not fit in.
 #[test]
 fn the_default_limit_honours_the_address_space_limit() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -63,7 +65,7 @@ fn the_default_limit_honours_the_address_space_limit() {
     write_categorical(&input, &office(1000, 1000, 1, Uncertainty::INTEL_LIKE).fused, None).expect("write map");
     let out = dir.path().join("derived.map");
     let script = format!(
-        "ulimit -v 2097152 && exec {} solve {} --set wall_len=23 -o {}",
+        "ulimit -v 786432 && exec {} solve {} --set wall_len=23 -o {}",
         env!("CARGO_BIN_EXE_gridlore"),
         input.display(),
         out.display()
@@ -71,8 +73,8 @@ fn the_default_limit_honours_the_address_space_limit() {
     let o = Command::new("sh").args(["-c", &script]).output().expect("sh");
     let t = text(&o);
     assert_eq!(o.status.code(), Some(1), "{t}");
-    let limit = t.split("(limit").nth(1).and_then(|r| r.split("GiB)").next()).and_then(|v| v.parse::<f64>().ok());
-    assert!(limit.is_some_and(|l| l <= 1.0), "the limit is not at most 1 GiB: {t}");
+    let limit = t.split("(limit").nth(1).and_then(|r| r.split("MiB)").next()).and_then(|v| v.parse::<f64>().ok());
+    assert!(limit.is_some_and(|l| l <= 384.0), "the limit is not at most 384 MiB: {t}");
     assert!(!out.exists());
 }
 
@@ -91,14 +93,21 @@ fn a_limit_the_job_fits_in_changes_nothing() {
     assert_eq!(tiny.status.code(), Some(1), "the example needs more than 1 KiB: {}", text(&tiny));
 }
 
-/// Solves with a timeout and checks the result: exit 0 and a complete map of the input's size.
-fn solve_with_timeout(input: &std::path::Path, timeout: &str) -> bool {
+/// Solves with a timeout and checks the result: exit 0 and a complete map of
+/// the input's size, whose optimality flag is returned; or, when the timeout
+/// cut grounding, `None`, with the timeout error and no file written.
+fn solve_with_timeout(input: &std::path::Path, timeout: &str) -> Option<bool> {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("derived.map");
     let args =
         ["solve", input.to_str().expect("path"), "--timeout", timeout, "--json", "-o", out.to_str().expect("path")];
     let o = gridlore(&args);
-    assert!(o.status.success(), "timeout {timeout}: {}", text(&o));
+    if !o.status.success() {
+        let t = text(&o);
+        assert!(t.contains("gridlore::ground::timeout") && t.contains("raise--timeout"), "timeout {timeout}: {t}");
+        assert!(!out.exists(), "timeout {timeout}: a map was written after the timeout cut grounding");
+        return None;
+    }
     let summary: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
     let input_map = read_categorical(input).expect("input");
     let derived = read_categorical(&out).expect("the derived map is a valid map");
@@ -112,19 +121,49 @@ fn solve_with_timeout(input: &std::path::Path, timeout: &str) -> bool {
     let falsified = summary["falsified_weight"].as_u64().expect("falsified");
     assert!(lower <= falsified, "the lower bound {lower} is above the cost {falsified}");
     assert!(!optimal || lower == falsified);
-    optimal
+    Some(optimal)
 }
 
+/// A map of `rows` rows of the shipped example (its rows 80 on), in a temporary folder.
+fn example_rows(dir: &std::path::Path, rows: usize) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/office.map")).expect("example");
+    let lines: Vec<&str> = text.lines().skip(80).take(rows).collect();
+    assert_eq!(lines.len(), rows);
+    let path = dir.join(format!("rows{rows}.map"));
+    std::fs::write(&path, lines.join("\n") + "\n").expect("write map");
+    path
+}
+
+/// A map of at most 16 rows (`ROWS_PER_CHECK`) is ground whole whatever the
+/// clock says; with no time left, solving keeps the fused states.
 #[test]
-fn zero_timeout_returns_a_valid_map_marked_not_proven() {
-    let example = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/office.map"));
-    let optimal = solve_with_timeout(example, "0.0");
+fn zero_timeout_on_a_short_map_returns_a_valid_map_marked_not_proven() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let input = example_rows(dir.path(), 16);
+    let optimal = solve_with_timeout(&input, "0.0");
     // With no time at all, nothing can be proven on a map with conflicting rules.
-    assert!(!optimal, "a zero timeout cannot prove the optimum");
+    assert_eq!(optimal, Some(false), "a short map is ground whole, and a zero timeout cannot prove the optimum");
 }
 
+/// On a taller map the clock is read after 16 rows: a zero timeout stops
+/// grounding there, with the figures, and no file is written.
 #[test]
-fn small_timeout_on_a_large_map_returns_a_valid_map() {
+fn zero_timeout_stops_grounding_and_writes_nothing() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let input = example_rows(dir.path(), 40);
+    let out = dir.path().join("derived.map");
+    let o = gridlore(&["solve", input.to_str().expect("path"), "--timeout", "0", "-o", out.to_str().expect("path")]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(t.contains("gridlore::ground::timeout") && t.contains("after16of40rows"), "{t}");
+    assert!(t.contains("raise--timeout"), "no help in {t}");
+    assert!(!out.exists(), "a map was written after the timeout cut grounding");
+}
+
+/// A small timeout on a large map: a complete, valid map when grounding
+/// finished in time, otherwise the timeout error and no file; with ample time, the optimum.
+#[test]
+fn small_timeout_on_a_large_map_returns_a_valid_map_or_nothing() {
     let dir = tempfile::tempdir().expect("tempdir");
     let input = dir.path().join("office.map");
     let s = office(569, 567, 11, Uncertainty::INTEL_LIKE);
@@ -132,4 +171,5 @@ fn small_timeout_on_a_large_map_returns_a_valid_map() {
     for timeout in ["0.05", "0.5"] {
         solve_with_timeout(&input, timeout);
     }
+    assert_eq!(solve_with_timeout(&input, "600"), Some(true), "ten minutes suffice for this map");
 }

@@ -5,10 +5,11 @@ use super::outputs::ensure_outputs;
 use super::outputs::outln;
 use super::program::RulesArgs;
 use gridlore::format;
+use gridlore::ground::Budget;
 use gridlore::lower::card::CardEncoding;
 use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
 use gridlore::output::{write_atomically, write_together, Writer};
-use gridlore::pipeline::{check_size, compile};
+use gridlore::pipeline::{check_size, compile_within};
 use miette::{IntoDiagnostic, WrapErr};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -46,8 +47,9 @@ pub fn run(args: Args) -> miette::Result<()> {
     outputs.extend(args.names.as_deref());
     ensure_outputs(&outputs, &inputs)?;
     let map = format::read_categorical(&args.map)?;
-    check_size(&program, &map, Some(args.memory.limit())).map_err(|e| miette::Report::new(*e))?;
-    let (g, cnf) = compile(&program, &map, args.encoding)?;
+    let memory = Some(args.memory.limit());
+    check_size(&map, memory).map_err(|e| miette::Report::new(*e))?;
+    let (g, cnf) = compile_within(&program, &map, args.encoding, &Budget { deadline: None, memory })?;
     let wrote = |path: &Path| format!("cannot write `{}`", path.display());
     match &args.names {
         Some(names_path) => {

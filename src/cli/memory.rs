@@ -1,9 +1,10 @@
-//! `--max-memory SIZE`: the largest job (by its size estimate) a command starts.
+//! `--max-memory SIZE`: the largest job a command runs, by what its map needs
+//! and, while grounding, by the job projected from what is built.
 
-/// The limit on the estimated memory of a job.
+/// The limit on the memory of a job.
 #[derive(clap::Args, Clone, Debug)]
 pub struct MemoryArgs {
-    /// Refuse jobs whose estimated memory is above SIZE (e.g. `2G`, `500M`); default: half the available memory.
+    /// Stop jobs that would need more than SIZE (e.g. `2G`, `500M`), before grounding or as soon as grounding shows it; default: half the available memory.
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
     pub max_memory: Option<u64>,
 }
@@ -22,7 +23,7 @@ const FALLBACK_LIMIT: u64 = 4 << 30;
 /// (/proc/meminfo), what the cgroup still allows (v2 `memory.max` less
 /// `memory.current`, or v1 `memory.limit_in_bytes` less `memory.usage_in_bytes`)
 /// and the address-space limit (`ulimit -v`, /proc/self/limits). The other
-/// half stays for the rest of the machine and for what the estimate leaves out.
+/// half stays for the rest of the machine and for what the accounting leaves out.
 fn default_limit() -> u64 {
     let read = |path: &str| std::fs::read_to_string(path).ok();
     let number = |path: &str| read(path).and_then(|t| t.trim().parse::<u64>().ok());

@@ -9,10 +9,11 @@ use super::outputs::{errln, out};
 use super::program::{ProgramArgs, RulesArgs};
 use gridlore::check;
 use gridlore::format;
+use gridlore::ground::Budget;
 use gridlore::lower::card::CardEncoding;
 use gridlore::lower::names::cell_listing;
 use gridlore::map::Cell;
-use gridlore::pipeline::compile;
+use gridlore::pipeline::{check_size, compile_within};
 use miette::miette;
 use std::path::PathBuf;
 
@@ -32,6 +33,8 @@ pub struct Args {
     /// Override a parameter, e.g. `--set wall_len=7` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::program::parse_override)]
     overrides: Vec<(String, String)>,
+    #[command(flatten)]
+    memory: super::memory::MemoryArgs,
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
@@ -44,7 +47,9 @@ pub fn run(args: Args) -> miette::Result<()> {
         if x >= map.width() || y >= map.height() {
             return Err(miette!("cell ({x},{y}) is outside the {} × {} map", map.width(), map.height()));
         }
-        let (g, cnf) = compile(&program, &map, args.encoding)?;
+        let memory = Some(args.memory.limit());
+        check_size(&map, memory).map_err(|e| miette::Report::new(*e))?;
+        let (g, cnf) = compile_within(&program, &map, args.encoding, &Budget { deadline: None, memory })?;
         out!("{}", cell_listing(&program, &g, &cnf, Cell::new(x, y)))?;
         return Ok(());
     }

@@ -22,11 +22,27 @@ pub fn state_of_colour(rgb: [u8; 3]) -> Option<State> {
     State::ALL.into_iter().find(|s| colour(*s) == rgb)
 }
 
+/// Pixels a picture map may have: 2³² (65536², 32 GiB of 16-bit RGBA while decoding).
+pub const MAX_PICTURE_CELLS: u64 = 1 << 32;
+
 pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
     let bytes = super::read_bytes(path)?;
-    let img = image::load_from_memory_with_format(&bytes, ImageFormat::Png)
-        .map_err(|error| FormatError::Png { path: path.to_path_buf(), error })?
-        .to_rgb8();
+    let png = |error| FormatError::Png { path: path.to_path_buf(), error };
+    // The image crate refuses by default to allocate more than 512 MB, which a
+    // 13000² map already needs: allow what the picture's own size needs (at
+    // most 8 bytes a pixel: 16-bit RGBA), up to MAX_PICTURE_CELLS pixels.
+    let (w, h) = {
+        use image::ImageDecoder;
+        image::codecs::png::PngDecoder::new(std::io::Cursor::new(&bytes)).map_err(png)?.dimensions()
+    };
+    if u64::from(w) * u64::from(h) > MAX_PICTURE_CELLS {
+        return Err(FormatError::TooLarge { path: path.to_path_buf(), width: w.into(), height: h.into() });
+    }
+    let mut reader = image::ImageReader::with_format(std::io::Cursor::new(&bytes), ImageFormat::Png);
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(u64::from(w) * u64::from(h) * 8 + (1 << 20));
+    reader.limits(limits);
+    let img = reader.decode().map_err(png)?.to_rgb8();
     let (w, h) = img.dimensions();
     if w == 0 || h == 0 {
         return Err(FormatError::EmptyMap { path: path.to_path_buf() });

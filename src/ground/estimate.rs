@@ -14,6 +14,8 @@
 
 use super::cells::CellVars;
 use super::eval::Evaluator;
+use super::formula::FormulaSizes;
+use super::line_counts::table_bytes;
 use super::patterns::{family_windows as windows_at, Env};
 use crate::check::ir::{Cmp, Expr, Family, Pattern, Program, Rule, VarId, View};
 use crate::map::{CategoricalMap, State};
@@ -72,13 +74,22 @@ pub fn quick_estimate(program: &Program, map: &CategoricalMap) -> SizeEstimate {
             total = total.plus(cost.unwrap_or(Cost::ZERO).plus(Cost { nodes: 0, clauses: 1, literals: 1 }).times(n));
         }
     }
-    finish(total, instances, map)
+    finish(total, instances, map, line_tables_bound(program, map))
 }
 
 /// The upper bound for `program` over `map`, in time linear in the cells
 /// (times the windows per cell of each rule).
 pub fn estimate(program: &Program, map: &CategoricalMap) -> SizeEstimate {
     estimate_within(program, map, u64::MAX).0
+}
+
+/// The bytes any job over `map` needs whatever its rules: the map, its
+/// derived copy, the index of its uncertain cells and their "no new
+/// conflicts" clauses. A lower bound, so a job above the limit by this alone
+/// is refused before anything is built.
+pub fn map_bytes(map: &CategoricalMap) -> u64 {
+    let uncertain = map.cells().iter().filter(|s| s.is_uncertain()).count() as u64;
+    finish(Cost { nodes: 0, clauses: uncertain, literals: 2 * uncertain }, 0, map, 0).bytes
 }
 
 /// Rows estimated in parallel between two checks against the limit.
@@ -96,7 +107,7 @@ pub fn estimate_within(program: &Program, map: &CategoricalMap, limit: u64) -> (
     total = total.plus(Cost { nodes: 0, clauses: uncertain, literals: 2 * uncertain });
     // The cells alone may be over the limit: then refuse before building the
     // evaluator's tables, which for a huge map take gigabytes themselves.
-    let cells_only = finish(total, 0, map);
+    let cells_only = finish(total, 0, map, 0);
     if cells_only.bytes > limit {
         return (cells_only, false);
     }
@@ -151,17 +162,62 @@ pub fn estimate_within(program: &Program, map: &CategoricalMap, limit: u64) -> (
             .reduce(|| (Cost::ZERO, 0), |(a, m), (b, n)| (a.plus(b), m.saturating_add(n)));
         total = total.plus(cost);
         instances = instances.saturating_add(n);
-        let so_far = finish(total, instances, map);
+        // The line-count tables the guards built are the ones grounding builds too.
+        let so_far = finish(total, instances, map, eval.lines.bytes());
         if so_far.bytes > limit {
             return (so_far, y1 == map.height());
         }
         y0 = y1;
     }
-    (finish(total, instances, map), true)
+    (finish(total, instances, map, eval.lines.bytes()), true)
 }
 
-/// The estimate with its bytes.
-fn finish(total: Cost, instances: u64, map: &CategoricalMap) -> SizeEstimate {
+/// The bytes of the whole job (formulas, CNF, solver, map) projected from what
+/// a grounding has really built so far: shared and folded nodes counted once,
+/// each `And`/`Or` child one Tseitin clause of two literals plus one long
+/// clause per node, each counter cell two clauses of three literals. Unlike
+/// [`estimate`] this is not a bound but the expected size, so grounding can
+/// account for memory as it goes.
+pub fn projected_bytes(sizes: FormulaSizes, instances: u64, map: &CategoricalMap, tables: u64) -> u64 {
+    let cost = Cost {
+        nodes: sizes.nodes,
+        clauses: sizes.nodes.saturating_add(sizes.edges).saturating_add(sizes.counter_cells.saturating_mul(2)),
+        literals: sizes.edges.saturating_mul(3).saturating_add(sizes.counter_cells.saturating_mul(6)),
+    };
+    finish(cost, instances, map, tables).bytes
+}
+
+/// An upper bound on the bytes of the line-count tables grounding may build:
+/// one per direction and state set that a `count` over a line window tests
+/// on the fused map.
+fn line_tables_bound(program: &Program, map: &CategoricalMap) -> u64 {
+    fn visit(e: &Expr, sets: &mut Vec<u8>) {
+        match e {
+            Expr::Count { cond, .. } => {
+                if let Expr::Is { view: View::Fused, states, .. } = &**cond {
+                    if !sets.contains(&states.bits()) {
+                        sets.push(states.bits());
+                    }
+                }
+                visit(cond, sets);
+            }
+            Expr::All { cond, .. } | Expr::Any { cond, .. } | Expr::Some { cond, .. } => visit(cond, sets),
+            Expr::Not(inner) => visit(inner, sets),
+            Expr::And(es) | Expr::Or(es) => es.iter().for_each(|e| visit(e, sets)),
+            Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } => {}
+        }
+    }
+    let mut sets = Vec::new();
+    for rule in &program.rules {
+        visit(&rule.guard, &mut sets);
+        visit(&rule.body, &mut sets);
+    }
+    const DIRECTIONS: u64 = 4;
+    (sets.len() as u64 * DIRECTIONS).saturating_mul(table_bytes(map))
+}
+
+/// The estimate with its bytes; `tables`: bytes of line-count tables.
+fn finish(total: Cost, instances: u64, map: &CategoricalMap, tables: u64) -> SizeEstimate {
     let bytes = [
         (total.nodes, NODE_BYTES),
         (total.clauses, CLAUSE_BYTES),
@@ -170,7 +226,7 @@ fn finish(total: Cost, instances: u64, map: &CategoricalMap) -> SizeEstimate {
         (map.len() as u64, CELL_BYTES),
     ]
     .iter()
-    .fold(0u64, |sum, (n, b)| sum.saturating_add(n.saturating_mul(*b)));
+    .fold(tables, |sum, (n, b)| sum.saturating_add(n.saturating_mul(*b)));
     SizeEstimate { instances, nodes: total.nodes, clauses: total.clauses, literals: total.literals, bytes }
 }
 
@@ -371,5 +427,49 @@ mod tests {
         // The shared nodes of the one uncertain cell, 64 counter registers and the count node.
         assert_eq!(s.nodes, 8 + 64 + 1);
         assert!(b.nodes > s.nodes && b.clauses > s.clauses && b.bytes > s.bytes);
+    }
+
+    #[test]
+    fn line_count_tables_are_counted() {
+        let one = program(
+            "rule wall weight 1 { for some w in lines(3) when count(n in w: fused(n) is occupied) >= 2 \
+             then all(n in w: cell(n) is occupied) }",
+        );
+        let two = program(
+            "rule wall weight 1 { for some w in lines(3) when count(n in w: fused(n) is occupied) >= 2 \
+             and count(n in w: fused(n) is empty) <= 1 then all(n in w: cell(n) is occupied) }",
+        );
+        let mut map = Grid::filled(9, 7, State::Unknown);
+        *map.get_mut(crate::map::Cell::new(4, 3)) = State::Occupied;
+        let table = table_bytes(&map);
+        assert_eq!(line_tables_bound(&one, &map), 4 * table);
+        assert_eq!(line_tables_bound(&two, &map), 8 * table);
+        // The fine estimate counts the tables its guards built: lines(3) runs in all four directions.
+        let vars = CellVars::new(&map);
+        let eval = Evaluator::new(&two, &map, &vars);
+        let fine = estimate(&two, &map).bytes;
+        let mut env = Env::new(crate::map::Cell::new(4, 3), two.rules[0].vars.len());
+        let b = two.rules[0].binder.as_ref().expect("binder");
+        for w in windows_at(&two, &map, crate::map::Cell::new(4, 3), &b.family) {
+            env.windows[b.var.0 as usize] = Some(w);
+            eval.decide(&mut env, &two.rules[0].guard);
+        }
+        // The first count is false everywhere (one occupied cell), so `and` never reads the second.
+        assert_eq!(eval.lines.bytes(), 4 * table);
+        assert!(fine >= 4 * table + map_bytes(&map), "the tables are in the estimate: {fine}");
+        assert!(quick_estimate(&two, &map).bytes >= fine);
+    }
+
+    #[test]
+    fn the_projection_of_a_grounding_is_below_the_upper_bound() {
+        let p = program("rule r weight 1 { then count(n in moore(2): cell(n) is empty) >= 60% }");
+        let mut map = Grid::filled(30, 20, State::Unknown);
+        for (i, c) in map.cells_mut().iter_mut().enumerate() {
+            *c = [State::Unknown, State::Empty, State::Occupied, State::Unknown, State::Conflict][i % 5];
+        }
+        let g = crate::ground::ground(&p, &map).expect("ground");
+        let projected = projected_bytes(g.formulas.sizes(), g.instances.len() as u64, &map, 0);
+        let bound = estimate(&p, &map).bytes;
+        assert!(projected > map_bytes(&map) && projected <= bound, "{} < {projected} <= {bound}", map_bytes(&map));
     }
 }

@@ -48,6 +48,18 @@ pub struct Formulas {
     nodes: IndexSet<Node, FxBuildHasher>,
     lits: Vec<u32>,
     negations: FxHashMap<NodeId, NodeId>,
+    sizes: FormulaSizes,
+}
+
+/// Running totals of what the interned nodes will cost downstream, kept so
+/// that grounding can account for memory as it goes instead of after.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FormulaSizes {
+    pub nodes: u64,
+    /// Children over all `And`, `Or` and `AtLeast` nodes.
+    pub edges: u64,
+    /// Cells of the counters `AtLeast` nodes lower to: children × min(k, n + 1 - k) each.
+    pub counter_cells: u64,
 }
 
 const NO_NODE: u32 = u32::MAX;
@@ -60,7 +72,12 @@ impl Default for Formulas {
 
 impl Formulas {
     pub fn new() -> Formulas {
-        let mut f = Formulas { nodes: IndexSet::default(), lits: Vec::new(), negations: FxHashMap::default() };
+        let mut f = Formulas {
+            nodes: IndexSet::default(),
+            lits: Vec::new(),
+            negations: FxHashMap::default(),
+            sizes: FormulaSizes::default(),
+        };
         f.intern(Node::Const(false));
         f.intern(Node::Const(true));
         f
@@ -78,8 +95,27 @@ impl Formulas {
         self.nodes.len() <= 2
     }
 
+    /// What the nodes interned so far add up to.
+    pub fn sizes(&self) -> FormulaSizes {
+        self.sizes
+    }
+
     fn intern(&mut self, node: Node) -> NodeId {
-        NodeId(self.nodes.insert_full(node).0 as u32)
+        let (edges, counter_cells) = match &node {
+            Node::And(cs) | Node::Or(cs) => (cs.len() as u64, 0),
+            Node::AtLeast(k, cs) => {
+                let n = cs.len() as u64;
+                (n, n * u64::from(*k).min(n + 1 - u64::from(*k)))
+            }
+            _ => (0, 0),
+        };
+        let (id, inserted) = self.nodes.insert_full(node);
+        if inserted {
+            self.sizes.nodes += 1;
+            self.sizes.edges += edges;
+            self.sizes.counter_cells += counter_cells;
+        }
+        NodeId(id as u32)
     }
 
     pub fn constant(&self, value: bool) -> NodeId {
@@ -271,5 +307,26 @@ mod tests {
             let value = |l: Lit| ((bits >> l.var().idx()) & 1 == 1) != l.is_neg();
             assert_eq!(f.eval(count, &value), !f.eval(neg, &value), "bits {bits:04b}");
         }
+    }
+
+    #[test]
+    fn sizes_count_each_interned_node_once() {
+        let mut f = Formulas::new();
+        let xs: Vec<NodeId> = (0..5).map(|v| f.lit(lit![v])).collect();
+        let base = f.sizes();
+        let ab = f.and([xs[0], xs[1]]);
+        assert_eq!(f.and([xs[1], xs[0]]), ab, "shared");
+        let or = f.or([xs[2], xs[3], xs[4]]);
+        // At least 2 of 5: a counter of 5 × min(2, 4) cells.
+        let k = f.at_least(2, [ab, or, xs[2], xs[3], xs[4]]);
+        assert_eq!(f.at_least(2, [xs[4], xs[3], xs[2], or, ab]), k, "shared");
+        let grown = f.sizes();
+        assert_eq!(grown.nodes - base.nodes, 3);
+        assert_eq!(grown.edges - base.edges, 2 + 3 + 5);
+        assert_eq!(grown.counter_cells - base.counter_cells, 10);
+        // At least 4 of 5 counts the other way round: 5 × min(4, 2).
+        f.at_least(4, [ab, or, xs[2], xs[3], xs[4]]);
+        assert_eq!(f.sizes().counter_cells - grown.counter_cells, 10);
+        assert_eq!(f.sizes().nodes, f.len() as u64 - 2 - 5 + base.nodes);
     }
 }

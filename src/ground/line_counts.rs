@@ -21,6 +21,12 @@ impl<'a> LineCounts<'a> {
         LineCounts { map, tables: (0..64).map(|_| OnceLock::new()).collect() }
     }
 
+    /// Bytes of the tables built so far: one `u32` per cell each.
+    pub fn bytes(&self) -> u64 {
+        let built = self.tables.iter().filter(|t| t.get().is_some()).count() as u64;
+        built * table_bytes(self.map)
+    }
+
     /// Cells of `states` among the `len` cells from (x, y) in steps of (sx, sy); the window lies inside the map.
     pub fn count(&self, x: i64, y: i64, sx: i64, sy: i64, len: u32, states: StateSet) -> u32 {
         let dir = match (sx, sy) {
@@ -67,6 +73,11 @@ impl<'a> LineCounts<'a> {
         }
         t
     }
+}
+
+/// Bytes of one line-count table over `map`.
+pub fn table_bytes(map: &CategoricalMap) -> u64 {
+    map.len() as u64 * std::mem::size_of::<u32>() as u64
 }
 
 #[cfg(test)]

@@ -67,7 +67,54 @@ pub enum GroundError {
         help("use smaller weights: only their ratios matter (a weight above the sum of all lighter ones acts as a priority)")
     )]
     WeightOverflow { rule: String, rule_total: u128, total: u128 },
+    /// The deadline passed before every row was ground: `solve big.png --timeout 5`
+    /// when grounding the map alone takes longer than five seconds.
+    #[error(
+        "the timeout ({}) passed while grounding, after {rows_done} of {rows} rows: no map was derived",
+        seconds_text(*seconds)
+    )]
+    #[diagnostic(
+        code(gridlore::ground::timeout),
+        help(
+            "raise --timeout: the timeout covers grounding and lowering too, and this map takes longer to ground; \
+             or crop the map, or use smaller patterns and windows"
+        )
+    )]
+    Timeout { seconds: f64, rows_done: u32, rows: u32 },
+    /// The job projected from what grounding built passed the memory limit:
+    /// `solve big.png --max-memory 100M` when the size estimate let it start.
+    #[error(
+        "after {rows_done} of {rows} rows, grounding had built {nodes} formula nodes, {}a job of about {} \
+         (limit {}): it would not fit",
+        if rows_done < rows { "already " } else { "" },
+        crate::pipeline::human_bytes(*projected), crate::pipeline::human_bytes(*limit)
+    )]
+    #[diagnostic(
+        code(gridlore::ground::too_large),
+        help(
+            "raise the limit with `--max-memory SIZE` (e.g. `--max-memory 32G`) if the machine has the memory, \
+             or crop the map, or use smaller patterns and windows"
+        )
+    )]
+    TooLarge { projected: u64, limit: u64, nodes: u64, rows_done: u32, rows: u32 },
 }
+
+fn seconds_text(seconds: f64) -> String {
+    format!("{seconds} s")
+}
+
+/// What may stop grounding before the last row: a deadline and a memory
+/// limit on the whole job (see [`estimate::projected_bytes`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Budget {
+    /// When grounding must stop, with the timeout it came from (for the message).
+    pub deadline: Option<(std::time::Instant, std::time::Duration)>,
+    pub memory: Option<u64>,
+}
+
+/// Rows ground between two readings of the clock: a map of at most this many
+/// rows is always ground whole. The sizes are checked after every row.
+pub const ROWS_PER_CHECK: u32 = 16;
 
 /// Violated cells listed in an error, at most.
 pub const MAX_LISTED: usize = 20;
@@ -82,25 +129,58 @@ fn cells_text(cells: &[Cell], total: usize) -> String {
 }
 
 /// Grounds every rule of `program` over `map`.
+///
+/// # Errors
+/// A hard rule the fused map contradicts, or weights that add up beyond 64 bits.
 pub fn ground(program: &Program, map: &CategoricalMap) -> Result<Grounding, GroundError> {
+    ground_within(program, map, &Budget::default())
+}
+
+/// [`ground`], stopped when `budget` runs out: the projected job after every
+/// row and once complete, the clock every [`ROWS_PER_CHECK`] rows.
+///
+/// # Errors
+/// Those of [`ground`], and [`GroundError::Timeout`] or [`GroundError::TooLarge`].
+pub fn ground_within(program: &Program, map: &CategoricalMap, budget: &Budget) -> Result<Grounding, GroundError> {
     let cells = CellVars::new(map);
     let mut formulas = Formulas::new();
     let mut instances = Vec::new();
     let eval = Evaluator::new(program, map, &cells);
     let mut violated: Vec<(u32, Cell)> = Vec::new();
     let mut weight_of_rule = vec![0u128; program.rules.len()];
-    for c in map.positions() {
-        for (r, rule) in program.rules.iter().enumerate() {
-            if let Some(body) = instance_at(&eval, &mut formulas, rule, c) {
-                match rule.weight {
-                    RuleWeight::Hard if body == NodeId::FALSE => violated.push((r as u32, c)),
-                    RuleWeight::Hard => {}
-                    RuleWeight::Soft(w) => weight_of_rule[r] += w as u128,
+    let rows = map.height();
+    // The job projected from what is built so far, against the memory limit.
+    let fits = |formulas: &Formulas, instances: usize, rows_done: u32| -> Result<(), GroundError> {
+        let Some(limit) = budget.memory else { return Ok(()) };
+        let projected = estimate::projected_bytes(formulas.sizes(), instances as u64, map, eval.lines.bytes());
+        if projected <= limit {
+            return Ok(());
+        }
+        let nodes = formulas.sizes().nodes;
+        Err(GroundError::TooLarge { projected, limit, nodes, rows_done, rows })
+    };
+    for y in 0..rows {
+        fits(&formulas, instances.len(), y)?;
+        if let Some((at, timeout)) = budget.deadline.filter(|_| y > 0 && y % ROWS_PER_CHECK == 0) {
+            if std::time::Instant::now() >= at {
+                return Err(GroundError::Timeout { seconds: timeout.as_secs_f64(), rows_done: y, rows });
+            }
+        }
+        for x in 0..map.width() {
+            let c = Cell::new(x, y);
+            for (r, rule) in program.rules.iter().enumerate() {
+                if let Some(body) = instance_at(&eval, &mut formulas, rule, c) {
+                    match rule.weight {
+                        RuleWeight::Hard if body == NodeId::FALSE => violated.push((r as u32, c)),
+                        RuleWeight::Hard => {}
+                        RuleWeight::Soft(w) => weight_of_rule[r] += w as u128,
+                    }
+                    instances.push(Instance { rule: r as u32, cell: c, body });
                 }
-                instances.push(Instance { rule: r as u32, cell: c, body });
             }
         }
     }
+    fits(&formulas, instances.len(), rows)?;
     if let Some((first, _)) = violated.first() {
         let rule = program.rules[*first as usize].name.clone();
         let cells = violated.iter().filter(|(r, _)| r == first).map(|(_, c)| *c).take(MAX_LISTED).collect();
@@ -145,5 +225,63 @@ impl Grounding {
             counts[i.rule as usize] += 1;
         }
         counts
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::{Grid, State};
+    use std::time::{Duration, Instant};
+
+    fn program(source: &str) -> Program {
+        crate::check::analyse(source, &[]).expect("valid program").program
+    }
+
+    const RULE: &str = "rule r weight 1 { then count(n in moore(1): cell(n) is empty) >= 3 }";
+
+    #[test]
+    fn a_passed_deadline_stops_after_the_first_rows() {
+        let p = program(RULE);
+        let passed = Budget { deadline: Some((Instant::now(), Duration::ZERO)), memory: None };
+        let tall = Grid::filled(5, 3 * ROWS_PER_CHECK, State::Unknown);
+        match ground_within(&p, &tall, &passed) {
+            Err(GroundError::Timeout { rows_done, rows, .. }) => {
+                assert_eq!((rows_done, rows), (ROWS_PER_CHECK, tall.height()))
+            }
+            other => panic!("expected a timeout, got {other:?}"),
+        }
+        // A map of ROWS_PER_CHECK rows is ground whole, and like `ground`.
+        let short = Grid::filled(5, ROWS_PER_CHECK, State::Unknown);
+        let g = ground_within(&p, &short, &passed).expect("ground whole");
+        assert_eq!(g.instances, ground(&p, &short).expect("ground").instances);
+        let later = Budget {
+            deadline: Some((Instant::now() + Duration::from_secs(3600), Duration::from_secs(3600))),
+            memory: None,
+        };
+        assert!(ground_within(&p, &tall, &later).is_ok());
+    }
+
+    #[test]
+    fn the_memory_limit_stops_at_the_row_that_passes_it() {
+        let p = program(RULE);
+        let map = Grid::filled(20, 40, State::Unknown);
+        let whole = ground(&p, &map).expect("ground");
+        let full = estimate::projected_bytes(whole.formulas.sizes(), whole.instances.len() as u64, &map, 0);
+        // Exactly enough: the whole job fits.
+        let exact = Budget { deadline: None, memory: Some(full) };
+        assert!(ground_within(&p, &map, &exact).is_ok());
+        // Half of it: stopped part way, with the projection of what was built, just above the limit.
+        let half = Budget { deadline: None, memory: Some(full / 2) };
+        match ground_within(&p, &map, &half) {
+            Err(GroundError::TooLarge { projected, limit, rows_done, rows, .. }) => {
+                assert!(projected > limit && projected < full, "{projected} {limit} {full}");
+                assert!(rows_done > 0 && rows_done < rows, "{rows_done} of {rows}");
+            }
+            other => panic!("expected too_large, got {other:?}"),
+        }
+        // One byte short: the check after the last row refuses it.
+        let short = Budget { deadline: None, memory: Some(full - 1) };
+        assert!(matches!(ground_within(&p, &map, &short), Err(GroundError::TooLarge { rows_done: 40, .. })));
     }
 }

@@ -44,6 +44,11 @@ impl Deadline {
         Deadline(timeout.and_then(|t| Instant::now().checked_add(t)).map(Arc::new))
     }
 
+    /// The point `at`; `None`: no deadline.
+    pub fn at(at: Option<Instant>) -> Deadline {
+        Deadline(at.map(Arc::new))
+    }
+
     /// True when there is a deadline at all.
     pub fn is_set(&self) -> bool {
         self.0.is_some()
@@ -117,7 +122,18 @@ pub enum SolveError {
 /// first model (it must satisfy the hard clauses that do not involve rules:
 /// the caller passes "every cell keeps its fused state").
 pub fn solve(cnf: &WeightedCnf, fallback: &[bool], options: &SolveOptions) -> Result<Solution, SolveError> {
-    let deadline = Deadline::after(options.timeout);
+    solve_until(cnf, fallback, options, &Deadline::after(options.timeout))
+}
+
+/// [`solve`] with the deadline given (`options.timeout` is not read): a
+/// pipeline that started the clock before grounding passes what is left.
+pub fn solve_until(
+    cnf: &WeightedCnf,
+    fallback: &[bool],
+    options: &SolveOptions,
+    deadline: &Deadline,
+) -> Result<Solution, SolveError> {
+    let deadline = deadline.clone();
     let hard = cnf.hard.iter().map(|c| &c[..]);
     let comps = if options.decompose {
         components::split(cnf.n_vars, hard, &cnf.soft)
