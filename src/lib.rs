@@ -5,29 +5,94 @@
 //!
 //! ```text
 //! .rules text ──parse──▶ ast ──check──▶ ir::Program
-//! fused map + ir::Program ──ground──▶ ground instances ──lower──▶ weighted CNF
-//! weighted CNF ──solve──▶ assignment ──▶ derived map ──explain──▶ reasons per cell
+//! fused map + ir::Program ──ground──▶ ground instances ──lower──▶ cnf::WeightedCnf
+//! weighted CNF ──solve──▶ assignment ──derive──▶ derived map ──explain──▶ reasons per cell
 //! ```
 //!
-//! Beside it: the map model (`map`) and its file formats (`format`).
+//! Beside it: the map model ([`map`]), its file formats and atomic output
+//! ([`format`]), pictures ([`render`]), mapping laser logs ([`mapping`]),
+//! generators ([`generate`]) and the paper's metrics and baseline ([`eval`]).
+//!
+//! The front door is [`derive()`]: rules as text and a fused map in, the derived map out.
+//!
+//! ```
+//! let map = gridlore::format::text::parse_text_map(".....\n.....\n..?..\n.....\n.....\n")?;
+//! let derivation = gridlore::derive(gridlore::OFFICE_RULES, &map)?;
+//! // An unknown cell surrounded by free space is free.
+//! assert_eq!(*derivation.derived.get(gridlore::Cell::new(2, 2)), gridlore::State::Empty);
+//! assert!(derivation.optimal);
+//! # Ok::<(), gridlore::Error>(())
+//! ```
 
+pub mod ast;
 pub mod check;
+pub mod cnf;
+pub mod derive;
+pub mod diag;
 pub mod eval;
 pub mod experiments;
 pub mod explain;
 pub mod format;
+pub mod generate;
 pub mod ground;
+pub mod ir;
 pub mod lower;
 pub mod map;
 pub mod mapping;
-pub mod output;
 pub mod parse;
-pub mod pipeline;
 pub mod render;
-pub mod rng;
 pub mod solve;
-pub mod span;
-pub mod synth;
+
+pub use check::Checked;
+pub use derive::{Derivation, DeriveOptions};
+pub use ir::Program;
+pub use map::{CategoricalMap, Cell, Mass, MassMap, State};
 
 /// The paper's four rules, used whenever no `--rules` file is given.
 pub const OFFICE_RULES: &str = include_str!("../rules/office.rules");
+
+/// Any error of the library, each with its diagnostic (code, message, help
+/// and, for rules, the source span) passed through unchanged.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum Error {
+    /// The rule program does not parse or check: `derive("rule r { }", &map)`.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Rules(Box<check::LoadFailure>),
+    /// A map file cannot be read or written: `format::read_map("missing.map")`.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Format(Box<format::FormatError>),
+    /// Grounding, solving or checking the result failed: a hard rule the fused map contradicts.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Derive(Box<derive::DeriveError>),
+}
+
+impl From<check::LoadFailure> for Error {
+    fn from(e: check::LoadFailure) -> Error {
+        Error::Rules(Box::new(e))
+    }
+}
+
+impl From<format::FormatError> for Error {
+    fn from(e: format::FormatError) -> Error {
+        Error::Format(Box::new(e))
+    }
+}
+
+impl From<derive::DeriveError> for Error {
+    fn from(e: derive::DeriveError) -> Error {
+        Error::Derive(Box::new(e))
+    }
+}
+
+/// Checks `rules` (the text of a `.rules` program) and derives `map` with the
+/// default options: the exact optimum, every cell judged again before it is reported.
+///
+/// # Errors
+/// [`Error::Rules`] with every error of the program, or [`Error::Derive`].
+pub fn derive(rules: &str, map: &CategoricalMap) -> Result<Derivation, Error> {
+    let checked = check::load("rules", rules, &[])?;
+    Ok(derive::derive(&checked.program, map, &DeriveOptions::default())?)
+}

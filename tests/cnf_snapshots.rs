@@ -2,11 +2,12 @@
 //! readable form `gridlore show --cell` prints: instances with their formulas,
 //! soft literals and hard clauses, with cell variables named `e(x,y)` / `o(x,y)`.
 
-use gridlore::check::{self, ir::Program};
+use gridlore::check;
+use gridlore::derive::compile;
 use gridlore::format::parse_text_map;
-use gridlore::lower::card::CardEncoding;
+use gridlore::ir::Program;
+use gridlore::lower::encode::card::CardEncoding;
 use gridlore::lower::names::listing;
-use gridlore::pipeline::compile;
 
 fn only_rule(source: &str, rule: &str, overrides: &[(&str, &str)]) -> Program {
     let overrides: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();

@@ -5,12 +5,12 @@
 
 mod support;
 
+use gridlore::derive::{derive, DeriveOptions};
 use gridlore::eval::basic::structures;
 use gridlore::eval::bench;
 use gridlore::eval::uncertainty::{Params, LEVELS};
 use gridlore::eval::{table, Baseline, FnMethod, Method, MethodError};
 use gridlore::map::{CategoricalMap, State};
-use gridlore::pipeline::{derive, DeriveOptions};
 use support::office::{office_program, OfficeParams};
 
 fn bk() -> impl Method {

@@ -1,9 +1,9 @@
 //! Picture sheets and the SVG plot.
 
-use gridlore::eval::plot::{svg, Series};
-use gridlore::eval::sheet::{colour, sheet};
 use gridlore::format::parse_text_map as parse;
 use gridlore::map::{Cell, State};
+use gridlore::render::plot::{svg, Series};
+use gridlore::render::sheet::{colour, sheet};
 use image::Rgb;
 
 #[test]

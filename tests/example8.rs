@@ -3,9 +3,9 @@
 
 mod support;
 
+use gridlore::derive::{run, DeriveOptions};
 use gridlore::explain::{decisions, explain_cell};
 use gridlore::map::{Cell, State};
-use gridlore::pipeline::{run, DeriveOptions};
 use support::map_from_rows;
 use support::office::{office_program, OfficeParams};
 

@@ -60,7 +60,7 @@ fn err_fixtures() {
             Ok(_) => panic!("{name} should not check"),
             Err(report) => report,
         };
-        insta::assert_snapshot!(render(report.as_ref()));
+        insta::assert_snapshot!(render(&report));
     });
 }
 

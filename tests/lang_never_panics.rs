@@ -106,7 +106,7 @@ fn exercise(source: &str, overrides: &[(String, String)]) {
                 }
             }
             if let Err(report) = check::load("fuzz", source, overrides) {
-                render(report);
+                render(Report::new(report));
             }
         }
     }

@@ -3,11 +3,11 @@
 
 mod support;
 
+use gridlore::derive::{derive, DeriveOptions};
 use gridlore::explain::reasons::Reasoner;
-use gridlore::lower::card::CardEncoding;
+use gridlore::generate::rng::Rng;
+use gridlore::lower::encode::card::CardEncoding;
 use gridlore::map::{CategoricalMap, Grid, State};
-use gridlore::pipeline::{derive, DeriveOptions};
-use gridlore::rng::Rng;
 use support::office::{brute_force_optimum, falsified_weight, office_program, OfficeParams};
 
 /// A random map of at most 6 × 6 cells with 1..=max_uncertain uncertain cells, office-like
@@ -72,7 +72,7 @@ fn explanations_agree_with_formulas() {
         let map = random_map(&mut rng, 12);
         let p = random_params(&mut rng);
         let program = office_program(&p);
-        let r = gridlore::pipeline::run(&program, &map, &DeriveOptions::default()).expect("derive");
+        let r = gridlore::derive::run(&program, &map, &DeriveOptions::default()).expect("derive");
         let reasoner = Reasoner { program: &program, fused: &map, assumed: &r.derivation.derived };
         let value = |l: rustsat::types::Lit| r.model[l.var().idx()] != l.is_neg();
         let mut judged = 0;

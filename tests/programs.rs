@@ -1,10 +1,10 @@
 //! The shipped programs: every file under `rules/` checks without errors or
 //! warnings, and `office.rules` is exactly the paper's rules (SEMANTICS §4).
 
-use gridlore::check::ir::*;
 use gridlore::check::{self, Checked};
+use gridlore::diag::Span;
+use gridlore::ir::*;
 use gridlore::map::{State, StateSet};
-use gridlore::span::Span;
 
 fn checked(source: &str, overrides: &[(&str, &str)]) -> Checked {
     let overrides: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();

@@ -4,7 +4,7 @@
 //! map, or fails with `ground::timeout` and writes nothing.
 
 use gridlore::format::{read_categorical, write_categorical};
-use gridlore::synth::{office, Uncertainty};
+use gridlore::generate::synth::{office, Uncertainty};
 use std::process::{Command, Output};
 
 fn gridlore(args: &[&str]) -> Output {

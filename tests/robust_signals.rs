@@ -137,7 +137,8 @@ fn a_signal_ends_a_solve_with_many_threads_at_once() {
     let dir = tempfile::tempdir().expect("tempdir");
     // 1000² cells with long wall windows: about ten seconds of grounding and solving.
     let map = dir.path().join("big.map");
-    let fused = gridlore::synth::office(1000, 1000, 1, gridlore::synth::Uncertainty::INTEL_LIKE).fused;
+    let fused =
+        gridlore::generate::synth::office(1000, 1000, 1, gridlore::generate::synth::Uncertainty::INTEL_LIKE).fused;
     write_categorical(&map, &fused, None).expect("map");
     let out = dir.path().join("derived.map");
     let _load = Load::start();

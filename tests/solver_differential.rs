@@ -10,13 +10,14 @@
 
 mod support;
 
-use gridlore::check::{self, ir::Program};
-use gridlore::lower::card::CardEncoding;
-use gridlore::lower::read_wcnf::read_wcnf;
-use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
+use gridlore::check;
+use gridlore::derive::{compile, derive, Certify, DeriveOptions};
+use gridlore::format::wcnf::read_wcnf;
+use gridlore::format::wcnf::{write_wcnf, Names, WcnfFormat};
+use gridlore::generate::rng::Rng;
+use gridlore::ir::Program;
+use gridlore::lower::encode::card::CardEncoding;
 use gridlore::map::{CategoricalMap, Grid, State};
-use gridlore::pipeline::{compile, derive, Certify, DeriveOptions};
-use gridlore::rng::Rng;
 use gridlore::solve::components::{split, Component};
 use gridlore::solve::sat::Backend;
 use gridlore::solve::{solve, solve_by_oll, Deadline, SolveOptions};
@@ -224,7 +225,7 @@ fn as_lsu(c: &Component) -> lsu::Wcnf {
 /// the linear search, with a matching bound.
 #[test]
 fn large_real_components_match_an_independent_solver() {
-    let map = gridlore::synth::office(569, 567, 1, gridlore::synth::Uncertainty::INTEL_LIKE).fused;
+    let map = gridlore::generate::synth::office(569, 567, 1, gridlore::generate::synth::Uncertainty::INTEL_LIKE).fused;
     let mut checked = 0;
     for wall_len in [6, 10, 15, 19, 23] {
         let p = office(&[("wall_len", wall_len.to_string())]);
@@ -285,7 +286,8 @@ fn weights_at_the_edge_of_64_bits() {
 #[test]
 #[ignore]
 fn thousand_square_map_per_component_benchmark() {
-    let map = gridlore::synth::office(1000, 1000, 1, gridlore::synth::Uncertainty::INTEL_LIKE).fused;
+    let map =
+        gridlore::generate::synth::office(1000, 1000, 1, gridlore::generate::synth::Uncertainty::INTEL_LIKE).fused;
     for wall_len in [6, 23] {
         let p = office(&[("wall_len", wall_len.to_string())]);
         let (_, cnf) = compile(&p, &map, CardEncoding::SeqCounter).expect("compile");

@@ -5,11 +5,12 @@
 
 mod support;
 
-use gridlore::check::{self, ir::Program};
-use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
+use gridlore::check;
+use gridlore::derive::{compile, derive, DeriveOptions};
+use gridlore::format::wcnf::{write_wcnf, Names, WcnfFormat};
+use gridlore::generate::rng::Rng;
+use gridlore::ir::Program;
 use gridlore::map::{CategoricalMap, Grid, State};
-use gridlore::pipeline::{compile, derive, DeriveOptions};
-use gridlore::rng::Rng;
 use support::{brute_force_ir, lsu};
 
 fn program(source: &str, overrides: &[(&str, String)]) -> Program {

@@ -22,6 +22,6 @@ fuzz_target!(|data: &[u8]| {
     }
     // The rendered report (miette, with the source attached) must not panic.
     if let Err(report) = gridlore::check::load("fuzz.rules", source, &overrides) {
-        let _ = format!("{report:?}");
+        let _ = format!("{:?}", miette::Report::new(report));
     }
 });

@@ -1,14 +1,14 @@
 //! Patterns (sets of cells) and families (sets of windows).
 
 use super::error::CheckError;
-use super::ir::{Direction, Family, GroupId, Pattern, StencilId, VarKind};
 use super::limits::*;
 use super::scope::RuleScope;
-use super::suggest;
 use super::types::Type;
 use super::{Checker, Global};
-use crate::parse::ast::{self, ArgKind, DomainKind, OffsetKind};
-use crate::span::Span;
+use crate::ast::{self, ArgKind, DomainKind, OffsetKind};
+use crate::diag::suggest;
+use crate::diag::Span;
+use crate::ir::{Direction, Family, GroupId, Pattern, StencilId, VarKind};
 
 /// A checked domain: which of the two it is decides where it may stand.
 enum Dom {
@@ -267,7 +267,7 @@ impl Checker {
         let value = match &offset.node {
             OffsetKind::Int(n) => *n,
             OffsetKind::Name(name) => {
-                let arg = crate::span::Spanned::new(ArgKind::Name(name.clone()), name.span);
+                let arg = crate::diag::Spanned::new(ArgKind::Name(name.clone()), name.span);
                 i64::try_from(self.int_operand(&arg)?).unwrap_or(i64::MAX)
             }
         };

@@ -1,13 +1,13 @@
 //! Expressions: every node gets a type, every name a meaning.
 
 use super::error::CheckError;
-use super::ir::{Bound, Cmp, Expr, Pos, Value, VarKind, View};
 use super::params::{ratio_of, value_type};
 use super::scope::RuleScope;
-use super::suggest;
 use super::types::Type;
 use super::{Checker, Global};
-use crate::parse::ast::{self, CmpOp, ExprKind, IsRhs, LiteralKind, Operand, Quantifier, ViewKind};
+use crate::ast::{self, CmpOp, ExprKind, IsRhs, LiteralKind, Operand, Quantifier, ViewKind};
+use crate::diag::suggest;
+use crate::ir::{Bound, Cmp, Expr, Pos, Value, VarKind, View};
 
 /// Stands in for an expression with errors, so checking can go on.
 const PLACEHOLDER: Expr = Expr::Bool(true);
@@ -112,7 +112,7 @@ impl Checker {
         match &view.at.node {
             ast::PositionKind::Here => Some(Pos::Here),
             ast::PositionKind::Name(name) => {
-                let ident = crate::span::Spanned::new(name.clone(), view.at.span);
+                let ident = crate::diag::Spanned::new(name.clone(), view.at.span);
                 let var = self.variable(sc, &ident, Type::Cell)?;
                 match sc.info(var).map(|i| i.kind) {
                     Some(VarKind::Cell) => Some(Pos::Var(var)),
@@ -133,7 +133,7 @@ impl Checker {
     }
 
     /// The visible variable `name`, or an error explaining why it is not one.
-    pub(super) fn variable(&mut self, sc: &RuleScope, name: &ast::Ident, expected: Type) -> Option<super::ir::VarId> {
+    pub(super) fn variable(&mut self, sc: &RuleScope, name: &ast::Ident, expected: Type) -> Option<crate::ir::VarId> {
         if let Some(var) = sc.lookup(&name.node) {
             return Some(var);
         }

@@ -1,10 +1,10 @@
 //! Warnings about rules that are well-typed but cannot do anything.
 
 use super::error::CheckWarning;
-use super::ir::{Bound, Cmp, Expr, Family, Pattern, Pos, Rule, View};
 use super::Checker;
+use crate::diag::Span;
+use crate::ir::{Bound, Cmp, Expr, Family, Pattern, Pos, Rule, View};
 use crate::map::StateSet;
-use crate::span::Span;
 use std::collections::BTreeSet;
 
 impl Checker {

@@ -8,7 +8,6 @@
 mod domain;
 mod error;
 mod expr;
-pub mod ir;
 mod limits;
 mod lint;
 mod params;
@@ -17,15 +16,16 @@ pub mod report;
 mod rules;
 mod scope;
 mod stencils;
-pub mod suggest;
 mod types;
 
 pub use error::{CheckError, CheckWarning};
 pub use limits::*;
 pub use types::Type;
 
-use crate::parse::{self, ast, ParseError};
-use crate::span::Spanned;
+use crate::ast;
+use crate::diag::Spanned;
+use crate::ir;
+use crate::parse::{self, ParseError};
 use miette::{Diagnostic, NamedSource};
 use std::collections::BTreeMap;
 use thiserror::Error;
@@ -50,11 +50,18 @@ pub fn check(file: &ast::File, overrides: &[(String, String)]) -> Result<Checked
     Ok(Checked { program: ir::Program { params, stencils, rules }, warnings })
 }
 
-/// Why a program could not be loaded: a syntax error, or every check error.
-#[derive(Clone, Debug, PartialEq)]
+/// Why a program could not be loaded: a syntax error, or every check error
+/// (without the source; [`load`] attaches it for rendering).
+#[derive(Clone, Debug, PartialEq, Error, Diagnostic)]
 pub enum Failure {
+    /// `rule r weight 1 { then }`: the text is not a program.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
     Parse(ParseError),
-    Check(Vec<CheckError>),
+    /// `rule r weight 1 { then cell(here) is emty }`: a well-formed program with errors, all of them, in source order.
+    #[error("{} error(s) in the rule program", .0.len())]
+    #[diagnostic(code(gridlore::check::failed))]
+    Check(#[related] Vec<CheckError>),
 }
 
 impl Failure {
@@ -74,18 +81,21 @@ pub fn analyse(source: &str, overrides: &[(String, String)]) -> Result<Checked, 
 }
 
 /// Parses and checks `source` (named `name` in messages); on failure every
-/// error is rendered together, with the source attached.
-pub fn load(name: &str, source: &str, overrides: &[(String, String)]) -> Result<Checked, miette::Report> {
+/// error is kept together, with the source attached for rendering.
+///
+/// # Errors
+/// [`LoadFailure`]: the syntax error, or every check error.
+pub fn load(name: &str, source: &str, overrides: &[(String, String)]) -> Result<Checked, LoadFailure> {
     analyse(source, overrides).map_err(|failure| {
         let errors: Vec<Problem> = match failure {
             Failure::Parse(e) => vec![Problem::Parse(e)],
             Failure::Check(errors) => errors.into_iter().map(Problem::Check).collect(),
         };
-        miette::Report::new(LoadFailure {
+        LoadFailure {
             summary: summary(name, errors.len()),
             source_code: NamedSource::new(name, source.to_string()),
             errors,
-        })
+        }
     })
 }
 
@@ -97,7 +107,7 @@ fn summary(name: &str, count: usize) -> String {
     }
 }
 
-/// Every error of one file, rendered against its source.
+/// Every error of one file, rendered against its source: `check::load("r.rules", "rule r { }", &[])`.
 #[derive(Debug, Error, Diagnostic)]
 #[error("{summary}")]
 pub struct LoadFailure {
@@ -134,8 +144,8 @@ struct Checker {
     stencils: Vec<ir::Stencil>,
     rules: Vec<ir::Rule>,
     /// Parameters and stencils by name, with the span of the declaration's name.
-    globals: BTreeMap<String, (Global, crate::span::Span)>,
-    rule_names: BTreeMap<String, crate::span::Span>,
+    globals: BTreeMap<String, (Global, crate::diag::Span)>,
+    rule_names: BTreeMap<String, crate::diag::Span>,
     used_params: Vec<bool>,
     errors: Vec<CheckError>,
     warnings: Vec<CheckWarning>,

@@ -1,11 +1,11 @@
 //! Parameter declarations, their values and `--set` overrides.
 
 use super::error::{type_hint, CheckError, ValueProblem};
-use super::ir::{Param, Ratio, Value};
-use super::suggest;
 use super::types::Type;
 use super::{Checker, Global};
-use crate::parse::ast::{self, LiteralKind};
+use crate::ast::{self, LiteralKind};
+use crate::diag::suggest;
+use crate::ir::{Param, Ratio, Value};
 use crate::parse::parse_literal;
 
 /// The parameter types, in the order suggestions are tried.

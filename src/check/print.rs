@@ -1,7 +1,7 @@
 //! A readable rendering of the checked IR, for `gridlore show`: the program
 //! as the grounder sees it, with parameters substituted and defaults spelt out.
 
-use super::ir::*;
+use crate::ir::*;
 use std::fmt::{self, Display, Formatter};
 
 impl Display for Ratio {

@@ -1,14 +1,14 @@
 //! Rules: weight, scope, binder, guard and body.
 
 use super::error::CheckError;
-use super::ir::{self, Binder, Expr, RuleWeight, Value, VarKind};
 use super::params::{value_error, value_type};
 use super::scope::RuleScope;
-use super::suggest;
 use super::types::Type;
 use super::{Checker, Global};
+use crate::ast::{self, LiteralKind, Operand};
+use crate::diag::suggest;
+use crate::ir::{self, Binder, Expr, RuleWeight, Value, VarKind};
 use crate::map::StateSet;
-use crate::parse::ast::{self, LiteralKind, Operand};
 
 /// The words that name state sets, in the order suggestions are tried.
 const STATE_WORDS: [(&str, StateSet); 7] = [
@@ -65,7 +65,7 @@ impl Checker {
         self.rules.push(rule);
     }
 
-    fn rule_weight(&mut self, w: &crate::span::Spanned<ast::Weight>) -> Option<RuleWeight> {
+    fn rule_weight(&mut self, w: &crate::diag::Spanned<ast::Weight>) -> Option<RuleWeight> {
         let operand = match &w.node {
             ast::Weight::Hard => return Some(RuleWeight::Hard),
             ast::Weight::Soft(operand) => operand,

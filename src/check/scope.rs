@@ -1,8 +1,8 @@
 //! The variables of one rule: which are bound, which are in scope.
 
-use super::ir::{Family, VarId, VarInfo, VarKind};
-use crate::parse::ast::{self, ExprKind};
-use crate::span::Span;
+use crate::ast::{self, ExprKind};
+use crate::diag::Span;
+use crate::ir::{Family, VarId, VarInfo, VarKind};
 
 /// The variables of the rule being checked.
 pub(super) struct RuleScope {

@@ -1,10 +1,10 @@
 //! Stencil drawings: rows top-down, `.` outside, letters and digits name groups.
 
 use super::error::CheckError;
-use super::ir::{Group, Stencil};
 use super::limits::MAX_STENCIL_SIDE;
 use super::{Checker, Global};
-use crate::parse::ast;
+use crate::ast;
+use crate::ir::{Group, Stencil};
 
 impl Checker {
     pub(super) fn declare_stencil(&mut self, s: &ast::Stencil) {

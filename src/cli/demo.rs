@@ -4,9 +4,9 @@
 
 use super::outputs::{out, outln};
 use super::solve::{summary_text, with_spinner};
+use gridlore::derive::{derive, DeriveOptions};
 use gridlore::eval::{baseline, evaluate, Metrics};
 use gridlore::format::parse_text_map;
-use gridlore::pipeline::{derive, DeriveOptions};
 
 /// `examples/office.map`: a fused laser map of a simulated office, 240 × 180 cells.
 const EXAMPLE_MAP: &str = include_str!("../../examples/office.map");

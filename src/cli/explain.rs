@@ -4,11 +4,11 @@ use super::outputs::{ensure_outputs, prefixed};
 use super::outputs::{out, outln};
 use super::program::RulesArgs;
 use super::solve::{with_spinner, SolverArgs};
+use gridlore::derive::run as run_pipeline;
 use gridlore::explain::{decisions, explain_cell, CellReport, Decision};
 use gridlore::format;
+use gridlore::format::output::{bytes_writer, write_together};
 use gridlore::map::{CategoricalMap, Cell, State};
-use gridlore::output::{bytes_writer, write_together};
-use gridlore::pipeline::run as run_pipeline;
 use miette::{miette, IntoDiagnostic};
 use std::path::{Path, PathBuf};
 

@@ -2,7 +2,7 @@
 //! printing the MaxSAT Evaluation's output lines (`o`, `s`, `v`).
 
 use super::solve::{capped_threads, parse_backend, timeout_of};
-use gridlore::lower::read_wcnf::read_wcnf;
+use gridlore::format::wcnf::read_wcnf;
 use gridlore::solve::sat::Backend;
 use gridlore::solve::{solve, SolveOptions};
 use miette::{IntoDiagnostic, WrapErr};

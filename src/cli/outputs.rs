@@ -1,8 +1,8 @@
 //! Checks and progress shared by the commands that write files.
 
+use gridlore::format::output::{check_writable, is_same_file};
 use gridlore::format::{self, Format, FormatError};
 use gridlore::map::MassMap;
-use gridlore::output::{check_writable, is_same_file};
 use indicatif::{ProgressBar, ProgressStyle};
 use miette::Diagnostic;
 use std::path::{Path, PathBuf};

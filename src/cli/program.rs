@@ -3,7 +3,8 @@
 //! office rules, plus `--set NAME=VALUE` overrides.
 
 use super::outputs::errln;
-use gridlore::check::{self, ir::Program};
+use gridlore::check;
+use gridlore::ir::Program;
 use miette::{miette, IntoDiagnostic, NamedSource, Report, WrapErr};
 use std::path::{Path, PathBuf};
 

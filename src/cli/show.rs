@@ -8,12 +8,12 @@ use super::explain::parse_cell;
 use super::outputs::{errln, out};
 use super::program::{ProgramArgs, RulesArgs};
 use gridlore::check;
+use gridlore::derive::{check_size, compile_within};
 use gridlore::format;
 use gridlore::ground::Budget;
-use gridlore::lower::card::CardEncoding;
+use gridlore::lower::encode::card::CardEncoding;
 use gridlore::lower::names::cell_listing;
 use gridlore::map::Cell;
-use gridlore::pipeline::{check_size, compile_within};
 use miette::miette;
 use std::path::PathBuf;
 

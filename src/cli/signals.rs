@@ -13,7 +13,7 @@ pub fn install() {
     std::thread::spawn(move || {
         if let Some(signal) = signals.forever().next() {
             // Kept locked until the exit, so no write renames a file after this.
-            let _guard = gridlore::output::remove_pending();
+            let _guard = gridlore::format::output::remove_pending();
             std::process::exit(128 + signal);
         }
     });

@@ -2,9 +2,9 @@
 //! every run and of the summary, the maps, picture sheets and the plot.
 
 use super::bench::{CaseResult, Row};
-use super::plot::{self, Series};
-use super::sheet;
-use crate::output::write_atomically;
+use crate::format::output::write_atomically;
+use crate::render::plot::{self, Series};
+use crate::render::sheet;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 

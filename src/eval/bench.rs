@@ -5,8 +5,8 @@ use super::memory::MemoryUse;
 use super::method::{measure, Measurement, Method, MethodError};
 use super::metrics::{self, Metrics};
 use super::uncertainty::{self, Params};
+use crate::generate::rng::mix_seed;
 use crate::map::{CategoricalMap, Fractions};
-use crate::rng::mix_seed;
 
 /// One benchmark map: a ground truth with seeded uncertainty inserted.
 #[derive(Clone, Debug)]

@@ -8,7 +8,7 @@
 //! | baseline filter (BL) | [`mod@baseline`] |
 //! | methods as values | [`method`] |
 //! | 15 × 15 ground truths | [`basic`] |
-//! | seeded Θ/∅ insertion | [`uncertainty`], [`crate::rng`] |
+//! | seeded Θ/∅ insertion | [`uncertainty`], [`crate::generate::rng`] |
 //! | running and averaging | [`mod@bench`], [`memory`] |
 //! | Markdown table | [`table`] |
 //! | sheets, plot, output folder | [`sheet`], [`font`], [`plot`], [`artifacts`] |
@@ -17,12 +17,9 @@ pub mod artifacts;
 pub mod baseline;
 pub mod basic;
 pub mod bench;
-pub mod font;
 pub mod memory;
 pub mod method;
 pub mod metrics;
-pub mod plot;
-pub mod sheet;
 pub mod table;
 pub mod uncertainty;
 

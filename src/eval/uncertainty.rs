@@ -5,8 +5,8 @@
 //! through sensor noise) are more likely ∅, so that ∅ is more frequent than
 //! Θ overall.
 
+use crate::generate::rng::Xoshiro256;
 use crate::map::{CategoricalMap, Cell, State};
-use crate::rng::Xoshiro256;
 
 /// The paper's three settings: about 5 %, 15 % and 25 % of all cells.
 pub const LEVELS: [f64; 3] = [0.05, 0.15, 0.25];

@@ -6,9 +6,9 @@ use super::run::MapRun;
 use super::table;
 use crate::eval::artifacts::ArtifactError;
 use crate::eval::metrics::Metrics;
-use crate::eval::sheet;
+use crate::format::output::write_atomically;
 use crate::map::CategoricalMap;
-use crate::output::write_atomically;
+use crate::render::sheet;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 

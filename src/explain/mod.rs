@@ -4,10 +4,10 @@
 
 pub mod reasons;
 
-use crate::check::ir::{Expr, Family, Pattern, Program, RuleWeight};
+use crate::derive::Run;
 use crate::ground::cells::CellVars;
+use crate::ir::{Expr, Family, Pattern, Program, RuleWeight};
 use crate::map::{CategoricalMap, Cell, State};
-use crate::pipeline::Run;
 use crate::solve::{components, sat, solve_component, Deadline};
 use reasons::Reasoner;
 use rustsat::types::{Lit, Var};

@@ -4,9 +4,9 @@
 //! This evaluator reads the IR without formulas or CNF, so it also serves as
 //! an independent check of grounding and lowering.
 
-use crate::check::ir::{Bound, Cmp, Expr, Family, Pattern, Pos, Program, Rule, VarId, View};
 use crate::ground::eval::compare;
 use crate::ground::patterns::{family_windows, pattern_cells, pattern_cells_unordered, Env, Window};
+use crate::ir::{Bound, Cmp, Expr, Family, Pattern, Pos, Program, Rule, VarId, View};
 use crate::map::{CategoricalMap, Cell};
 
 pub struct Reasoner<'a> {
@@ -470,7 +470,7 @@ fn pattern_text(program: &Program, rule: &Rule, p: &Pattern) -> String {
 }
 
 /// The drawing character of group `g` of the stencil that window variable `v` is placed from.
-fn group_name(program: &Program, rule: &Rule, v: VarId, g: crate::check::ir::GroupId) -> String {
+fn group_name(program: &Program, rule: &Rule, v: VarId, g: crate::ir::GroupId) -> String {
     let stencil = match &rule.binder {
         Some(b) if b.var == v => match &b.family {
             Family::Placements { stencil, .. } => Some(*stencil),
@@ -514,7 +514,7 @@ fn needs_text(cmp: Cmp, bound: Bound, k: u64) -> String {
     }
 }
 
-fn fraction_percent(r: crate::check::ir::Ratio) -> String {
+fn fraction_percent(r: crate::ir::Ratio) -> String {
     let p = r.num as f64 * 100.0 / r.den as f64;
     if (p - p.round()).abs() < 1e-9 {
         format!("{}", p.round())

@@ -16,17 +16,19 @@
 mod error;
 pub mod frame;
 pub mod npy;
+pub mod output;
 pub mod pgm;
 pub mod picture;
 pub mod ros;
 pub mod text;
+pub mod wcnf;
 mod yaml;
 
 pub use error::{FormatError, NpyProblem, PgmProblem, TextError, TextProblem, YamlProblem};
 pub use text::{parse_text_map, to_text_map};
 
+use crate::format::output::write_atomically;
 use crate::map::{CategoricalMap, MapFrame, Mass, MassMap};
-use crate::output::write_atomically;
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
@@ -200,7 +202,7 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FormatError> {
 }
 
 /// The whole file as UTF-8 text, without a leading byte order mark.
-pub(crate) fn read_text(path: &Path) -> Result<String, FormatError> {
+pub fn read_text(path: &Path) -> Result<String, FormatError> {
     let bytes = read_bytes(path)?;
     match String::from_utf8(bytes) {
         Ok(mut text) => {

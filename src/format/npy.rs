@@ -9,8 +9,8 @@
 //! (3.2 GB of f64) never exists twice in memory. Every cell is validated.
 
 use super::error::{FormatError, NpyProblem};
+use crate::format::output::{bytes_writer, write_atomically, write_together, Writer};
 use crate::map::{Cell, Grid, MapFrame, Mass, MassError, MassMap};
-use crate::output::{bytes_writer, write_atomically, write_together, Writer};
 use rayon::prelude::*;
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Read, Write};

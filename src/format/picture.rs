@@ -2,8 +2,8 @@
 //! cell, top row of the picture = y = h−1.
 
 use super::error::FormatError;
+use crate::format::output::write_atomically;
 use crate::map::{CategoricalMap, Cell, Grid, State};
-use crate::output::write_atomically;
 use image::{ImageFormat, Rgb, RgbImage};
 use std::path::Path;
 

@@ -10,8 +10,8 @@
 use super::error::{FormatError, YamlProblem};
 use super::pgm::{self, Pgm};
 use super::yaml::{self, Entry};
+use crate::format::output::{bytes_writer, write_together};
 use crate::map::{CategoricalMap, Grid, MapFrame, State};
-use crate::output::{bytes_writer, write_together};
 use std::path::{Path, PathBuf};
 
 /// map_saver's values: 0 occupied, 254 free, 205 unknown.

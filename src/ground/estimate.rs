@@ -17,7 +17,7 @@ use super::eval::Evaluator;
 use super::formula::FormulaSizes;
 use super::line_counts::table_bytes;
 use super::patterns::{family_windows as windows_at, Env};
-use crate::check::ir::{Cmp, Expr, Family, Pattern, Program, Rule, VarId, View};
+use crate::ir::{Cmp, Expr, Family, Pattern, Program, Rule, VarId, View};
 use crate::map::{CategoricalMap, State};
 use rayon::prelude::*;
 

@@ -8,7 +8,7 @@ use super::cells::CellVars;
 use super::formula::{Formulas, NodeId};
 use super::line_counts::LineCounts;
 use super::patterns::{family_windows, pattern_cells, Env, Window};
-use crate::check::ir::{Bound, Cmp, Expr, Pattern, Pos, Program, VarId, View};
+use crate::ir::{Bound, Cmp, Expr, Pattern, Pos, Program, VarId, View};
 use crate::map::{CategoricalMap, Cell, StateSet};
 
 pub struct Evaluator<'a> {

@@ -6,7 +6,7 @@
 //! turn every window count into one subtraction. They are built lazily, once
 //! per (direction, state set) a program uses.
 
-use crate::check::ir::Direction;
+use crate::ir::Direction;
 use crate::map::{CategoricalMap, Cell, StateSet};
 use std::sync::OnceLock;
 

@@ -11,7 +11,7 @@ pub mod formula;
 pub mod line_counts;
 pub mod patterns;
 
-use crate::check::ir::{Program, Rule, RuleWeight};
+use crate::ir::{Program, Rule, RuleWeight};
 use crate::map::{CategoricalMap, Cell};
 use cells::CellVars;
 use eval::Evaluator;
@@ -87,7 +87,7 @@ pub enum GroundError {
         "after {rows_done} of {rows} rows, grounding had built {nodes} formula nodes, {}a job of about {} \
          (limit {}): it would not fit",
         if rows_done < rows { "already " } else { "" },
-        crate::pipeline::human_bytes(*projected), crate::pipeline::human_bytes(*limit)
+        crate::derive::human_bytes(*projected), crate::derive::human_bytes(*limit)
     )]
     #[diagnostic(
         code(gridlore::ground::too_large),

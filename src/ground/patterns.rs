@@ -5,7 +5,7 @@
 //! 23-cell windows has 92 windows per cell, most of which are rejected by the
 //! guard after a count.
 
-use crate::check::ir::{Direction, Family, Pattern, Program, StencilId, VarId};
+use crate::ir::{Direction, Family, Pattern, Program, StencilId, VarId};
 use crate::map::{CategoricalMap, Cell};
 
 /// One window of a family, fully inside the grid.

@@ -8,44 +8,19 @@
 //! Shared formula nodes get one definition each. Count thresholds go through a
 //! [`card::CardinalityEncoding`].
 
-pub mod card;
+pub mod encode;
 pub mod names;
-pub mod read_wcnf;
-pub mod seqcounter;
-pub mod wcnf;
 
-use crate::check::ir::{Program, RuleWeight};
 use crate::ground::cells::CellVars;
 use crate::ground::formula::{Node, NodeId};
 use crate::ground::Grounding;
-use card::{CardEncoding, Sink};
+use crate::ir::{Program, RuleWeight};
+use encode::card::{self, CardEncoding, Sink};
 use rustsat::instances::{BasicVarManager, Cnf, ManageVars};
 use rustsat::types::{Lit, Var};
 use std::collections::BTreeMap;
 
-/// A weighted CNF: hard clauses, weighted unit soft literals and an offset.
-#[derive(Debug)]
-pub struct WeightedCnf {
-    pub n_vars: u32,
-    pub hard: Cnf,
-    /// Soft literals with their weights, merged per literal, sorted.
-    pub soft: Vec<(Lit, u64)>,
-    /// Total weight of soft instances false whatever the assumed states.
-    pub offset: u64,
-    /// What the variables above the cell variables define.
-    pub definitions: BTreeMap<Var, Definition>,
-    /// The literal of each instance's body (`None` when the body is constant).
-    pub instance_lits: Vec<Option<Lit>>,
-}
-
-/// What an auxiliary variable stands for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Definition {
-    /// `t → node` for a formula node.
-    Node(NodeId),
-    /// A register of the cardinality encoding of a node.
-    Counter(NodeId),
-}
+use crate::cnf::{Definition, WeightedCnf};
 
 /// Lowers a grounding to weighted CNF.
 pub fn lower(program: &Program, g: &Grounding, encoding: CardEncoding) -> WeightedCnf {
@@ -152,17 +127,5 @@ impl Lowering<'_> {
         let v = self.vars.new_var();
         self.definitions.insert(v, def);
         v.pos_lit()
-    }
-}
-
-impl WeightedCnf {
-    /// The cost of an assignment: weight of the falsified soft literals plus the offset.
-    pub fn cost(&self, value: &impl Fn(Lit) -> bool) -> u64 {
-        self.offset + self.soft.iter().filter(|(l, _)| !value(*l)).map(|(_, w)| w).sum::<u64>()
-    }
-
-    /// Total weight of all soft literals and the offset.
-    pub fn total_weight(&self) -> u64 {
-        self.offset + self.soft.iter().map(|(_, w)| w).sum::<u64>()
     }
 }

@@ -1,11 +1,11 @@
 //! Readable names for CNF variables and a readable listing of a weighted CNF:
 //! how an expert sees what a rule compiles to, and what snapshot tests pin down.
 
-use super::{Definition, WeightedCnf};
-use crate::check::ir::{Program, RuleWeight};
+use crate::cnf::{Definition, WeightedCnf};
 use crate::ground::cells::CellVars;
 use crate::ground::formula::{Formulas, Node, NodeId};
 use crate::ground::Grounding;
+use crate::ir::{Program, RuleWeight};
 use rustsat::types::{Lit, Var};
 use std::fmt::Write;
 

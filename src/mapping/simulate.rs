@@ -9,8 +9,8 @@ use super::plan::{plan_frame, truth_map, FloorPlan, PlanPixel};
 use super::raycast::traverse;
 use super::sensor::SensorModel;
 use super::tour::{coverage_tour, TourOptions};
+use crate::generate::rng::Rng;
 use crate::map::{CategoricalMap, MassMap};
-use crate::rng::Rng;
 use rayon::prelude::*;
 
 /// The range a simulated reading without return reports (as a SICK LMS does).

@@ -4,15 +4,14 @@
 //! children taken through a checked cursor (a tree the builder does not
 //! expect is an internal error, never a panic).
 
-pub mod ast;
 mod depth;
 mod error;
 mod syntax;
 
 pub use error::ParseError;
 
-use crate::span::{Span, Spanned};
-use ast::*;
+use crate::ast::*;
+use crate::diag::{Span, Spanned};
 use pest::iterators::Pair;
 use pest::Parser as _;
 use syntax::{Grammar, Rule};
@@ -181,7 +180,7 @@ fn build_rule(pair: Pair<'_, Rule>) -> Result<Rule_, ParseError> {
 }
 
 /// The AST's rule node (named apart from pest's `Rule` enum).
-type Rule_ = ast::Rule;
+type Rule_ = crate::ast::Rule;
 
 fn build_weight(pair: Pair<'_, Rule>) -> Result<Spanned<Weight>, ParseError> {
     let span = span_of(&pair);

@@ -1,7 +1,7 @@
 //! The pest grammar and the translation of pest's errors into [`ParseError`].
 
 use super::ParseError;
-use crate::check::suggest;
+use crate::diag::suggest;
 
 #[derive(pest_derive::Parser)]
 #[grammar = "../grammar/rules.pest"]

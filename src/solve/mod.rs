@@ -10,7 +10,7 @@ pub mod exhaustive;
 pub mod oll;
 pub mod sat;
 
-use crate::lower::WeightedCnf;
+use crate::cnf::WeightedCnf;
 use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::{Duration, Instant};

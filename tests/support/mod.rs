@@ -23,9 +23,9 @@ pub fn map_from_rows(rows: &[&str]) -> CategoricalMap {
 /// The least falsified weight of `program` over `map`, by enumerating every
 /// assignment of the uncertain cells that adds no conflict and judging each
 /// rule instance directly on the IR (`explain::reasons`), without formulas or CNF.
-pub fn brute_force_ir(program: &gridlore::check::ir::Program, map: &CategoricalMap) -> u64 {
-    use gridlore::check::ir::RuleWeight;
+pub fn brute_force_ir(program: &gridlore::ir::Program, map: &CategoricalMap) -> u64 {
     use gridlore::explain::reasons::Reasoner;
+    use gridlore::ir::RuleWeight;
     let uncertain: Vec<gridlore::map::Cell> = map.positions().filter(|c| map.get(*c).is_uncertain()).collect();
     let choices = |c: &gridlore::map::Cell| -> Vec<State> {
         if *map.get(*c) == State::Unknown {

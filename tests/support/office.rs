@@ -1,9 +1,9 @@
 //! The paper's four rules stated directly from SEMANTICS §4, plus the IR they
 //! should check to, written by hand.
 
-use gridlore::check::ir::*;
+use gridlore::diag::Span;
+use gridlore::ir::*;
 use gridlore::map::{CategoricalMap, Cell, State, StateSet};
-use gridlore::span::Span;
 
 #[derive(Clone, Copy, Debug)]
 pub struct OfficeParams {

@@ -7,8 +7,8 @@
 use crate::cli::outputs::outln;
 use crate::cli::outputs::progress;
 use gridlore::format;
+use gridlore::format::output::ScratchDir;
 use gridlore::map::{categorize, Fusion, Grid, Mass, MassMap};
-use gridlore::output::ScratchDir;
 use miette::{Context, IntoDiagnostic};
 use rayon::prelude::*;
 use std::io::Read;

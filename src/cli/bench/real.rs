@@ -39,7 +39,7 @@ pub fn run(bench: Bench, out: Option<&Path>, inputs: &[&Path]) -> miette::Result
     if let Some(dir) = out {
         let names = std::iter::once("BL").chain(bench.configs.iter().map(|c| c.name.as_str()));
         for file in artifacts::planned_files(dir, names) {
-            if gridlore::output::is_same_file(&file, inputs) {
+            if gridlore::format::output::is_same_file(&file, inputs) {
                 return Err(miette::miette!(
                     help = "choose another folder with `--out`",
                     "refusing to overwrite the input `{}`",

@@ -9,7 +9,7 @@
 
 use super::solve_run::Measured;
 use crate::cli::outputs::outln;
-use gridlore::output::ScratchDir;
+use gridlore::format::output::ScratchDir;
 use miette::{miette, IntoDiagnostic, WrapErr};
 use std::process::Command;
 use std::time::{Duration, Instant};

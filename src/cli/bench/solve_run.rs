@@ -3,11 +3,11 @@
 //! peak resident memory it reports (VmHWM) belongs to that run alone.
 
 use crate::cli::outputs::outln;
-use gridlore::lower::wcnf::{write_wcnf, Names, WcnfFormat};
-use gridlore::output::write_atomically;
-use gridlore::pipeline::{run as run_pipeline, DeriveOptions};
+use gridlore::derive::{run as run_pipeline, DeriveOptions};
+use gridlore::format::output::write_atomically;
+use gridlore::format::wcnf::{write_wcnf, Names, WcnfFormat};
+use gridlore::generate::synth::{office, Uncertainty};
 use gridlore::solve::SolveOptions;
-use gridlore::synth::{office, Uncertainty};
 use miette::IntoDiagnostic;
 use std::path::PathBuf;
 use std::time::Instant;

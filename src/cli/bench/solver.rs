@@ -3,9 +3,9 @@
 
 use crate::cli::outputs::errln;
 use gridlore::check;
+use gridlore::derive::{derive, DeriveOptions};
 use gridlore::eval::{FnMethod, Measurement, Method, MethodError};
 use gridlore::map::CategoricalMap;
-use gridlore::pipeline::{derive, DeriveOptions};
 use std::process::{Command, Stdio};
 
 /// BK under the label `label`, the office rules with `overrides` applied
@@ -44,7 +44,7 @@ struct Isolated {
 
 impl Isolated {
     fn child(&self, input: &CategoricalMap) -> Result<(CategoricalMap, Measurement), MethodError> {
-        let dir = gridlore::output::ScratchDir::new_in(&std::env::temp_dir(), ".gridlore-bench")?;
+        let dir = gridlore::format::output::ScratchDir::new_in(&std::env::temp_dir(), ".gridlore-bench")?;
         let (input_path, output_path) = (dir.path().join("input.map"), dir.path().join("derived.map"));
         gridlore::format::write_categorical(&input_path, input, None)?;
         let mut cmd = Command::new(std::env::current_exe()?);

@@ -2,6 +2,10 @@
 //! mass maps with every cell's four masses visible. The top row of a picture
 //! is y = h−1, as in the paper's figures.
 
+pub mod font;
+pub mod plot;
+pub mod sheet;
+
 use crate::format::picture::colour;
 use crate::map::{CategoricalMap, Cell, Mass, MassMap, State};
 use image::{Rgb, RgbImage};

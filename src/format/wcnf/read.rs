@@ -7,7 +7,7 @@
 //! adds a constant. A soft clause of several literals becomes a hard clause
 //! with a fresh relaxation variable `b` and the unit soft literal `¬b`.
 
-use super::WeightedCnf;
+use crate::cnf::WeightedCnf;
 use rustsat::instances::Cnf;
 use rustsat::types::{Lit, Var};
 use std::collections::BTreeMap;

@@ -1,8 +1,8 @@
 //! The syntax tree of a `.rules` program, as written: names are unresolved
 //! strings, numbers are literals, every node carries its [`Span`].
-//! The checker turns it into [`crate::check::ir`].
+//! The checker turns it into [`crate::ir`].
 
-use crate::span::{Span, Spanned};
+use crate::diag::{Span, Spanned};
 
 /// A name as written, with its span.
 pub type Ident = Spanned<String>;

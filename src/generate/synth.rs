@@ -3,8 +3,8 @@
 //! doors; whole rooms left unexplored (Θ), conflicts (∅) along walls where
 //! laser hits disagree, and scattered unknown cells.
 
+use crate::generate::rng::Rng;
 use crate::map::{CategoricalMap, Grid, State};
-use crate::rng::Rng;
 
 /// A generated map and the truth it was made from.
 pub struct Synthetic {

@@ -32,7 +32,8 @@ pub trait CardinalityEncoding {
 }
 
 /// Which cardinality encoding lowering uses.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum CardEncoding {
     /// Sinz's sequential counter (see `seqcounter`).
     #[default]

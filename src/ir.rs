@@ -4,8 +4,8 @@
 //! (including `--set` overrides), names are resolved to indices, guards read
 //! only the fused map, weights are positive. Grounding is total on this IR.
 
+use crate::diag::Span;
 use crate::map::StateSet;
-use crate::span::Span;
 
 /// A checked `.rules` program.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,13 +1,14 @@
 //! The whole job on one map: ground → lower → solve → derived map, with the
 //! figures a user asks for (weights kept and given up per rule, sizes, seconds).
 
-use crate::check::ir::{Program, RuleWeight};
+use crate::cnf::WeightedCnf;
 use crate::explain::reasons::Reasoner;
 use crate::ground::cells::CellVars;
 use crate::ground::estimate::map_bytes;
 use crate::ground::{ground_within, Budget, GroundError, Grounding};
-use crate::lower::card::CardEncoding;
-use crate::lower::{lower, WeightedCnf};
+use crate::ir::{Program, RuleWeight};
+use crate::lower::encode::card::CardEncoding;
+use crate::lower::lower;
 use crate::map::{CategoricalMap, State};
 use crate::solve::{solve_until, Deadline, SolveError, SolveOptions};
 use rustsat::types::Lit;
@@ -109,7 +110,7 @@ pub enum DeriveError {
      {falsified} instance(s) of the hard rule `{rule}` are falsified by the fused states kept where solving stopped"
 )]
 #[diagnostic(
-    code(gridlore::pipeline::hard_rule_unmet),
+    code(gridlore::derive::hard_rule_unmet),
     help("raise --timeout (or drop it): with time to finish, the solver finds a map that satisfies the hard rules")
 )]
 pub struct HardRuleUnmet {
@@ -121,7 +122,7 @@ pub struct HardRuleUnmet {
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[error("internal error, the result is not trustworthy: {problem}")]
 #[diagnostic(
-    code(gridlore::pipeline::uncertified),
+    code(gridlore::derive::uncertified),
     help("this is a bug in gridlore; please report it with the map and the rules")
 )]
 pub struct Uncertified {
@@ -159,7 +160,7 @@ pub fn semantic_falsified_weight(program: &Program, fused: &CategoricalMap, deri
     human_bytes(*bytes), human_bytes(*limit)
 )]
 #[diagnostic(
-    code(gridlore::pipeline::too_large),
+    code(gridlore::derive::too_large),
     help(
         "raise the limit with `--max-memory SIZE` (e.g. `--max-memory 32G`) if the machine has the memory, \
          or crop the map, or map it at a coarser resolution"

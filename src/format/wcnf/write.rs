@@ -5,14 +5,15 @@
 //! Comment lines say what every variable stands for, and `c offset W` records
 //! the weight of instances false whatever the assumed states (SEMANTICS §3).
 
-use super::names::var_name;
-use super::WeightedCnf;
-use crate::check::ir::Program;
+use crate::cnf::WeightedCnf;
 use crate::ground::Grounding;
+use crate::ir::Program;
+use crate::lower::names::var_name;
 use rustsat::types::Lit;
 use std::io::{self, Write};
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum WcnfFormat {
     /// MaxSAT Evaluation 2022 format (`h` lines for hard clauses).
     #[default]
