@@ -1,0 +1,6 @@
+//! The benchmark harness: Tables 2-4 and the real logs.
+
+mod bk;
+mod configs;
+mod real;
+mod table2;

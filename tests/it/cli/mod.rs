@@ -1,0 +1,8 @@
+//! The command line: each command end to end.
+
+mod check;
+mod frames;
+mod maps;
+mod outputs;
+mod simulate;
+mod solve;

@@ -1,0 +1,110 @@
+//! Outputs as a unit: every output path of a command is checked before the
+//! work (distinct, folders exist, not an input), files that belong together
+//! are replaced together or not at all, and a standard output or error that
+//! cannot be written ends the command with exit 1, never a panic.
+
+use crate::support::cli::gridlore;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn manifest(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn a_full_standard_output_or_error_is_exit_one_without_a_panic() {
+    let map = manifest("examples/office.map");
+    let truth = manifest("examples/office_truth.map");
+    let rules = manifest("rules/office.rules");
+    let m = s(&map);
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["info", m],
+        vec!["info", m, "--json"],
+        vec!["rules"],
+        vec!["check", s(&rules)],
+        vec!["show"],
+        vec!["solve", m],
+        vec!["solve", m, "--json"],
+        vec!["explain", m, "--cell", "3,3"],
+        vec!["eval", "--input", m, "--derived", m, "--truth", s(&truth)],
+        vec!["bench", "basic", "--seeds", "1"],
+        vec!["completions", "bash"],
+        vec!["man"],
+        vec!["--help"],
+        vec!["--version"],
+        vec![],
+    ];
+    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").expect("/dev/full");
+    for args in &cases {
+        let o = Command::new(env!("CARGO_BIN_EXE_gridlore"))
+            .args(args)
+            .stdout(Stdio::from(full()))
+            .stderr(Stdio::piped())
+            .output()
+            .expect("run");
+        assert_eq!(o.status.code(), Some(1), "{args:?} to a full stdout: {}", stderr(&o));
+        assert!(stderr(&o).contains("cannot write to standard output"), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{args:?}: {}", stderr(&o));
+    }
+    // An error reported to a full standard error: still exit 1.
+    let o = Command::new(env!("CARGO_BIN_EXE_gridlore"))
+        .args(["info", "does_not_exist.map"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::from(full()))
+        .output()
+        .expect("run");
+    assert_eq!(o.status.code(), Some(1));
+}
+
+#[test]
+fn outputs_of_one_command_are_distinct_and_checked_before_the_work() {
+    let d = tempfile::tempdir().expect("tempdir");
+    let map = manifest("examples/fig1/fig1d.map");
+    let wcnf = d.path().join("o.wcnf");
+    // The same file twice.
+    let o = gridlore(&["compile", s(&map), "-o", s(&wcnf), "--names", s(&wcnf)]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("are the same file"), "{}", stderr(&o));
+    assert!(!wcnf.exists());
+    // Names into a missing folder: the WCNF written before stays as it was.
+    std::fs::write(&wcnf, "old").expect("write");
+    let o = gridlore(&["compile", s(&map), "-o", s(&wcnf), "--names", s(&d.path().join("nodir/n.txt"))]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&wcnf).expect("read"), "old");
+    // Both written: the names file has one line per variable and the WCNF no `c var` comments.
+    let names = d.path().join("n.txt");
+    let o = gridlore(&["compile", s(&map), "-o", s(&wcnf), "--names", s(&names)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!std::fs::read_to_string(&wcnf).expect("wcnf").contains("c var"));
+    assert!(std::fs::read_to_string(&names).expect("names").lines().count() > 0);
+    // A ROS output whose YAML path is a folder: its image is not replaced.
+    let yaml = d.path().join("x.yaml");
+    std::fs::create_dir(&yaml).expect("mkdir");
+    std::fs::write(d.path().join("x.pgm"), "old image").expect("write");
+    let o = gridlore(&["solve", s(&map), "-o", s(&yaml)]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(d.path().join("x.pgm")).expect("read"), "old image");
+    // The truth and its picture at one path.
+    let png = d.path().join("a.png");
+    let o = gridlore(&["align", "--plan", "plan.png", "--map", s(&map), "-o", s(&png), "--picture", s(&png)]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("are the same file"), "{}", stderr(&o));
+    // A folder as an output prefix, with or without the slash.
+    let out = d.path().join("out");
+    std::fs::create_dir(&out).expect("mkdir");
+    for prefix in [format!("{}/", out.display()), out.display().to_string()] {
+        let o = gridlore(&["explain", s(&map), "--all", &prefix]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(stderr(&o).contains("is a folder, not a file prefix"), "{}", stderr(&o));
+    }
+    assert!(!d.path().join("out.json").exists() && !d.path().join("out.png").exists());
+    assert_eq!(std::fs::read_dir(&out).expect("dir").count(), 0);
+}

@@ -1,0 +1,220 @@
+//! The solve-side commands through the real binary: solve, compile, explain,
+//! show --cell and the no-argument run, on the shipped examples.
+
+use crate::support;
+
+use crate::support::cli::gridlore;
+use std::path::Path;
+use std::process::Output;
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn ok(args: &[&str]) -> String {
+    let o = gridlore(args);
+    assert!(o.status.success(), "{args:?} failed: {}", String::from_utf8_lossy(&o.stderr));
+    stdout(&o)
+}
+
+fn read_map(path: &Path) -> gridlore::map::CategoricalMap {
+    gridlore::format::read_categorical(path).expect("derived map")
+}
+
+#[test]
+fn no_arguments_solve_the_shipped_example() {
+    let out = ok(&[]);
+    assert!(out.contains("examples/office.map: 240 × 180 cells"), "{out}");
+    assert!(out.contains("(optimal)"), "{out}");
+    // Scored against the shipped ground truth, next to the baseline.
+    assert!(out.contains("against the ground truth (examples/office_truth.map)"), "{out}");
+    let accuracy = |method: &str| -> u32 {
+        let line = out.lines().find(|l| l.split_whitespace().take(2).eq([method, "derived"])).expect("a score line");
+        let tail = line.rsplit("accuracy ").next().expect("accuracy");
+        tail.trim_end_matches(" %").parse().expect("a percentage")
+    };
+    assert!(accuracy("gridlore") > accuracy("baseline"), "{out}");
+}
+
+#[test]
+fn solve_writes_figure_3b_and_a_json_summary() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("fig3b.map");
+    let text = ok(&["solve", "examples/fig1/fig1d.map", "-o", out.to_str().expect("path"), "--json"]);
+    assert_eq!(read_map(&out), support::map_from_rows(&["....#", "....#", "....#", "#####", "....#"]));
+    let v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    for key in ["satisfied_weight", "falsified_weight", "optimal", "instances", "variables", "clauses", "components"] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for stage in ["ground", "lower", "solve", "write"] {
+        assert!(v["seconds"][stage].is_number(), "missing seconds.{stage}");
+    }
+    assert_eq!(v["falsified_weight"], 8);
+    assert_eq!(v["optimal"], true);
+    let per_rule: Vec<(String, u64)> = v["per_rule"]
+        .as_array()
+        .expect("per_rule")
+        .iter()
+        .map(|r| (r["rule"].as_str().expect("rule").to_owned(), r["falsified_weight"].as_u64().expect("weight")))
+        .collect();
+    assert_eq!(
+        per_rule,
+        vec![("default".into(), 3), ("empty".into(), 5), ("wall".into(), 0), ("unexplored".into(), 0)]
+    );
+}
+
+#[test]
+fn solve_refuses_to_overwrite_its_input() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let map = dir.path().join("in.map");
+    std::fs::copy("examples/fig1/fig1d.map", &map).expect("copy");
+    let before = std::fs::read(&map).expect("read");
+    let o = gridlore(&["solve", map.to_str().expect("path"), "-o", map.to_str().expect("path")]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(std::fs::read(&map).expect("read"), before);
+}
+
+#[test]
+fn compile_writes_a_wcnf_whose_optimum_is_the_solved_weight() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for (format, header) in [("wcnf", None), ("wcnf-old", Some("p wcnf "))] {
+        let path = dir.path().join(format!("office.{format}"));
+        let text = ok(&["compile", "examples/office.map", "-o", path.to_str().expect("path"), "--format", format]);
+        assert!(text.contains("hard clauses"), "{text}");
+        let wcnf = std::fs::read_to_string(&path).expect("wcnf");
+        assert!(wcnf.contains("c var 1 = "), "variable names are in comments");
+        if let Some(h) = header {
+            assert!(wcnf.lines().any(|l| l.starts_with(h)));
+            continue;
+        }
+        let solved: serde_json::Value =
+            serde_json::from_str(&ok(&["solve", "examples/office.map", "--json"])).expect("json");
+        let optimum = support::lsu::optimum(&support::lsu::parse(&wcnf));
+        assert_eq!(Some(optimum), solved["falsified_weight"].as_u64());
+    }
+    let names = dir.path().join("names.txt");
+    let path = dir.path().join("named.wcnf");
+    ok(&["compile", "examples/fig1/fig1d.map", "-o", path.to_str().expect("p"), "--names", names.to_str().expect("p")]);
+    let names = std::fs::read_to_string(names).expect("names");
+    assert!(names.lines().any(|l| l == "3 e(1,3)" || l.ends_with(" e(1,3)")), "{names}");
+}
+
+#[test]
+fn explain_a_cell_and_every_changed_cell() {
+    let text = ok(&["explain", "examples/fig1/fig1d.map", "--cell", "2,1"]);
+    assert!(text.contains("cell (2,1): fused unknown, derived occupied"), "{text}");
+    assert!(text.contains("wall at (2,1), weight 10: satisfied"), "{text}");
+    assert!(text.contains("empty     costs 5 more weight"), "{text}");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let prefix = dir.path().join("why");
+    ok(&["explain", "examples/fig1/fig1d.map", "--all", prefix.to_str().expect("path")]);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(prefix.with_extension("json")).expect("json")).expect("parse");
+    assert_eq!(json.as_array().expect("array").len(), 3);
+    assert!(prefix.with_extension("png").exists());
+    let outside = gridlore(&["explain", "examples/fig1/fig1d.map", "--cell", "9,9"]);
+    assert_eq!(outside.status.code(), Some(1));
+}
+
+#[test]
+fn show_prints_the_clauses_of_a_cell() {
+    let text = ok(&["show", "examples/fig1/fig1d.map", "--cell", "4,0"]);
+    assert!(text.contains("rule wall at (4,0), soft, weight 10"), "{text}");
+    assert!(text.contains("formula: (¬e(4,0) ∧ o(4,0))"), "{text}");
+    assert!(text.contains("¬t8 ∨ o(4,0)") || text.contains("∨ o(4,0)"), "{text}");
+}
+
+#[test]
+fn furniture_rules_restore_the_missing_leg_and_the_desk() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("chairs.map");
+    ok(&["solve", "--rules", "rules/furniture.rules", "examples/chairs.map", "-o", out.to_str().expect("path")]);
+    let d = read_map(&out);
+    use gridlore::map::{Cell, State};
+    assert_eq!(*d.get(Cell::new(4, 4)), State::Occupied, "the fourth chair leg");
+    assert_eq!(*d.get(Cell::new(9, 3)), State::Occupied, "the unseen desk cell");
+    assert_eq!(*d.get(Cell::new(10, 2)), State::Occupied, "the conflicting desk cell");
+}
+
+#[test]
+fn road_rules_close_the_boundaries_and_clear_the_lanes() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("road.map");
+    ok(&["solve", "--rules", "rules/roads.rules", "examples/road.map", "-o", out.to_str().expect("path")]);
+    let d = read_map(&out);
+    use gridlore::map::{Cell, State};
+    for (x, y) in [(5, 14), (12, 14), (18, 14), (6, 10), (16, 4)] {
+        assert_eq!(*d.get(Cell::new(x, y)), State::Occupied, "boundary gap ({x},{y})");
+    }
+    for (x, y) in [(9, 12), (10, 12), (18, 3)] {
+        assert_eq!(*d.get(Cell::new(x, y)), State::Empty, "lane cell ({x},{y})");
+    }
+}
+
+#[test]
+fn maxsat_solves_a_wcnf_file_with_the_evaluation_output() {
+    let out = ok(&["maxsat", "tests/regressions/wcnf/oll-lost-weight.wcnf"]);
+    let lines: Vec<&str> = out.lines().filter(|l| !l.starts_with('c')).collect();
+    assert_eq!(lines[..2], ["o 36", "s OPTIMUM FOUND"], "{out}");
+    let model = lines[2].strip_prefix("v ").expect("a v line");
+    assert!(model.chars().all(|c| c == '0' || c == '1'), "{out}");
+    // The model satisfies every hard clause and costs what `o` says.
+    let text = std::fs::read_to_string("tests/regressions/wcnf/oll-lost-weight.wcnf").expect("file");
+    let holds = |l: i64| model.as_bytes()[l.unsigned_abs() as usize - 1] == if l > 0 { b'1' } else { b'0' };
+    let mut cost = 0;
+    for line in text.lines().filter(|l| !l.starts_with('c')) {
+        let tokens: Vec<i64> = line.split_whitespace().skip(1).map(|t| t.parse().expect("lit")).collect();
+        let satisfied = tokens.iter().take_while(|l| **l != 0).any(|l| holds(*l));
+        if line.starts_with('h') {
+            assert!(satisfied, "hard clause `{line}` is false");
+        } else if !satisfied {
+            cost += line.split_whitespace().next().and_then(|w| w.parse::<u64>().ok()).expect("weight");
+        }
+    }
+    assert_eq!(cost, 36);
+}
+
+#[test]
+fn maxsat_reports_a_bad_file_with_its_line() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("bad.wcnf");
+    std::fs::write(&path, "h 1 2 0\n3 1 zwei 0\n").expect("write");
+    let o = gridlore(&["maxsat", path.to_str().expect("utf-8")]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("line 2, column 5"), "{err}");
+}
+
+#[test]
+fn completions_and_manual_page_are_printed() {
+    for shell in ["bash", "zsh", "fish", "powershell"] {
+        let script = ok(&["completions", shell]);
+        assert!(script.contains("maxsat") && script.contains("solve"), "{shell}: {script}");
+    }
+    let page = ok(&["man"]);
+    assert!(page.starts_with(".ie") && page.contains(".TH gridlore 1"), "{page}");
+}
+
+/// Timeouts beyond what the clock can add mean no timeout; thread counts above
+/// the machine's cores are capped with a warning. None of them may panic.
+#[test]
+fn numbers_at_the_edge_are_no_panic() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("d.map");
+    let out = out.to_str().expect("utf-8");
+    for timeout in ["1e19", "9223372036854775807", "18446744073709551616", "1e308", "inf", "0"] {
+        let o = gridlore(&["solve", "examples/fig1/fig1d.map", "--timeout", timeout, "-o", out, "--json"]);
+        assert!(o.status.success(), "--timeout {timeout}: {}", String::from_utf8_lossy(&o.stderr));
+        let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+        if timeout != "0" {
+            assert_eq!(report["optimal"], true, "--timeout {timeout}");
+        }
+    }
+    let o = gridlore(&["explain", "examples/fig1/fig1d.map", "--cell", "2,1", "--timeout", "1e308"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for threads in ["100000", "4294967296"] {
+        let o = gridlore(&["solve", "examples/fig1/fig1d.map", "--threads", threads, "-o", out]);
+        assert!(o.status.success(), "--threads {threads}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("warning: --threads"), "--threads {threads}");
+    }
+}

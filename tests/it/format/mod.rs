@@ -1,0 +1,3 @@
+//! Map file formats: round trips, and every error with its file, line and column.
+
+mod codecs;

@@ -1,0 +1,5 @@
+//! The rule language: fixtures with snapshots of programs and diagnostics, generated programs, input that must never panic.
+
+mod fixtures;
+mod never_panics;
+mod programs;

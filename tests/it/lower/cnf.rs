@@ -1,0 +1,64 @@
+//! Snapshots of the weighted CNF each rule compiles to on small maps, in the
+//! readable form `gridlore show --cell` prints: instances with their formulas,
+//! soft literals and hard clauses, with cell variables named `e(x,y)` / `o(x,y)`.
+
+use gridlore::check;
+use gridlore::derive::compile;
+use gridlore::format::parse_text_map;
+use gridlore::ir::Program;
+use gridlore::lower::encode::card::CardEncoding;
+use gridlore::lower::names::listing;
+
+fn only_rule(source: &str, rule: &str, overrides: &[(&str, &str)]) -> Program {
+    let overrides: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    let mut p = check::load("rules", source, &overrides).expect("rules check").program;
+    p.rules.retain(|r| r.name == rule);
+    assert_eq!(p.rules.len(), 1, "rule {rule} exists");
+    p
+}
+
+fn cnf_listing(program: &Program, map_text: &str, encoding: CardEncoding) -> String {
+    let map = parse_text_map(map_text).expect("map");
+    let (g, cnf) = compile(program, &map, encoding).expect("compile");
+    format!("{map_text}\n{}", listing(program, &g, &cnf))
+}
+
+const FIG_1D: &str = "....#\n.?..#\n....#\n##?##\n....!\n";
+/// Four fixed empty and four uncertain neighbours around (2,1): the empty rule needs a counter.
+const EMPTY_COUNT: &str = ".??..\n.?!?.\n.....\n";
+const UNEXPLORED: &str = "???.\n???.\n???#\n";
+const CHAIRS: &str = include_str!("../../../examples/chairs.map");
+
+#[test]
+fn office_rules_on_figure_1d() {
+    for rule in ["default", "empty", "wall"] {
+        let p = only_rule(gridlore::OFFICE_RULES, rule, &[]);
+        insta::assert_snapshot!(format!("office_{rule}"), cnf_listing(&p, FIG_1D, CardEncoding::SeqCounter));
+    }
+    let p = only_rule(gridlore::OFFICE_RULES, "unexplored", &[]);
+    insta::assert_snapshot!("office_unexplored", cnf_listing(&p, UNEXPLORED, CardEncoding::SeqCounter));
+}
+
+#[test]
+fn empty_rule_counts_with_both_encodings() {
+    let p = only_rule(gridlore::OFFICE_RULES, "empty", &[]);
+    insta::assert_snapshot!("office_empty_seqcounter", cnf_listing(&p, EMPTY_COUNT, CardEncoding::SeqCounter));
+    insta::assert_snapshot!("office_empty_totalizer", cnf_listing(&p, EMPTY_COUNT, CardEncoding::Totalizer));
+}
+
+#[test]
+fn furniture_rules_on_the_chairs_example() {
+    let source = include_str!("../../../rules/furniture.rules");
+    for rule in ["chair_leg", "desk"] {
+        let p = only_rule(source, rule, &[]);
+        insta::assert_snapshot!(format!("furniture_{rule}"), cnf_listing(&p, CHAIRS, CardEncoding::SeqCounter));
+    }
+    // The background rules on a map small enough to read: a free room with one unseen cell.
+    for rule in ["default", "empty"] {
+        let p = only_rule(source, rule, &[]);
+        insta::assert_snapshot!(
+            format!("furniture_{rule}"),
+            cnf_listing(&p, "....\n.?..\n..!.\n", CardEncoding::SeqCounter)
+        );
+    }
+}

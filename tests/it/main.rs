@@ -1,0 +1,16 @@
+//! The integration tests: one binary, one module per area of `src/` (a
+//! single link instead of one per file keeps the test build short).
+
+mod support;
+
+mod bench;
+mod cli;
+mod eval;
+mod format;
+mod lang;
+mod lower;
+mod map;
+mod mapping;
+mod regressions;
+mod robust;
+mod solve;

@@ -1,0 +1,3 @@
+//! The map model: fusion of mass maps.
+
+mod fusion;

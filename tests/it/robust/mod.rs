@@ -1,0 +1,7 @@
+//! Robustness: bad input, determinism, resource limits, numeric edges, signals.
+
+mod bad_inputs;
+mod determinism;
+mod limits;
+mod numbers;
+mod signals;

@@ -1,0 +1,5 @@
+//! Solving: optima against brute-force enumeration and an independent Fu–Malik solver.
+
+mod brute_force;
+mod differential;
+mod example8;

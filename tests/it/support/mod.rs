@@ -1,0 +1,93 @@
+//! Shared helpers of the integration tests: an independent statement of the
+//! paper's rules (SEMANTICS §4) evaluated directly, without IR or CNF, and
+//! small map builders.
+#![allow(dead_code)]
+
+pub mod cli;
+pub mod lsu;
+pub mod office;
+
+use gridlore::map::{CategoricalMap, Grid, State};
+
+/// A map from text rows, top row first (`.` e, `#` o, `?` Θ, `!` ∅).
+pub fn map_from_rows(rows: &[&str]) -> CategoricalMap {
+    let h = rows.len() as u32;
+    let w = rows[0].len() as u32;
+    let mut cells = Vec::new();
+    for row in rows.iter().rev() {
+        assert_eq!(row.len() as u32, w, "ragged test map");
+        cells.extend(row.chars().map(|c| State::from_char(c).expect("map character")));
+    }
+    Grid::from_cells(w, h, cells).expect("shape")
+}
+
+/// The least falsified weight of `program` over `map`, by enumerating every
+/// assignment of the uncertain cells that adds no conflict and judging each
+/// rule instance directly on the IR (`explain::reasons`), without formulas or CNF.
+pub fn brute_force_ir(program: &gridlore::ir::Program, map: &CategoricalMap) -> u64 {
+    use gridlore::explain::reasons::Reasoner;
+    use gridlore::ir::RuleWeight;
+    let uncertain: Vec<gridlore::map::Cell> = map.positions().filter(|c| map.get(*c).is_uncertain()).collect();
+    let choices = |c: &gridlore::map::Cell| -> Vec<State> {
+        if *map.get(*c) == State::Unknown {
+            vec![State::Empty, State::Occupied, State::Unknown]
+        } else {
+            State::ALL.to_vec()
+        }
+    };
+    let options: Vec<Vec<State>> = uncertain.iter().map(choices).collect();
+    let mut idx = vec![0usize; uncertain.len()];
+    let mut assumed = map.clone();
+    let mut best = u64::MAX;
+    loop {
+        for (i, c) in uncertain.iter().enumerate() {
+            *assumed.get_mut(*c) = options[i][idx[i]];
+        }
+        let reasoner = Reasoner { program, fused: map, assumed: &assumed };
+        let mut cost = 0;
+        let mut feasible = true;
+        for c in map.positions() {
+            for rule in &program.rules {
+                if let Some(j) = reasoner.judge(rule, c) {
+                    if !j.satisfied {
+                        match rule.weight {
+                            RuleWeight::Soft(w) => cost += w,
+                            RuleWeight::Hard => feasible = false,
+                        }
+                    }
+                }
+            }
+        }
+        if feasible {
+            best = best.min(cost);
+        }
+        let mut i = 0;
+        loop {
+            if i == idx.len() {
+                return best;
+            }
+            idx[i] += 1;
+            if idx[i] < options[i].len() {
+                break;
+            }
+            idx[i] = 0;
+            i += 1;
+        }
+    }
+}
+
+/// A floor plan picture of one room, `w × h` pixels (5 cm each in the tests):
+/// walls two pixels thick at `margin` pixels from the edge, white inside, the
+/// grey outside margin around it. Rows top-down, as in a PNG.
+pub fn write_room_plan(dir: &std::path::Path, w: u32, h: u32, margin: u32) -> std::path::PathBuf {
+    let mut g = vec![190u8; (w * h) as usize];
+    for y in margin..h - margin {
+        for x in margin..w - margin {
+            let border = x < margin + 2 || x >= w - margin - 2 || y < margin + 2 || y >= h - margin - 2;
+            g[(y * w + x) as usize] = if border { 0 } else { 255 };
+        }
+    }
+    let path = dir.join("plan.png");
+    image::GrayImage::from_raw(w, h, g).expect("plan buffer").save(&path).expect("write plan");
+    path
+}
