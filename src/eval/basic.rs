@@ -55,6 +55,19 @@ fn diagonal() -> CategoricalMap {
     map
 }
 
+/// BK's wall window on the basic structures: half the widest map, rounded up.
+///
+/// The paper measures the wall length as a share of the grid width (Section 6.3);
+/// its real-map shares (1–12 %) would be windows of one or two cells here, and its
+/// original rule (Eq. 15, a whole row or column) never sees a wall that stops short
+/// of the border, such as both halves of a wall with a door. A wall must cross more
+/// than half of the map: longer than the wall thickness and the door widths of these
+/// structures, so that a window is not satisfied by bridging a door or running
+/// across a thick wall, and short enough that every wall but the pillar has one.
+pub fn default_wall_len(truths: &[(String, CategoricalMap)]) -> u32 {
+    truths.iter().map(|(_, t)| t.width()).max().unwrap_or(SIZE).div_ceil(2).max(2)
+}
+
 /// Every basic structure, in table order.
 pub fn structures() -> Vec<Structure> {
     let s = |name, description, truth| Structure { name, description, truth };

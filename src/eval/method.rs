@@ -1,10 +1,12 @@
 //! Derivation methods compared by the benchmarks, as values.
 //!
 //! A method turns a categorical fused map Y into a derived map D of the same
-//! shape. The baseline filter is one; the MaxSAT solver over the office rules
-//! is another (wired in by the command line).
+//! shape. The baseline filter is one ([`Baseline`]); a rule program solved to
+//! the proven optimum is another ([`Rules`], the paper's BK).
 
 use super::memory::{self, MemoryUse};
+use crate::derive::{derive, DeriveOptions};
+use crate::ir::Program;
 use crate::map::CategoricalMap;
 use std::time::Instant;
 
@@ -58,6 +60,35 @@ impl Method for Baseline {
 
     fn derive(&self, input: &CategoricalMap) -> Result<CategoricalMap, MethodError> {
         Ok(super::baseline::baseline(input))
+    }
+}
+
+/// A rule program as a method (the paper's BK with the office rules): each
+/// map derived to the proven optimum. A run that stops before proving it is
+/// an error, since a table of unproven results would compare nothing.
+pub struct Rules {
+    label: String,
+    program: Program,
+    options: DeriveOptions,
+}
+
+impl Rules {
+    pub fn new(label: impl Into<String>, program: Program) -> Rules {
+        Rules { label: label.into(), program, options: DeriveOptions::default() }
+    }
+}
+
+impl Method for Rules {
+    fn name(&self) -> &str {
+        &self.label
+    }
+
+    fn derive(&self, input: &CategoricalMap) -> Result<CategoricalMap, MethodError> {
+        let d = derive(&self.program, input, &self.options)?;
+        if !d.optimal {
+            return Err("the solver stopped before proving the optimum".into());
+        }
+        Ok(d.derived)
     }
 }
 

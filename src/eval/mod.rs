@@ -11,7 +11,7 @@
 //! | seeded Θ/∅ insertion | [`uncertainty`], [`crate::generate::rng`] |
 //! | running and averaging | [`mod@bench`], [`memory`] |
 //! | Markdown table | [`table`] |
-//! | sheets, plot, output folder | [`sheet`], [`font`], [`plot`], [`artifacts`] |
+//! | output folder (pictures in [`crate::render`]) | [`artifacts`] |
 
 pub mod artifacts;
 pub mod baseline;
@@ -24,5 +24,5 @@ pub mod table;
 pub mod uncertainty;
 
 pub use baseline::baseline;
-pub use method::{measure, Baseline, FnMethod, Measurement, Method, MethodError};
+pub use method::{measure, Baseline, FnMethod, Measurement, Method, MethodError, Rules};
 pub use metrics::{evaluate, Counts, Metrics, ShapeMismatch};

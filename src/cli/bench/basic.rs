@@ -1,7 +1,7 @@
 //! `gridlore bench basic`: the paper's Table 2 on the basic office structures.
 //!
 //! BK runs the built-in office rules with a wall window of half the grid width,
-//! rounded up (8 cells on the 15-cell grids), see [`default_wall_len`].
+//! rounded up (8 cells on the 15-cell grids), see [`basic::default_wall_len`].
 
 use super::solver;
 use crate::cli::mapfile;
@@ -28,19 +28,6 @@ pub struct Args {
     /// Use the `.map` ground truths in this folder instead of the built-in structures.
     #[arg(long)]
     truth_dir: Option<PathBuf>,
-}
-
-/// BK's wall window on the basic structures: half the widest map, rounded up.
-///
-/// The paper measures the wall length as a share of the grid width (Section 6.3);
-/// its real-map shares (1–12 %) would be windows of one or two cells here, and its
-/// original rule (Eq. 15, a whole row or column) never sees a wall that stops short
-/// of the border, such as both halves of a wall with a door. A wall must cross more
-/// than half of the map: longer than the wall thickness and the door widths of these
-/// structures, so that a window is not satisfied by bridging a door or running
-/// across a thick wall, and short enough that every wall but the pillar has one.
-pub fn default_wall_len(truths: &[(String, CategoricalMap)]) -> u32 {
-    truths.iter().map(|(_, t)| t.width()).max().unwrap_or(basic::SIZE).div_ceil(2).max(2)
 }
 
 /// BK's parameters: the bench's default, then the user's overrides (later wins).
@@ -112,7 +99,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         Some(dir) => read_truths(dir)?,
         None => basic::structures().into_iter().map(|s| (s.name.to_owned(), s.truth)).collect(),
     };
-    let wall_len = default_wall_len(&truths);
+    let wall_len = basic::default_wall_len(&truths);
     let overrides = bk_overrides(wall_len, &args.set);
     let methods = methods(&overrides)?;
     let method_refs: Vec<&dyn Method> = methods.iter().map(|m| m.as_ref()).collect();

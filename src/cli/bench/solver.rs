@@ -3,8 +3,7 @@
 
 use crate::cli::outputs::errln;
 use gridlore::check;
-use gridlore::derive::{derive, DeriveOptions};
-use gridlore::eval::{FnMethod, Measurement, Method, MethodError};
+use gridlore::eval::{Measurement, Method, MethodError, Rules};
 use gridlore::map::CategoricalMap;
 use std::process::{Command, Stdio};
 
@@ -15,15 +14,7 @@ pub fn bk(label: &str, overrides: &[(String, String)]) -> miette::Result<Box<dyn
     for w in &checked.warnings {
         errln!("warning: {w}");
     }
-    let program = checked.program;
-    let options = DeriveOptions::default();
-    Ok(Box::new(FnMethod::new(label, move |y: &CategoricalMap| -> Result<CategoricalMap, MethodError> {
-        let d = derive(&program, y, &options)?;
-        if !d.optimal {
-            return Err("the solver stopped before proving the optimum".into());
-        }
-        Ok(d.derived)
-    })))
+    Ok(Box::new(Rules::new(label, checked.program)))
 }
 
 /// A method run by `gridlore bench derive-run` in a child process per map:

@@ -5,29 +5,27 @@
 
 use crate::support;
 
-use gridlore::derive::{derive, DeriveOptions};
-use gridlore::eval::basic::structures;
+use gridlore::eval::basic::{default_wall_len, structures};
 use gridlore::eval::bench;
 use gridlore::eval::uncertainty::{Params, LEVELS};
-use gridlore::eval::{table, Baseline, FnMethod, Method, MethodError};
+use gridlore::eval::{table, Baseline, Method, Rules};
 use gridlore::map::{CategoricalMap, State};
 use support::office::{office_program, OfficeParams};
 
+/// BK as `gridlore bench basic` configures it, on the hand-built office program.
 fn bk() -> impl Method {
-    // The bench's window: half the grid width, rounded up (8 of 15).
-    let program = office_program(&OfficeParams { wall_len: 8, ..OfficeParams::default() });
-    let options = DeriveOptions::default();
-    FnMethod::new("BK", move |y: &CategoricalMap| -> Result<CategoricalMap, MethodError> {
-        let d = derive(&program, y, &options)?;
-        if !d.optimal {
-            return Err("the solver did not prove optimality".into());
-        }
-        Ok(d.derived)
-    })
+    let program = office_program(&OfficeParams { wall_len: default_wall_len(&truths()), ..OfficeParams::default() });
+    Rules::new("BK", program)
 }
 
 fn truths() -> Vec<(String, CategoricalMap)> {
     structures().into_iter().map(|s| (s.name.to_owned(), s.truth)).collect()
+}
+
+/// Half the 15-cell width, rounded up: the window the paper's Table 2 run uses here.
+#[test]
+fn the_basic_bench_window_is_half_the_grid_width() {
+    assert_eq!(default_wall_len(&truths()), 8);
 }
 
 #[test]
