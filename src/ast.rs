@@ -210,34 +210,11 @@ pub enum CmpOp {
     Ne,
 }
 
-impl CmpOp {
-    pub const fn symbol(self) -> &'static str {
-        match self {
-            CmpOp::Ge => ">=",
-            CmpOp::Gt => ">",
-            CmpOp::Le => "<=",
-            CmpOp::Lt => "<",
-            CmpOp::Eq => "==",
-            CmpOp::Ne => "!=",
-        }
-    }
-}
-
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantifier {
     All,
     Any,
     Some,
-}
-
-impl Quantifier {
-    pub const fn keyword(self) -> &'static str {
-        match self {
-            Quantifier::All => "all",
-            Quantifier::Any => "any",
-            Quantifier::Some => "some",
-        }
-    }
 }
 
 /// A pattern or family, before the checker tells which.

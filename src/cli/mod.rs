@@ -25,6 +25,7 @@ mod maxsat;
 mod memory;
 mod outputs;
 mod program;
+mod progress;
 mod render;
 mod rules;
 mod sensor_args;

@@ -3,7 +3,7 @@
 use gridlore::format::output::{check_writable, is_same_file};
 use gridlore::format::{self, Format, FormatError};
 use gridlore::map::MassMap;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use miette::Diagnostic;
 use std::path::{Path, PathBuf};
 
@@ -108,12 +108,7 @@ pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), OutputPro
 
 /// A spinner or bar on stderr, drawn only when stderr is a terminal.
 pub fn progress(message: String) -> ProgressBar {
-    let bar = ProgressBar::new(0).with_message(message);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} {wide_bar} {pos}/{len} rows")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar
+    super::progress::bar(0, "{spinner} {msg} {wide_bar} {pos}/{len} rows").with_message(message)
 }
 
 /// Reads a mass map (any format), with a progress bar for large `.npy` files.

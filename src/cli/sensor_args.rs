@@ -67,12 +67,7 @@ impl SensorArgs {
 
 /// A bar over the scans on stderr, drawn only when stderr is a terminal.
 pub fn scan_progress(total: usize, message: &str) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(total as u64).with_message(message.to_string());
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} {wide_bar} {pos}/{len} scans")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar
+    super::progress::bar(total as u64, "{msg} {wide_bar} {pos}/{len} scans").with_message(message.to_string())
 }
 
 /// "o 5.0 %, e 57.0 %, unknown 28.0 %, conflict 10.0 %".

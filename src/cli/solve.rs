@@ -11,7 +11,6 @@ use gridlore::lower::encode::card::CardEncoding;
 use gridlore::map::CategoricalMap;
 use gridlore::solve::sat::Backend;
 use gridlore::solve::SolveOptions;
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -138,11 +137,11 @@ pub fn run(args: Args) -> miette::Result<()> {
 
 /// A spinner on a terminal while `work` runs; nothing when stderr is piped.
 pub fn with_spinner<T>(map: &CategoricalMap, work: impl FnOnce() -> T) -> T {
-    let bar = ProgressBar::new_spinner().with_message(format!("solving {} × {} cells", map.width(), map.height()));
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} {elapsed}").unwrap_or_else(|_| ProgressStyle::default_spinner()),
-    );
-    bar.enable_steady_tick(Duration::from_millis(120));
+    let bar = super::progress::spinner("{spinner} {msg} {elapsed}").with_message(format!(
+        "solving {} × {} cells",
+        map.width(),
+        map.height()
+    ));
     let out = work();
     bar.finish_and_clear();
     out

@@ -8,9 +8,7 @@ use crate::cli::mapfile;
 use crate::cli::outputs::{errln, out};
 use gridlore::eval::{artifacts, basic, bench, table, uncertainty, Baseline, Method};
 use gridlore::map::CategoricalMap;
-use indicatif::{ProgressBar, ProgressStyle};
 use miette::{miette, IntoDiagnostic, WrapErr};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -106,11 +104,7 @@ pub fn run(args: Args) -> miette::Result<()> {
 
     let base = uncertainty::Params::with_fraction(0.0);
     let cases = bench::cases(&truths, &uncertainty::LEVELS, args.seeds, &base);
-    let bar =
-        if std::io::stderr().is_terminal() { ProgressBar::new(cases.len() as u64) } else { ProgressBar::hidden() };
-    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} maps {elapsed}") {
-        bar.set_style(style);
-    }
+    let bar = crate::cli::progress::bar(cases.len() as u64, "{bar:40} {pos}/{len} maps {elapsed}");
     let results = bench::run(cases, &method_refs, || bar.inc(1))?;
     bar.finish_and_clear();
 

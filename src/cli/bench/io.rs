@@ -8,6 +8,7 @@ use crate::cli::outputs::outln;
 use crate::cli::outputs::progress;
 use gridlore::format;
 use gridlore::format::output::ScratchDir;
+use gridlore::generate::rng::splitmix64;
 use gridlore::map::{categorize, Fusion, Grid, Mass, MassMap};
 use miette::{Context, IntoDiagnostic};
 use rayon::prelude::*;
@@ -125,19 +126,11 @@ fn generated(size: u32, seed: u64) -> MassMap {
             let mut state = i.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ seed.wrapping_mul(0xD1B5_4A32_D192_ED03);
             let mut w = [0.0f64; 4];
             for v in &mut w {
-                state = splitmix64(state);
-                *v = (state >> 11) as f64 / (1u64 << 53) as f64 + 1e-3;
+                *v = (splitmix64(&mut state) >> 11) as f64 / (1u64 << 53) as f64 + 1e-3;
             }
             let sum: f64 = w.iter().sum();
             Mass(w.map(|v| v / sum))
         })
         .collect();
     Grid::from_cells(size, size, cells).unwrap_or_else(|| Grid::filled(size, size, Mass::VACUOUS))
-}
-
-fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }

@@ -7,7 +7,7 @@ use gridlore::eval::Method;
 use gridlore::experiments::artifacts::{self, Experiment};
 use gridlore::experiments::{run_methods, table, Config};
 use gridlore::map::CategoricalMap;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use std::path::Path;
 
 /// One real-map benchmark, ready to run.
@@ -25,11 +25,7 @@ pub struct Bench<'a> {
 
 /// A bar over the methods on stderr (hidden when stderr is not a terminal).
 fn bar(len: usize) -> ProgressBar {
-    let bar = ProgressBar::new(len as u64);
-    if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} runs, now {msg} {elapsed}") {
-        bar.set_style(style);
-    }
-    bar
+    crate::cli::progress::bar(len as u64, "{bar:30} {pos}/{len} runs, now {msg} {elapsed}")
 }
 
 /// Runs the baseline and every configuration, prints the table and its notes,
