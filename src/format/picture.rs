@@ -3,46 +3,17 @@
 
 use super::error::FormatError;
 use crate::format::output::write_atomically;
-use crate::map::{CategoricalMap, Cell, Grid, State};
-use image::{ImageFormat, Rgb, RgbImage};
+use crate::map::{CategoricalMap, Cell, Grid};
+use crate::render::palette::state_of_colour;
+use image::{ImageFormat, RgbImage};
 use std::path::Path;
-
-/// The paper's colour of a state: black o, white e, grey Θ, red ∅.
-pub const fn colour(s: State) -> [u8; 3] {
-    match s {
-        State::Empty => [255, 255, 255],
-        State::Occupied => [0, 0, 0],
-        State::Unknown => [128, 128, 128],
-        State::Conflict => [255, 0, 0],
-    }
-}
-
-/// The state of a paper colour, if it is one.
-pub fn state_of_colour(rgb: [u8; 3]) -> Option<State> {
-    State::ALL.into_iter().find(|s| colour(*s) == rgb)
-}
 
 /// Pixels a picture map may have: 2³² (65536², 32 GiB of 16-bit RGBA while decoding).
 pub const MAX_PICTURE_CELLS: u64 = 1 << 32;
 
+/// A categorical map from a picture in the paper's colours.
 pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
-    let bytes = super::read_bytes(path)?;
-    let png = |error| FormatError::Png { path: path.to_path_buf(), error };
-    // The image crate refuses by default to allocate more than 512 MB, which a
-    // 13000² map already needs: allow what the picture's own size needs (at
-    // most 8 bytes a pixel: 16-bit RGBA), up to MAX_PICTURE_CELLS pixels.
-    let (w, h) = {
-        use image::ImageDecoder;
-        image::codecs::png::PngDecoder::new(std::io::Cursor::new(&bytes)).map_err(png)?.dimensions()
-    };
-    if u64::from(w) * u64::from(h) > MAX_PICTURE_CELLS {
-        return Err(FormatError::TooLarge { path: path.to_path_buf(), width: w.into(), height: h.into() });
-    }
-    let mut reader = image::ImageReader::with_format(std::io::Cursor::new(&bytes), ImageFormat::Png);
-    let mut limits = image::Limits::default();
-    limits.max_alloc = Some(u64::from(w) * u64::from(h) * 8 + (1 << 20));
-    reader.limits(limits);
-    let img = reader.decode().map_err(png)?.to_rgb8();
+    let img = read_rgb(path)?;
     let (w, h) = img.dimensions();
     if w == 0 || h == 0 {
         return Err(FormatError::EmptyMap { path: path.to_path_buf() });
@@ -69,14 +40,30 @@ pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
     Grid::from_cells(w, h, cells).ok_or(FormatError::EmptyMap { path: path.to_path_buf() })
 }
 
-/// The picture of a map, one pixel per cell.
-pub fn to_image(map: &CategoricalMap) -> RgbImage {
-    let h = map.height();
-    RgbImage::from_fn(map.width(), h, |px, py| Rgb(colour(*map.get(Cell::new(px, h - 1 - py)))))
+pub fn write(path: &Path, map: &CategoricalMap) -> Result<(), FormatError> {
+    write_png(path, &crate::render::categorical_image(map, 1))
 }
 
-pub fn write(path: &Path, map: &CategoricalMap) -> Result<(), FormatError> {
-    write_png(path, &to_image(map))
+/// Any PNG file as RGB pixels (a ROS map's image too).
+pub fn read_rgb(path: &Path) -> Result<RgbImage, FormatError> {
+    let bytes = super::read_bytes(path)?;
+    let png = |error| FormatError::Png { path: path.to_path_buf(), error };
+    // The image crate refuses by default to allocate more than 512 MB, which a
+    // 13000² map already needs: allow what the picture's own size needs (at
+    // most 8 bytes a pixel: 16-bit RGBA), up to MAX_PICTURE_CELLS pixels.
+    let (w, h) = {
+        use image::ImageDecoder;
+        image::codecs::png::PngDecoder::new(std::io::Cursor::new(&bytes)).map_err(png)?.dimensions()
+    };
+    if u64::from(w) * u64::from(h) > MAX_PICTURE_CELLS {
+        return Err(FormatError::TooLarge { path: path.to_path_buf(), width: w.into(), height: h.into() });
+    }
+    let mut reader = image::ImageReader::with_format(std::io::Cursor::new(&bytes), ImageFormat::Png);
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(u64::from(w) * u64::from(h) * 8 + (1 << 20));
+    reader.limits(limits);
+    let img = reader.decode().map_err(png)?.to_rgb8();
+    Ok(img)
 }
 
 /// Writes any RGB picture as PNG, atomically.

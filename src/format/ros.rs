@@ -116,10 +116,7 @@ fn read_image(image: &Path, yaml: &Path) -> Result<Pgm, FormatError> {
     match ext.as_deref() {
         Some("pgm") => pgm::read(image),
         Some("png") => {
-            let bytes = super::read_bytes(image)?;
-            let rgb = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
-                .map_err(|error| FormatError::Png { path: image.to_path_buf(), error })?
-                .to_rgb8();
+            let rgb = super::picture::read_rgb(image)?;
             // map_server averages the colour channels.
             let pixels = rgb.pixels().map(|p| (p[0] as u16 + p[1] as u16 + p[2] as u16) / 3).collect();
             Ok(Pgm { width: rgb.width(), height: rgb.height(), maxval: 255, pixels })

@@ -3,12 +3,13 @@
 //! is y = h−1, as in the paper's figures.
 
 pub mod font;
+pub mod palette;
 pub mod plot;
 pub mod sheet;
 
-use crate::format::picture::colour;
 use crate::map::{CategoricalMap, Cell, Mass, MassMap, State};
 use image::{Rgb, RgbImage};
+use palette::colour;
 
 /// The background of the mass bars: a blue that none of the four state colours is.
 const BAR_BACKGROUND: [u8; 3] = [70, 120, 210];

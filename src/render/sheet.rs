@@ -2,18 +2,8 @@
 //! ground truth, side by side, each panel labelled.
 
 use super::font::{self, GLYPH_H};
-use crate::map::{CategoricalMap, State};
+use crate::map::CategoricalMap;
 use image::{Rgb, RgbImage};
-
-/// The paper's colours (SEMANTICS §2).
-pub fn colour(s: State) -> Rgb<u8> {
-    match s {
-        State::Occupied => Rgb([0, 0, 0]),
-        State::Empty => Rgb([255, 255, 255]),
-        State::Unknown => Rgb([128, 128, 128]),
-        State::Conflict => Rgb([255, 0, 0]),
-    }
-}
 
 const MARGIN: u32 = 8;
 const FONT_SCALE: u32 = 2;
@@ -27,7 +17,7 @@ fn draw_map(img: &mut RgbImage, x0: u32, y0: u32, map: &CategoricalMap, scale: u
     for c in map.positions() {
         let px = x0 + c.x * scale;
         let py = y0 + (map.height() - 1 - c.y) * scale;
-        let col = colour(*map.get(c));
+        let col = Rgb(super::palette::colour(*map.get(c)));
         for dy in 0..scale {
             for dx in 0..scale {
                 img.put_pixel(px + dx, py + dy, col);

@@ -2,8 +2,13 @@
 
 use gridlore::format::parse_text_map as parse;
 use gridlore::map::{Cell, State};
+use gridlore::render::palette;
 use gridlore::render::plot::{svg, Series};
-use gridlore::render::sheet::{colour, sheet};
+use gridlore::render::sheet::sheet;
+
+fn colour(s: State) -> Rgb<u8> {
+    Rgb(palette::colour(s))
+}
 use image::Rgb;
 
 #[test]
