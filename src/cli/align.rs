@@ -4,7 +4,7 @@
 use super::outputs::errln;
 use super::outputs::{ensure_outputs, print_warnings};
 use gridlore::format::{self, picture};
-use gridlore::mapping::align::{align_plan, AlignOptions};
+use gridlore::mapping::align::{align_plan, AlignOptions, NoWalls};
 use gridlore::mapping::plan::{load_plan, PlanStyle};
 use gridlore::render::categorical_image;
 use std::path::PathBuf;
@@ -27,11 +27,6 @@ pub struct Args {
     #[arg(long)]
     no_mirror: bool,
 }
-
-#[derive(Debug, thiserror::Error, miette::Diagnostic)]
-#[error("nothing to align: the plan or the map has no wall")]
-#[diagnostic(code(cli::align::no_walls))]
-struct NoWalls;
 
 pub fn run(args: Args) -> miette::Result<()> {
     // A `.png` output is its own picture, unless another one is asked for.

@@ -132,7 +132,16 @@ fn centroid_and_spread(points: &[[f64; 2]]) -> ([f64; 2], f64) {
     (c, var.sqrt())
 }
 
-/// Aligns `plan` to `map`; `None` when either has no walls.
+/// Nothing to align: a plan or a map without a single wall cell (`align` of an all-white plan).
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error("nothing to align: the plan or the map has no wall")]
+#[diagnostic(
+    code(gridlore::mapping::no_walls),
+    help("the plan needs dark wall pixels and the map occupied cells; check that the right files are given")
+)]
+pub struct NoWalls;
+
+/// Aligns `plan` to `map`; `None` when either has no walls (the error for it: [`NoWalls`]).
 pub fn align_plan(plan: &FloorPlan, map: &CategoricalMap, options: &AlignOptions) -> Option<Alignment> {
     let (mw, mh) = (map.width() as usize, map.height() as usize);
     let (pw, ph) = (plan.width() as usize, plan.height() as usize);

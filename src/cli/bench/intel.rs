@@ -8,7 +8,7 @@ use crate::cli::outputs::errln;
 use crate::cli::sensor_args::{fractions_line, scan_progress};
 use gridlore::experiments::{intel_configs, table};
 use gridlore::map::CategoricalMap;
-use gridlore::mapping::align::{align_plan, AlignOptions};
+use gridlore::mapping::align::{align_plan, AlignOptions, NoWalls};
 use gridlore::mapping::plan::{load_plan, PlanStyle};
 use gridlore::mapping::{build_mass_map, read_log, FusionOptions, GridFrame, SensorModel};
 use std::path::{Path, PathBuf};
@@ -37,9 +37,9 @@ pub enum IntelError {
     #[error("`{}` holds no FLASER scan with a return", .0.display())]
     #[diagnostic(code(cli::bench::intel::no_scans), help("the log needs `FLASER n r_1..r_n x y theta ...` lines"))]
     NoScans(PathBuf),
-    #[error("nothing to align: the plan or the map has no wall")]
-    #[diagnostic(code(cli::bench::intel::no_walls))]
-    NoWalls,
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    NoWalls(#[from] NoWalls),
 }
 
 /// Maps the log the way `gridlore map-log` does with its defaults.
@@ -62,7 +62,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let (input, scans) = map_log(&log)?;
     errln!("mapped {}×{} cells: {}", input.width(), input.height(), fractions_line(&input.fractions()));
     let plan = load_plan(&plan_path, &PlanStyle::default())?;
-    let aligned = align_plan(&plan, &input, &AlignOptions::default()).ok_or(IntelError::NoWalls)?;
+    let aligned = align_plan(&plan, &input, &AlignOptions::default()).ok_or(IntelError::NoWalls(NoWalls))?;
     let t = aligned.transform;
     let notes = vec![
         format!(

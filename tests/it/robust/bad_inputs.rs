@@ -61,6 +61,8 @@ const CASES: &[(&str, i32, &[&str])] = &[
     ("info png_empty.png", 1, &["png_empty.png", "PNG"]),
     ("info png_truncated.png", 1, &["png_truncated.png", "PNG"]),
     ("info png_wrong_magic.png", 1, &["png_wrong_magic.png", "PNG"]),
+    // a plan without a wall: nothing to align, said once for `align` and the Intel bench alike
+    ("align --plan plan_no_walls.png --map good.map -o {OUT}/t.map", 1, &["gridlore::mapping::no_walls", "nothing to align"]),
     // a header claiming 10¹² pixels: refused before any allocation
     ("info png_huge_dims.png", 1, &["png_huge_dims.png", "1000000 × 1000000 cells is too large"]),
     ("info png_unknown_colour.png", 1, &["png_unknown_colour.png", "pixel (1, 0)", "(0, 255, 0)"]),
