@@ -4,7 +4,7 @@
 use crate::cnf::WeightedCnf;
 use crate::explain::reasons::Reasoner;
 use crate::ground::cells::CellVars;
-use crate::ground::estimate::map_bytes;
+use crate::ground::estimate::{human_bytes, map_bytes};
 use crate::ground::{ground_within, Budget, GroundError, Grounding};
 use crate::ir::{Program, RuleWeight};
 use crate::lower::encode::card::CardEncoding;
@@ -173,21 +173,6 @@ pub struct TooLarge {
     /// What the map alone needs ([`crate::ground::estimate::map_bytes`]).
     pub bytes: u64,
     pub limit: u64,
-}
-
-/// Bytes as `1.5 GiB`, `20.0 MiB`, `512 B`.
-pub fn human_bytes(bytes: u64) -> String {
-    const UNITS: [&str; 6] = ["KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
-    if bytes < 1024 {
-        return format!("{bytes} B");
-    }
-    let mut value = bytes as f64 / 1024.0;
-    let mut unit = 0;
-    while value >= 1024.0 && unit + 1 < UNITS.len() {
-        value /= 1024.0;
-        unit += 1;
-    }
-    format!("{value:.1} {}", UNITS[unit])
 }
 
 /// Refuses a map whose cells alone are above `limit` bytes. Everything else

@@ -83,6 +83,21 @@ pub fn estimate(program: &Program, map: &CategoricalMap) -> SizeEstimate {
     estimate_within(program, map, u64::MAX).0
 }
 
+/// Bytes as `1.5 GiB`, `20.0 MiB`, `512 B`.
+pub fn human_bytes(bytes: u64) -> String {
+    const UNITS: [&str; 6] = ["KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    if bytes < 1024 {
+        return format!("{bytes} B");
+    }
+    let mut value = bytes as f64 / 1024.0;
+    let mut unit = 0;
+    while value >= 1024.0 && unit + 1 < UNITS.len() {
+        value /= 1024.0;
+        unit += 1;
+    }
+    format!("{value:.1} {}", UNITS[unit])
+}
+
 /// The bytes any job over `map` needs whatever its rules: the map, its
 /// derived copy, the index of its uncertain cells and their "no new
 /// conflicts" clauses. A lower bound, so a job above the limit by this alone

@@ -69,10 +69,7 @@ pub enum GroundError {
     WeightOverflow { rule: String, rule_total: u128, total: u128 },
     /// The deadline passed before every row was ground: `solve big.png --timeout 5`
     /// when grounding the map alone takes longer than five seconds.
-    #[error(
-        "the timeout ({}) passed while grounding, after {rows_done} of {rows} rows: no map was derived",
-        seconds_text(*seconds)
-    )]
+    #[error("the timeout ({seconds} s) passed while grounding, after {rows_done} of {rows} rows: no map was derived")]
     #[diagnostic(
         code(gridlore::ground::timeout),
         help(
@@ -87,7 +84,7 @@ pub enum GroundError {
         "after {rows_done} of {rows} rows, grounding had built {nodes} formula nodes, {}a job of about {} \
          (limit {}): it would not fit",
         if rows_done < rows { "already " } else { "" },
-        crate::derive::human_bytes(*projected), crate::derive::human_bytes(*limit)
+        estimate::human_bytes(*projected), estimate::human_bytes(*limit)
     )]
     #[diagnostic(
         code(gridlore::ground::too_large),
@@ -97,10 +94,6 @@ pub enum GroundError {
         )
     )]
     TooLarge { projected: u64, limit: u64, nodes: u64, rows_done: u32, rows: u32 },
-}
-
-fn seconds_text(seconds: f64) -> String {
-    format!("{seconds} s")
 }
 
 /// What may stop grounding before the last row: a deadline and a memory
