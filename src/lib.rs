@@ -11,7 +11,8 @@
 //!
 //! Beside it: the map model ([`map`]), its file formats and atomic output
 //! ([`format`]), pictures ([`render`]), mapping laser logs ([`mapping`]),
-//! generators ([`generate`]) and the paper's metrics and baseline ([`eval`]).
+//! generators ([`generate`]), the paper's metrics and baseline ([`eval`])
+//! and the benchmarks ([`bench`]).
 //!
 //! The front door is [`derive()`]: rules as text and a fused map in, the derived map out.
 //!
@@ -25,12 +26,12 @@
 //! ```
 
 pub mod ast;
+pub mod bench;
 pub mod check;
 pub mod cnf;
 pub mod derive;
 pub mod diag;
 pub mod eval;
-pub mod experiments;
 pub mod explain;
 pub mod format;
 pub mod generate;
@@ -50,6 +51,9 @@ pub use map::{CategoricalMap, Cell, Mass, MassMap, State};
 
 /// The paper's four rules, used whenever no `--rules` file is given.
 pub const OFFICE_RULES: &str = include_str!("../rules/office.rules");
+
+/// The name [`OFFICE_RULES`] carries in diagnostics.
+pub const OFFICE_RULES_NAME: &str = "office.rules (built in)";
 
 /// Any error of the library, each with its diagnostic (code, message, help
 /// and, for rules, the source span) passed through unchanged.

@@ -1,18 +1,21 @@
-//! `gridlore bench`: measurements users can run on their own machine.
+//! `gridlore bench`: measurements users can run on their own machine. The
+//! benchmarks are [`gridlore::bench`]; here are their arguments and printing.
 
-/// `--set NAME=VALUE` of the real-map benchmarks, parsed like every other command's.
+use super::outputs::{errln, out};
+/// `--set NAME=VALUE` of the benchmarks, parsed like every other command's.
 use super::program::parse_override;
+use gridlore::bench::real::Bench;
+use gridlore::check::CheckWarning;
+use miette::IntoDiagnostic;
+use std::path::Path;
 
 mod basic;
-mod data;
 mod derive_run;
 mod intel;
 mod io;
 mod office;
-mod real;
 mod solve;
 mod solve_run;
-mod solver;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -55,4 +58,35 @@ pub fn run(args: Args) -> miette::Result<()> {
         What::SolveRun(a) => solve_run::run(a),
         What::DeriveRun(a) => derive_run::run(a),
     }
+}
+
+/// The checker's warnings about the benchmarks' overrides, one line each.
+fn print_check_warnings(warnings: &[CheckWarning]) {
+    for w in warnings {
+        errln!("warning: {w}");
+    }
+}
+
+/// What `bench office` and `bench intel` share: the baseline and every
+/// configuration in child processes, the table on stdout, the files in `out`.
+/// `inputs` are the files the benchmark read; none of them is overwritten.
+fn real_bench(bench: &Bench, out: Option<&Path>, inputs: &[&Path]) -> miette::Result<()> {
+    if let Some(dir) = out {
+        bench.check_out(dir, inputs)?;
+    }
+    let methods = bench.methods(&std::env::current_exe().into_diagnostic()?)?;
+    print_check_warnings(&methods.warnings);
+    let progress = super::progress::bar(methods.methods.len() as u64, "{bar:30} {pos}/{len} runs, now {msg} {elapsed}");
+    let runs = bench.run(&methods, |name| {
+        progress.set_message(name.to_owned());
+        progress.inc(1);
+    })?;
+    progress.finish_and_clear();
+    let text = bench.report(&runs);
+    out!("{text}")?;
+    if let Some(dir) = out {
+        let written = bench.write(dir, &runs, &text)?;
+        errln!("wrote {} files to `{}`", written.len(), dir.display());
+    }
+    Ok(())
 }

@@ -27,7 +27,7 @@ fn score_line(name: &str, m: &Metrics) -> String {
 
 pub fn run() -> miette::Result<()> {
     let map = parse_text_map(EXAMPLE_MAP)?;
-    let program = gridlore::check::load("office.rules (built in)", gridlore::OFFICE_RULES, &[])?.program;
+    let program = gridlore::check::load(gridlore::OFFICE_RULES_NAME, gridlore::OFFICE_RULES, &[])?.program;
     let d = with_spinner(&map, || derive(&program, &map, &DeriveOptions::default()))?;
     outln!("gridlore: the paper's office rules on the shipped example map (examples/office.map)\n")?;
     out!("{}", summary_text("examples/office.map", &map, &d, 0.0))?;

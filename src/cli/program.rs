@@ -38,7 +38,7 @@ pub struct Source {
 /// Reads a rules file, or the built-in program.
 fn read_source(path: Option<&Path>) -> miette::Result<Source> {
     match path {
-        None => Ok(Source { name: "office.rules (built in)".into(), text: gridlore::OFFICE_RULES.to_string() }),
+        None => Ok(Source { name: gridlore::OFFICE_RULES_NAME.into(), text: gridlore::OFFICE_RULES.to_string() }),
         Some(path) => {
             let bytes = std::fs::read(path)
                 .into_diagnostic()

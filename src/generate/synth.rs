@@ -140,3 +140,24 @@ fn frame(map: &mut CategoricalMap) {
         }
     }
 }
+
+/// A reproducible `size` × `size` map of valid random masses, each cell drawn
+/// from its own splitmix64 stream (so cells are generated in parallel).
+pub fn random_masses(size: u32, seed: u64) -> crate::map::MassMap {
+    use crate::map::Mass;
+    use rayon::prelude::*;
+    let n = size as usize * size as usize;
+    let cells: Vec<Mass> = (0..n as u64)
+        .into_par_iter()
+        .map(|i| {
+            let mut state = i.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ seed.wrapping_mul(0xD1B5_4A32_D192_ED03);
+            let mut w = [0.0f64; 4];
+            for v in &mut w {
+                *v = (crate::generate::rng::splitmix64(&mut state) >> 11) as f64 / (1u64 << 53) as f64 + 1e-3;
+            }
+            let sum: f64 = w.iter().sum();
+            Mass(w.map(|v| v / sum))
+        })
+        .collect();
+    Grid::from_cells(size, size, cells).unwrap_or_else(|| Grid::filled(size, size, Mass::VACUOUS))
+}

@@ -1,14 +1,8 @@
-//! One derivation of a real-map benchmark (`bench office`, `bench intel`) in
-//! a child process, so that its time and peak memory are its own and no
-//! allocator keeps memory from an earlier configuration: reads a `.map`,
-//! derives it with the baseline or the built-in office rules, writes the
-//! derived `.map` and prints its [`gridlore::eval::Measurement`] as one JSON line.
+//! One derivation of `bench office` / `bench intel` in a child process, so that
+//! its time and peak memory are its own: the child's side of
+//! [`gridlore::bench::isolated`], whose arguments these are.
 
-use super::solver;
-use crate::cli::mapfile;
-use crate::cli::outputs::outln;
-use gridlore::eval::{measure, Baseline, Method};
-use miette::miette;
+use crate::cli::outputs::{ensure_not_input, outln};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -25,10 +19,9 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let input = mapfile::read(&args.input)?;
-    let method: Box<dyn Method> = if args.baseline { Box::new(Baseline) } else { solver::bk("BK", &args.set)? };
-    let (derived, measured) = measure(method.as_ref(), &input).map_err(|e| miette!("{e}"))?;
-    mapfile::write(&args.output, &derived, None, &[&args.input])?;
-    outln!("{}", serde_json::to_string(&measured).map_err(|e| miette!("{e}"))?)?;
+    ensure_not_input(&args.output, &[&args.input])?;
+    let overrides = (!args.baseline).then_some(args.set.as_slice());
+    let line = gridlore::bench::isolated::derive_in_child(&args.input, &args.output, overrides)?;
+    outln!("{line}")?;
     Ok(())
 }

@@ -5,10 +5,9 @@
 
 use crate::support;
 
-use gridlore::eval::basic::{default_wall_len, structures};
-use gridlore::eval::bench;
-use gridlore::eval::uncertainty::{Params, LEVELS};
-use gridlore::eval::{table, Baseline, Method, Rules};
+use gridlore::bench::basic::{self as bench, default_wall_len, structures, table};
+use gridlore::bench::{Baseline, Method, Rules};
+use gridlore::generate::uncertainty::{Params, LEVELS};
 use gridlore::map::{CategoricalMap, State};
 use support::office::{office_program, OfficeParams};
 

@@ -1,6 +1,6 @@
 //! The configurations of Tables 3 and 4: wall windows as shares of the width.
 
-use gridlore::experiments::{intel_configs, office_configs, wall_len_for, Weights};
+use gridlore::bench::real::{intel_configs, office_configs, wall_len_for, Weights};
 
 #[test]
 fn wall_windows_are_rounded_shares_of_the_width() {

@@ -2,5 +2,6 @@
 
 mod bk;
 mod configs;
+mod harness;
 mod real;
 mod table2;

@@ -1,9 +1,9 @@
 //! The benchmark runner, its averaging and the Markdown table.
 
-use gridlore::eval::bench::{self, BenchError};
-use gridlore::eval::uncertainty::Params;
-use gridlore::eval::{table, Baseline, FnMethod, Method, MethodError};
+use gridlore::bench::basic::{self as bench, table};
+use gridlore::bench::{At, Baseline, FnMethod, Method, MethodError, RunError};
 use gridlore::format::parse_text_map as parse;
+use gridlore::generate::uncertainty::Params;
 use gridlore::map::CategoricalMap;
 
 fn room() -> Vec<(String, CategoricalMap)> {
@@ -53,8 +53,8 @@ fn a_failing_method_names_the_case() {
     });
     let cases = bench::cases(&room(), &[0.2], 1, &Params::with_fraction(0.0));
     let err = bench::run(cases, &[&failing], || {}).expect_err("fails");
-    assert!(matches!(err, BenchError::Method { .. }));
-    assert!(err.to_string().contains("`BAD` failed on `room` at 20 %"), "{err}");
+    assert!(matches!(&err, RunError::Method { at: At::Case { repetition: 0, .. }, .. }));
+    assert_eq!(err.to_string(), "method `BAD` failed on `room` at 20 % uncertainty, repetition 0");
 }
 
 #[test]
@@ -64,7 +64,7 @@ fn a_method_returning_the_wrong_shape_is_an_error() {
     });
     let cases = bench::cases(&room(), &[0.2], 1, &Params::with_fraction(0.0));
     let err = bench::run(cases, &[&shrink], || {}).expect_err("fails");
-    assert!(matches!(err, BenchError::Shape { .. }), "{err}");
+    assert!(matches!(err, RunError::Shape { .. }), "{err}");
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! The basic structures and the seeded uncertainty insertion (Section 6.2).
 
-use gridlore::eval::basic::{structures, SIZE};
-use gridlore::eval::uncertainty::{insert, near_wall, target_count, wall_front, Params, LEVELS};
+use gridlore::bench::basic::{structures, SIZE};
+use gridlore::generate::uncertainty::{insert, near_wall, target_count, wall_front, Params, LEVELS};
 use gridlore::map::{CategoricalMap, State};
 
 #[test]

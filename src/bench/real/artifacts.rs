@@ -2,14 +2,13 @@
 //! pictures and text maps, and the picture sheet of the paper's Fig. 5.
 
 use super::configs::Config;
-use super::run::MapRun;
 use super::table;
-use crate::eval::artifacts::ArtifactError;
-use crate::eval::metrics::Metrics;
-use crate::format::output::write_atomically;
+pub use crate::bench::artifacts::ArtifactError;
+use crate::bench::artifacts::{create_dir, json, png, write};
+use crate::bench::run::Run;
+use crate::eval::Metrics;
 use crate::map::CategoricalMap;
 use crate::render::sheet;
-use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 /// What one experiment produced, for [`write_all`].
@@ -19,7 +18,7 @@ pub struct Experiment<'a> {
     pub input: &'a CategoricalMap,
     pub truth: &'a CategoricalMap,
     pub configs: &'a [Config],
-    pub runs: &'a [MapRun],
+    pub runs: &'a [Run],
     /// The printed table with its legend.
     pub table_text: &'a str,
     /// The runs drawn on the sheet between the input and the ground truth, in order.
@@ -32,7 +31,7 @@ struct RunRecord<'a> {
     config: Option<&'a Config>,
     metrics: &'a Metrics,
     seconds: f64,
-    memory: &'a crate::eval::memory::MemoryUse,
+    memory: &'a crate::bench::memory::MemoryUse,
 }
 
 #[derive(serde::Serialize)]
@@ -42,18 +41,6 @@ struct Summary<'a> {
     height: u32,
     input: crate::map::Fractions,
     runs: Vec<RunRecord<'a>>,
-}
-
-fn write(path: &Path, bytes: &[u8]) -> Result<PathBuf, ArtifactError> {
-    write_atomically(path, |w| w.write_all(bytes)).map_err(|source| ArtifactError { path: path.to_owned(), source })?;
-    Ok(path.to_owned())
-}
-
-fn png(path: &Path, img: &image::RgbImage) -> Result<PathBuf, ArtifactError> {
-    let mut bytes = Vec::new();
-    img.write_to(&mut io::Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .map_err(|e| ArtifactError { path: path.to_owned(), source: io::Error::other(e) })?;
-    write(path, &bytes)
 }
 
 /// A file-name-safe form of a method name.
@@ -75,8 +62,11 @@ pub fn planned_files<'a>(dir: &Path, methods: impl IntoIterator<Item = &'a str>)
 }
 
 /// Writes everything into `dir` (created if needed); returns the paths written.
+///
+/// # Errors
+/// The first file that cannot be written.
 pub fn write_all(dir: &Path, ex: &Experiment) -> Result<Vec<PathBuf>, ArtifactError> {
-    std::fs::create_dir_all(dir).map_err(|source| ArtifactError { path: dir.to_owned(), source })?;
+    create_dir(dir)?;
     let mut written = vec![write(&dir.join("table.md"), ex.table_text.as_bytes())?];
     let summary = Summary {
         benchmark: ex.name,
@@ -95,10 +85,7 @@ pub fn write_all(dir: &Path, ex: &Experiment) -> Result<Vec<PathBuf>, ArtifactEr
             })
             .collect(),
     };
-    let path = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(&summary)
-        .map_err(|e| ArtifactError { path: path.clone(), source: io::Error::other(e) })?;
-    written.push(write(&path, format!("{text}\n").as_bytes())?);
+    written.push(json(&dir.join("summary.json"), &summary)?);
 
     let mut maps: Vec<(String, &CategoricalMap)> = vec![("input".into(), ex.input), ("truth".into(), ex.truth)];
     maps.extend(ex.runs.iter().map(|r| (format!("derived_{}", file_name(&r.method)), &r.derived)));

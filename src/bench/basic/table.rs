@@ -1,25 +1,11 @@
 //! The Markdown table in the layout of the paper's Table 2.
 
-use super::bench::Row;
-
-/// Formats a fraction as a percentage with `decimals` decimals, `–` when undefined.
-pub(crate) fn percent(v: Option<f64>, decimals: usize) -> String {
-    v.map_or_else(|| "–".to_owned(), |v| format!("{:.*}%", decimals, v * 100.0))
-}
+use super::summary::{means, summarise, Row};
+use super::CaseResult;
+use crate::bench::markdown::{percent, push_row};
 
 fn pct(v: Option<f64>) -> String {
     percent(v, 0)
-}
-
-/// Appends one Markdown table row.
-pub(crate) fn push_row(s: &mut String, cells: impl IntoIterator<Item = String>) {
-    s.push('|');
-    for cell in cells {
-        s.push(' ');
-        s.push_str(&cell);
-        s.push_str(" |");
-    }
-    s.push('\n');
 }
 
 /// Seconds as the paper prints them (three decimals), `<0.001` below that.
@@ -84,7 +70,7 @@ pub fn legend(repetitions: u32, memory_reset: bool, process_peak: Option<f64>) -
     )
 }
 
-/// The means per level and over all levels ([`super::bench::means`]), one
+/// The means per level and over all levels ([`super::summary::means`]), one
 /// decimal so that close methods can be told apart.
 pub fn means_markdown(means: &[(Option<f64>, Row)]) -> String {
     let pct1 = |v: Option<f64>| percent(v, 1);
@@ -100,4 +86,41 @@ pub fn means_markdown(means: &[(Option<f64>, Row)]) -> String {
         push_row(&mut s, cells);
     }
     s
+}
+
+/// The line under the table that says how BK was configured.
+pub fn configuration(wall_len: u32, overrides: &[(String, String)]) -> String {
+    // The effective values: a later override of a name replaces the earlier one.
+    let mut effective: Vec<(&str, &str)> = Vec::new();
+    for (k, v) in overrides {
+        match effective.iter_mut().find(|(name, _)| name == k) {
+            Some(slot) => slot.1 = v,
+            None => effective.push((k, v)),
+        }
+    }
+    let set: Vec<String> = effective.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    format!(
+        "BK: the built-in office rules with {} (default wall_len {wall_len}: half the grid width, rounded up).\n",
+        set.join(", ")
+    )
+}
+
+/// Mean over the table rows of the process's peak RSS during a run.
+fn process_peak(rows: &[Row]) -> Option<f64> {
+    let peaks: Vec<f64> = rows.iter().filter_map(|r| r.peak_rss).collect();
+    (!peaks.is_empty()).then(|| peaks.iter().sum::<f64>() / peaks.len() as f64)
+}
+
+/// The whole report: the table, the means over the structures, the legend and
+/// BK's configuration.
+pub fn report(results: &[CaseResult], seeds: u32, wall_len: u32, overrides: &[(String, String)]) -> String {
+    let rows = summarise(results);
+    let reset = results.iter().flat_map(|r| &r.runs).all(|r| r.memory.reset);
+    format!(
+        "{}\nMeans over the structures, each counting once:\n\n{}\n{}{}",
+        markdown(&rows),
+        means_markdown(&means(&rows)),
+        legend(seeds, reset, process_peak(&rows)),
+        configuration(wall_len, overrides)
+    )
 }

@@ -2,8 +2,8 @@
 //! input fractions and the configurations under it.
 
 use super::configs::Config;
-use super::run::MapRun;
-use crate::eval::table::{percent, push_row};
+use crate::bench::markdown::{percent, push_row};
+use crate::bench::run::Run;
 use crate::map::Fractions;
 
 fn pct(v: Option<f64>) -> String {
@@ -33,7 +33,7 @@ pub fn label(method: &str) -> &str {
 }
 
 /// Benchmark | CorD WroD NotD ACC | TP FP TN FN TPR TNR | sec | MB, one row per run.
-pub fn markdown(runs: &[MapRun]) -> String {
+pub fn markdown(runs: &[Run]) -> String {
     let mut s = String::new();
     s.push_str("| Benchmark | CorD | WroD | NotD | ACC | TP | FP | TN | FN | TPR | TNR | sec | MB |\n");
     s.push_str("|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n");
@@ -58,7 +58,7 @@ pub fn fractions_sentence(f: &Fractions) -> String {
 }
 
 /// What the rows and columns are, printed under the table.
-pub fn legend(configs: &[Config], width: u32, runs: &[MapRun]) -> String {
+pub fn legend(configs: &[Config], width: u32, runs: &[Run]) -> String {
     let mut s = String::new();
     let evaluated = runs.first().map_or(0, |r| r.metrics.uncertain);
     s.push_str(&format!(

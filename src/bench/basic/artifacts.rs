@@ -1,34 +1,15 @@
 //! Writing a benchmark's results into an output folder: the table, JSON of
 //! every run and of the summary, the maps, picture sheets and the plot.
 
-use super::bench::{CaseResult, Row};
-use crate::format::output::write_atomically;
+use super::{CaseResult, Row};
+use crate::bench::artifacts::{create_dir, json, png, write, ArtifactError};
 use crate::render::plot::{self, Series};
 use crate::render::sheet;
-use std::io::{self, Write};
+use std::io;
 use std::path::{Path, PathBuf};
-
-/// Writing one output file failed.
-#[derive(Debug, thiserror::Error, miette::Diagnostic)]
-#[error("cannot write `{}`", path.display())]
-#[diagnostic(code(gridlore::bench::write))]
-pub struct ArtifactError {
-    pub path: PathBuf,
-    #[source]
-    pub source: io::Error,
-}
 
 /// Largest side of a sheet panel in pixels; small maps get bigger cells.
 const PANEL_PIXELS: u32 = 180;
-
-fn write(path: &Path, bytes: &[u8]) -> Result<PathBuf, ArtifactError> {
-    write_atomically(path, |w| w.write_all(bytes)).map_err(|source| ArtifactError { path: path.to_owned(), source })?;
-    Ok(path.to_owned())
-}
-
-fn create_dir(path: &Path) -> Result<(), ArtifactError> {
-    std::fs::create_dir_all(path).map_err(|source| ArtifactError { path: path.to_owned(), source })
-}
 
 /// The file-name stem of a case: `door_15_r0`.
 fn stem(r: &CaseResult) -> String {
@@ -42,9 +23,9 @@ struct RunRecord<'a> {
     repetition: u32,
     seed: u64,
     method: &'a str,
-    metrics: &'a super::metrics::Metrics,
+    metrics: &'a crate::eval::Metrics,
     seconds: f64,
-    memory: &'a super::memory::MemoryUse,
+    memory: &'a crate::bench::memory::MemoryUse,
 }
 
 /// Reads one criterion of a summary row.
@@ -81,7 +62,10 @@ pub fn plot_series(rows: &[Row]) -> Vec<Series> {
 }
 
 /// Writes everything into `dir` (created if needed) and returns the paths
-/// written, in order. Sheets are drawn for the first repetition of each
+/// written, in order.
+///
+/// # Errors
+/// The first file that cannot be written. Sheets are drawn for the first repetition of each
 /// (structure, level); maps are written for every case.
 pub fn write_all(
     dir: &Path,
@@ -110,12 +94,12 @@ pub fn write_all(
             })
         })
         .collect();
+    // Through `serde_json::Value`, whose objects keep their keys sorted: the
+    // layout these files have always had.
     for (name, value) in [("runs.json", serde_json::to_value(&records)), ("summary.json", serde_json::to_value(rows))] {
         let path = dir.join(name);
-        let text = value
-            .and_then(|v| serde_json::to_string_pretty(&v))
-            .map_err(|e| ArtifactError { path: path.clone(), source: io::Error::other(e) })?;
-        written.push(write(&path, format!("{text}\n").as_bytes())?);
+        let value = value.map_err(|e| ArtifactError { path: path.clone(), source: io::Error::other(e) })?;
+        written.push(json(&path, &value)?);
     }
 
     for r in results {
@@ -135,13 +119,7 @@ pub fn write_all(
             let side = r.case.truth.width().max(r.case.truth.height()).max(1);
             let scale = (PANEL_PIXELS / side).max(1);
             let title = format!("{} {:.0}% repetition {}", r.case.structure, r.case.level * 100.0, r.case.repetition);
-            let img = sheet::sheet(&title, &panels, scale);
-            let mut png = Vec::new();
-            img.write_to(&mut io::Cursor::new(&mut png), image::ImageFormat::Png).map_err(|e| ArtifactError {
-                path: sheets_dir.join(format!("{stem}.png")),
-                source: io::Error::other(e),
-            })?;
-            written.push(write(&sheets_dir.join(format!("{stem}.png")), &png)?);
+            written.push(png(&sheets_dir.join(format!("{stem}.png")), &sheet::sheet(&title, &panels, scale))?);
         }
     }
 

@@ -54,3 +54,8 @@ fn status_kb(key: &str) -> Option<u64> {
     let kb: u64 = line[key.len()..].trim().trim_end_matches("kB").trim().parse().ok()?;
     Some(kb * 1024)
 }
+
+/// The peak resident set size of this process so far (`VmHWM`), in bytes.
+pub fn peak_rss() -> Option<u64> {
+    status_kb("VmHWM:")
+}

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[error("cannot find the default {what} `{relative}`; looked in {}", tried.iter().map(|p| format!("`{}`", p.display())).collect::<Vec<_>>().join(" and "))]
 #[diagnostic(
-    code(cli::bench::no_data),
+    code(gridlore::bench::no_data),
     help("pass the file with `{flag}`, or run from the repository root, which holds `data/`")
 )]
 pub struct NoData {

@@ -5,6 +5,7 @@
 //! the proven optimum is another ([`Rules`], the paper's BK).
 
 use super::memory::{self, MemoryUse};
+use crate::check::{self, CheckWarning, LoadFailure};
 use crate::derive::{derive, DeriveOptions};
 use crate::ir::Program;
 use crate::map::CategoricalMap;
@@ -27,6 +28,20 @@ pub trait Method {
         input: &CategoricalMap,
     ) -> Result<(CategoricalMap, Option<Measurement>), MethodError> {
         self.derive(input).map(|d| (d, None))
+    }
+}
+
+/// The methods a benchmark compares, in table order, and the checker's
+/// warnings about the rule overrides they were built with.
+pub struct Methods {
+    pub methods: Vec<Box<dyn Method>>,
+    pub warnings: Vec<CheckWarning>,
+}
+
+impl Methods {
+    /// The methods as the runners take them.
+    pub fn refs(&self) -> Vec<&dyn Method> {
+        self.methods.iter().map(|m| m.as_ref()).collect()
     }
 }
 
@@ -59,7 +74,7 @@ impl Method for Baseline {
     }
 
     fn derive(&self, input: &CategoricalMap) -> Result<CategoricalMap, MethodError> {
-        Ok(super::baseline::baseline(input))
+        Ok(crate::eval::baseline(input))
     }
 }
 
@@ -75,6 +90,19 @@ pub struct Rules {
 impl Rules {
     pub fn new(label: impl Into<String>, program: Program) -> Rules {
         Rules { label: label.into(), program, options: DeriveOptions::default() }
+    }
+
+    /// The paper's BK: the built-in office rules with `overrides` applied (a
+    /// later override of the same name wins), and the checker's warnings.
+    ///
+    /// # Errors
+    /// The overrides do not check (an unknown parameter, a value of the wrong type).
+    pub fn office(
+        label: impl Into<String>,
+        overrides: &[(String, String)],
+    ) -> Result<(Rules, Vec<CheckWarning>), LoadFailure> {
+        let checked = check::load(crate::OFFICE_RULES_NAME, crate::OFFICE_RULES, overrides)?;
+        Ok((Rules::new(label, checked.program), checked.warnings))
     }
 }
 

@@ -1,0 +1,75 @@
+//! Table 3's map: a simulated robot maps a floor plan (default `office_a.png`)
+//! and the plan gives the ground truth.
+
+use super::table::fractions_sentence;
+use crate::map::{CategoricalMap, Fractions, State};
+use crate::mapping::plan::{load_plan, PlanError, PlanStyle};
+use crate::mapping::simulate::{office_experiment, SimError, SimOptions};
+use crate::mapping::{FusionOptions, SensorModel};
+use std::path::Path;
+
+/// The office map with its ground truth and the lines printed under the table.
+pub struct OfficeMap {
+    pub input: CategoricalMap,
+    pub truth: CategoricalMap,
+    pub notes: Vec<String>,
+}
+
+/// The plan does not read, or the robot cannot drive it.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum OfficeError {
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Plan(#[from] PlanError),
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Simulation(#[from] SimError),
+}
+
+/// The fractions of the cells whose ground truth is e or o (inside the building).
+fn inside_fractions(input: &CategoricalMap, truth: &CategoricalMap) -> Fractions {
+    let inside: Vec<State> =
+        input.cells().iter().zip(truth.cells()).filter(|(_, t)| t.is_fixed()).map(|(i, _)| *i).collect();
+    let share = |s: State| inside.iter().filter(|&&c| c == s).count() as f64 / inside.len().max(1) as f64;
+    Fractions {
+        empty: share(State::Empty),
+        occupied: share(State::Occupied),
+        unknown: share(State::Unknown),
+        conflict: share(State::Conflict),
+    }
+}
+
+/// Simulates the robot in the plan at `plan_path` with sensor and pose noise
+/// seeded by `seed`; `progress` is told how many scans are mapped so far.
+///
+/// # Errors
+/// The plan does not read, or the simulation fails.
+pub fn office_map(plan_path: &Path, seed: u64, progress: &(dyn Fn(usize) + Sync)) -> Result<OfficeMap, OfficeError> {
+    let plan = load_plan(plan_path, &PlanStyle::default())?;
+    let options = SimOptions { seed, ..SimOptions::default() };
+    let ex = office_experiment(
+        &plan,
+        &options,
+        options.plan_resolution,
+        &SensorModel::default(),
+        &FusionOptions::default(),
+        progress,
+    )?;
+    let input = ex.input.map(|m| m.categorize());
+    let notes = vec![
+        format!(
+            "The office map ({}×{} cells at 5 cm, simulated from `{}`, seed {}, {} scans) contains {} (all cells); \
+             inside the building (ground truth e/o): {}.",
+            input.width(),
+            input.height(),
+            plan_path.display(),
+            seed,
+            ex.drive.scans.len(),
+            fractions_sentence(&input.fractions()),
+            fractions_sentence(&inside_fractions(&input, &ex.truth)),
+        ),
+        "Paper (Table 3, Evidential FastSLAM, 188×259 cells): 5% occupied, 90% empty, 1% unknown, 4% conflicting."
+            .to_owned(),
+    ];
+    Ok(OfficeMap { input, truth: ex.truth, notes })
+}
