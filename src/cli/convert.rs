@@ -1,16 +1,18 @@
-//! `gridlore convert`: a categorical map from one format into another.
+//! `gridlore convert` (also `categorize`): any map into any format; a mass map
+//! is categorized on the way (Eq. 8: the largest mass wins).
 
 use super::frame_args::FrameArgs;
 use super::mapfile;
-use super::outputs::ensure_not_input;
-use gridlore::format;
+use super::outputs::{ensure_not_input, read_mass_shown};
+use gridlore::format::{self, Format};
+use gridlore::map::categorize;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Any map (a mass map is categorized).
+    /// Any map; a mass map (`.npy`) is categorized.
     input: PathBuf,
-    /// The output map, format by extension (`.map`, `.png`, `.yaml`, `.npy`).
+    /// The categorical map, format by extension (`.map`, `.png`, `.yaml`; `.npy` gets categorical masses).
     #[arg(short, long)]
     output: PathBuf,
     #[command(flatten)]
@@ -19,9 +21,14 @@ pub struct Args {
 
 pub fn run(args: Args) -> miette::Result<()> {
     ensure_not_input(&args.output, &[&args.input])?;
-    format::Format::of(&args.output)?;
+    Format::of(&args.output)?;
     args.frame.check()?;
-    let (map, frame) = mapfile::read_with_frame(&args.input)?;
-    let frame = args.frame.frame_for(frame)?;
+    // A mass map with a progress bar (it may be gigabytes); the others as they are, one byte a cell.
+    let map = if Format::of(&args.input)? == Format::Npy {
+        categorize(&read_mass_shown(&args.input)?)
+    } else {
+        format::read_categorical(&args.input)?
+    };
+    let frame = args.frame.frame_for(format::read_frame(&args.input, map.width(), map.height())?)?;
     mapfile::write(&args.output, &map, frame.as_ref(), &[&args.input])
 }

@@ -9,7 +9,6 @@ use std::process::ExitCode;
 mod align;
 mod baseline;
 mod bench;
-mod categorize;
 mod check;
 mod compile;
 mod convert;
@@ -64,9 +63,8 @@ enum Command {
     Show(show::Args),
     /// Fuse mass maps with the conjunctive rule: `fuse A.npy B.npy -o F.npy`.
     Fuse(fuse::Args),
-    /// Convert a mass map to a categorical map (largest mass wins).
-    Categorize(categorize::Args),
-    /// Convert a categorical map between formats (.map, .png, .yaml, .npy).
+    /// Convert any map between formats (.map, .png, .yaml, .npy); a mass map is categorized (largest mass wins).
+    #[command(visible_alias = "categorize")]
     Convert(convert::Args),
     /// Draw a categorical or mass map as a PNG picture.
     Render(render::Args),
@@ -112,7 +110,6 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Show(args) => show::run(args),
         Command::Fuse(args) => fuse::run(args),
-        Command::Categorize(args) => categorize::run(args),
         Command::Convert(args) => convert::run(args),
         Command::Render(args) => render::run(args),
         Command::Info(args) => info::run(args),
