@@ -17,11 +17,11 @@ pub struct FrameArgs {
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum FrameError {
     #[error("`--resolution` must be a positive number of metres, not {0}")]
-    #[diagnostic(code(cli::frame::resolution))]
+    #[diagnostic(code(gridlore::cli::frame_resolution))]
     Resolution(f64),
     #[error("the inputs lie in different frames: `{}` has {} m cells at {:?}, `{}` {} m cells at {:?}", first.display(), a.resolution, a.origin, second.display(), b.resolution, b.origin)]
     #[diagnostic(
-        code(cli::frame::inputs_disagree),
+        code(gridlore::cli::frame_inputs_disagree),
         help("maps combined cell by cell must cover the same place at the same resolution")
     )]
     InputsDisagree { first: std::path::PathBuf, a: MapFrame, second: std::path::PathBuf, b: MapFrame },

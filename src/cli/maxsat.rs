@@ -33,9 +33,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let text = if args.wcnf.as_os_str() == "-" {
         std::io::read_to_string(std::io::stdin()).into_diagnostic().wrap_err("cannot read standard input")?
     } else {
-        std::fs::read_to_string(&args.wcnf)
-            .into_diagnostic()
-            .wrap_err_with(|| format!("cannot read `{}`", args.wcnf.display()))?
+        gridlore::format::read_text(&args.wcnf)?
     };
     let (cnf, file_vars) =
         read_wcnf(&text).wrap_err_with(|| format!("`{}` is not a WCNF file", args.wcnf.display()))?;

@@ -34,19 +34,22 @@ pub(crate) use {errln, out, outln};
 pub enum OutputProblem {
     /// Writing the output would destroy an input: `solve in.map -o in.map`.
     #[error("refusing to overwrite the input `{}`", path.display())]
-    #[diagnostic(code(cli::output_is_input), help("choose another output file with `-o`"))]
+    #[diagnostic(code(gridlore::cli::output_is_input), help("choose another output file with `-o`"))]
     IsInput { path: PathBuf },
     /// The output is a folder, or its folder does not exist: `solve in.map -o nodir/d.map`.
     #[error("cannot write `{}`: {reason}", path.display())]
-    #[diagnostic(code(cli::output_unwritable), help("choose an output file in an existing folder with `-o`"))]
+    #[diagnostic(
+        code(gridlore::cli::output_unwritable),
+        help("choose an output file in an existing folder with `-o`")
+    )]
     Unwritable { path: PathBuf, reason: String },
     /// Two outputs of one command are the same file: `compile -o o.wcnf --names o.wcnf`.
     #[error("`{}` and `{}` are the same file", first.display(), second.display())]
-    #[diagnostic(code(cli::outputs_overlap), help("give each output its own file"))]
+    #[diagnostic(code(gridlore::cli::outputs_overlap), help("give each output its own file"))]
     Overlap { first: PathBuf, second: PathBuf },
     /// A file prefix that is a folder: `explain --all out/`.
     #[error("`{}` is a folder, not a file prefix", path.display())]
-    #[diagnostic(code(cli::prefix_is_folder), help("give a prefix inside it, e.g. `{}`", path.join("why").display()))]
+    #[diagnostic(code(gridlore::cli::prefix_is_folder), help("give a prefix inside it, e.g. `{}`", path.join("why").display()))]
     PrefixIsFolder { path: PathBuf },
 }
 

@@ -5,7 +5,7 @@
 use super::outputs::errln;
 use gridlore::check;
 use gridlore::ir::Program;
-use miette::{miette, IntoDiagnostic, NamedSource, Report, WrapErr};
+use miette::{miette, NamedSource, Report};
 use std::path::{Path, PathBuf};
 
 /// For `check` and `show`: the rules file as the positional argument.
@@ -35,32 +35,12 @@ pub struct Source {
     pub text: String,
 }
 
-/// Reads a rules file, or the built-in program.
+/// Reads a rules file (UTF-8, a byte order mark dropped, like every text
+/// file gridlore reads), or the built-in program.
 fn read_source(path: Option<&Path>) -> miette::Result<Source> {
     match path {
         None => Ok(Source { name: gridlore::OFFICE_RULES_NAME.into(), text: gridlore::OFFICE_RULES.to_string() }),
-        Some(path) => {
-            let bytes = std::fs::read(path)
-                .into_diagnostic()
-                .wrap_err_with(|| format!("cannot read rules file `{}`", path.display()))?;
-            let mut text = String::from_utf8(bytes).map_err(|e| {
-                let before = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-                let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-                let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-                let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
-                miette!(
-                    help = "rules files must be UTF-8 (a UTF-8 byte order mark is fine)",
-                    "rules file `{}`: line {line}, column {column} (byte offset {}): not UTF-8 text",
-                    path.display(),
-                    before.len()
-                )
-            })?;
-            // A byte order mark, as some editors write, is no part of the program.
-            if text.starts_with('\u{feff}') {
-                text.drain(..'\u{feff}'.len_utf8());
-            }
-            Ok(Source { name: path.display().to_string(), text })
-        }
+        Some(path) => Ok(Source { name: path.display().to_string(), text: gridlore::format::read_text(path)? }),
     }
 }
 

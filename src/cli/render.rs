@@ -20,12 +20,12 @@ pub struct Args {
 
 #[derive(Debug, thiserror::Error, Diagnostic)]
 #[error("`{}`: pictures are written as PNG", .0.display())]
-#[diagnostic(code(cli::render_not_png), help("name the output `….png`"))]
+#[diagnostic(code(gridlore::cli::render_not_png), help("name the output `….png`"))]
 struct NotPng(PathBuf);
 
 #[derive(Debug, thiserror::Error, Diagnostic)]
 #[error("a {width}×{height} map at scale {scale} is too large a picture")]
-#[diagnostic(code(cli::render_too_large), help("lower `--scale`"))]
+#[diagnostic(code(gridlore::cli::render_too_large), help("lower `--scale`"))]
 struct TooLarge {
     width: u32,
     height: u32,

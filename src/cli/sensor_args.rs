@@ -37,7 +37,7 @@ pub struct SensorArgs {
 /// A fusion option outside [0, 1).
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[error("`--{name}` must lie in [0, 1), not {value}")]
-#[diagnostic(code(cli::bad_discount))]
+#[diagnostic(code(gridlore::cli::bad_discount))]
 pub struct BadDiscount {
     name: &'static str,
     value: f64,

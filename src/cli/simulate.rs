@@ -61,7 +61,7 @@ pub struct Args {
 
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[error("cannot create the output folder `{}`", path.display())]
-#[diagnostic(code(cli::simulate::folder))]
+#[diagnostic(code(gridlore::cli::simulate_folder))]
 struct Folder {
     path: PathBuf,
     #[source]

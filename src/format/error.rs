@@ -9,24 +9,24 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error, Diagnostic)]
 pub enum FormatError {
     #[error("`{}` does not exist", path.display())]
-    #[diagnostic(code(format::not_found))]
+    #[diagnostic(code(gridlore::format::not_found))]
     NotFound { path: PathBuf },
 
     #[error("`{}` is a directory, not a map file", path.display())]
-    #[diagnostic(code(format::is_directory))]
+    #[diagnostic(code(gridlore::format::is_directory))]
     IsDirectory { path: PathBuf },
 
     #[error("cannot read `{}`: {error}", path.display())]
-    #[diagnostic(code(format::read))]
+    #[diagnostic(code(gridlore::format::read))]
     Read { path: PathBuf, error: io::Error },
 
     #[error("cannot write `{}`: {error}", path.display())]
-    #[diagnostic(code(format::write))]
+    #[diagnostic(code(gridlore::format::write))]
     Write { path: PathBuf, error: io::Error },
 
     #[error("`{}` has no known map format", path.display())]
     #[diagnostic(
-        code(format::unknown_extension),
+        code(gridlore::format::unknown_extension),
         help("use .map (text), .png (picture), .yaml (ROS map_server) or .npy (mass map)")
     )]
     UnknownExtension { path: PathBuf },
@@ -37,13 +37,13 @@ pub enum FormatError {
 
     #[error("`{}`: line {line}, column {column}: not UTF-8 text", path.display())]
     #[diagnostic(
-        code(format::not_utf8),
-        help("text maps and YAML files must be UTF-8 (a UTF-8 byte order mark is fine)")
+        code(gridlore::format::not_utf8),
+        help("text maps, YAML and rules files must be UTF-8 (a UTF-8 byte order mark is fine)")
     )]
     NotUtf8 { path: PathBuf, line: usize, column: usize },
 
     #[error("`{}` is not a readable PNG picture: {error}", path.display())]
-    #[diagnostic(code(format::png))]
+    #[diagnostic(code(gridlore::format::png))]
     Png { path: PathBuf, error: image::ImageError },
 
     #[error(
@@ -51,61 +51,61 @@ pub enum FormatError {
         path.display(), rgb[0], rgb[1], rgb[2]
     )]
     #[diagnostic(
-        code(format::unknown_colour),
+        code(gridlore::format::unknown_colour),
         help("map pictures use black (occupied), white (empty), grey 128 (unknown) and red (conflict)")
     )]
     UnknownColour { path: PathBuf, px: u32, py: u32, cell: Cell, rgb: [u8; 3] },
 
     #[error("`{}`: {problem}", path.display())]
-    #[diagnostic(code(format::pgm))]
+    #[diagnostic(code(gridlore::format::pgm))]
     Pgm { path: PathBuf, problem: PgmProblem },
 
     #[error("`{}`: line {line}: {problem}", path.display())]
-    #[diagnostic(code(format::yaml))]
+    #[diagnostic(code(gridlore::format::yaml))]
     Yaml { path: PathBuf, line: usize, problem: YamlProblem },
 
     #[error("`{}`: {problem}", path.display())]
-    #[diagnostic(code(format::ros))]
+    #[diagnostic(code(gridlore::format::ros))]
     Ros { path: PathBuf, problem: YamlProblem },
 
     #[error("`{}`: {problem}", path.display())]
-    #[diagnostic(code(format::npy))]
+    #[diagnostic(code(gridlore::format::npy))]
     Npy { path: PathBuf, problem: NpyProblem },
 
     #[error("`{}`: cell {cell}: {problem}", path.display())]
     #[diagnostic(
-        code(format::bad_mass),
+        code(gridlore::format::bad_mass),
         help("each cell needs four masses m(∅), m(e), m(o), m(Θ), none negative or NaN, summing to 1")
     )]
     BadMass { path: PathBuf, cell: Cell, problem: MassError },
 
     #[error("`{}`: the map has no cells", path.display())]
-    #[diagnostic(code(format::empty_map))]
+    #[diagnostic(code(gridlore::format::empty_map))]
     EmptyMap { path: PathBuf },
 
     #[error("`{}`: line {line}, column {column}: {problem}", path.display())]
     #[diagnostic(
-        code(format::frame),
+        code(gridlore::format::frame),
         help("a frame file is JSON: {{\"resolution\": 0.05, \"origin\": [x, y, yaw], \"width\": W, \"height\": H}}")
     )]
     Frame { path: PathBuf, line: usize, column: usize, problem: String },
 
     #[error("`{}` is the frame of a {frame_width} × {frame_height} map, but `{}` has {width} × {height} cells", frame.display(), map.display())]
     #[diagnostic(
-        code(format::frame_mismatch),
+        code(gridlore::format::frame_mismatch),
         help("the frame file is left from another map: delete it, or write the map again with its frame")
     )]
     FrameMismatch { frame: PathBuf, map: PathBuf, frame_width: u32, frame_height: u32, width: u32, height: u32 },
 
     #[error("`{}`: {width} × {height} cells is too large", path.display())]
-    #[diagnostic(code(format::too_large))]
+    #[diagnostic(code(gridlore::format::too_large))]
     TooLarge { path: PathBuf, width: u64, height: u64 },
 }
 
 /// A problem at a line and column of a text map, with the text for the report.
 #[derive(Debug, thiserror::Error, Diagnostic)]
 #[error("`{}`: line {line}, column {column}: {problem}", path.display())]
-#[diagnostic(code(format::text))]
+#[diagnostic(code(gridlore::format::text))]
 pub struct TextError {
     pub path: PathBuf,
     pub line: usize,

@@ -13,7 +13,7 @@ const PARALLEL_CELLS: usize = 1 << 16;
     "cannot fuse `{}` ({}×{} cells) with `{}` ({}×{} cells): the sizes differ",
     first.display(), first_size.0, first_size.1, other.display(), other_size.0, other_size.1
 )]
-#[diagnostic(code(map::fuse_shape), help("fused maps must cover the same grid, cell for cell"))]
+#[diagnostic(code(gridlore::map::fuse_shape), help("fused maps must cover the same grid, cell for cell"))]
 pub struct ShapeMismatch {
     pub first: PathBuf,
     pub first_size: (u32, u32),

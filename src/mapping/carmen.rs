@@ -66,7 +66,7 @@ pub enum LineError {
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum CarmenError {
     #[error("cannot read `{path}`")]
-    #[diagnostic(code(gridlore::carmen::io))]
+    #[diagnostic(code(gridlore::mapping::log_read))]
     Io {
         path: PathBuf,
         #[source]
@@ -74,7 +74,7 @@ pub enum CarmenError {
     },
     #[error("`{path}` line {line}: {reason}")]
     #[diagnostic(
-        code(gridlore::carmen::bad_line),
+        code(gridlore::mapping::log_line),
         help("a FLASER line is `FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ts host logger_ts`")
     )]
     BadLine { path: PathBuf, line: usize, reason: LineError },

@@ -55,7 +55,7 @@ pub enum MapLogError {
         "at --resolution {} the grid of `{}` would be {} cells, more than the {} that --max-memory allows",
         short(*.resolution), path.display(), size(.too_large), .too_large.max_cells
     )]
-    #[diagnostic(code(gridlore::mapping::too_large), help("use a coarser --resolution, or raise --max-memory"))]
+    #[diagnostic(code(gridlore::mapping::log_too_large), help("use a coarser --resolution, or raise --max-memory"))]
     TooLarge { path: PathBuf, resolution: f64, too_large: GridTooLarge },
 }
 

@@ -43,14 +43,14 @@ impl Default for PlanStyle {
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum PlanError {
     #[error("cannot read the floor plan `{path}`")]
-    #[diagnostic(code(gridlore::plan::read))]
+    #[diagnostic(code(gridlore::mapping::plan_read))]
     Read {
         path: PathBuf,
         #[source]
         source: image::ImageError,
     },
     #[error("the floor plan `{path}` has no free (white) pixel")]
-    #[diagnostic(code(gridlore::plan::no_free_space))]
+    #[diagnostic(code(gridlore::mapping::plan_no_free_space))]
     NoFreeSpace { path: PathBuf },
 }
 

@@ -72,10 +72,10 @@ impl Default for SensorModel {
 #[derive(Clone, Debug, PartialEq, thiserror::Error, miette::Diagnostic)]
 pub enum ModelError {
     #[error("`{name}` must lie in [0, 1], not {value}")]
-    #[diagnostic(code(gridlore::sensor::mass))]
+    #[diagnostic(code(gridlore::mapping::sensor_mass))]
     MassOutOfRange { name: &'static str, value: f64 },
     #[error("`{name}` must be a finite number ≥ 0, not {value}")]
-    #[diagnostic(code(gridlore::sensor::length))]
+    #[diagnostic(code(gridlore::mapping::sensor_length))]
     BadLength { name: &'static str, value: f64 },
 }
 

@@ -76,15 +76,18 @@ impl Default for SimOptions {
 pub enum SimError {
     #[error("the robot fits nowhere in the plan with {clearance} m clearance")]
     #[diagnostic(
-        code(gridlore::simulate::no_room),
+        code(gridlore::mapping::no_room),
         help("lower the clearance or check that free space is white (≥ 250)")
     )]
     NoRoom { clearance: f64 },
     #[error("`{name}` must be a positive number, not {value}")]
-    #[diagnostic(code(gridlore::simulate::option))]
+    #[diagnostic(code(gridlore::mapping::simulate_option))]
     BadOption { name: &'static str, value: f64 },
     #[error("at {resolution} m per cell the map would be {:.3e} × {:.3e} cells, more than the {} cells allowed", too_large.width, too_large.height, too_large.max_cells)]
-    #[diagnostic(code(gridlore::simulate::too_large), help("use a coarser --resolution, or raise --max-memory"))]
+    #[diagnostic(
+        code(gridlore::mapping::simulate_too_large),
+        help("use a coarser --resolution, or raise --max-memory")
+    )]
     TooLarge { resolution: f64, too_large: GridTooLarge },
 }
 

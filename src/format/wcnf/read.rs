@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 /// A line of a WCNF file that does not read.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[error("line {line}, column {column}: {problem}")]
-#[diagnostic(code(gridlore::wcnf::syntax))]
+#[diagnostic(code(gridlore::format::wcnf_syntax))]
 pub struct WcnfError {
     pub line: usize,
     pub column: usize,
