@@ -1,6 +1,6 @@
 //! Patterns (sets of cells) and families (sets of windows).
 
-use super::error::CheckError;
+use super::error::{CheckError, Kind};
 use super::limits::*;
 use super::scope::RuleScope;
 use super::types::Type;
@@ -26,8 +26,8 @@ impl Checker {
             Dom::Pattern(p) => Some(p),
             Dom::Family(_) => {
                 self.errors.push(CheckError::TypeMismatch {
-                    expected: Type::Pattern.to_string(),
-                    found: Type::Family.to_string(),
+                    expected: Type::Pattern.into(),
+                    found: Type::Family.into(),
                     span: d.span.into(),
                     help: Some(
                         "a family is a set of windows; pick one with `some(w in FAMILY: ...)` or `for some w in FAMILY`, then use `w`".into(),
@@ -44,8 +44,8 @@ impl Checker {
             Dom::Family(f) => Some(f),
             Dom::Pattern(_) => {
                 self.errors.push(CheckError::TypeMismatch {
-                    expected: Type::Family.to_string(),
-                    found: Type::Pattern.to_string(),
+                    expected: Type::Family.into(),
+                    found: Type::Pattern.into(),
                     span: d.span.into(),
                     help: Some(
                         "`some` and `for some` range over `lines(...)`, `rects(...)` or `placements(...)`; quantify over a pattern with `all` or `any`".into(),
@@ -65,8 +65,8 @@ impl Checker {
                     Some(VarKind::Window) => Some(Dom::Pattern(Pattern::Window(var))),
                     _ => {
                         self.errors.push(CheckError::TypeMismatch {
-                            expected: Type::Pattern.to_string(),
-                            found: Type::Cell.to_string(),
+                            expected: Type::Pattern.into(),
+                            found: Type::Cell.into(),
                             span: name.span.into(),
                             help: Some(format!(
                                 "`{}` is a single cell; patterns around it are not supported, write `here` or a pattern such as `moore(1)`",
@@ -108,13 +108,13 @@ impl Checker {
             (Some(VarKind::Window), None) => return None,
             (kind, family) => {
                 let found = match (kind, family) {
-                    (Some(VarKind::Window), Some(Family::Lines { .. })) => "a window of `lines`",
-                    (Some(VarKind::Window), Some(Family::Rects { .. })) => "a window of `rects`",
-                    _ => "a cell",
+                    (Some(VarKind::Window), Some(Family::Lines { .. })) => Kind::LinesWindow,
+                    (Some(VarKind::Window), Some(Family::Rects { .. })) => Kind::RectsWindow,
+                    _ => Kind::Type(Type::Cell),
                 };
                 self.errors.push(CheckError::TypeMismatch {
-                    expected: "a stencil placement".into(),
-                    found: found.into(),
+                    expected: Kind::StencilPlacement,
+                    found,
                     span: var.span.into(),
                     help: Some(format!("groups belong to stencils: bind `{}` with `placements(S)`", var.node)),
                 });
@@ -212,8 +212,8 @@ impl Checker {
                     ArgKind::On { stencil, group } => (stencil, Some(group)),
                     ArgKind::Int(_) => {
                         self.errors.push(CheckError::TypeMismatch {
-                            expected: Type::Stencil.to_string(),
-                            found: Type::Int.to_string(),
+                            expected: Type::Stencil.into(),
+                            found: Type::Int.into(),
                             span: args[0].span.into(),
                             help: Some("write a stencil name, as in `placements(chair)`".into()),
                         });
@@ -291,8 +291,8 @@ impl Checker {
         for arg in args {
             let ArgKind::Name(name) = &arg.node else {
                 self.errors.push(CheckError::TypeMismatch {
-                    expected: "a direction".into(),
-                    found: if matches!(arg.node, ArgKind::Int(_)) { "an integer" } else { "a stencil group" }.into(),
+                    expected: Kind::Direction,
+                    found: if matches!(arg.node, ArgKind::Int(_)) { Kind::Type(Type::Int) } else { Kind::StencilGroup },
                     span: arg.span.into(),
                     help: Some("directions are `horizontal`, `vertical`, `diagonal` and `antidiagonal`".into()),
                 });
@@ -337,8 +337,8 @@ impl Checker {
             Some((Global::Broken, _)) => None,
             Some((Global::Param(_), _)) => {
                 self.errors.push(CheckError::TypeMismatch {
-                    expected: Type::Stencil.to_string(),
-                    found: "a parameter".into(),
+                    expected: Type::Stencil.into(),
+                    found: Kind::Parameter,
                     span: name.span.into(),
                     help: Some(format!("declare a stencil with `stencil {} {{ ... }}`", name.node)),
                 });

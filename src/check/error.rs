@@ -3,11 +3,13 @@
 
 use super::types::Type;
 use miette::{Diagnostic, SourceSpan};
+use std::fmt;
 use thiserror::Error;
 
 /// A mistake in a rule program that stops it from being used.
 #[derive(Clone, Debug, Error, Diagnostic, PartialEq, Eq)]
 pub enum CheckError {
+    /// A name that nothing declares: `lines(wall_lenn)`, `placements(chiar)`.
     #[error("unknown {kind} `{name}`")]
     #[diagnostic(code(gridlore::check::unknown_name))]
     UnknownName {
@@ -19,6 +21,7 @@ pub enum CheckError {
         help: Option<String>,
     },
 
+    /// A state that is not `empty`, `occupied`, `unknown` or `conflict`: `cell(here) is free`.
     #[error("unknown state `{name}`")]
     #[diagnostic(code(gridlore::check::unknown_state))]
     UnknownState {
@@ -29,6 +32,7 @@ pub enum CheckError {
         help: String,
     },
 
+    /// `when cell(n) is empty`: a guard reads the map, not the assumed states.
     #[error("a guard cannot read the assumed state `{text}`")]
     #[diagnostic(
         code(gridlore::check::assumed_in_guard),
@@ -40,17 +44,19 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// A value of the wrong kind: `lines(wall_ratio)` for a ratio parameter, `for some w in moore(1)`.
     #[error("expected {expected}, found {found}")]
     #[diagnostic(code(gridlore::check::type_mismatch))]
     TypeMismatch {
-        expected: String,
-        found: String,
+        expected: Kind,
+        found: Kind,
         #[label("this is {found}")]
         span: SourceSpan,
         #[help]
         help: Option<String>,
     },
 
+    /// `param wall_ratio: ratio = 120%`.
     #[error("`{text}` is above 100%")]
     #[diagnostic(
         code(gridlore::check::ratio_above_one),
@@ -62,6 +68,7 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// `param wall_ratio: ratio = 3/0`.
     #[error("`{text}` divides by zero")]
     #[diagnostic(
         code(gridlore::check::zero_denominator),
@@ -73,6 +80,7 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// `rule r weight 0 { ... }`.
     #[error("weight `{text}` is not positive")]
     #[diagnostic(code(gridlore::check::weight_not_positive))]
     WeightNotPositive {
@@ -83,6 +91,7 @@ pub enum CheckError {
         help: String,
     },
 
+    /// Two declarations of one name: `param w: weight = 1` twice, two rules `wall`.
     #[error("duplicate {kind} `{name}`")]
     #[diagnostic(code(gridlore::check::duplicate_name))]
     DuplicateName {
@@ -96,6 +105,7 @@ pub enum CheckError {
         help: &'static str,
     },
 
+    /// A stencil whose rows differ in length: `"L..L"` above `"L.L"`.
     #[error("row of stencil `{stencil}` has {width} cells, the first row has {expected}")]
     #[diagnostic(
         code(gridlore::check::ragged_stencil),
@@ -109,6 +119,7 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// A stencil drawn with a character other than letters, digits and `.`: `".##."`.
     #[error("stencil `{stencil}` uses the character `{ch}`")]
     #[diagnostic(
         code(gridlore::check::stencil_character),
@@ -121,6 +132,7 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// A stencil drawn with `.` only: `stencil blank { "..." }`.
     #[error("stencil `{stencil}` has no cells")]
     #[diagnostic(code(gridlore::check::empty_stencil), help("mark the stencil's cells with letters or digits"))]
     EmptyStencil {
@@ -129,6 +141,7 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// A size, radius, offset or count past its limit: `moore(100000)`, `lines(0)`.
     #[error("{what} is {value}, outside {min}..={max}")]
     #[diagnostic(code(gridlore::check::size_out_of_range))]
     SizeOutOfRange {
@@ -142,6 +155,7 @@ pub enum CheckError {
         help: String,
     },
 
+    /// `p.X` where the stencil's drawing has no `X`.
     #[error("stencil `{stencil}` has no group `{group}`")]
     #[diagnostic(code(gridlore::check::unknown_group))]
     UnknownGroup {
@@ -153,6 +167,7 @@ pub enum CheckError {
         help: String,
     },
 
+    /// A window variable used in a rule that does not bind it: `w` bound by `for some w` in another rule.
     #[error("`{name}` is bound in rule `{rule}`, not in this one")]
     #[diagnostic(
         code(gridlore::check::binder_outside_rule),
@@ -165,6 +180,7 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// A quantifier's variable used outside its parentheses: `all(m in moore(1): true) and cell(m) is empty`.
     #[error("`{name}` is not in scope here")]
     #[diagnostic(
         code(gridlore::check::out_of_scope),
@@ -178,6 +194,7 @@ pub enum CheckError {
         bound: SourceSpan,
     },
 
+    /// A shape with the wrong number of arguments: `moore(1, 2)`, `rect(3)`.
     #[error("`{name}` takes {expected}, found {found}")]
     #[diagnostic(code(gridlore::check::arity))]
     Arity {
@@ -190,6 +207,7 @@ pub enum CheckError {
         help: String,
     },
 
+    /// `moore(1) at (0, 0)`: only `rect(w, h)` takes an offset.
     #[error("`at (dx, dy)` applies only to `rect`")]
     #[diagnostic(
         code(gridlore::check::misplaced_offset),
@@ -200,6 +218,7 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// `--set wall_lenn=5`: the program has no such parameter.
     #[error("unknown parameter `{name}` in `--set`")]
     #[diagnostic(code(gridlore::check::unknown_override))]
     UnknownOverride {
@@ -210,12 +229,13 @@ pub enum CheckError {
         help: String,
     },
 
+    /// `--set wall_len=long`, `--set w_wall=0`: a value the parameter cannot take.
     #[error("`--set {name}={value}`: {problem}")]
     #[diagnostic(code(gridlore::check::override_value))]
     OverrideValue {
         name: String,
         value: String,
-        problem: String,
+        problem: OverrideProblem,
         #[label("`{name}` is declared here")]
         span: SourceSpan,
         #[help]
@@ -233,6 +253,7 @@ impl CheckError {
 /// A likely mistake that does not stop the program from being used.
 #[derive(Clone, Debug, Error, Diagnostic, PartialEq, Eq)]
 pub enum CheckWarning {
+    /// `param unused: int = 3` that no rule reads.
     #[error("parameter `{name}` is never used")]
     #[diagnostic(code(gridlore::check::unused_parameter), severity(Warning), help("remove it, or use it in a rule"))]
     UnusedParameter {
@@ -241,6 +262,7 @@ pub enum CheckWarning {
         span: SourceSpan,
     },
 
+    /// A guard that is false at every cell: `when count(n in moore(1): fused(n) is empty) >= 9`.
     #[error("rule `{rule}` can never fire: {reason}")]
     #[diagnostic(
         code(gridlore::check::never_fires),
@@ -254,6 +276,7 @@ pub enum CheckWarning {
         span: SourceSpan,
     },
 
+    /// A body false whatever the assumed states: `then count(n in moore(1) except here: cell(n) is empty) > 100%`.
     #[error("rule `{rule}` can never hold: {reason}")]
     #[diagnostic(
         code(gridlore::check::never_holds),
@@ -276,24 +299,92 @@ impl CheckWarning {
 
 /// What is wrong with a parameter value, shared by declarations and `--set`.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub(super) enum ValueProblem {
+pub enum ValueProblem {
+    /// `--set wall_len=70%` for an integer parameter.
     WrongType { expected: Type, found: Type },
+    /// `--set wall_ratio=120%`.
     AboveOne,
+    /// `--set wall_ratio=3/0`.
     ZeroDenominator,
+    /// `--set w_wall=0`.
     NotPositive,
+    /// `--set wall_len=99999999999999999999`.
     TooLarge,
 }
 
-impl ValueProblem {
-    pub(super) fn describe(&self) -> String {
+impl fmt::Display for ValueProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ValueProblem::WrongType { expected, found } => {
-                format!("expected {expected}, found {found}")
-            }
-            ValueProblem::AboveOne => "the ratio is above 100%".into(),
-            ValueProblem::ZeroDenominator => "the fraction divides by zero".into(),
-            ValueProblem::NotPositive => "a weight must be at least 1".into(),
-            ValueProblem::TooLarge => "the number is too large".into(),
+            ValueProblem::WrongType { expected, found } => write!(f, "expected {expected}, found {found}"),
+            ValueProblem::AboveOne => f.write_str("the ratio is above 100%"),
+            ValueProblem::ZeroDenominator => f.write_str("the fraction divides by zero"),
+            ValueProblem::NotPositive => f.write_str("a weight must be at least 1"),
+            ValueProblem::TooLarge => f.write_str("the number is too large"),
+        }
+    }
+}
+
+/// What is wrong with the value of a `--set NAME=VALUE`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum OverrideProblem {
+    /// `--set wall_len=long`: the text as given is no number.
+    NotANumber(String),
+    /// A number, but not one the parameter may take.
+    Value(ValueProblem),
+}
+
+impl fmt::Display for OverrideProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            OverrideProblem::NotANumber(text) => write!(f, "`{text}` is not a number"),
+            OverrideProblem::Value(problem) => problem.fmt(f),
+        }
+    }
+}
+
+/// What the checker expected or found where a [`CheckError::TypeMismatch`]
+/// is reported: a type of the language, or a narrower kind of thing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Type(Type),
+    /// A window of `placements(S)`, the only one with stencil groups.
+    StencilPlacement,
+    /// A window of `lines(...)`.
+    LinesWindow,
+    /// A window of `rects(...)`.
+    RectsWindow,
+    /// `horizontal`, `vertical`, `diagonal` or `antidiagonal`.
+    Direction,
+    /// `w.g` for a stencil group `g`.
+    StencilGroup,
+    Parameter,
+    /// An integer parameter or a ratio parameter.
+    IntOrRatio,
+    /// `cell(...)`: the state a cell is assumed to have.
+    AssumedState,
+    /// `fused(...)`: the state of the input map.
+    FusedState,
+}
+
+impl From<Type> for Kind {
+    fn from(ty: Type) -> Kind {
+        Kind::Type(ty)
+    }
+}
+
+impl fmt::Display for Kind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Kind::Type(ty) => ty.fmt(f),
+            Kind::StencilPlacement => f.write_str("a stencil placement"),
+            Kind::LinesWindow => f.write_str("a window of `lines`"),
+            Kind::RectsWindow => f.write_str("a window of `rects`"),
+            Kind::Direction => f.write_str("a direction"),
+            Kind::StencilGroup => f.write_str("a stencil group"),
+            Kind::Parameter => f.write_str("a parameter"),
+            Kind::IntOrRatio => f.write_str("an integer or a ratio"),
+            Kind::AssumedState => f.write_str("an assumed state"),
+            Kind::FusedState => f.write_str("a fused state"),
         }
     }
 }

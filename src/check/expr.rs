@@ -1,6 +1,6 @@
 //! Expressions: every node gets a type, every name a meaning.
 
-use super::error::CheckError;
+use super::error::{CheckError, Kind};
 use super::params::{ratio_of, value_type};
 use super::scope::RuleScope;
 use super::types::Type;
@@ -82,12 +82,12 @@ impl Checker {
                     return Some(Expr::IsFused { at: at?, of: of?, span: e.span });
                 }
                 let found = match other.kind {
-                    ViewKind::Cell => "an assumed state",
-                    ViewKind::Fused => "a fused state",
+                    ViewKind::Cell => Kind::AssumedState,
+                    ViewKind::Fused => Kind::FusedState,
                 };
                 self.errors.push(CheckError::TypeMismatch {
-                    expected: Type::States.to_string(),
-                    found: found.into(),
+                    expected: Type::States.into(),
+                    found,
                     span: other.span.into(),
                     help: Some(
                         "only `cell(P) is fused(Q)` compares two cells: the assumed state of P with the fused state of Q".into(),
@@ -118,8 +118,8 @@ impl Checker {
                     Some(VarKind::Cell) => Some(Pos::Var(var)),
                     _ => {
                         self.errors.push(CheckError::TypeMismatch {
-                            expected: Type::Cell.to_string(),
-                            found: Type::Window.to_string(),
+                            expected: Type::Cell.into(),
+                            found: Type::Window.into(),
                             span: view.at.span.into(),
                             help: Some(format!(
                                 "read the cells of the window with `all(n in {name}: ...)` or `count(n in {name}: ...)`"
@@ -140,14 +140,14 @@ impl Checker {
         let error = match self.globals.get(&name.node) {
             Some((Global::Broken, _)) => return None,
             Some((Global::Param(i), _)) => CheckError::TypeMismatch {
-                expected: expected.to_string(),
-                found: self.params.get(*i).map_or(Type::Int, |p| value_type(p.value)).to_string(),
+                expected: expected.into(),
+                found: self.params.get(*i).map_or(Type::Int, |p| value_type(p.value)).into(),
                 span: name.span.into(),
                 help: Some(format!("`{}` is a parameter", name.node)),
             },
             Some((Global::Stencil(_), _)) => CheckError::TypeMismatch {
-                expected: expected.to_string(),
-                found: Type::Stencil.to_string(),
+                expected: expected.into(),
+                found: Type::Stencil.into(),
                 span: name.span.into(),
                 help: Some(format!("range over its placements with `some(p in placements({}): ...)`", name.node)),
             },
@@ -203,8 +203,8 @@ impl Checker {
                 Value::Ratio(r) => Some(Bound::Fraction(r)),
                 found @ Value::Weight(_) => {
                     self.errors.push(CheckError::TypeMismatch {
-                        expected: "an integer or a ratio".into(),
-                        found: value_type(found).to_string(),
+                        expected: Kind::IntOrRatio,
+                        found: value_type(found).into(),
                         span: name.span.into(),
                         help: Some(format!("`{}` is a weight; declare the threshold as `int` or `ratio`", name.node)),
                     });
@@ -222,8 +222,8 @@ impl Checker {
                 Value::Int(n) => Some(n.unsigned_abs()),
                 found => {
                     self.errors.push(CheckError::TypeMismatch {
-                        expected: Type::Int.to_string(),
-                        found: value_type(found).to_string(),
+                        expected: Type::Int.into(),
+                        found: value_type(found).into(),
                         span: name.span.into(),
                         help: Some(format!("`{}` must be declared as `int`", name.node)),
                     });
@@ -232,8 +232,8 @@ impl Checker {
             },
             ast::ArgKind::On { .. } => {
                 self.errors.push(CheckError::TypeMismatch {
-                    expected: Type::Int.to_string(),
-                    found: "a stencil group".into(),
+                    expected: Type::Int.into(),
+                    found: Kind::StencilGroup,
                     span: value.span.into(),
                     help: Some("`S on L` is an argument of `placements` only".into()),
                 });

@@ -18,7 +18,7 @@ mod scope;
 mod stencils;
 mod types;
 
-pub use error::{CheckError, CheckWarning};
+pub use error::{CheckError, CheckWarning, Kind, OverrideProblem, ValueProblem};
 pub use limits::*;
 pub use types::Type;
 

@@ -1,6 +1,6 @@
 //! Parameter declarations, their values and `--set` overrides.
 
-use super::error::{type_hint, CheckError, ValueProblem};
+use super::error::{type_hint, CheckError, OverrideProblem, ValueProblem};
 use super::types::Type;
 use super::{Checker, Global};
 use crate::ast::{self, LiteralKind};
@@ -107,8 +107,8 @@ impl Checker {
             };
             let ty = value_type(param.value);
             let result = match parse_literal(text.trim()) {
-                Ok(lit) => value_of(ty, lit.node).map_err(|p| p.describe()),
-                Err(_) => Err(format!("`{text}` is not a number")),
+                Ok(lit) => value_of(ty, lit.node).map_err(OverrideProblem::Value),
+                Err(_) => Err(OverrideProblem::NotANumber(text.clone())),
             };
             match result {
                 Ok(value) => {
@@ -132,8 +132,8 @@ pub(super) fn value_error(problem: ValueProblem, ty: Type, text: &str, span: mie
     let text = text.to_string();
     match problem {
         ValueProblem::WrongType { expected, found } => CheckError::TypeMismatch {
-            expected: expected.to_string(),
-            found: found.to_string(),
+            expected: expected.into(),
+            found: found.into(),
             span,
             help: Some(format!("write {}", type_hint(ty))),
         },

@@ -1,6 +1,6 @@
 //! Rules: weight, scope, binder, guard and body.
 
-use super::error::CheckError;
+use super::error::{CheckError, Kind};
 use super::params::{value_error, value_type};
 use super::scope::RuleScope;
 use super::types::Type;
@@ -84,8 +84,8 @@ impl Checker {
                 LiteralKind::Int(n) => Some(RuleWeight::Soft(n)),
                 LiteralKind::Ratio { .. } => {
                     self.errors.push(CheckError::TypeMismatch {
-                        expected: Type::Weight.to_string(),
-                        found: Type::Ratio.to_string(),
+                        expected: Type::Weight.into(),
+                        found: Type::Ratio.into(),
                         span: lit.span.into(),
                         help: Some("weights are positive integers such as `10`".into()),
                     });
@@ -104,8 +104,8 @@ impl Checker {
                 }
                 found @ Value::Ratio(_) => {
                     self.errors.push(CheckError::TypeMismatch {
-                        expected: Type::Weight.to_string(),
-                        found: value_type(found).to_string(),
+                        expected: Type::Weight.into(),
+                        found: value_type(found).into(),
                         span: name.span.into(),
                         help: Some(format!("`{}` is a ratio parameter", name.node)),
                     });
@@ -128,8 +128,8 @@ impl Checker {
             Some((Global::Broken, _)) => None,
             Some((Global::Stencil(_), _)) => {
                 self.errors.push(CheckError::TypeMismatch {
-                    expected: "a parameter".into(),
-                    found: Type::Stencil.to_string(),
+                    expected: Kind::Parameter,
+                    found: Type::Stencil.into(),
                     span: name.span.into(),
                     help: Some(format!("use the stencil in `placements({})`", name.node)),
                 });

@@ -1,5 +1,6 @@
 //! The rule language: fixtures with snapshots of programs and diagnostics, generated programs, input that must never panic.
 
+mod documented;
 mod fixtures;
 mod never_panics;
 mod programs;
