@@ -5,4 +5,5 @@ mod frames;
 mod maps;
 mod outputs;
 mod simulate;
+mod snapshots;
 mod solve;
