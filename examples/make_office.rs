@@ -13,6 +13,7 @@
 //! the sparse far ends of the beams.
 
 use gridlore::format::{write_categorical, write_mass};
+use gridlore::generate::rng::Rng;
 use gridlore::map::{categorize, fuse, CategoricalMap, Cell, Grid, Mass, MassMap, State};
 use std::f64::consts::PI;
 use std::path::Path;
@@ -106,22 +107,13 @@ fn path(waypoints: &[(f64, f64)]) -> Vec<Pose> {
     poses
 }
 
-/// splitmix64-based uniform and normal numbers, so the map is reproducible.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.next().max(1e-12), self.next());
-        (-2.0 * u.ln()).sqrt() * (2.0 * PI * v).cos()
-    }
+/// A standard normal sample by Box–Muller from the library's splitmix64. Not
+/// `mapping::simulate`'s: this one clamps u at 1e-12 where that one takes
+/// 1 − u, and the shipped `office.map` (and every figure made from it) was
+/// drawn with this one.
+fn normal(rng: &mut Rng) -> f64 {
+    let (u, v) = (rng.unit().max(1e-12), rng.unit());
+    (-2.0 * u.ln()).sqrt() * (2.0 * PI * v).cos()
 }
 
 /// Free and occupied beam counts per cell of one drive.
@@ -140,7 +132,7 @@ fn drive(world: &Grid<bool>, poses: &[Pose], shift: (f64, f64), turn: f64, rng: 
             let Some(range) = cast(world, p.x, p.y, angle) else {
                 continue;
             };
-            let measured = (range + RANGE_NOISE * rng.normal()).max(0.0);
+            let measured = (range + RANGE_NOISE * normal(rng)).max(0.0);
             let (bx, by, ba) = (p.x + shift.0, p.y + shift.1, angle + turn);
             mark(&mut c, bx, by, ba, measured);
         }
@@ -239,7 +231,7 @@ fn main() -> miette::Result<()> {
         (33.0, 130.0),
         (33.0, 90.0),
     ]);
-    let mut rng = Rng(2024);
+    let mut rng = Rng::new(2024);
     let m1 = masses(&drive(&busy, &first, (0.0, 0.0), 0.0, &mut rng));
     let m2 = masses(&drive(&truth, &second, (1.4, -1.2), 0.9f64.to_radians(), &mut rng));
     let fused = fuse([("drive-1", m1), ("drive-2", m2)])?.ok_or_else(|| miette::miette!("nothing fused"))?;

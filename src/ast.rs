@@ -10,37 +10,53 @@ pub type Ident = Spanned<String>;
 /// A parsed program: its declarations in source order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct File {
+    /// Parameters, stencils and rules in source order; the checker declares all parameters and
+    /// stencils before checking any rule, so a use may precede its declaration.
     pub items: Vec<Item>,
 }
 
 /// One top-level declaration.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
+    /// `param NAME: TYPE = VALUE`.
     Param(Param),
+    /// `stencil NAME { ... }`.
     Stencil(Stencil),
+    /// `rule NAME (weight W | hard) { ... }`, boxed.
     Rule(Box<Rule>),
 }
 
 /// `param NAME: TYPE = VALUE`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Param {
+    /// The parameter's name; parameters and stencils share one namespace.
     pub name: Ident,
     /// The type name as written (`int`, `ratio`, `weight`; checked later).
     pub ty: Ident,
+    /// The default value after `=`; a `--set NAME=VALUE` override replaces it in the checker.
     pub value: Literal,
+    /// The whole declaration, from `param` to the value.
     pub span: Span,
 }
 
 /// A number literal.
 pub type Literal = Spanned<LiteralKind>;
 
+/// What a number literal says, before it is checked against a parameter type or position.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LiteralKind {
     /// `5`.
     Int(u64),
     /// `37.5%`, `3/8` or `0.7`, as the unreduced fraction `num / den`
     /// (`37.5%` is 375/1000; the denominator may be zero in `3/0`).
-    Ratio { num: u64, den: u64, form: RatioForm },
+    Ratio {
+        /// The digits without the point (`375` for `37.5%`), or the `N` of `N/D`.
+        num: u64,
+        /// 10^k for k digits after the point (times 100 for a percentage), or the `D` of `N/D`.
+        den: u64,
+        /// How it was written, so that messages can quote it back.
+        form: RatioForm,
+    },
 }
 
 impl std::fmt::Display for LiteralKind {
@@ -74,19 +90,25 @@ fn write_decimal(f: &mut std::fmt::Formatter<'_>, num: u64, den: u64) -> std::fm
 /// How a ratio literal was written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RatioForm {
+    /// `37.5%`: `den` is a power of ten times 100.
     Percent,
+    /// `3/8`: numerator and denominator as written.
     Fraction,
+    /// `0.7`: `den` is a power of ten.
     Decimal,
 }
 
 /// A literal or a parameter name, where either may stand.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Operand {
+    /// A number written in place (`weight 10`, `>= 75%`).
     Literal(Literal),
+    /// A parameter name, resolved by the checker (`weight w_wall`, `>= wall_ratio`).
     Name(Ident),
 }
 
 impl Operand {
+    /// The span of the literal or the name, for messages about the operand.
     pub fn span(&self) -> Span {
         match self {
             Operand::Literal(l) => l.span,
@@ -98,74 +120,110 @@ impl Operand {
 /// `stencil NAME { "row" ... }`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stencil {
+    /// The stencil's name, used in `placements(NAME)`; shares one namespace with parameters.
     pub name: Ident,
     /// The rows top-down, without quotes; each span covers the row's text.
     pub rows: Vec<Spanned<String>>,
+    /// The whole declaration, from `stencil` to the closing `}`.
     pub span: Span,
 }
 
 /// `rule NAME (weight W | hard) { [at S] [for some x in F] [when E] then E }`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rule {
+    /// The rule's name; rule names have their own namespace and must be unique.
     pub name: Ident,
+    /// `weight W` or `hard`, spanning that part of the header.
     pub weight: Spanned<Weight>,
+    /// `at STATES`: the fused states of the cells the rule applies at; `None` means `uncertain`.
     pub at: Option<States>,
+    /// `for some NAME in FAMILY`, if written.
     pub binder: Option<Binder>,
+    /// `when EXPR`, which may read only the fused map; `None` means `true`.
     pub guard: Option<Expr>,
+    /// `then EXPR`: what the assumed map should satisfy at each instance.
     pub body: Expr,
+    /// The whole declaration, from `rule` to the closing `}`.
     pub span: Span,
 }
 
+/// A rule's `weight W` or `hard`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Weight {
+    /// `hard`: every instance must hold.
     Hard,
+    /// `weight W`: an integer literal or a parameter name; the checker requires it to be positive.
     Soft(Operand),
 }
 
 /// A state word (`empty`, `uncertain`, `any`, ...) or an explicit set.
 pub type States = Spanned<StatesKind>;
 
+/// How a state set was written.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StatesKind {
+    /// One word: a state (`empty`, `occupied`, `unknown`, `conflict`) or a named set (`uncertain`, `fixed`, `any`).
     Word(Ident),
+    /// `{W, W, ...}`: the union of the listed words, which may themselves name sets.
     Set(Vec<Ident>),
 }
 
 /// `for some NAME in FAMILY`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Binder {
+    /// The window variable, visible in the guard and the body.
     pub var: Ident,
+    /// The family after `in`; the checker rejects a pattern here.
     pub domain: Domain,
+    /// The whole `for some ...` clause.
     pub span: Span,
 }
 
+/// A Boolean expression with its span.
 pub type Expr = Spanned<ExprKind>;
 
+/// An expression node of a guard or body.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExprKind {
+    /// `true` or `false`.
     Bool(bool),
+    /// `not E`; the `not` of `is not` is kept in `Is { negated, .. }` instead.
     Not(Box<Expr>),
+    /// `A and B and ...`: two or more operands (a single operand stands for itself).
     And(Vec<Expr>),
+    /// `A or B or ...`: two or more operands (a single operand stands for itself).
     Or(Vec<Expr>),
     /// `VIEW is [not] RHS`.
     Is {
+        /// The view left of `is`.
         view: View,
+        /// Whether `is not` was written.
         negated: bool,
+        /// A state set, or the `fused(Q)` of `cell(P) is fused(Q)`.
         rhs: IsRhs,
     },
     /// `count(var in domain: cond) cmp bound`.
     Count {
+        /// The cell variable, visible in `cond` only.
         var: Ident,
+        /// The pattern counted over; the checker rejects a family.
         domain: Domain,
+        /// The condition tested at each cell of the pattern.
         cond: Box<Expr>,
+        /// The comparison operator, with its span.
         cmp: Spanned<CmpOp>,
+        /// An integer (a number of cells), a ratio (of the pattern's size) or a parameter of either type.
         bound: Operand,
     },
     /// `all/any/some(var in domain: cond)`.
     Quantified {
+        /// `all`, `any` or `some`, with the keyword's span.
         quantifier: Spanned<Quantifier>,
+        /// The bound variable: a cell for `all` and `any`, a window for `some`; visible in `cond` only.
         var: Ident,
+        /// A pattern for `all` and `any`, a family for `some`; the checker tells them apart.
         domain: Domain,
+        /// The condition tested for each cell or window.
         cond: Box<Expr>,
     },
 }
@@ -173,82 +231,117 @@ pub enum ExprKind {
 /// What stands right of `is`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum IsRhs {
+    /// `VIEW is STATES`.
     States(States),
+    /// `fused(Q)`, as in `cell(P) is fused(Q)`; any other pair of views is a check error.
     View(View),
 }
 
 /// `fused(P)` or `cell(P)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct View {
+    /// `fused` or `cell`.
     pub kind: ViewKind,
+    /// The cell read: `here` or a cell variable.
     pub at: Position,
+    /// From the keyword to the closing `)`.
     pub span: Span,
 }
 
+/// Which map a view reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ViewKind {
+    /// `fused(P)`: the input map Y.
     Fused,
+    /// `cell(P)`: the assumed (output) map.
     Cell,
 }
 
 /// `here` or a variable name.
 pub type Position = Spanned<PositionKind>;
 
+/// What stands inside the parentheses of a view.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PositionKind {
+    /// `here`: the instance's cell.
     Here,
+    /// A variable name, which the checker resolves to a cell variable.
     Name(String),
 }
 
+/// The comparison operator of a `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CmpOp {
+    /// `>=`.
     Ge,
+    /// `>`.
     Gt,
+    /// `<=`.
     Le,
+    /// `<`.
     Lt,
+    /// `==`.
     Eq,
+    /// `!=`.
     Ne,
 }
 
+/// The keyword of a quantified expression.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantifier {
+    /// `all(n in PATTERN: E)`: E holds at every cell.
     All,
+    /// `any(n in PATTERN: E)`: E holds at some cell.
     Any,
+    /// `some(w in FAMILY: E)`: E holds for some window.
     Some,
 }
 
 /// A pattern or family, before the checker tells which.
 pub type Domain = Spanned<DomainKind>;
 
+/// What may stand after `in`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum DomainKind {
+    /// `here`: the instance's cell, as a one-cell pattern.
     Here,
     /// A bound variable (or, mistakenly, a parameter or stencil).
     Name(Ident),
     /// `p.L`.
     Group {
+        /// The placement variable `p`, which must be bound over `placements(...)`.
         var: Ident,
+        /// The group character `L` as written; the checker requires one character of the stencil.
         group: Ident,
     },
     /// `name(args) [at (dx, dy)]`.
     Shape {
+        /// `moore`, `vonneumann`, `rect`, `lines`, `rects` or `placements`; resolved by the checker.
         name: Ident,
+        /// The arguments in the parentheses, in order.
         args: Vec<Arg>,
+        /// `at (dx, dy)`; the checker allows it after `rect(...)` only.
         shift: Option<Shift>,
     },
+    /// `A except B`: the cells of A not in B; a chain groups to the left.
     Except(Box<Domain>, Box<Domain>),
 }
 
 /// An argument of a shape.
 pub type Arg = Spanned<ArgKind>;
 
+/// What an argument of a shape can be.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ArgKind {
+    /// An integer literal: a radius, side or length.
     Int(u64),
+    /// A name: an `int` parameter, a direction (`horizontal`, ...) or a stencil (`placements(S)`).
     Name(Ident),
     /// `S on L`.
     On {
+        /// The stencil `S`.
         stencil: Ident,
+        /// The group character `L`.
         group: Ident,
     },
 }
@@ -256,15 +349,22 @@ pub enum ArgKind {
 /// `at (dx, dy)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shift {
+    /// The offset along x (rightward).
     pub dx: Offset,
+    /// The offset along y (upward).
     pub dy: Offset,
+    /// The whole `at (dx, dy)`.
     pub span: Span,
 }
 
+/// One coordinate of a shift, with its span.
 pub type Offset = Spanned<OffsetKind>;
 
+/// How an offset was written.
 #[derive(Clone, Debug, PartialEq)]
 pub enum OffsetKind {
+    /// A signed integer literal such as `-2`.
     Int(i64),
+    /// An `int` parameter, so never negative.
     Name(Ident),
 }

@@ -10,7 +10,9 @@ use std::collections::BTreeMap;
 /// A weighted CNF: hard clauses, weighted unit soft literals and an offset.
 #[derive(Debug)]
 pub struct WeightedCnf {
+    /// Number of variables: first the two cell variables of each uncertain cell, then the auxiliary ones.
     pub n_vars: u32,
+    /// Hard clauses: no-new-conflict clauses, Tseitin definitions, counter clauses and the units of hard instances.
     pub hard: Cnf,
     /// Soft literals with their weights, merged per literal, sorted.
     pub soft: Vec<(Lit, u64)>,

@@ -14,9 +14,12 @@ use crate::solve::{solve_until, Deadline, SolveError, SolveOptions};
 use rustsat::types::Lit;
 use std::time::Instant;
 
+/// How [`derive`] and [`run`] work: solver settings, cardinality encoding, memory limit and result check.
 #[derive(Clone, Debug, Default)]
 pub struct DeriveOptions {
+    /// Threads, timeout, decomposition and SAT back-end; here `timeout` covers the whole job, grounding included.
     pub solve: SolveOptions,
+    /// How counts are encoded in CNF: sequential counter (default) or totalizer.
     pub encoding: CardEncoding,
     /// Stop jobs that would need more than this many bytes ([`check_size`], then
     /// accounting while grounding); `None`: no limit.
@@ -42,60 +45,87 @@ pub enum Certify {
 /// What the rules did to one map.
 #[derive(Clone, Debug)]
 pub struct Derivation {
+    /// The fused map with every uncertain cell set to its assumed state; fixed cells are unchanged and no new ∅ appears.
     pub derived: CategoricalMap,
     /// True when the falsified weight is proven minimal.
     pub optimal: bool,
+    /// Total weight of the soft instances whose body holds on `derived` (hard instances weigh 0).
     pub satisfied_weight: u64,
+    /// Total weight of the soft instances whose body is false on `derived`, the offset included (SEMANTICS §3.4).
     pub falsified_weight: u64,
     /// Proven lower bound on the falsified weight.
     pub lower_bound: u64,
+    /// One entry per rule, in the program's order.
     pub per_rule: Vec<RuleOutcome>,
+    /// Problem sizes and seconds per stage.
     pub stats: Stats,
 }
 
 /// One rule's share of the result.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct RuleOutcome {
+    /// The rule's name.
     pub rule: String,
+    /// Cells at which the rule has an instance (scope and guard hold on the fused map).
     pub instances: usize,
+    /// Instances whose body holds on the derived map.
     pub satisfied: usize,
+    /// Instances whose body is false on the derived map, those folded to `false` included.
     pub falsified: usize,
+    /// `falsified` times the rule's weight; 0 for a hard rule.
     pub falsified_weight: u64,
 }
 
+/// Sizes of one job and the seconds of its stages.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct Stats {
+    /// Rule instances ground, over all rules, hard and soft.
     pub instances: usize,
+    /// CNF variables: two per uncertain cell plus the auxiliary `t<n>`/`s<n>` ones.
     pub variables: u32,
+    /// Hard clauses of the CNF, the no-new-conflict clauses included.
     pub hard_clauses: usize,
+    /// Weighted unit soft literals, after merging instances that share a literal.
     pub soft_literals: usize,
+    /// Independent components solved (one when decomposition is off).
     pub components: usize,
+    /// Wall-clock seconds of each stage.
     pub seconds: StageSeconds,
 }
 
+/// Wall-clock seconds spent in each stage of [`run`].
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct StageSeconds {
+    /// Grounding the rules over the map.
     pub ground: f64,
+    /// Lowering the ground formulas to weighted CNF.
     pub lower: f64,
+    /// Solving the weighted CNF, all components together.
     pub solve: f64,
     /// Judging every rule on the derived map, to check the solver's result.
     pub certify: f64,
 }
 
+/// Why [`derive`] or [`run`] gave no map.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum DeriveError {
+    /// Grounding failed: e.g. a hard rule folds to `false` at a cell, or the timeout passed while grounding.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Ground(#[from] GroundError),
+    /// Solving failed: e.g. the hard rules contradict each other on this map ([`SolveError::Infeasible`]).
     #[error(transparent)]
     #[diagnostic(transparent)]
     Solve(#[from] SolveError),
+    /// The map alone needs more than the memory limit ([`check_size`]), e.g. a 100000 × 100000 map under `--max-memory 1G`.
     #[error(transparent)]
     #[diagnostic(transparent)]
     TooLarge(#[from] Box<TooLarge>),
+    /// The result failed its check (a bug): e.g. the lower bound is above the falsified weight of the model.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Uncertified(Box<Uncertified>),
+    /// After a timeout, the fused states kept where solving stopped break a hard rule.
     #[error(transparent)]
     #[diagnostic(transparent)]
     HardRuleUnmet(Box<HardRuleUnmet>),
@@ -114,7 +144,9 @@ pub enum DeriveError {
     help("raise --timeout (or drop it): with time to finish, the solver finds a map that satisfies the hard rules")
 )]
 pub struct HardRuleUnmet {
+    /// The first hard rule, in program order, with a falsified instance.
     pub rule: String,
+    /// How many of its instances the derived map falsifies.
     pub falsified: u64,
 }
 
@@ -126,6 +158,7 @@ pub struct HardRuleUnmet {
     help("this is a bug in gridlore; please report it with the map and the rules")
 )]
 pub struct Uncertified {
+    /// Which two figures disagreed, and their values.
     pub problem: String,
 }
 
@@ -167,17 +200,21 @@ pub fn semantic_falsified_weight(program: &Program, fused: &CategoricalMap, deri
     )
 )]
 pub struct TooLarge {
+    /// Map width in cells.
     pub width: u32,
+    /// Map height in cells.
     pub height: u32,
+    /// Number of cells fused as Θ or ∅.
     pub uncertain: u64,
     /// What the map alone needs ([`crate::ground::estimate::map_bytes`]).
     pub bytes: u64,
+    /// The memory limit in bytes (`--max-memory`).
     pub limit: u64,
 }
 
 /// Refuses a map whose cells alone are above `limit` bytes. Everything else
 /// is accounted for while grounding ([`ground_within`]), from what is really
-/// built: the upper bound of [`crate::ground::estimate::estimate`] is 2.7–4.3
+/// built: the upper bound of [`crate::ground::estimate::estimate`] is 2.7–5.7
 /// times the real peak on the shipped and simulated maps, and would refuse jobs that fit.
 ///
 /// # Errors
@@ -218,10 +255,13 @@ pub fn compile_within(
 
 /// Everything one run produced, for explanations and exports.
 pub struct Run {
+    /// The instances and formulas ground from the program over the fused map.
     pub grounding: Grounding,
+    /// The weighted CNF lowered from `grounding`.
     pub cnf: WeightedCnf,
     /// The value of every CNF variable in the solution.
     pub model: Vec<bool>,
+    /// The derived map and its figures.
     pub derivation: Derivation,
 }
 

@@ -10,16 +10,22 @@ use crate::map::StateSet;
 /// A checked `.rules` program.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Program {
+    /// Parameters in declaration order, with their final values.
     pub params: Vec<Param>,
+    /// Stencils in declaration order; indexed by [`StencilId`].
     pub stencils: Vec<Stencil>,
+    /// Rules in source order.
     pub rules: Vec<Rule>,
 }
 
 /// A parameter with its resolved value.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Param {
+    /// The parameter's name as declared.
     pub name: String,
+    /// The value in force: the last `--set` override if any, otherwise the declared default.
     pub value: Value,
+    /// The whole `param` declaration; errors about a `--set` value point here.
     pub span: Span,
     /// True when the value came from `--set` instead of the default.
     pub overridden: bool,
@@ -28,8 +34,11 @@ pub struct Param {
 /// A parameter value; the variant is the parameter's type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Value {
+    /// `int`: an integer ≥ 0, never negative despite the `i64`.
     Int(i64),
+    /// `ratio`: an exact rational in [0, 1].
     Ratio(Ratio),
+    /// `weight`: an integer ≥ 1.
     Weight(u64),
 }
 
@@ -37,7 +46,9 @@ pub enum Value {
 /// Percentages are ratios: `37.5%` is 3/8.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Ratio {
+    /// The numerator (at most `den` for a checked `ratio` value).
     pub num: u64,
+    /// The denominator, never zero.
     pub den: u64,
 }
 
@@ -76,7 +87,9 @@ fn gcd(a: u64, b: u64) -> u64 {
 /// A soft rule's weight, or a hard rule.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RuleWeight {
+    /// `weight W`: the weight lost by every instance whose body is false; W ≥ 1.
     Soft(u64),
+    /// `hard`: every instance must hold; it carries no weight.
     Hard,
 }
 
@@ -84,8 +97,11 @@ pub enum RuleWeight {
 /// in `scope` and where the guard holds.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rule {
+    /// The rule's name, unique among the rules (`show`, `explain` and messages use it).
     pub name: String,
+    /// The whole `rule` declaration.
     pub span: Span,
+    /// What a falsified instance costs, or `Hard`.
     pub weight: RuleWeight,
     /// Fused states of the cells the rule is instantiated at (default: uncertain).
     pub scope: StateSet,
@@ -103,8 +119,11 @@ pub struct Rule {
 /// The rule-level `for some NAME in FAMILY`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Binder {
+    /// The window variable, of kind [`VarKind::Window`].
     pub var: VarId,
+    /// The family whose windows through the instance's cell the variable ranges over.
     pub family: Family,
+    /// The `for some ...` clause.
     pub span: Span,
 }
 
@@ -112,13 +131,18 @@ pub struct Binder {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct VarId(pub u32);
 
+/// One variable of a rule: an entry of [`Rule::vars`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct VarInfo {
+    /// The variable's name as written, for printing and messages.
     pub name: String,
+    /// Whether it stands for a cell or a window.
     pub kind: VarKind,
+    /// The variable's name where it is bound.
     pub span: Span,
 }
 
+/// What a variable ranges over.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarKind {
     /// Ranges over the cells of a pattern (`count(n in moore(1): ...)`).
@@ -148,51 +172,80 @@ pub enum Pos {
 /// A Boolean expression.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Expr {
+    /// `true` or `false`.
     Bool(bool),
+    /// `not E`, and the `not` of `is not`.
     Not(Box<Expr>),
+    /// `and`: every operand holds.
     And(Vec<Expr>),
+    /// `or`: some operand holds.
     Or(Vec<Expr>),
     /// `VIEW(at) is STATES`.
     Is {
+        /// The map read: fused (a constant at grounding) or assumed (a variable).
         view: View,
+        /// The cell tested.
         at: Pos,
+        /// The accepted states (`is not` is an [`Expr::Not`] around the test).
         states: StateSet,
+        /// The whole test, for warnings.
         span: Span,
     },
     /// `cell(at) is fused(of)`: the assumed state of `at` equals the fused state of `of`.
     IsFused {
+        /// The cell whose assumed state is read.
         at: Pos,
+        /// The cell whose fused state it must equal.
         of: Pos,
+        /// The whole test.
         span: Span,
     },
     /// `count(var in over: cond) CMP bound`.
     Count {
+        /// The cell variable, bound in `cond`.
         var: VarId,
+        /// The cells counted over, clipped to the grid.
         over: Pattern,
+        /// The condition counted at each cell.
         cond: Box<Expr>,
+        /// How the count compares with `bound`.
         cmp: Cmp,
+        /// A number of cells, or a fraction of the pattern's in-grid size.
         bound: Bound,
+        /// The whole `count(...) CMP bound`, for warnings.
         span: Span,
     },
     /// `all(var in over: cond)`; true over an empty pattern.
     All {
+        /// The cell variable, bound in `cond`.
         var: VarId,
+        /// The cells quantified over, clipped to the grid.
         over: Pattern,
+        /// The condition required at every cell.
         cond: Box<Expr>,
+        /// The whole `all(...)`.
         span: Span,
     },
     /// `any(var in over: cond)`; false over an empty pattern.
     Any {
+        /// The cell variable, bound in `cond`.
         var: VarId,
+        /// The cells quantified over, clipped to the grid.
         over: Pattern,
+        /// The condition required at some cell.
         cond: Box<Expr>,
+        /// The whole `any(...)`.
         span: Span,
     },
     /// `some(var in family: cond)`: some window of the family satisfies cond.
     Some {
+        /// The window variable, bound in `cond`.
         var: VarId,
+        /// The family whose in-grid windows through the instance's cell are tried.
         over: Family,
+        /// The condition required of some window.
         cond: Box<Expr>,
+        /// The whole `some(...)`.
         span: Span,
     },
 }
@@ -200,11 +253,17 @@ pub enum Expr {
 /// Comparison of a count with its bound.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Cmp {
+    /// `>=`.
     Ge,
+    /// `>`.
     Gt,
+    /// `<=`.
     Le,
+    /// `<`.
     Lt,
+    /// `==`.
     Eq,
+    /// `!=`.
     Ne,
 }
 
@@ -229,7 +288,16 @@ pub enum Pattern {
     VonNeumann(u32),
     /// A `w × h` rectangle whose bottom-left cell is at offset (dx, dy);
     /// `rect(w, h)` centred on the cell has dx = -(w-1)/2, dy = -(h-1)/2.
-    Rect { w: u32, h: u32, dx: i32, dy: i32 },
+    Rect {
+        /// Width in cells (1..=101).
+        w: u32,
+        /// Height in cells (1..=101).
+        h: u32,
+        /// x offset of the bottom-left cell from the instance's cell (rightward).
+        dx: i32,
+        /// y offset of the bottom-left cell from the instance's cell (upward).
+        dy: i32,
+    },
     /// Every cell of a bound window or stencil placement.
     Window(VarId),
     /// One group of a bound stencil placement (`p.L`).
@@ -244,12 +312,27 @@ pub enum Pattern {
 pub enum Family {
     /// `lines(len, dirs)`: every run of `len` consecutive cells along one of
     /// the directions that contains the cell.
-    Lines { len: u32, dirs: Vec<Direction> },
+    Lines {
+        /// Window length in cells (1..=1000).
+        len: u32,
+        /// The directions, sorted as in [`Direction::ALL`] and without repeats; all four if none is written.
+        dirs: Vec<Direction>,
+    },
     /// `rects(w, h)`: every `w × h` rectangle that contains the cell.
-    Rects { w: u32, h: u32 },
+    Rects {
+        /// Window width in cells (1..=32).
+        w: u32,
+        /// Window height in cells (1..=32).
+        h: u32,
+    },
     /// `placements(S)` / `placements(S on G)`: every translation of the stencil
     /// that puts one of its cells (of group G) on the instance's cell.
-    Placements { stencil: StencilId, on: Option<GroupId> },
+    Placements {
+        /// The stencil placed.
+        stencil: StencilId,
+        /// The group that must have a cell on the instance's cell; `None`: any group.
+        on: Option<GroupId>,
+    },
 }
 
 /// A line direction, in this order everywhere (grounding enumerates windows in it).
@@ -266,9 +349,11 @@ pub enum Direction {
 }
 
 impl Direction {
+    /// The four directions in their fixed order; `lines(L)` without directions uses all of them.
     pub const ALL: [Direction; 4] =
         [Direction::Horizontal, Direction::Vertical, Direction::Diagonal, Direction::AntiDiagonal];
 
+    /// The (dx, dy) from one cell of a line to the next (x rightward, y upward).
     pub const fn step(self) -> (i32, i32) {
         match self {
             Direction::Horizontal => (1, 0),
@@ -278,6 +363,7 @@ impl Direction {
         }
     }
 
+    /// The word for the direction in `lines(L, ...)` and in printed programs.
     pub const fn name(self) -> &'static str {
         match self {
             Direction::Horizontal => "horizontal",
@@ -288,9 +374,11 @@ impl Direction {
     }
 }
 
+/// A stencil: an index into [`Program::stencils`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct StencilId(pub u32);
 
+/// A group of a stencil: an index into that stencil's [`Stencil::groups`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct GroupId(pub u32);
 
@@ -298,14 +386,19 @@ pub struct GroupId(pub u32);
 /// bottom-left corner, y upward (the drawing's last row is dy = 0).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stencil {
+    /// The stencil's name as declared.
     pub name: String,
+    /// The whole `stencil` declaration.
     pub span: Span,
+    /// Columns of the drawing (1..=64), `.` cells included.
     pub width: u32,
+    /// Rows of the drawing (1..=64).
     pub height: u32,
     /// Groups in order of first appearance; indexed by [`GroupId`].
     pub groups: Vec<Group>,
 }
 
+/// The cells of a stencil marked with one character.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Group {
     /// The character that marks the group's cells in the drawing.
@@ -315,10 +408,12 @@ pub struct Group {
 }
 
 impl Program {
+    /// The parameter called `name`, with its final value.
     pub fn param(&self, name: &str) -> Option<&Param> {
         self.params.iter().find(|p| p.name == name)
     }
 
+    /// The rule called `name`; rule names are unique.
     pub fn rule(&self, name: &str) -> Option<&Rule> {
         self.rules.iter().find(|r| r.name == name)
     }

@@ -9,7 +9,9 @@ use std::path::{Path, PathBuf};
 #[error("cannot write `{}`", path.display())]
 #[diagnostic(code(gridlore::bench::write))]
 pub struct ArtifactError {
+    /// The file that could not be written.
     pub path: PathBuf,
+    /// The I/O error; a JSON or PNG encoding failure is wrapped in one.
     #[source]
     pub source: io::Error,
 }

@@ -18,6 +18,7 @@ pub const STEPS: [&str; 5] = ["plain read", "load", "fuse", "categorize", "write
 /// A step failed.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum IoBenchError {
+    /// A generated map cannot be written or read back: e.g. the folder is full or not writable.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Format(#[from] FormatError),
@@ -25,7 +26,9 @@ pub enum IoBenchError {
     #[error("cannot read `{}`", path.display())]
     #[diagnostic(code(gridlore::bench::read))]
     Read {
+        /// The generated file (`a.npy` or `b.npy`).
         path: PathBuf,
+        /// The error of opening or reading it.
         #[source]
         source: std::io::Error,
     },
@@ -37,9 +40,13 @@ pub enum IoBenchError {
 
 /// The two generated inputs and the fused output, in a folder the caller owns.
 pub struct Files {
+    /// Side of both square maps, in cells.
     pub size: u32,
+    /// The first generated mass map, `a.npy` (seed 1).
     pub a: PathBuf,
+    /// The second one, `b.npy` (seed 2).
     pub b: PathBuf,
+    /// Where the fused map is written: `fused.npy`.
     pub out: PathBuf,
 }
 

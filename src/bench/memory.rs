@@ -37,6 +37,7 @@ pub fn start() -> Probe {
 }
 
 impl Probe {
+    /// Reads the peak now: `VmHWM` and how far it rose above the RSS at [`start`], in bytes.
     pub fn finish(self) -> MemoryUse {
         let peak = status_kb("VmHWM:");
         MemoryUse {

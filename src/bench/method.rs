@@ -34,7 +34,9 @@ pub trait Method {
 /// The methods a benchmark compares, in table order, and the checker's
 /// warnings about the rule overrides they were built with.
 pub struct Methods {
+    /// The methods, in table order.
     pub methods: Vec<Box<dyn Method>>,
+    /// The checker's warnings about the overrides, to show the user.
     pub warnings: Vec<CheckWarning>,
 }
 
@@ -48,7 +50,9 @@ impl Methods {
 /// What one derivation took: wall-clock seconds and peak memory.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Measurement {
+    /// Wall-clock seconds of the derivation.
     pub seconds: f64,
+    /// Peak RSS during it and how far it rose, in bytes.
     pub memory: MemoryUse,
 }
 
@@ -88,6 +92,7 @@ pub struct Rules {
 }
 
 impl Rules {
+    /// `program` as a method labelled `label`, derived with the default options (no timeout, no memory limit).
     pub fn new(label: impl Into<String>, program: Program) -> Rules {
         Rules { label: label.into(), program, options: DeriveOptions::default() }
     }
@@ -132,6 +137,7 @@ impl<F> FnMethod<F>
 where
     F: Fn(&CategoricalMap) -> Result<CategoricalMap, MethodError>,
 {
+    /// A method labelled `name` that derives with the closure `derive`.
     pub fn new(name: impl Into<String>, derive: F) -> FnMethod<F> {
         FnMethod { name: name.into(), derive }
     }

@@ -10,8 +10,11 @@ use std::fmt;
 /// One method's result on one map.
 #[derive(Clone, Debug)]
 pub struct Run {
+    /// The method's table label (`BL`, `BK`, `C1_a`).
     pub method: String,
+    /// The map the method derived, of the input's size.
     pub derived: CategoricalMap,
+    /// The quality criteria of `derived` against the ground truth (SEMANTICS §5).
     pub metrics: Metrics,
     /// Wall-clock seconds of `derive`.
     pub seconds: f64,
@@ -27,7 +30,14 @@ pub enum At {
     /// The one map of a real-map benchmark: nothing to add.
     Map,
     /// A case of the Table 2 benchmark.
-    Case { structure: String, level: f64, repetition: u32 },
+    Case {
+        /// The structure's name.
+        structure: String,
+        /// The requested uncertainty fraction (0.05 = 5 %).
+        level: f64,
+        /// The repetition, 0-based.
+        repetition: u32,
+    },
 }
 
 impl fmt::Display for At {
@@ -48,8 +58,11 @@ pub enum RunError {
     #[error("method `{method}` failed{at}")]
     #[diagnostic(code(gridlore::bench::method))]
     Method {
+        /// The failing method's label.
         method: String,
+        /// The map it ran on.
         at: At,
+        /// The method's own error.
         #[source]
         source: MethodError,
     },
@@ -57,8 +70,11 @@ pub enum RunError {
     #[error("method `{method}` returned a map of the wrong shape{at}")]
     #[diagnostic(code(gridlore::bench::shape))]
     Shape {
+        /// The method's label.
         method: String,
+        /// The map it ran on.
         at: At,
+        /// The two sizes that differ.
         #[source]
         source: ShapeMismatch,
     },

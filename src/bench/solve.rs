@@ -23,35 +23,53 @@ use std::time::{Duration, Instant};
 /// One configuration: a generated map and how it is solved.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolveCase {
+    /// Width of the generated office map, in cells.
     pub width: u32,
+    /// Its height, in cells.
     pub height: u32,
+    /// The office rules' `wall_len`: the wall window, in cells.
     pub wall_len: u32,
     /// Seed of the generated map.
     pub seed: u64,
+    /// Solve independent components separately; `false`: one OLL run over the whole CNF (`--no-decompose`).
     pub decompose: bool,
     /// Seconds the whole derivation may take before it stops with bounds.
     pub timeout: Option<Duration>,
+    /// The SAT back-end under OLL (`--sat`).
     pub backend: Backend,
 }
 
 /// What one run measured, the JSON line a child prints.
 #[derive(serde::Serialize, serde::Deserialize, Clone, Debug)]
 pub struct Measured {
+    /// Seconds grounding the rules over the map.
     pub ground: f64,
+    /// Seconds lowering the ground formulas to weighted CNF.
     pub lower: f64,
+    /// Seconds solving the weighted CNF.
     pub solve: f64,
+    /// Seconds checking the result before it is reported; 0 when the JSON has no such field.
     #[serde(default)]
     pub certify: f64,
+    /// Wall-clock seconds of the whole derivation in the child (generating the map and writing the WCNF excluded).
     pub total: f64,
     /// The child's peak resident set size (VmHWM) in MiB.
     pub peak_mb: f64,
+    /// True when the falsified weight is proven minimal.
     pub optimal: bool,
+    /// Falsified weight of the derived map, the offset included (SEMANTICS §3.4).
     pub falsified_weight: u64,
+    /// Proven lower bound on the falsified weight.
     pub lower_bound: u64,
+    /// Weight of the soft instances folded to `false` (SEMANTICS §3.5); added to an external solver's cost.
     pub offset: u64,
+    /// CNF variables: two per uncertain cell plus the auxiliary ones.
     pub variables: u32,
+    /// Hard clauses plus weighted soft literals of the CNF.
     pub clauses: usize,
+    /// Independent components solved (1 without decomposition).
     pub components: usize,
+    /// Fraction of the generated map's cells that are Θ or ∅ (0.37 = 37 %).
     pub uncertain: f64,
 }
 
@@ -66,6 +84,7 @@ pub enum SolveBenchError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Rules(Box<LoadFailure>),
+    /// The derivation failed in the child: e.g. the `--mono-timeout` deadline passed while grounding.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Derive(Box<DeriveError>),
@@ -73,7 +92,9 @@ pub enum SolveBenchError {
     #[error("cannot write `{}`", path.display())]
     #[diagnostic(code(gridlore::bench::write))]
     Wcnf {
+        /// The `--wcnf` file the child was to write.
         path: PathBuf,
+        /// The I/O error.
         #[source]
         source: std::io::Error,
     },
@@ -81,14 +102,19 @@ pub enum SolveBenchError {
     #[error("cannot run `{command}`")]
     #[diagnostic(code(gridlore::bench::spawn))]
     Spawn {
+        /// The command: `EXE bench solve-run`, or the `--external` command line.
         command: String,
+        /// The error of starting it, waiting for it or collecting its output.
         #[source]
         source: std::io::Error,
     },
     /// A child process exited with an error.
     #[error("a benchmark run failed: {stderr}")]
     #[diagnostic(code(gridlore::bench::child))]
-    Child { stderr: String },
+    Child {
+        /// What the child wrote to standard error (invalid UTF-8 replaced).
+        stderr: String,
+    },
     /// A child process printed something other than its measurement.
     #[error("reading a benchmark run's result")]
     #[diagnostic(code(gridlore::bench::child_output))]
@@ -185,8 +211,11 @@ pub fn run_child(exe: &Path, case: &SolveCase, wcnf: Option<&Path>) -> Result<Me
 /// out or printed none) and its wall-clock seconds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct External {
+    /// The cost on its last `o` line (gridlore's offset not included); `None` after a timeout or without one.
     pub cost: Option<u64>,
+    /// Wall-clock seconds from start to exit or kill, reading the file included (polled every 20 ms).
     pub seconds: f64,
+    /// True when it was killed at the timeout.
     pub timed_out: bool,
 }
 
@@ -208,6 +237,15 @@ pub fn external(cmd: &str, wcnf: &Path, timeout: f64) -> Result<External, SolveB
         .stdin(Stdio::null())
         .spawn()
         .map_err(spawn)?;
+    // Read while it runs: a solver that prints more than a pipe holds (a `v`
+    // line of many variables) would otherwise block until the timeout.
+    let reader = child.stdout.take().map(|mut out| {
+        std::thread::spawn(move || {
+            let mut text = Vec::new();
+            let _ = std::io::Read::read_to_end(&mut out, &mut text);
+            text
+        })
+    });
     let deadline = Duration::try_from_secs_f64(timeout).unwrap_or(Duration::MAX);
     loop {
         if child.try_wait().map_err(spawn)?.is_some() {
@@ -221,8 +259,8 @@ pub fn external(cmd: &str, wcnf: &Path, timeout: f64) -> Result<External, SolveB
         std::thread::sleep(Duration::from_millis(20));
     }
     let seconds = t.elapsed().as_secs_f64();
-    let out = child.wait_with_output().map_err(spawn)?;
-    let text = String::from_utf8_lossy(&out.stdout);
+    let out = reader.and_then(|r| r.join().ok()).unwrap_or_default();
+    let text = String::from_utf8_lossy(&out);
     let cost = text.lines().rev().find_map(|l| l.strip_prefix("o ")).and_then(|c| c.trim().parse().ok());
     Ok(External { cost, seconds, timed_out: false })
 }

@@ -13,10 +13,14 @@ pub enum CheckError {
     #[error("unknown {kind} `{name}`")]
     #[diagnostic(code(gridlore::check::unknown_name))]
     UnknownName {
+        /// What was looked up: `"variable"`, `"parameter"`, `"stencil"`, `"type"`, `"direction"`, ...
         kind: &'static str,
+        /// The name as written.
         name: String,
+        /// Where the name is used.
         #[label("not defined")]
         span: SourceSpan,
+        /// The suggestion shown under the message: the closest known name, or how to declare one.
         #[help]
         help: Option<String>,
     },
@@ -25,9 +29,12 @@ pub enum CheckError {
     #[error("unknown state `{name}`")]
     #[diagnostic(code(gridlore::check::unknown_state))]
     UnknownState {
+        /// The word as written, such as `free`.
         name: String,
+        /// Where the word stands.
         #[label("not a state")]
         span: SourceSpan,
+        /// The suggestion shown under the message: the closest state, or the list of states.
         #[help]
         help: String,
     },
@@ -39,7 +46,9 @@ pub enum CheckError {
         help("the guard decides where the rule applies, before any cell is assumed; read the input map with `fused(...)`, or move the test to `then`")
     )]
     AssumedInGuard {
+        /// The read as the message shows it: `cell(here)` or `cell(NAME)`.
         text: String,
+        /// The `cell(...)` read in the guard.
         #[label("assumed state read in `when`")]
         span: SourceSpan,
     },
@@ -48,10 +57,14 @@ pub enum CheckError {
     #[error("expected {expected}, found {found}")]
     #[diagnostic(code(gridlore::check::type_mismatch))]
     TypeMismatch {
+        /// What the place needs.
         expected: Kind,
+        /// What was written there.
         found: Kind,
+        /// Where the value of the wrong kind stands.
         #[label("this is {found}")]
         span: SourceSpan,
+        /// The suggestion shown under the message, if any.
         #[help]
         help: Option<String>,
     },
@@ -63,7 +76,9 @@ pub enum CheckError {
         help("a ratio is a share of a pattern's cells, between 0% and 100%")
     )]
     RatioAboveOne {
+        /// The ratio as written, such as `120%`.
         text: String,
+        /// Where the ratio is written.
         #[label("more than the whole pattern")]
         span: SourceSpan,
     },
@@ -75,7 +90,9 @@ pub enum CheckError {
         help("write a fraction with a positive denominator, such as `3/8`")
     )]
     ZeroDenominator {
+        /// The fraction as written, such as `3/0`.
         text: String,
+        /// Where the fraction is written.
         #[label("zero denominator")]
         span: SourceSpan,
     },
@@ -84,9 +101,12 @@ pub enum CheckError {
     #[error("weight `{text}` is not positive")]
     #[diagnostic(code(gridlore::check::weight_not_positive))]
     WeightNotPositive {
+        /// The weight as written: the literal `0`, or the name of an `int` parameter that is 0.
         text: String,
+        /// Where the weight is written.
         #[label("must be at least 1")]
         span: SourceSpan,
+        /// The suggestion shown under the message.
         #[help]
         help: String,
     },
@@ -95,12 +115,17 @@ pub enum CheckError {
     #[error("duplicate {kind} `{name}`")]
     #[diagnostic(code(gridlore::check::duplicate_name))]
     DuplicateName {
+        /// What the name belongs to: `"parameter"`, `"stencil"`, `"rule"` or `"direction"`.
         kind: &'static str,
+        /// The name declared (or the direction listed) twice.
         name: String,
+        /// Where the name appears again.
         #[label("again here")]
         span: SourceSpan,
+        /// The first declaration (or listing) of the name.
         #[label("first here")]
         first: SourceSpan,
+        /// The suggestion shown under the message.
         #[help]
         help: &'static str,
     },
@@ -112,9 +137,13 @@ pub enum CheckError {
         help("pad rows with `.` so that every row has the same length")
     )]
     RaggedStencil {
+        /// The stencil's name.
         stencil: String,
+        /// The number of cells in this row.
         width: usize,
+        /// The number of cells in the first row.
         expected: usize,
+        /// The row whose length differs.
         #[label("{width} cells")]
         span: SourceSpan,
     },
@@ -126,8 +155,11 @@ pub enum CheckError {
         help("draw cells with letters or digits (one per group) and the rest with `.`")
     )]
     StencilCharacter {
+        /// The stencil's name.
         stencil: String,
+        /// The first offending character of the row.
         ch: char,
+        /// Where the character stands in the drawing.
         #[label("neither a group name nor `.`")]
         span: SourceSpan,
     },
@@ -136,7 +168,9 @@ pub enum CheckError {
     #[error("stencil `{stencil}` has no cells")]
     #[diagnostic(code(gridlore::check::empty_stencil), help("mark the stencil's cells with letters or digits"))]
     EmptyStencil {
+        /// The stencil's name.
         stencil: String,
+        /// The stencil's name in its declaration.
         #[label("drawn with `.` only")]
         span: SourceSpan,
     },
@@ -145,12 +179,18 @@ pub enum CheckError {
     #[error("{what} is {value}, outside {min}..={max}")]
     #[diagnostic(code(gridlore::check::size_out_of_range))]
     SizeOutOfRange {
+        /// What is out of range, for the message, such as "the radius of `moore`" or "the offset".
         what: String,
+        /// The value given; `i64::MAX + 1` for any number above `i64::MAX`.
         value: i128,
+        /// The smallest allowed value.
         min: i64,
+        /// The largest allowed value.
         max: i64,
+        /// Where the value is written (for a stencil that is too large, the stencil's name).
         #[label("out of range")]
         span: SourceSpan,
+        /// The suggestion shown under the message, naming the limit.
         #[help]
         help: String,
     },
@@ -159,10 +199,14 @@ pub enum CheckError {
     #[error("stencil `{stencil}` has no group `{group}`")]
     #[diagnostic(code(gridlore::check::unknown_group))]
     UnknownGroup {
+        /// The stencil the window places.
         stencil: String,
+        /// The group name as written after the `.`.
         group: String,
+        /// Where the group name is used.
         #[label("not in the drawing")]
         span: SourceSpan,
+        /// The suggestion shown under the message: the groups the stencil has.
         #[help]
         help: String,
     },
@@ -174,8 +218,11 @@ pub enum CheckError {
         help("variables are local to their rule; bind `{name}` here with `for some {name} in ...` or a quantifier")
     )]
     BinderOutsideRule {
+        /// The variable's name.
         name: String,
+        /// The rule that binds it.
         rule: String,
+        /// Where the variable is used.
         #[label("not bound in this rule")]
         span: SourceSpan,
     },
@@ -187,9 +234,12 @@ pub enum CheckError {
         help("a variable of `count`, `all`, `any` or `some` exists only inside its parentheses")
     )]
     OutOfScope {
+        /// The variable's name.
         name: String,
+        /// Where the variable is used, outside its quantifier.
         #[label("used here")]
         span: SourceSpan,
+        /// The quantifier that binds it.
         #[label("bound only inside this")]
         bound: SourceSpan,
     },
@@ -198,11 +248,16 @@ pub enum CheckError {
     #[error("`{name}` takes {expected}, found {found}")]
     #[diagnostic(code(gridlore::check::arity))]
     Arity {
+        /// The shape's name, such as `moore`.
         name: String,
+        /// The arguments the shape takes, in words: `"one argument"`, `"two arguments"` ...
         expected: &'static str,
+        /// The number of arguments given.
         found: usize,
+        /// The shape with its arguments.
         #[label("wrong number of arguments")]
         span: SourceSpan,
+        /// The suggestion shown under the message, with an example call.
         #[help]
         help: String,
     },
@@ -214,6 +269,7 @@ pub enum CheckError {
         help("shift a rectangle with `rect(w, h) at (dx, dy)`; other patterns are centred on the cell")
     )]
     MisplacedOffset {
+        /// The `at (dx, dy)` after a pattern that is not `rect`.
         #[label("not a rectangle")]
         span: SourceSpan,
     },
@@ -222,9 +278,12 @@ pub enum CheckError {
     #[error("unknown parameter `{name}` in `--set`")]
     #[diagnostic(code(gridlore::check::unknown_override))]
     UnknownOverride {
+        /// The name given before `=` in `--set`.
         name: String,
+        /// Where the name is in the rules file; `None` for a name from the command line.
         #[label("not a parameter")]
         span: Option<SourceSpan>,
+        /// The suggestion shown under the message: the closest parameter, or the list of them.
         #[help]
         help: String,
     },
@@ -233,11 +292,16 @@ pub enum CheckError {
     #[error("`--set {name}={value}`: {problem}")]
     #[diagnostic(code(gridlore::check::override_value))]
     OverrideValue {
+        /// The parameter's name.
         name: String,
+        /// The text given after `=`, as written.
         value: String,
+        /// What is wrong with the value.
         problem: OverrideProblem,
+        /// The parameter's declaration.
         #[label("`{name}` is declared here")]
         span: SourceSpan,
+        /// The suggestion shown under the message: the parameter's type and an example value.
         #[help]
         help: String,
     },
@@ -257,7 +321,9 @@ pub enum CheckWarning {
     #[error("parameter `{name}` is never used")]
     #[diagnostic(code(gridlore::check::unused_parameter), severity(Warning), help("remove it, or use it in a rule"))]
     UnusedParameter {
+        /// The parameter's name.
         name: String,
+        /// The parameter's declaration.
         #[label("declared here")]
         span: SourceSpan,
     },
@@ -270,8 +336,11 @@ pub enum CheckWarning {
         help("the guard is false at every cell, so the rule has no instances")
     )]
     NeverFires {
+        /// The rule's name.
         rule: String,
+        /// Why the guard is false at every cell, for the message.
         reason: String,
+        /// The part of the guard that is never true (or the whole rule, if the part has no span).
         #[label("never true")]
         span: SourceSpan,
     },
@@ -284,14 +353,18 @@ pub enum CheckWarning {
         help("the body is false whatever the assumed states, so every instance is falsified")
     )]
     NeverHolds {
+        /// The rule's name.
         rule: String,
+        /// Why the body is false whatever the assumed states, for the message.
         reason: String,
+        /// The part of the body that is never true (or the whole rule, if the part has no span).
         #[label("never true")]
         span: SourceSpan,
     },
 }
 
 impl CheckWarning {
+    /// The byte offset to sort by: where the first label points.
     pub fn offset(&self) -> usize {
         self.labels().and_then(|mut labels| labels.next()).map_or(0, |l| l.offset())
     }
@@ -301,7 +374,12 @@ impl CheckWarning {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum ValueProblem {
     /// `--set wall_len=70%` for an integer parameter.
-    WrongType { expected: Type, found: Type },
+    WrongType {
+        /// The parameter's type.
+        expected: Type,
+        /// The type of the value given.
+        found: Type,
+    },
     /// `--set wall_ratio=120%`.
     AboveOne,
     /// `--set wall_ratio=3/0`.
@@ -346,6 +424,7 @@ impl fmt::Display for OverrideProblem {
 /// is reported: a type of the language, or a narrower kind of thing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
+    /// A type of the language, such as an integer or a pattern.
     Type(Type),
     /// A window of `placements(S)`, the only one with stencil groups.
     StencilPlacement,
@@ -357,6 +436,7 @@ pub enum Kind {
     Direction,
     /// `w.g` for a stencil group `g`.
     StencilGroup,
+    /// The name of a parameter, such as `wall_len`.
     Parameter,
     /// An integer parameter or a ratio parameter.
     IntOrRatio,

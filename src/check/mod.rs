@@ -33,7 +33,9 @@ use thiserror::Error;
 /// A program that passed the checker, with the warnings found on the way.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Checked {
+    /// The checked program, with parameter values (and `--set` overrides) resolved.
     pub program: ir::Program,
+    /// The warnings, sorted by position.
     pub warnings: Vec<CheckWarning>,
 }
 

@@ -6,16 +6,22 @@ use serde::Serialize;
 /// One diagnostic, located by 1-based line and column (in characters).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Record {
+    /// `"error"`, `"warning"` or `"advice"`.
     pub severity: &'static str,
+    /// The error code, such as `gridlore::check::unknown_name`; empty if the diagnostic has none.
     pub code: String,
+    /// The one-line message.
     pub message: String,
     /// Absent for problems without a place in the file (such as a bad `--set`).
     pub line: Option<usize>,
+    /// 1-based, in characters; absent exactly when `line` is.
     pub column: Option<usize>,
+    /// The suggestion shown under the message, if any.
     pub help: Option<String>,
 }
 
 impl Record {
+    /// The record of `d`, located by its first label in `source`.
     pub fn new(d: &dyn Diagnostic, source: &str) -> Record {
         let offset = d.labels().and_then(|mut labels| labels.next()).map(|l| l.offset());
         let (line, column) = match offset {

@@ -12,11 +12,17 @@ use serde::Serialize;
 #[error("map shapes differ: input is {input_w}×{input_h}, derived is {derived_w}×{derived_h}, ground truth is {truth_w}×{truth_h}")]
 #[diagnostic(code(gridlore::eval::shape), help("the input, derived and ground-truth maps must cover the same cells"))]
 pub struct ShapeMismatch {
+    /// Width of the fused input map, in cells.
     pub input_w: u32,
+    /// Height of the fused input map, in cells.
     pub input_h: u32,
+    /// Width of the derived map, in cells.
     pub derived_w: u32,
+    /// Height of the derived map, in cells.
     pub derived_h: u32,
+    /// Width of the ground-truth map, in cells.
     pub truth_w: u32,
+    /// Height of the ground-truth map, in cells.
     pub truth_h: u32,
 }
 
@@ -44,24 +50,34 @@ pub struct Counts {
 /// Serialises with the paper's names (`CorD`, ..., `TNR`) plus `uncertain`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Metrics {
+    /// CorD: share of the evaluated cells with D = GT.
     #[serde(rename = "CorD")]
     pub cor_d: Option<f64>,
+    /// WroD: share of the evaluated cells with D ∈ {e, o} and D ≠ GT.
     #[serde(rename = "WroD")]
     pub wro_d: Option<f64>,
+    /// NotD: share of the evaluated cells with D ∈ {Θ, ∅}, i.e. 1 − CorD − WroD from the counts.
     #[serde(rename = "NotD")]
     pub not_d: Option<f64>,
+    /// ACC = CorD / (CorD + WroD): accuracy over the cells that were decided.
     #[serde(rename = "ACC")]
     pub acc: Option<f64>,
+    /// TP: share of the evaluated cells with D = o and GT = o.
     #[serde(rename = "TP")]
     pub tp: Option<f64>,
+    /// FP: share of the evaluated cells with D = o and GT = e.
     #[serde(rename = "FP")]
     pub fp: Option<f64>,
+    /// TN: share of the evaluated cells with D = e and GT = e.
     #[serde(rename = "TN")]
     pub tn: Option<f64>,
+    /// FN: share of the evaluated cells with D = e and GT = o.
     #[serde(rename = "FN")]
     pub fn_: Option<f64>,
+    /// TPR = TP / (TP + FN): of the decided evaluated cells with GT = o, the share with D = o.
     #[serde(rename = "TPR")]
     pub tpr: Option<f64>,
+    /// TNR = TN / (TN + FP): of the decided evaluated cells with GT = e, the share with D = e.
     #[serde(rename = "TNR")]
     pub tnr: Option<f64>,
     /// The number of evaluated cells (the denominator of the fractions).

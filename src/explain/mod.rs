@@ -12,28 +12,40 @@ use crate::solve::{components, sat, solve_component, Deadline};
 use reasons::Reasoner;
 use rustsat::types::{Lit, Var};
 
+/// The full explanation of one cell ([`explain_cell`]): its states, the instances that read it, and counterfactuals.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct CellReport {
+    /// The cell as `(x, y)`, (0, 0) being the bottom-left cell.
     pub cell: (u32, u32),
+    /// Its state in the fused map Y.
     pub fused: State,
+    /// Its state in the derived map.
     pub derived: State,
+    /// The instances that read this cell, nearest first (Chebyshev distance), then by rule order.
     pub instances: Vec<InstanceReport>,
+    /// The cost of forcing each other state; empty for a fixed cell or when the optimum is not proven.
     pub counterfactuals: Vec<Counterfactual>,
 }
 
+/// One rule instance that reads the explained cell, judged on the derived map.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct InstanceReport {
+    /// The rule's name.
     pub rule: String,
+    /// The cell `(x, y)` the instance is placed at, which may differ from the explained cell.
     pub at: (u32, u32),
     /// `None` for a hard rule.
     pub weight: Option<u64>,
+    /// Whether its body holds on the derived map.
     pub satisfied: bool,
+    /// Why, in the rule's own terms: the guard's reasons (fused map), then the body's (assumed map).
     pub reasons: Vec<String>,
 }
 
 /// What it would cost to force the cell into another state.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Counterfactual {
+    /// The state the cell is forced into (never its derived state).
     pub state: State,
     /// Extra falsified weight over the optimum; `None` when the state is not allowed.
     pub extra_cost: Option<u64>,
@@ -42,8 +54,11 @@ pub struct Counterfactual {
 /// Which rule decided a changed cell.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Decision {
+    /// The changed cell as `(x, y)`, (0, 0) being the bottom-left cell.
     pub cell: (u32, u32),
+    /// Its state in the fused map Y.
     pub fused: State,
+    /// Its state in the derived map (different from `fused`).
     pub derived: State,
     /// The heaviest satisfied rule instance that would fail if the cell kept
     /// its fused state; `None` when no single instance needs the change.
@@ -153,8 +168,17 @@ pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cel
 pub fn counterfactuals(run: &Run, fused: &CategoricalMap, c: Cell) -> Vec<Counterfactual> {
     let Some((e, o)) = cell_vars(run, fused, c) else { return Vec::new() };
     let cnf = &run.cnf;
-    let comps = components::split(cnf.n_vars, cnf.hard.iter().map(|c| &c[..]), &cnf.soft);
-    let Some(comp) = comps.into_iter().find(|k| k.vars.binary_search(&e.idx32()).is_ok()) else { return Vec::new() };
+    // The cell's E and O may lie in different components (a ∅ cell has no
+    // `E ∨ O` clause) or in none: a link clause joins them for the split and
+    // is taken out again, so the component holds every clause either reaches.
+    let link = [e.pos_lit(), o.pos_lit()];
+    let hard = cnf.hard.iter().map(|c| &c[..]).chain(std::iter::once(&link[..]));
+    let comps = components::split(cnf.n_vars, hard, &cnf.soft);
+    let Some(mut comp) = comps.into_iter().find(|k| k.vars.binary_search(&e.idx32()).is_ok()) else {
+        return Vec::new();
+    };
+    // The link clause came last, so it is the component's last hard clause.
+    comp.hard.pop();
     let local = |v: Var| comp.vars.binary_search(&v.idx32()).ok().map(|i| Var::new(i as u32));
     let deadline = Deadline::after(None);
     let Ok(base) = solve_component(&comp, &deadline, sat::Backend::default()) else { return Vec::new() };

@@ -9,15 +9,20 @@ use crate::ground::patterns::{family_windows, pattern_cells, pattern_cells_unord
 use crate::ir::{Bound, Cmp, Expr, Family, Pattern, Pos, Program, Rule, VarId, View};
 use crate::map::{CategoricalMap, Cell};
 
+/// Judges rule instances straight from the checked program on a fused map Y and an assumed map a.
 pub struct Reasoner<'a> {
+    /// The checked program whose rules are judged.
     pub program: &'a Program,
+    /// The fused map Y, read by scopes, guards and `fused(...)`.
     pub fused: &'a CategoricalMap,
+    /// The assumed map a, read by `cell(...)` in bodies; same size as `fused`.
     pub assumed: &'a CategoricalMap,
 }
 
 /// An instance of a rule at a cell, judged on the assumed map.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Judgement {
+    /// Whether the instance's body holds on the assumed map (for some eligible window, with a family).
     pub satisfied: bool,
     /// Why the guard holds (fused map).
     pub guard: Vec<String>,

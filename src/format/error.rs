@@ -6,46 +6,87 @@ use miette::{Diagnostic, NamedSource, SourceSpan};
 use std::io;
 use std::path::PathBuf;
 
+/// A problem reading or writing a map file (or reading a rules file), naming the file.
 #[derive(Debug, thiserror::Error, Diagnostic)]
 pub enum FormatError {
+    /// The file does not exist: `ofice.map` for `office.map`.
     #[error("`{}` does not exist", path.display())]
     #[diagnostic(code(gridlore::format::not_found))]
-    NotFound { path: PathBuf },
+    NotFound {
+        /// The path as given.
+        path: PathBuf,
+    },
 
+    /// The path names a directory: a folder called `office.map`.
     #[error("`{}` is a directory, not a map file", path.display())]
     #[diagnostic(code(gridlore::format::is_directory))]
-    IsDirectory { path: PathBuf },
+    IsDirectory {
+        /// The directory.
+        path: PathBuf,
+    },
 
+    /// Reading fails after the file was found: no permission to read `office.map`.
     #[error("cannot read `{}`: {error}", path.display())]
     #[diagnostic(code(gridlore::format::read))]
-    Read { path: PathBuf, error: io::Error },
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The error of the operating system.
+        error: io::Error,
+    },
 
+    /// Writing fails: the folder of `out/office.png` does not exist or is read-only, or the disk is full.
     #[error("cannot write `{}`: {error}", path.display())]
     #[diagnostic(code(gridlore::format::write))]
-    Write { path: PathBuf, error: io::Error },
+    Write {
+        /// The file being written.
+        path: PathBuf,
+        /// The error of the operating system.
+        error: io::Error,
+    },
 
+    /// The extension names no map format: `office.bmp`, or `office` without one.
     #[error("`{}` has no known map format", path.display())]
     #[diagnostic(
         code(gridlore::format::unknown_extension),
         help("use .map (text), .png (picture), .yaml (ROS map_server) or .npy (mass map)")
     )]
-    UnknownExtension { path: PathBuf },
+    UnknownExtension {
+        /// The file.
+        path: PathBuf,
+    },
 
+    /// A bad character or a ragged row in a text map: `#.x.`, or a row `..` under `...`.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Text(Box<TextError>),
 
+    /// A text file that is not UTF-8: a `.map` saved as Latin-1 with `é` in a comment.
     #[error("`{}`: line {line}, column {column}: not UTF-8 text", path.display())]
     #[diagnostic(
         code(gridlore::format::not_utf8),
         help("text maps, YAML and rules files must be UTF-8 (a UTF-8 byte order mark is fine)")
     )]
-    NotUtf8 { path: PathBuf, line: usize, column: usize },
+    NotUtf8 {
+        /// The file.
+        path: PathBuf,
+        /// The line of the first invalid byte, 1-based.
+        line: usize,
+        /// The column of the first invalid byte, 1-based, in characters.
+        column: usize,
+    },
 
+    /// A `.png` that does not decode: a JPEG renamed `office.png`, or a truncated file.
     #[error("`{}` is not a readable PNG picture: {error}", path.display())]
     #[diagnostic(code(gridlore::format::png))]
-    Png { path: PathBuf, error: image::ImageError },
+    Png {
+        /// The picture (a ROS map's image too).
+        path: PathBuf,
+        /// The decoder's error.
+        error: image::ImageError,
+    },
 
+    /// A pixel of a `.png` map in no map colour: blue `(0, 0, 255)`, or grey 200.
     #[error(
         "`{}`: pixel ({px}, {py}) (cell {cell}) has colour ({}, {}, {}), which is no map colour",
         path.display(), rgb[0], rgb[1], rgb[2]
@@ -54,52 +95,133 @@ pub enum FormatError {
         code(gridlore::format::unknown_colour),
         help("map pictures use black (occupied), white (empty), grey 128 (unknown) and red (conflict)")
     )]
-    UnknownColour { path: PathBuf, px: u32, py: u32, cell: Cell, rgb: [u8; 3] },
+    UnknownColour {
+        /// The picture.
+        path: PathBuf,
+        /// The pixel's column, from the left.
+        px: u32,
+        /// The pixel's row, from the top.
+        py: u32,
+        /// The map cell the pixel stands for (rows counted from the bottom).
+        cell: Cell,
+        /// The pixel's colour.
+        rgb: [u8; 3],
+    },
 
+    /// A ROS map's PGM image that does not decode: a `P6` colour picture, or fewer pixels than the header says.
     #[error("`{}`: {problem}", path.display())]
     #[diagnostic(code(gridlore::format::pgm))]
-    Pgm { path: PathBuf, problem: PgmProblem },
+    Pgm {
+        /// The PGM image.
+        path: PathBuf,
+        /// What is wrong with it.
+        problem: PgmProblem,
+    },
 
+    /// A bad line of a ROS map YAML: `resolution: fine`, a line without `:`, a key given twice.
     #[error("`{}`: line {line}: {problem}", path.display())]
     #[diagnostic(code(gridlore::format::yaml))]
-    Yaml { path: PathBuf, line: usize, problem: YamlProblem },
+    Yaml {
+        /// The YAML file.
+        path: PathBuf,
+        /// The line, 1-based.
+        line: usize,
+        /// What is wrong on the line.
+        problem: YamlProblem,
+    },
 
+    /// A ROS map YAML wrong as a whole: no `origin` key, `free_thresh` above `occupied_thresh`, `image: map.jpg`.
     #[error("`{}`: {problem}", path.display())]
     #[diagnostic(code(gridlore::format::ros))]
-    Ros { path: PathBuf, problem: YamlProblem },
+    Ros {
+        /// The YAML file.
+        path: PathBuf,
+        /// What is wrong.
+        problem: YamlProblem,
+    },
 
+    /// A `.npy` that is no mass map: dtype `<i4`, shape `(20, 30)`, Fortran order, a truncated file.
     #[error("`{}`: {problem}", path.display())]
     #[diagnostic(code(gridlore::format::npy))]
-    Npy { path: PathBuf, problem: NpyProblem },
+    Npy {
+        /// The `.npy` file.
+        path: PathBuf,
+        /// What is wrong with it.
+        problem: NpyProblem,
+    },
 
+    /// A `.npy` cell with invalid masses: a NaN, a negative mass, or `[0.5, 0.5, 0.5, 0]` summing to 1.5.
     #[error("`{}`: cell {cell}: {problem}", path.display())]
     #[diagnostic(
         code(gridlore::format::bad_mass),
         help("each cell needs four masses m(∅), m(e), m(o), m(Θ), none negative or NaN, summing to 1")
     )]
-    BadMass { path: PathBuf, cell: Cell, problem: MassError },
+    BadMass {
+        /// The `.npy` file.
+        path: PathBuf,
+        /// The first invalid cell in file order (top row first).
+        cell: Cell,
+        /// What is wrong with its masses.
+        problem: MassError,
+    },
 
+    /// A map without cells: a `.map` of comments only, a `.npy` of shape `(0, 5, 4)`.
     #[error("`{}`: the map has no cells", path.display())]
     #[diagnostic(code(gridlore::format::empty_map))]
-    EmptyMap { path: PathBuf },
+    EmptyMap {
+        /// The map file (for a ROS map, its image).
+        path: PathBuf,
+    },
 
+    /// A bad sidecar `X.frame.json` beside a `.npy`: not JSON, no `origin`, `"resolution": 0`.
     #[error("`{}`: line {line}, column {column}: {problem}", path.display())]
     #[diagnostic(
         code(gridlore::format::frame),
         help("a frame file is JSON: {{\"resolution\": 0.05, \"origin\": [x, y, yaw], \"width\": W, \"height\": H}}")
     )]
-    Frame { path: PathBuf, line: usize, column: usize, problem: String },
+    Frame {
+        /// The sidecar.
+        path: PathBuf,
+        /// 1-based; 1 for a resolution or origin out of range.
+        line: usize,
+        /// 1-based; 1 for a resolution or origin out of range.
+        column: usize,
+        /// What is wrong, as serde_json says it (without the position).
+        problem: String,
+    },
 
+    /// A sidecar left from another map: `m.frame.json` records 40 × 30 cells, `m.npy` has 50 × 30.
     #[error("`{}` is the frame of a {frame_width} × {frame_height} map, but `{}` has {width} × {height} cells", frame.display(), map.display())]
     #[diagnostic(
         code(gridlore::format::frame_mismatch),
         help("the frame file is left from another map: delete it, or write the map again with its frame")
     )]
-    FrameMismatch { frame: PathBuf, map: PathBuf, frame_width: u32, frame_height: u32, width: u32, height: u32 },
+    FrameMismatch {
+        /// The sidecar.
+        frame: PathBuf,
+        /// The `.npy` it stands beside.
+        map: PathBuf,
+        /// The width the sidecar records.
+        frame_width: u32,
+        /// The height the sidecar records.
+        frame_height: u32,
+        /// The map's width in cells.
+        width: u32,
+        /// The map's height in cells.
+        height: u32,
+    },
 
+    /// A map too large to hold: a `.png` of more than 2³² pixels, a `.npy` of shape `(5000000000, 1, 4)`.
     #[error("`{}`: {width} × {height} cells is too large", path.display())]
     #[diagnostic(code(gridlore::format::too_large))]
-    TooLarge { path: PathBuf, width: u64, height: u64 },
+    TooLarge {
+        /// The map file.
+        path: PathBuf,
+        /// The width in cells the file gives.
+        width: u64,
+        /// The height in cells the file gives.
+        height: u64,
+    },
 }
 
 /// A problem at a line and column of a text map, with the text for the report.
@@ -107,14 +229,21 @@ pub enum FormatError {
 #[error("`{}`: line {line}, column {column}: {problem}", path.display())]
 #[diagnostic(code(gridlore::format::text))]
 pub struct TextError {
+    /// The file, or `<text>` for text that comes from no file.
     pub path: PathBuf,
+    /// The line, 1-based.
     pub line: usize,
+    /// The column, 1-based, in characters.
     pub column: usize,
+    /// What is wrong.
     pub problem: TextProblem,
+    /// The whole text, shown in the report.
     #[source_code]
     pub source_code: NamedSource<String>,
+    /// The bad character, or the whole ragged row.
     #[label("here")]
     pub span: SourceSpan,
+    /// The suggestion shown under the message.
     #[help]
     pub help: Option<String>,
 }
@@ -122,44 +251,95 @@ pub struct TextError {
 /// What is wrong at a position of a text map.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TextProblem {
+    /// A character that is no cell state: `x` in `#.x.`, or a blank.
     #[error("unknown cell character `{0}`")]
     UnknownChar(char),
+    /// A row with another number of cells than the first: `..` under `...`.
     #[error("row has {found} cells, the first row has {expected}")]
-    RaggedRow { expected: usize, found: usize },
+    RaggedRow {
+        /// The cells of the first row.
+        expected: usize,
+        /// The cells of this row.
+        found: usize,
+    },
 }
 
 /// What is wrong with a PGM picture.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PgmProblem {
+    /// A file that starts with neither `P2` nor `P5`: a `P6` colour picture.
     #[error("not a PGM picture (it starts with neither `P2` nor `P5`)")]
     BadMagic,
+    /// A width, height or maxval that is missing or no decimal number: `P5 12x 10 255`.
     #[error("header: expected the {0} as a decimal number")]
     BadHeaderNumber(&'static str),
+    /// A maxval of 0 or above 65535: `P5 2 2 0`.
     #[error("maxval {0} is outside 1..=65535")]
     BadMaxval(u64),
+    /// Fewer pixels than width × height: `P5 2 2 255` with three data bytes.
     #[error("truncated: {expected} pixels expected, data ends after {found}")]
-    Truncated { expected: u64, found: u64 },
+    Truncated {
+        /// The pixels the header gives (width × height).
+        expected: u64,
+        /// The pixels the data holds.
+        found: u64,
+    },
+    /// A pixel above the maxval: `P2 2 1 10` followed by `3 11`.
     #[error("pixel ({px}, {py}) has value {value}, above maxval {maxval}")]
-    ValueAboveMaxval { px: u32, py: u32, value: u32, maxval: u32 },
+    ValueAboveMaxval {
+        /// The pixel's column, from the left.
+        px: u32,
+        /// The pixel's row, from the top.
+        py: u32,
+        /// The pixel's value.
+        value: u32,
+        /// The header's maxval.
+        maxval: u32,
+    },
+    /// A `P2` pixel that is no decimal number: `P2 2 1 255` followed by `0 x`.
     #[error("pixel ({px}, {py}): expected a decimal number")]
-    BadAsciiPixel { px: u32, py: u32 },
+    BadAsciiPixel {
+        /// The pixel's column, from the left.
+        px: u32,
+        /// The pixel's row, from the top.
+        py: u32,
+    },
 }
 
 /// What is wrong with a ROS map_server YAML file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum YamlProblem {
+    /// A line without `key: value`: `just words`, or `: 5`.
     #[error("expected `key: value`")]
     NotKeyValue,
+    /// A key given twice: `resolution:` on two lines.
     #[error("key `{0}` appears twice")]
     DuplicateKey(String),
+    /// A value a key cannot take: `resolution: fine`, `origin: [1, 2]`, `negate: maybe`.
     #[error("`{key}`: `{value}` is not {expected}")]
-    BadValue { key: &'static str, value: String, expected: &'static str },
+    BadValue {
+        /// The key.
+        key: &'static str,
+        /// The value as written.
+        value: String,
+        /// What the key takes, such as `a number` or `0 or 1`.
+        expected: &'static str,
+    },
+    /// A required key is absent: no `resolution:` line.
     #[error("required key `{0}` is missing")]
     MissingKey(&'static str),
+    /// A `mode` other than `trinary` and `scale`: `mode: raw`.
     #[error("mode `{0}` is not supported (use `trinary` or `scale`)")]
     UnsupportedMode(String),
+    /// Thresholds out of order: `free_thresh: 0.7` with `occupied_thresh: 0.65`.
     #[error("thresholds must satisfy 0 ≤ free_thresh ({free}) ≤ occupied_thresh ({occupied}) ≤ 1")]
-    BadThresholds { free: f64, occupied: f64 },
+    BadThresholds {
+        /// The `free_thresh` value.
+        free: f64,
+        /// The `occupied_thresh` value.
+        occupied: f64,
+    },
+    /// An image neither `.pgm` nor `.png`: `image: map.jpg`.
     #[error("image `{0}` must be a .pgm or .png file")]
     UnsupportedImage(String),
 }
@@ -167,24 +347,41 @@ pub enum YamlProblem {
 /// What is wrong with a `.npy` mass map.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NpyProblem {
+    /// A file that does not start with `\x93NUMPY`: a CSV file renamed `m.npy`.
     #[error("not a .npy file (the magic string `\\x93NUMPY` is missing)")]
     BadMagic,
+    /// A format version other than 1, 2 and 3: a header of version 4.0.
     #[error("unsupported .npy format version {0}.{1}")]
     BadVersion(u8, u8),
+    /// A file that ends inside its header.
     #[error("truncated header")]
     TruncatedHeader,
+    /// A header dict that does not parse: an unknown key such as `'order'`, or `'shape': [3, 2, 4]`.
     #[error("malformed header `{0}`")]
     BadHeader(String),
+    /// An element type other than float64 and float32: `'descr': '<i4'`.
     #[error("dtype `{0}` is not supported (use float64 `<f8`/`>f8` or float32 `<f4`/`>f4`)")]
     BadDtype(String),
+    /// An array in Fortran order: `'fortran_order': True`.
     #[error("array is in Fortran order; mass maps are stored in C order")]
     FortranOrder,
+    /// A shape other than (height, width, 4): `(20, 30)`, `(20, 30, 3)`.
     #[error("shape {0:?} is not (height, width, 4)")]
     BadShape(Vec<u64>),
+    /// Fewer data bytes than the header's shape and dtype need.
     #[error("truncated: {expected} data bytes expected, the file holds {found}")]
-    Truncated { expected: u64, found: u64 },
+    Truncated {
+        /// The data bytes the header's shape and dtype need.
+        expected: u64,
+        /// The data bytes the file holds after the header.
+        found: u64,
+    },
+    /// More bytes after the array than the header's shape and dtype need.
     #[error("{extra} bytes after the end of the array")]
-    TrailingBytes { extra: u64 },
+    TrailingBytes {
+        /// The bytes past the end of the array.
+        extra: u64,
+    },
 }
 
 impl FormatError {

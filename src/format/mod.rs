@@ -35,11 +35,14 @@ use std::path::{Path, PathBuf};
 /// A map as read from a file: categorical formats give categorical maps, `.npy` gives masses.
 #[derive(Clone, Debug, PartialEq)]
 pub enum AnyMap {
+    /// From a `.map`, `.png` or ROS `.yaml` file: one state per cell.
     Categorical(CategoricalMap),
+    /// From a `.npy` file: four masses per cell.
     Mass(MassMap),
 }
 
 impl AnyMap {
+    /// Width in cells.
     pub fn width(&self) -> u32 {
         match self {
             AnyMap::Categorical(m) => m.width(),
@@ -47,6 +50,7 @@ impl AnyMap {
         }
     }
 
+    /// Height in cells.
     pub fn height(&self) -> u32 {
         match self {
             AnyMap::Categorical(m) => m.height(),
@@ -74,9 +78,13 @@ impl AnyMap {
 /// The file formats, as told by the extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// `.map`: the text map of SEMANTICS §2.3.
     Text,
+    /// `.png`: a picture in the paper's colours (SEMANTICS §2.4).
     Picture,
+    /// `.yaml` or `.yml`: a ROS map_server YAML and its PGM or PNG image (SEMANTICS §2.5).
     Ros,
+    /// `.npy`: a NumPy array of masses (SEMANTICS §2.6).
     Npy,
 }
 

@@ -23,9 +23,13 @@ const BATCH_BYTES: usize = 8 << 20;
 /// The element types read: float64 and float32, either byte order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Dtype {
+    /// `<f8`: little-endian float64 (also `=f8` on a little-endian machine).
     F64Le,
+    /// `>f8`: big-endian float64 (also `=f8` on a big-endian machine).
     F64Be,
+    /// `<f4`: little-endian float32 (also `=f4` on a little-endian machine).
     F32Le,
+    /// `>f4`: big-endian float32 (also `=f4` on a big-endian machine).
     F32Be,
 }
 
@@ -55,8 +59,11 @@ impl Dtype {
 /// The facts of a `.npy` header.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Header {
+    /// The element type, from `descr`.
     pub dtype: Dtype,
+    /// Rows: h of the shape (h, w, 4).
     pub height: u32,
+    /// Columns: w of the shape (h, w, 4).
     pub width: u32,
     /// Bytes before the data.
     pub data_offset: u64,
@@ -68,6 +75,8 @@ impl Header {
     }
 }
 
+/// Reads a mass map from a `.npy` file (SEMANTICS §2.6), validating every cell:
+/// [`read_with_progress`] without progress.
 pub fn read(path: &Path) -> Result<MassMap, FormatError> {
     read_with_progress(path, &mut |_, _| {})
 }

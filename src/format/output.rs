@@ -42,25 +42,43 @@ enum Target {
     Stream(File),
 }
 
-/// What writing `path` means; see [`write_atomically`].
-fn target_of(path: &Path) -> io::Result<Target> {
+/// What a path names for writing, found before anything is opened: the one
+/// classification behind [`write_atomically`] and [`check_writable`].
+enum Kind {
+    /// `-`.
+    Stdout,
+    /// A character device or a FIFO (links followed, `/dev/stdout` too).
+    Stream,
+    /// A regular file or nothing yet: the final target of any links.
+    File(PathBuf),
+}
+
+fn kind_of(path: &Path) -> io::Result<Kind> {
     use std::os::unix::fs::FileTypeExt;
     if path.as_os_str() == "-" {
-        use std::os::fd::AsFd;
-        return Ok(Target::Stream(File::from(io::stdout().as_fd().try_clone_to_owned()?)));
+        return Ok(Kind::Stdout);
     }
-    // The kind of what the path finally names (links followed, `/dev/stdout` too).
     match fs::metadata(path) {
-        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(Target::File(resolve_links(path)?)),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(Kind::File(resolve_links(path)?)),
         Err(e) => Err(e),
-        Ok(m) if m.is_file() => Ok(Target::File(resolve_links(path)?)),
-        Ok(m) if m.file_type().is_char_device() || m.file_type().is_fifo() => {
-            Ok(Target::Stream(fs::OpenOptions::new().write(true).open(path)?))
-        }
+        Ok(m) if m.is_file() => Ok(Kind::File(resolve_links(path)?)),
+        Ok(m) if m.file_type().is_char_device() || m.file_type().is_fifo() => Ok(Kind::Stream),
         Ok(m) => {
             let kind = if m.is_dir() { "a folder" } else { "not a regular file, device or FIFO" };
             Err(io::Error::other(format!("`{}` is {kind}", path.display())))
         }
+    }
+}
+
+/// What writing `path` means; see [`write_atomically`].
+fn target_of(path: &Path) -> io::Result<Target> {
+    match kind_of(path)? {
+        Kind::Stdout => {
+            use std::os::fd::AsFd;
+            Ok(Target::Stream(File::from(io::stdout().as_fd().try_clone_to_owned()?)))
+        }
+        Kind::Stream => Ok(Target::Stream(fs::OpenOptions::new().write(true).open(path)?)),
+        Kind::File(target) => Ok(Target::File(target)),
     }
 }
 
@@ -84,20 +102,13 @@ fn resolve_links(path: &Path) -> io::Result<PathBuf> {
 
 /// Checks before any work that `path` can be written by [`write_atomically`]:
 /// not a folder or socket, and its folder exists.
+///
+/// # Errors
+/// What would make the write fail, with the path in the message.
 pub fn check_writable(path: &Path) -> io::Result<()> {
-    use std::os::unix::fs::FileTypeExt;
-    if path.as_os_str() == "-" {
+    let Kind::File(target) = kind_of(path)? else {
         return Ok(());
-    }
-    match fs::metadata(path) {
-        Ok(m) if m.file_type().is_char_device() || m.file_type().is_fifo() => return Ok(()),
-        Ok(m) if m.is_dir() => return Err(io::Error::other(format!("`{}` is a folder", path.display()))),
-        Ok(m) if !m.is_file() => {
-            return Err(io::Error::other(format!("`{}` is not a regular file, device or FIFO", path.display())))
-        }
-        _ => {}
-    }
-    let target = resolve_links(path)?;
+    };
     let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
         _ => PathBuf::from("."),
@@ -250,6 +261,7 @@ impl ScratchDir {
         Ok(ScratchDir(dir))
     }
 
+    /// Where the folder is.
     pub fn path(&self) -> &Path {
         self.0.path()
     }

@@ -7,23 +7,31 @@ use std::path::Path;
 /// A greyscale picture, rows top-down as in the file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pgm {
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// The header's maximum value (1–65535), the value of white.
     pub maxval: u16,
+    /// Grey values row by row, top row first, each at most `maxval`.
     pub pixels: Vec<u16>,
 }
 
 impl Pgm {
+    /// The value of pixel (`px`, `py`), `py` counted from the top row; panics outside the picture.
     pub fn get(&self, px: u32, py: u32) -> u16 {
         self.pixels[py as usize * self.width as usize + px as usize]
     }
 }
 
+/// Reads and decodes the PGM file at `path` ([`decode`]); errors name the file.
 pub fn read(path: &Path) -> Result<Pgm, FormatError> {
     let bytes = super::read_bytes(path)?;
     decode(&bytes).map_err(|p| FormatError::pgm(path, p))
 }
 
+/// Decodes `P5` or `P2` bytes: width, height and maxval (`#` comments allowed), then
+/// width × height values; bytes after them are ignored.
 pub fn decode(bytes: &[u8]) -> Result<Pgm, PgmProblem> {
     let ascii = match bytes.get(..2) {
         Some(b"P5") => false,

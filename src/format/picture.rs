@@ -40,6 +40,7 @@ pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
     Grid::from_cells(w, h, cells).ok_or(FormatError::EmptyMap { path: path.to_path_buf() })
 }
 
+/// Writes `map` atomically as an 8-bit RGB PNG, one pixel per cell in the paper's colours (SEMANTICS §2.4).
 pub fn write(path: &Path, map: &CategoricalMap) -> Result<(), FormatError> {
     write_png(path, &crate::render::categorical_image(map, 1))
 }

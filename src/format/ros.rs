@@ -25,14 +25,22 @@ const DEFAULT_FREE_THRESH: f64 = 0.196;
 /// What a map YAML says about its image.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MapYaml {
+    /// The image file: the YAML's `image`, joined to the YAML's folder unless absolute.
     pub image: PathBuf,
+    /// Metres per cell (> 0).
     pub resolution: f64,
+    /// `[x, y, yaw]` in metres and radians: the world pose of the outer corner of cell (0, 0).
     pub origin: [f64; 3],
+    /// A pixel whose occupancy p is above this is o (0 ≤ `free_thresh` ≤ this ≤ 1).
     pub occupied_thresh: f64,
+    /// A pixel whose occupancy p is below this is e.
     pub free_thresh: f64,
+    /// True: p = v/maxval instead of (maxval − v)/maxval, so white is occupied.
     pub negate: bool,
 }
 
+/// Reads the YAML at `path`, then its image, classified as map_server's `trinary` mode does;
+/// [`super::read_frame`] reads the frame.
 pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
     let text = super::read_text(path)?;
     let meta = parse_yaml(&text, path)?;

@@ -36,17 +36,38 @@ pub fn mix_seed(parts: &[u64]) -> u64 {
 pub struct Rng(u64);
 
 impl Rng {
+    /// The generator whose first output is splitmix64's first after `seed`.
     pub fn new(seed: u64) -> Rng {
         Rng(seed)
     }
 
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         splitmix64(&mut self.0)
     }
 
-    /// Uniform in `lo..=hi`.
+    /// Uniform in `lo..=hi` (`lo` when `hi < lo`), without modulo bias: a draw
+    /// below 2^64 mod n (n = hi − lo + 1) is rejected, so the draws kept are a
+    /// whole number of copies of `0..n` (the rejection method Lemire, ACM TOMACS 29 (1), 2019, compares).
+    /// The rejected zone is below n / 2^64 of the draws, so for the small ranges
+    /// of the generators the values are those of a plain `% n` for any seed in
+    /// practice: the documented maps stay as they were.
     pub fn range(&mut self, lo: u64, hi: u64) -> u64 {
-        lo + self.next_u64() % (hi - lo + 1)
+        if hi < lo {
+            return lo;
+        }
+        let n = (hi - lo).wrapping_add(1);
+        if n == 0 {
+            // The whole u64 range.
+            return self.next_u64();
+        }
+        let threshold = n.wrapping_neg() % n;
+        loop {
+            let x = self.next_u64();
+            if x >= threshold {
+                return lo + x % n;
+            }
+        }
     }
 
     /// Uniform in [0, 1).
@@ -54,6 +75,7 @@ impl Rng {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
 
+    /// True with probability `p`.
     pub fn chance(&mut self, p: f64) -> bool {
         self.unit() < p
     }
@@ -74,6 +96,7 @@ impl Xoshiro256 {
         Xoshiro256 { s }
     }
 
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         let result = self.s[1].wrapping_mul(5).rotate_left(7).wrapping_mul(9);
         let t = self.s[1] << 17;
@@ -133,6 +156,46 @@ mod tests {
 
     const SPLITMIX_0: [u64; 2] = [16294208416658607535, 7960286522194355700];
     const XOSHIRO_42: [u64; 3] = [1546998764402558742, 6990951692964543102, 12544586762248559009];
+
+    /// With n = 3·2^62, a plain `x % n` gives the values below 2^62 twice the
+    /// weight of the others (half the draws instead of a third).
+    #[test]
+    fn range_has_no_modulo_bias() {
+        let n = 3u64 << 62;
+        let mut rng = Rng::new(11);
+        let draws = 6000;
+        let low = (0..draws).filter(|_| rng.range(0, n - 1) < 1u64 << 62).count();
+        let share = low as f64 / draws as f64;
+        assert!((share - 1.0 / 3.0).abs() < 0.03, "{share}");
+    }
+
+    #[test]
+    fn range_covers_its_ends_and_the_whole_u64_range() {
+        let mut rng = Rng::new(3);
+        let mut seen = [false; 4];
+        for _ in 0..200 {
+            let v = rng.range(5, 8);
+            assert!((5..=8).contains(&v));
+            seen[(v - 5) as usize] = true;
+        }
+        assert!(seen.iter().all(|&s| s));
+        assert_eq!(rng.range(9, 9), 9);
+        assert_eq!(rng.range(9, 2), 9);
+        let mut a = Rng::new(4);
+        let mut b = Rng::new(4);
+        assert_eq!(a.range(0, u64::MAX), b.next_u64());
+    }
+
+    /// For a small range the first draw is all but always kept, so the values
+    /// are those of a plain modulo (the generated maps do not change).
+    #[test]
+    fn small_ranges_give_the_plain_modulo_values() {
+        let mut a = Rng::new(99);
+        let mut b = Rng::new(99);
+        for _ in 0..1000 {
+            assert_eq!(a.range(10, 30), 10 + b.next_u64() % 21);
+        }
+    }
 
     #[test]
     fn below_stays_in_range_and_hits_every_value() {

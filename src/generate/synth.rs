@@ -8,7 +8,9 @@ use crate::map::{CategoricalMap, Grid, State};
 
 /// A generated map and the truth it was made from.
 pub struct Synthetic {
+    /// The office as built: rooms, walls and doors, e and o cells only.
     pub truth: CategoricalMap,
+    /// The truth with uncertainty inserted: unexplored rooms Θ, ∅ next to walls, scattered Θ.
     pub fused: CategoricalMap,
 }
 

@@ -34,6 +34,7 @@ pub struct Params {
 }
 
 impl Params {
+    /// The default settings (those of the paper's Table 2) with `fraction` of all cells to make uncertain.
     pub fn with_fraction(fraction: f64) -> Params {
         Params {
             fraction,

@@ -25,6 +25,7 @@ pub struct CellVars {
 const FIXED: u32 = u32::MAX;
 
 impl CellVars {
+    /// Numbers the uncertain (Θ or ∅) cells of `map` in grid order, y = 0 first; fixed cells get no variables.
     pub fn new(map: &CategoricalMap) -> CellVars {
         let mut dense = Vec::with_capacity(map.len());
         let mut uncertain = Vec::new();

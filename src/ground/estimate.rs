@@ -24,6 +24,7 @@ use rayon::prelude::*;
 /// Upper bounds on the sizes of one job. Saturating: a bound never wraps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct SizeEstimate {
+    /// Rule instances: exact from [`estimate`]; every cell in a rule's scope from [`quick_estimate`].
     pub instances: u64,
     /// Formula nodes.
     pub nodes: u64,

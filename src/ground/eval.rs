@@ -11,14 +11,20 @@ use super::patterns::{family_windows, pattern_cells, Env, Window};
 use crate::ir::{Bound, Cmp, Expr, Pattern, Pos, Program, VarId, View};
 use crate::map::{CategoricalMap, Cell, StateSet};
 
+/// Grounds rule expressions at one cell into [`Formulas`], deciding every fused-map condition on the spot.
 pub struct Evaluator<'a> {
+    /// The checked program (stencils, parameters) the expressions belong to.
     pub program: &'a Program,
+    /// The fused map Y.
     pub map: &'a CategoricalMap,
+    /// The CNF variables of the uncertain cells of `map`.
     pub vars: &'a CellVars,
+    /// Cumulative fused-state counts along lines, for constant-time counts over line windows.
     pub lines: LineCounts<'a>,
 }
 
 impl<'a> Evaluator<'a> {
+    /// An evaluator over `map`; the line-count tables are built lazily, on first use.
     pub fn new(program: &'a Program, map: &'a CategoricalMap, vars: &'a CellVars) -> Evaluator<'a> {
         Evaluator { program, map, vars, lines: LineCounts::new(map) }
     }
@@ -56,6 +62,7 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// The ground formula of `e` under `env`, constants folded; an `and`/`or`/`some` stops at its first absorbing child.
     pub fn expr(&self, f: &mut Formulas, env: &mut Env, e: &Expr) -> NodeId {
         match e {
             Expr::Bool(b) => f.constant(*b),

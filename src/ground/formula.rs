@@ -16,9 +16,12 @@ use rustsat::types::Lit;
 pub struct NodeId(pub u32);
 
 impl NodeId {
+    /// The constant `false`, always node 0.
     pub const FALSE: NodeId = NodeId(0);
+    /// The constant `true`, always node 1.
     pub const TRUE: NodeId = NodeId(1);
 
+    /// `Some(value)` for the two constant nodes, `None` for every other node.
     pub fn constant(self) -> Option<bool> {
         match self {
             NodeId::FALSE => Some(false),
@@ -28,9 +31,12 @@ impl NodeId {
     }
 }
 
+/// One node of the DAG, in negation normal form; children are ids into the same [`Formulas`].
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Node {
+    /// A constant; only [`NodeId::FALSE`] and [`NodeId::TRUE`] are `Const` nodes.
     Const(bool),
+    /// A literal over the CNF variables (in grounding, a cell variable `E`/`O` or its negation).
     Lit(Lit),
     /// All children hold (at least two, sorted, distinct).
     And(Vec<NodeId>),
@@ -55,6 +61,7 @@ pub struct Formulas {
 /// that grounding can account for memory as it goes instead of after.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FormulaSizes {
+    /// Nodes interned, the two constants included.
     pub nodes: u64,
     /// Children over all `And`, `Or` and `AtLeast` nodes.
     pub edges: u64,
@@ -71,6 +78,7 @@ impl Default for Formulas {
 }
 
 impl Formulas {
+    /// A store holding only the two constants, `FALSE` (node 0) and `TRUE` (node 1).
     pub fn new() -> Formulas {
         let mut f = Formulas {
             nodes: IndexSet::default(),
@@ -83,14 +91,17 @@ impl Formulas {
         f
     }
 
+    /// The node `id` stands for; panics on an id this store did not hand out.
     pub fn node(&self, id: NodeId) -> &Node {
         &self.nodes[id.0 as usize]
     }
 
+    /// Number of nodes interned, the two constants included (so at least 2).
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
 
+    /// True when nothing but the two constants is interned.
     pub fn is_empty(&self) -> bool {
         self.nodes.len() <= 2
     }
@@ -118,6 +129,7 @@ impl Formulas {
         NodeId(id as u32)
     }
 
+    /// The node of the constant `value`: `TRUE` or `FALSE`.
     pub fn constant(&self, value: bool) -> NodeId {
         if value {
             NodeId::TRUE
@@ -126,6 +138,7 @@ impl Formulas {
         }
     }
 
+    /// The node of literal `lit`, interned once per literal and found by table lookup.
     pub fn lit(&mut self, lit: Lit) -> NodeId {
         let code = lit.lidx();
         if code >= self.lits.len() {
@@ -137,10 +150,12 @@ impl Formulas {
         NodeId(self.lits[code])
     }
 
+    /// The conjunction of `children`: flattened, folded, sorted and deduplicated; `TRUE` when there is none.
     pub fn and(&mut self, children: impl IntoIterator<Item = NodeId>) -> NodeId {
         self.junction(children, true)
     }
 
+    /// The disjunction of `children`: flattened, folded, sorted and deduplicated; `FALSE` when there is none.
     pub fn or(&mut self, children: impl IntoIterator<Item = NodeId>) -> NodeId {
         self.junction(children, false)
     }

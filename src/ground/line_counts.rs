@@ -10,6 +10,7 @@ use crate::ir::Direction;
 use crate::map::{CategoricalMap, Cell, StateSet};
 use std::sync::OnceLock;
 
+/// Per (direction, state set), cumulative counts of fused states along every line of the map, built on first use.
 pub struct LineCounts<'a> {
     map: &'a CategoricalMap,
     /// Indexed by direction (in `Direction::ALL` order) × 16 + state-set bits.
@@ -17,6 +18,7 @@ pub struct LineCounts<'a> {
 }
 
 impl<'a> LineCounts<'a> {
+    /// Counts over `map`, with no table built yet (64 slots: 4 directions × 16 state sets).
     pub fn new(map: &'a CategoricalMap) -> LineCounts<'a> {
         LineCounts { map, tables: (0..64).map(|_| OnceLock::new()).collect() }
     }

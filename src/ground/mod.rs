@@ -23,6 +23,7 @@ use patterns::{family_windows, Env};
 pub struct Instance {
     /// Index of the rule in the program.
     pub rule: u32,
+    /// The cell the instance is anchored at (`here`).
     pub cell: Cell,
     /// The body; `TRUE` when always satisfied, `FALSE` when never.
     pub body: NodeId,
@@ -31,8 +32,11 @@ pub struct Instance {
 /// All instances of a program over one map.
 #[derive(Debug)]
 pub struct Grounding {
+    /// The hash-consed formula nodes every instance body points into.
     pub formulas: Formulas,
+    /// The uncertain cells and their two variables each (E, O).
     pub cells: CellVars,
+    /// Every instance, rule by rule in program order, cells in row order.
     pub instances: Vec<Instance>,
 }
 
@@ -66,7 +70,14 @@ pub enum GroundError {
         code(gridlore::ground::weight_overflow),
         help("use smaller weights: only their ratios matter (a weight above the sum of all lighter ones acts as a priority)")
     )]
-    WeightOverflow { rule: String, rule_total: u128, total: u128 },
+    WeightOverflow {
+        /// The rule whose instances weigh the most.
+        rule: String,
+        /// That rule's weight summed over its instances.
+        rule_total: u128,
+        /// Every instance's weight summed.
+        total: u128,
+    },
     /// The deadline passed before every row was ground: `solve big.png --timeout 5`
     /// when grounding the map alone takes longer than five seconds.
     #[error("the timeout ({seconds} s) passed while grounding, after {rows_done} of {rows} rows: no map was derived")]
@@ -77,7 +88,14 @@ pub enum GroundError {
              or crop the map, or use smaller patterns and windows"
         )
     )]
-    Timeout { seconds: f64, rows_done: u32, rows: u32 },
+    Timeout {
+        /// The timeout the deadline came from.
+        seconds: f64,
+        /// Rows of the map ground when the clock was read.
+        rows_done: u32,
+        /// Rows of the map.
+        rows: u32,
+    },
     /// The job projected from what grounding built passed the memory limit:
     /// `solve big.png --max-memory 100M` when the size estimate let it start.
     #[error(
@@ -93,7 +111,18 @@ pub enum GroundError {
              or crop the map, or use smaller patterns and windows"
         )
     )]
-    TooLarge { projected: u64, limit: u64, nodes: u64, rows_done: u32, rows: u32 },
+    TooLarge {
+        /// Bytes the whole job would need, projected from what was built so far.
+        projected: u64,
+        /// The memory limit in bytes.
+        limit: u64,
+        /// Formula nodes built so far.
+        nodes: u64,
+        /// Rows of the map ground so far.
+        rows_done: u32,
+        /// Rows of the map.
+        rows: u32,
+    },
 }
 
 /// What may stop grounding before the last row: a deadline and a memory
@@ -102,6 +131,7 @@ pub enum GroundError {
 pub struct Budget {
     /// When grounding must stop, with the timeout it came from (for the message).
     pub deadline: Option<(std::time::Instant, std::time::Duration)>,
+    /// The most bytes the whole job may need; `None`: no limit.
     pub memory: Option<u64>,
 }
 

@@ -12,11 +12,38 @@ use crate::map::{CategoricalMap, Cell};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Window {
     /// `len` cells from (x, y) in steps of (sx, sy).
-    Line { x: i64, y: i64, sx: i64, sy: i64, len: u32 },
+    Line {
+        /// Column of the first cell.
+        x: i64,
+        /// Row of the first cell.
+        y: i64,
+        /// Step along x: 0 or 1.
+        sx: i64,
+        /// Step along y: −1, 0 or 1 ((1, −1) is the anti-diagonal).
+        sy: i64,
+        /// Number of cells, at least 1.
+        len: u32,
+    },
     /// A `w × h` rectangle with bottom-left cell (x, y).
-    Rect { x: i64, y: i64, w: u32, h: u32 },
+    Rect {
+        /// Column of the bottom-left cell.
+        x: i64,
+        /// Row of the bottom-left cell.
+        y: i64,
+        /// Width in cells.
+        w: u32,
+        /// Height in cells.
+        h: u32,
+    },
     /// A stencil whose bottom-left corner lies at (x, y).
-    Placement { stencil: StencilId, x: i64, y: i64 },
+    Placement {
+        /// The stencil placed.
+        stencil: StencilId,
+        /// Column of the stencil's bottom-left corner; its cell offsets are added to it.
+        x: i64,
+        /// Row of the stencil's bottom-left corner.
+        y: i64,
+    },
 }
 
 impl Window {
@@ -43,16 +70,21 @@ impl Window {
 /// What the variables of a rule are bound to while one instance is grounded.
 #[derive(Clone, Debug)]
 pub struct Env {
+    /// The cell the instance is placed at.
     pub here: Cell,
+    /// Per rule variable (by [`VarId`]), the cell it is bound to; `None` while unbound or for a window variable.
     pub cells: Vec<Option<Cell>>,
+    /// Per rule variable (by [`VarId`]), the window it is bound to; `None` while unbound or for a cell variable.
     pub windows: Vec<Option<Window>>,
 }
 
 impl Env {
+    /// The environment at `here` with all `n_vars` variables unbound.
     pub fn new(here: Cell, n_vars: usize) -> Env {
         Env { here, cells: vec![None; n_vars], windows: vec![None; n_vars] }
     }
 
+    /// The cell bound to `var`; `here` when it is unbound.
     pub fn cell(&self, var: VarId) -> Cell {
         self.cells[var.0 as usize].unwrap_or(self.here)
     }

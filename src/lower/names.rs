@@ -24,6 +24,7 @@ pub fn var_name(g: &Grounding, cnf: &WeightedCnf, v: Var) -> String {
     }
 }
 
+/// The [`var_name`] of the literal's variable, prefixed with `¬` when it is negative, e.g. `¬o(3,4)`.
 pub fn lit_name(g: &Grounding, cnf: &WeightedCnf, l: Lit) -> String {
     let name = var_name(g, cnf, l.var());
     if l.is_neg() {

@@ -5,7 +5,9 @@
 /// metres wide, as in ROS map_server.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MapFrame {
+    /// Side of a cell in metres; finite and > 0 when built by [`MapFrame::checked`].
     pub resolution: f64,
+    /// `[x, y, yaw]`: the world pose of the outer corner of cell (0, 0), in metres and radians.
     pub origin: [f64; 3],
 }
 

@@ -15,9 +15,13 @@ const PARALLEL_CELLS: usize = 1 << 16;
 )]
 #[diagnostic(code(gridlore::map::fuse_shape), help("fused maps must cover the same grid, cell for cell"))]
 pub struct ShapeMismatch {
+    /// Name (usually the file) of the first map added, whose size every later map must have.
     pub first: PathBuf,
+    /// Size of the first map as `(width, height)`, in cells.
     pub first_size: (u32, u32),
+    /// Name of the map whose size differs.
     pub other: PathBuf,
+    /// Size of that map as `(width, height)`, in cells.
     pub other_size: (u32, u32),
 }
 
@@ -43,6 +47,7 @@ pub struct Fusion {
 }
 
 impl Fusion {
+    /// An empty fusion: the first map added becomes the accumulator.
     pub fn new() -> Fusion {
         Fusion::default()
     }

@@ -6,11 +6,14 @@ use super::state::State;
 /// A cell position: x grows to the right, y upward, (0,0) is bottom-left (SEMANTICS §2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Cell {
+    /// Column, 0 at the left edge.
     pub x: u32,
+    /// Row, 0 at the bottom edge.
     pub y: u32,
 }
 
 impl Cell {
+    /// The cell in column `x`, row `y` (not checked against any grid).
     pub const fn new(x: u32, y: u32) -> Cell {
         Cell { x, y }
     }
@@ -50,18 +53,22 @@ impl<T> Grid<T> {
         (cells.len() == width as usize * height as usize).then_some(Grid { width, height, cells })
     }
 
+    /// Number of columns (cells along x).
     pub fn width(&self) -> u32 {
         self.width
     }
 
+    /// Number of rows (cells along y).
     pub fn height(&self) -> u32 {
         self.height
     }
 
+    /// Number of cells, width × height.
     pub fn len(&self) -> usize {
         self.cells.len()
     }
 
+    /// True when the grid has no cell (map readers refuse such maps).
     pub fn is_empty(&self) -> bool {
         self.cells.is_empty()
     }
@@ -77,14 +84,17 @@ impl<T> Grid<T> {
         Cell::new((index % w) as u32, (index / w) as u32)
     }
 
+    /// Whether (x, y) is a cell of the grid: 0 ≤ x < width and 0 ≤ y < height.
     pub fn contains(&self, x: i64, y: i64) -> bool {
         x >= 0 && y >= 0 && x < self.width as i64 && y < self.height as i64
     }
 
+    /// The value of cell `c`, which must lie inside the grid (x is not checked: an x past the width reads the next row).
     pub fn get(&self, c: Cell) -> &T {
         &self.cells[self.index(c)]
     }
 
+    /// The value of cell `c`, mutable; `c` must lie inside the grid, as for [`Grid::get`].
     pub fn get_mut(&mut self, c: Cell) -> &mut T {
         let i = self.index(c);
         &mut self.cells[i]
@@ -95,10 +105,12 @@ impl<T> Grid<T> {
         self.contains(x, y).then(|| self.get(Cell::new(x as u32, y as u32)))
     }
 
+    /// All cells in linear order: bottom row first, each row left to right.
     pub fn cells(&self) -> &[T] {
         &self.cells
     }
 
+    /// All cells, mutable, in the order of [`Grid::cells`].
     pub fn cells_mut(&mut self) -> &mut [T] {
         &mut self.cells
     }
@@ -140,9 +152,13 @@ impl CategoricalMap {
 /// Cell-state fractions of a categorical map, as the paper gives them under its tables.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Fractions {
+    /// Share of cells in state e, in [0, 1] (0 for a map without cells).
     pub empty: f64,
+    /// Share of cells in state o, in [0, 1].
     pub occupied: f64,
+    /// Share of cells in state Θ, in [0, 1].
     pub unknown: f64,
+    /// Share of cells in state ∅, in [0, 1].
     pub conflict: f64,
 }
 

@@ -15,6 +15,7 @@ impl Mass {
     /// Total ignorance: m(Θ) = 1, the neutral element of the conjunctive rule.
     pub const VACUOUS: Mass = Mass([0.0, 0.0, 0.0, 1.0]);
 
+    /// The masses m(∅), m(e), m(o), m(Θ), in channel order; not validated (see [`Mass::validate`]).
     pub const fn new(conflict: f64, empty: f64, occupied: f64, unknown: f64) -> Mass {
         Mass([conflict, empty, occupied, unknown])
     }
@@ -26,6 +27,7 @@ impl Mass {
         Mass(m)
     }
 
+    /// The mass on the subset `s`.
     pub fn get(&self, s: State) -> f64 {
         self.0[s.mask() as usize]
     }
@@ -78,10 +80,13 @@ impl Mass {
 /// What is wrong with a cell's masses.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum MassError {
+    /// A mass is NaN, e.g. a `.npy` cell with `nan` in its o channel; names that subset.
     #[error("mass on {0} is NaN")]
     NotANumber(State),
+    /// A mass is below zero, e.g. m(e) = −0.1; names the subset and gives the mass.
     #[error("mass on {0} is negative ({1})")]
     Negative(State, f64),
+    /// The masses are valid numbers but miss 1 by more than [`SUM_TOLERANCE`], e.g. (0, 0.5, 0.4, 0) summing to 0.9; gives the sum.
     #[error("masses sum to {0}, not 1 (tolerance 1e-9)")]
     BadSum(f64),
 }

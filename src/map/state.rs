@@ -101,49 +101,61 @@ impl serde::Serialize for State {
 pub struct StateSet(u8);
 
 impl StateSet {
+    /// The set of no state.
     pub const EMPTY: StateSet = StateSet(0);
+    /// All four states (`any` in rules).
     pub const ALL: StateSet = StateSet(0b1111);
     /// {unknown, conflict}: the cells the optimisation decides.
     pub const UNCERTAIN: StateSet = StateSet((1 << 0) | (1 << 3));
     /// {empty, occupied}: the cells the fused map already decides.
     pub const FIXED: StateSet = StateSet((1 << 1) | (1 << 2));
 
+    /// The set of just `s`.
     pub const fn single(s: State) -> StateSet {
         StateSet(1 << s.mask())
     }
 
+    /// Whether `s` is in the set.
     pub const fn contains(self, s: State) -> bool {
         self.0 & (1 << s.mask()) != 0
     }
 
+    /// The set with `s` added.
     pub const fn with(self, s: State) -> StateSet {
         StateSet(self.0 | (1 << s.mask()))
     }
 
+    /// The states in either set.
     pub const fn union(self, other: StateSet) -> StateSet {
         StateSet(self.0 | other.0)
     }
 
+    /// The states of the four that are not in the set.
     pub const fn complement(self) -> StateSet {
         StateSet(!self.0 & 0b1111)
     }
 
+    /// The 4-bit representation: bit `s.mask()` is set for each member `s` (∅ bit 0, e bit 1, o bit 2, Θ bit 3).
     pub const fn bits(self) -> u8 {
         self.0
     }
 
+    /// The set with the 4-bit representation `bits` (see [`StateSet::bits`]); higher bits are ignored.
     pub const fn from_bits(bits: u8) -> StateSet {
         StateSet(bits & 0b1111)
     }
 
+    /// True when the set holds no state.
     pub const fn is_empty(self) -> bool {
         self.0 == 0
     }
 
+    /// Number of states in the set, 0 to 4.
     pub fn len(self) -> usize {
         self.0.count_ones() as usize
     }
 
+    /// The members, in mask order ∅, e, o, Θ.
     pub fn iter(self) -> impl Iterator<Item = State> {
         State::ALL.into_iter().filter(move |s| self.contains(*s))
     }
@@ -156,7 +168,7 @@ impl FromIterator<State> for StateSet {
 }
 
 impl fmt::Display for StateSet {
-    /// `empty`, or `{unknown, conflict}` for sets of several states.
+    /// `empty`, or the states in braces, in mask order: `{conflict, unknown}`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let names: Vec<&str> = self.iter().map(State::name).collect();
         if names.len() == 1 {

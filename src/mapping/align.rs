@@ -16,11 +16,14 @@ pub struct Similarity {
     pub scale: f64,
     /// Radians, counter-clockwise.
     pub rotation: f64,
+    /// Whether the plan is mirrored (u → −u) before scaling and rotation.
     pub mirror: bool,
+    /// Added last, in map cells: where the plan's origin lands.
     pub translation: [f64; 2],
 }
 
 impl Similarity {
+    /// Plan pixel coordinates → map cell coordinates (cell (x, y) covers [x, x+1) × [y, y+1)).
     pub fn apply(&self, p: [f64; 2]) -> [f64; 2] {
         let u = if self.mirror { -p[0] } else { p[0] };
         let (s, c) = self.rotation.sin_cos();
@@ -28,6 +31,7 @@ impl Similarity {
         [c * x - s * y + self.translation[0], s * x + c * y + self.translation[1]]
     }
 
+    /// The inverse of [`apply`](Self::apply): map cell coordinates → plan pixel coordinates.
     pub fn invert(&self, q: [f64; 2]) -> [f64; 2] {
         let (x, y) = (q[0] - self.translation[0], q[1] - self.translation[1]);
         let (s, c) = self.rotation.sin_cos();
@@ -69,6 +73,7 @@ impl Default for AlignOptions {
 /// The result of an alignment.
 #[derive(Clone, Debug)]
 pub struct Alignment {
+    /// The best transform found: plan pixels → map cells.
     pub transform: Similarity,
     /// The plan drawn in the map's frame: walls o, free e, outside and off-plan Θ.
     pub truth: CategoricalMap,

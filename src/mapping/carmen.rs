@@ -13,8 +13,11 @@ use std::path::{Path, PathBuf};
 /// A robot pose in the world frame: metres and radians (counter-clockwise from +x).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {
+    /// Metres along the world x axis.
     pub x: f64,
+    /// Metres along the world y axis.
     pub y: f64,
+    /// Heading in radians, counter-clockwise from +x.
     pub theta: f64,
 }
 
@@ -52,12 +55,21 @@ pub fn beam_layout(n: usize) -> (f64, f64) {
 /// What is wrong with a `FLASER` line.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LineError {
+    /// The `FLASER` line holds bytes that are not UTF-8 (a corrupted log).
     #[error("the line is not valid UTF-8")]
     NotUtf8,
+    /// The line ends before the field named here: `FLASER 3 1.0 2.0` lacks `r_3`.
     #[error("missing field `{0}`")]
     MissingField(String),
+    /// A field is not a finite number: `FLASER 1 abc ...`, or a range of `inf`.
     #[error("field `{field}` is not a number: `{text}`")]
-    BadNumber { field: String, text: String },
+    BadNumber {
+        /// The field's name (`r_1`, `x`, `odom_theta`).
+        field: String,
+        /// Its text as found.
+        text: String,
+    },
+    /// The count `n` is not an integer above 0: `FLASER 0 ...` or `FLASER 1.5 ...`.
     #[error("the beam count `{0}` is not a positive integer")]
     BadBeamCount(String),
 }
@@ -65,19 +77,30 @@ pub enum LineError {
 /// Errors of reading a CARMEN log.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum CarmenError {
+    /// The log cannot be opened or read: a missing file, or a truncated gzip stream.
     #[error("cannot read `{path}`")]
     #[diagnostic(code(gridlore::mapping::log_read))]
     Io {
+        /// The log file.
         path: PathBuf,
+        /// The I/O (or gzip) error.
         #[source]
         source: io::Error,
     },
+    /// A `FLASER` line does not parse: e.g. `FLASER 2 1.0` (its fields end early).
     #[error("`{path}` line {line}: {reason}")]
     #[diagnostic(
         code(gridlore::mapping::log_line),
         help("a FLASER line is `FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ts host logger_ts`")
     )]
-    BadLine { path: PathBuf, line: usize, reason: LineError },
+    BadLine {
+        /// The log file, or the name given to [`read_scans`].
+        path: PathBuf,
+        /// The line's number, 1-based.
+        line: usize,
+        /// What is wrong with it.
+        reason: LineError,
+    },
 }
 
 /// An iterator over the scans of a log, read line by line.

@@ -10,7 +10,9 @@ pub struct GridFrame {
     pub origin: [f64; 2],
     /// Cell edge length (m).
     pub resolution: f64,
+    /// Columns, in cells.
     pub width: u32,
+    /// Rows, in cells (y up).
     pub height: u32,
 }
 
@@ -20,6 +22,7 @@ pub struct GridFrame {
 pub struct GridTooLarge {
     /// The grid's sides in cells, as computed (possibly beyond `u32`, or infinite).
     pub width: f64,
+    /// The height in cells, as computed (like `width`, possibly beyond `u32` or infinite).
     pub height: f64,
     /// The bound it is over.
     pub max_cells: u64,

@@ -49,14 +49,32 @@ pub enum MapLogError {
         code(gridlore::mapping::far_pose),
         help("correct or remove that line (a pose in metres, like the others), or raise --max-memory")
     )]
-    FarPose { path: PathBuf, line: usize, x: f64, y: f64, too_large: GridTooLarge },
+    FarPose {
+        /// The log file.
+        path: PathBuf,
+        /// The far scan's line, 1-based.
+        line: usize,
+        /// The far pose's x, in metres.
+        x: f64,
+        /// Its y, in metres.
+        y: f64,
+        /// The size the grid would have, and the bound.
+        too_large: GridTooLarge,
+    },
     /// The cells are too small for the area the scans cover: `--resolution 1e-300`.
     #[error(
         "at --resolution {} the grid of `{}` would be {} cells, more than the {} that --max-memory allows",
         short(*.resolution), path.display(), size(.too_large), .too_large.max_cells
     )]
     #[diagnostic(code(gridlore::mapping::log_too_large), help("use a coarser --resolution, or raise --max-memory"))]
-    TooLarge { path: PathBuf, resolution: f64, too_large: GridTooLarge },
+    TooLarge {
+        /// The log file.
+        path: PathBuf,
+        /// The cell size asked for, in metres (`--resolution`).
+        resolution: f64,
+        /// The size the grid would have, and the bound.
+        too_large: GridTooLarge,
+    },
 }
 
 /// A number as a person reads it: plain, or in exponent form when tiny or huge.

@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 /// What a floor-plan pixel shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PlanPixel {
+    /// At least `free_at_least` bright: free space, e in the ground truth.
     Free,
+    /// Darker than `free_at_least` and not in an outside region: o in the ground truth.
     Wall,
     /// Not part of the environment: no robot goes there, metrics skip it.
     Outside,
@@ -42,16 +44,23 @@ impl Default for PlanStyle {
 /// Errors of reading a floor plan.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum PlanError {
+    /// The picture cannot be opened or decoded: a missing file, or a `.png` that is not a PNG.
     #[error("cannot read the floor plan `{path}`")]
     #[diagnostic(code(gridlore::mapping::plan_read))]
     Read {
+        /// The plan file.
         path: PathBuf,
+        /// The `image` crate's error.
         #[source]
         source: image::ImageError,
     },
+    /// No pixel is bright enough to be free: e.g. an all-black picture, or one whose white is off-white (< 250).
     #[error("the floor plan `{path}` has no free (white) pixel")]
     #[diagnostic(code(gridlore::mapping::plan_no_free_space))]
-    NoFreeSpace { path: PathBuf },
+    NoFreeSpace {
+        /// The plan file.
+        path: PathBuf,
+    },
 }
 
 /// Reads a floor-plan picture (any format the `image` crate reads; colours are

@@ -5,9 +5,13 @@
 /// One cell crossed by a segment; `enter`/`exit` are fractions of the segment length.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Crossing {
+    /// Column of the crossed cell.
     pub x: u32,
+    /// Row of the crossed cell (y up).
     pub y: u32,
+    /// Where the segment enters the cell (0 at `from`).
     pub enter: f64,
+    /// Where it leaves the cell (1 at `to`).
     pub exit: f64,
 }
 

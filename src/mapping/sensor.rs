@@ -71,12 +71,24 @@ impl Default for SensorModel {
 /// Why a sensor model cannot be used.
 #[derive(Clone, Debug, PartialEq, thiserror::Error, miette::Diagnostic)]
 pub enum ModelError {
+    /// A mass outside [0, 1], or NaN: e.g. `--sensor-occupied 1.5`.
     #[error("`{name}` must lie in [0, 1], not {value}")]
     #[diagnostic(code(gridlore::mapping::sensor_mass))]
-    MassOutOfRange { name: &'static str, value: f64 },
+    MassOutOfRange {
+        /// The parameter: `occupied_mass` or `free_mass`.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A length that is negative, infinite or NaN: e.g. `--sensor-max-range -1`.
     #[error("`{name}` must be a finite number ≥ 0, not {value}")]
     #[diagnostic(code(gridlore::mapping::sensor_length))]
-    BadLength { name: &'static str, value: f64 },
+    BadLength {
+        /// The parameter, e.g. `max_range`.
+        name: &'static str,
+        /// The value given, in metres.
+        value: f64,
+    },
 }
 
 impl SensorModel {

@@ -19,6 +19,7 @@ pub const NO_RETURN: f64 = 81.91;
 /// Parameters of the simulated robot; see `Default`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimOptions {
+    /// Seed of the pose and range noise (the tour itself is deterministic).
     pub seed: u64,
     /// Metres per plan pixel.
     pub plan_resolution: f64,
@@ -74,21 +75,37 @@ impl Default for SimOptions {
 /// Why a simulation cannot run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error, miette::Diagnostic)]
 pub enum SimError {
+    /// No free pixel keeps `clearance` from every wall: e.g. `--clearance 5` in a plan of narrow corridors.
     #[error("the robot fits nowhere in the plan with {clearance} m clearance")]
     #[diagnostic(
         code(gridlore::mapping::no_room),
         help("lower the clearance or check that free space is white (≥ 250)")
     )]
-    NoRoom { clearance: f64 },
+    NoRoom {
+        /// The clearance asked for, in metres.
+        clearance: f64,
+    },
+    /// An option out of range: e.g. a `scan_spacing` of 0, a negative noise, or a `noise_correlation` of 1.
     #[error("`{name}` must be a positive number, not {value}")]
     #[diagnostic(code(gridlore::mapping::simulate_option))]
-    BadOption { name: &'static str, value: f64 },
+    BadOption {
+        /// The option's field name (`scan_spacing`, `resolution`).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The map would have more cells than `max_cells` allows: e.g. `--resolution 1e-6`.
     #[error("at {resolution} m per cell the map would be {:.3e} × {:.3e} cells, more than the {} cells allowed", too_large.width, too_large.height, too_large.max_cells)]
     #[diagnostic(
         code(gridlore::mapping::simulate_too_large),
         help("use a coarser --resolution, or raise --max-memory")
     )]
-    TooLarge { resolution: f64, too_large: GridTooLarge },
+    TooLarge {
+        /// The cell size asked for, in metres.
+        resolution: f64,
+        /// The size the grid would have, and the bound.
+        too_large: GridTooLarge,
+    },
 }
 
 /// The simulated drive: true poses and the scans as the mapper sees them.
@@ -103,7 +120,9 @@ pub struct Drive {
 /// Everything the office experiment produces.
 #[derive(Clone, Debug)]
 pub struct Experiment {
+    /// The grid of both the map and the truth: origin at the plan's bottom-left corner.
     pub frame: GridFrame,
+    /// The robot's true poses and its scans.
     pub drive: Drive,
     /// The evidential map built from the scans.
     pub input: MassMap,

@@ -3,16 +3,21 @@
 use miette::{Diagnostic, SourceSpan};
 use thiserror::Error;
 
+/// A syntax error, or input the parser refuses; parsing stops at the first.
 #[derive(Clone, Debug, Error, Diagnostic, PartialEq, Eq)]
 pub enum ParseError {
     /// The text does not follow the grammar.
     #[error("expected {expected}, found {found}")]
     #[diagnostic(code(gridlore::parse::syntax))]
     Syntax {
+        /// What the grammar allows here, in words, such as "`:` or `,`".
         expected: String,
+        /// What the text has here: a quoted word or character, `end of file` or `end of line`.
         found: String,
+        /// Where the unexpected text starts.
         #[label("expected {expected} here")]
         span: SourceSpan,
+        /// The suggestion shown under the message: a keyword close to the word found, if any.
         #[help]
         help: Option<String>,
     },
@@ -24,7 +29,9 @@ pub enum ParseError {
         help("numbers must stay below 2^64; ratios need at most 18 digits")
     )]
     NumberTooLarge {
+        /// The number as written.
         text: String,
+        /// Where the number is written.
         #[label("too large")]
         span: SourceSpan,
     },
@@ -36,8 +43,11 @@ pub enum ParseError {
         help("at most {limit} levels are allowed; split the rule or simplify the expression")
     )]
     TooDeep {
+        /// What nests too deeply: `brackets`, `` `not`s `` or `` `except`s ``.
         what: &'static str,
+        /// The limit: brackets deep, `not`s in a row, or `except`s in the file.
         limit: usize,
+        /// The bracket or keyword past the limit.
         #[label("too deep here")]
         span: SourceSpan,
     },
@@ -49,7 +59,9 @@ pub enum ParseError {
         help("this is a bug in gridlore; please report it with the rules file")
     )]
     Internal {
+        /// The grammar rule whose tree was unexpected.
         rule: String,
+        /// Where that rule matched.
         #[label("here")]
         span: SourceSpan,
     },

@@ -4,7 +4,9 @@
 
 use image::{Rgb, RgbImage};
 
+/// Glyph width, in font pixels.
 pub const GLYPH_W: u32 = 5;
+/// Glyph height, in font pixels.
 pub const GLYPH_H: u32 = 7;
 /// Horizontal advance per character, in font pixels.
 pub const ADVANCE: u32 = GLYPH_W + 1;

@@ -6,6 +6,7 @@ use std::fmt::Write;
 /// One line of the plot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Series {
+    /// The method's label (`BL`, `BK`); each method has its own colour.
     pub method: String,
     /// `ACC` or `CorD` (any name; the first criterion is drawn solid, the
     /// others dashed).

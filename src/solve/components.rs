@@ -9,7 +9,9 @@ use rustsat::types::Lit;
 pub struct Component {
     /// Global variable index of each local variable.
     pub vars: Vec<u32>,
+    /// Hard clauses over the local variables (index into `vars`).
     pub hard: Vec<Vec<Lit>>,
+    /// Weighted unit soft literals over the local variables.
     pub soft: Vec<(Lit, u64)>,
 }
 

@@ -15,6 +15,7 @@ use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+/// How [`solve`] runs: threads, timeout, decomposition and SAT back-end.
 #[derive(Clone, Debug)]
 pub struct SolveOptions {
     /// Worker threads; 0 means one per core.
@@ -54,6 +55,7 @@ impl Deadline {
         self.0.is_some()
     }
 
+    /// True once the deadline is reached; never when there is none.
     pub fn passed(&self) -> bool {
         self.0.as_ref().is_some_and(|t| Instant::now() >= **t)
     }
@@ -98,14 +100,17 @@ pub struct Solution {
     pub components: usize,
 }
 
+/// Why solving gave no solution.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum SolveError {
+    /// No assignment satisfies the hard clauses, e.g. two hard rules asking one Θ cell to be both e and o.
     #[error("the hard rules contradict each other on this map: no assignment satisfies all of them")]
     #[diagnostic(
         code(gridlore::solve::infeasible),
         help("make one of the hard rules soft (give it a weight), or check its guard")
     )]
     Infeasible,
+    /// The worker pool could not be built, e.g. when the OS refuses new threads (`ulimit -u`); gives the requested count (0: one per core).
     #[error("could not start {0} worker threads")]
     Threads(usize),
     /// An internal error: a lower bound above the cost of a model.
@@ -114,7 +119,12 @@ pub enum SolveError {
         code(gridlore::solve::unsound),
         help("this is a bug in gridlore; please report it with the map and the rules")
     )]
-    Unsound { cost: u64, lower_bound: u64 },
+    Unsound {
+        /// Cost of the model, the offset included.
+        cost: u64,
+        /// The lower bound claimed, above `cost`.
+        lower_bound: u64,
+    },
 }
 
 /// Solves `cnf` to optimality, or until the timeout. `fallback` gives the
@@ -133,6 +143,11 @@ pub fn solve_until(
     options: &SolveOptions,
     deadline: &Deadline,
 ) -> Result<Solution, SolveError> {
+    // An empty hard clause (`h 0` in a file) belongs to no variable, so no
+    // component would carry it: it makes the whole problem infeasible here.
+    if cnf.hard.iter().any(|c| c.is_empty()) {
+        return Err(SolveError::Infeasible);
+    }
     let deadline = deadline.clone();
     let hard = cnf.hard.iter().map(|c| &c[..]);
     let comps = if options.decompose {

@@ -1,6 +1,9 @@
 //! The integration tests: one binary, one module per area of `src/` (a
 //! single link instead of one per file keeps the test build short).
 
+// A test fails by panicking, helpers included.
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
 mod support;
 
 mod bench;

@@ -37,7 +37,9 @@ pub struct Case {
     pub repetition: u32,
     /// The seed of the uncertainty insertion.
     pub seed: u64,
+    /// The ground truth the derived maps are judged against.
     pub truth: CategoricalMap,
+    /// The fused map the methods derive from: `truth` with the seeded Θ/∅ cells.
     pub input: CategoricalMap,
 }
 
@@ -68,7 +70,9 @@ pub fn cases(truths: &[(String, CategoricalMap)], levels: &[f64], repetitions: u
 /// Every method's run on one case.
 #[derive(Clone, Debug)]
 pub struct CaseResult {
+    /// The case the methods ran on.
     pub case: Case,
+    /// One run per method, in the order the methods were given.
     pub runs: Vec<Run>,
 }
 
@@ -113,14 +117,19 @@ pub enum TruthsError {
     #[error("cannot read the folder `{}`", path.display())]
     #[diagnostic(code(gridlore::bench::truth_dir))]
     ReadDir {
+        /// The folder given (`--truth-dir`).
         path: PathBuf,
+        /// The error of listing it or one of its entries.
         #[source]
         source: std::io::Error,
     },
     /// The folder holds no `.map` file.
     #[error("no `.map` files in `{}`", path.display())]
     #[diagnostic(code(gridlore::bench::no_truths), help("ground truths are text maps: `.` empty, `#` occupied"))]
-    Empty { path: PathBuf },
+    Empty {
+        /// The folder given (`--truth-dir`).
+        path: PathBuf,
+    },
     /// One of the maps does not read.
     #[error(transparent)]
     #[diagnostic(transparent)]

@@ -11,8 +11,11 @@ pub const SIZE: u32 = 15;
 /// One basic structure: a name for tables and file names, and its map.
 #[derive(Clone, Debug)]
 pub struct Structure {
+    /// Short label for tables and the stem of its output files (`door`, `corner`, …).
     pub name: &'static str,
+    /// One sentence on what the structure shows.
     pub description: &'static str,
+    /// The [`SIZE`] × [`SIZE`] ground truth: e and o cells only.
     pub truth: CategoricalMap,
 }
 

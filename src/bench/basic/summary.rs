@@ -11,15 +11,20 @@ use crate::map::Fractions;
 /// over the repetitions.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Row {
+    /// The structure's name; `all` in the rows of [`means`].
     pub structure: String,
+    /// The requested uncertainty fraction (0.05 = 5 %); NaN in the all-levels rows of [`means`].
     pub level: f64,
+    /// The method's table label (`BL`, `BK`).
     pub method: String,
+    /// How many runs were averaged (summed over the rows [`means`] merges).
     pub repetitions: usize,
     /// Mean input fractions o, e, Θ, ∅.
     pub input: Fractions,
     /// Each criterion is the mean of the repetitions where it is defined;
     /// `None` when it is defined in none.
     pub metrics: Metrics,
+    /// Mean wall-clock seconds of a run's `derive`.
     pub seconds: f64,
     /// Mean peak-RSS increase of a run, in bytes.
     pub peak_increase: Option<f64>,

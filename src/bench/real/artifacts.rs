@@ -15,9 +15,13 @@ use std::path::{Path, PathBuf};
 pub struct Experiment<'a> {
     /// "office" or "intel": the sheet's title and the JSON's `benchmark`.
     pub name: &'a str,
+    /// The categorical fused map every method derived from.
     pub input: &'a CategoricalMap,
+    /// The ground truth the runs are judged against.
     pub truth: &'a CategoricalMap,
+    /// The rule configurations; a run whose method has a configuration's name gets it in the JSON.
     pub configs: &'a [Config],
+    /// Every run, in table order; each also gives `derived_NAME.map` and `.png`.
     pub runs: &'a [Run],
     /// The printed table with its legend.
     pub table_text: &'a str,

@@ -34,10 +34,13 @@ impl Weights {
 /// One row of a real-map table: a name and the parameters it sets.
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct Config {
+    /// The row label: `C1_a` … `C5_b` for the office map, `C1` … `C5` for the Intel map.
     pub name: String,
     /// The share of the grid width the wall window covers.
     pub share: BasisPoints,
+    /// The wall window in cells: `share` of the grid width by [`wall_len_for`].
     pub wall_len: u32,
+    /// Which of the wall and empty rules weighs more.
     pub weights: Weights,
 }
 

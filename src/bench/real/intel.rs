@@ -12,20 +12,26 @@ use std::path::Path;
 
 /// The Intel map with its estimated ground truth and the lines printed under the table.
 pub struct IntelMap {
+    /// The log mapped with `map-log`'s defaults (5 cm cells), categorized.
     pub input: CategoricalMap,
+    /// The floor plan aligned to `input` and drawn in its cells: walls o, free e, outside Θ.
     pub truth: CategoricalMap,
+    /// Lines printed under the table: the map's size and fractions, the paper's, and the alignment.
     pub notes: Vec<String>,
 }
 
 /// The log gives no grid, the plan does not read, or it does not align.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum IntelError {
+    /// The log gives no grid: e.g. it has no `FLASER` line with a return, or one far pose makes the grid too large.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Grid(#[from] MapLogError),
+    /// The floor plan does not read: e.g. `lab_intel.png` is missing or has no white pixel.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Plan(#[from] PlanError),
+    /// The plan or the map has no wall to align: e.g. an all-white plan.
     #[error(transparent)]
     #[diagnostic(transparent)]
     NoWalls(#[from] NoWalls),

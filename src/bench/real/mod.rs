@@ -29,8 +29,11 @@ use std::path::{Path, PathBuf};
 pub struct Bench<'a> {
     /// "office" or "intel": the sheet's title and the JSON's `benchmark`.
     pub name: &'a str,
+    /// The categorical fused map every method derives from.
     pub input: &'a CategoricalMap,
+    /// Its ground truth, of the same size.
     pub truth: &'a CategoricalMap,
+    /// The rule configurations, in table order (after the baseline `BL`).
     pub configs: Vec<Config>,
     /// Extra `--set` overrides, applied after each configuration's own.
     pub extra: &'a [(String, String)],
@@ -45,6 +48,7 @@ pub struct Bench<'a> {
 #[error("refusing to overwrite the input `{}`", path.display())]
 #[diagnostic(code(gridlore::bench::overwrite), help("choose another folder with `--out`"))]
 pub struct Overwrite {
+    /// The input file one of the benchmark's outputs would replace.
     pub path: PathBuf,
 }
 

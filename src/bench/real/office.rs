@@ -10,17 +10,22 @@ use std::path::Path;
 
 /// The office map with its ground truth and the lines printed under the table.
 pub struct OfficeMap {
+    /// The simulated robot's evidential map of the plan, categorized.
     pub input: CategoricalMap,
+    /// The plan's ground truth in the same frame: walls o, free e, outside Θ.
     pub truth: CategoricalMap,
+    /// Lines printed under the table: size, seed, scan count and fractions (all cells, and inside the building).
     pub notes: Vec<String>,
 }
 
 /// The plan does not read, or the robot cannot drive it.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum OfficeError {
+    /// The plan does not read: e.g. a wrong path to `office_a.png`, or a picture without white pixels.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Plan(#[from] PlanError),
+    /// The robot cannot drive the plan: e.g. no free spot is 0.35 m (the default clearance) from every wall.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Simulation(#[from] SimError),

@@ -17,8 +17,12 @@ use std::collections::BTreeMap;
 #[error("line {line}, column {column}: {problem}")]
 #[diagnostic(code(gridlore::format::wcnf_syntax))]
 pub struct WcnfError {
+    /// 1-based line number; 0 when no one line is at fault (soft weights overflowing 64 bits).
     pub line: usize,
+    /// 1-based byte column of the offending token (1 for a bad `c offset`, one past the
+    /// end for a missing `0`); 0 with line 0.
     pub column: usize,
+    /// What is wrong, e.g. `the clause does not end with 0`.
     pub problem: String,
 }
 

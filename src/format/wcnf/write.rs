@@ -12,6 +12,7 @@ use crate::lower::names::var_name;
 use rustsat::types::Lit;
 use std::io::{self, Write};
 
+/// The dialect of a written WCNF file (`--format`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum WcnfFormat {
@@ -28,6 +29,7 @@ pub enum Names<'a> {
     Comments,
     /// A separate writer with one `N name` line per variable.
     File(&'a mut dyn Write),
+    /// No names are written.
     None,
 }
 
@@ -40,6 +42,8 @@ fn dimacs(l: Lit) -> String {
     }
 }
 
+/// Writes `cnf`, lowered from `program` over `g`, as WCNF: comment lines (counts, `c offset W`, names as `names` says),
+/// then the hard and the soft clauses in `format` (old format: hard clauses weighted TOP = soft weight + 1).
 pub fn write_wcnf(
     out: &mut dyn Write,
     program: &Program,

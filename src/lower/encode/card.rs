@@ -7,15 +7,19 @@ use rustsat::types::Lit;
 
 /// A sink for the clauses and fresh variables of an encoding.
 pub struct Sink<'a> {
+    /// The CNF the clauses are appended to.
     pub cnf: &'a mut Cnf,
+    /// Hands out fresh auxiliary variables, above every variable already in use.
     pub vars: &'a mut BasicVarManager,
 }
 
 impl Sink<'_> {
+    /// A fresh auxiliary variable, as its positive literal.
     pub fn fresh(&mut self) -> Lit {
         self.vars.new_var().pos_lit()
     }
 
+    /// Appends the clause (disjunction) `lits` to `cnf`.
     pub fn clause(&mut self, lits: &[Lit]) {
         self.cnf.add_clause(lits.iter().copied().collect());
     }
@@ -28,6 +32,7 @@ pub trait CardinalityEncoding {
     /// positively used constraint needs (Plaisted–Greenbaum polarity).
     fn at_most(&self, lits: &[Lit], bound: usize, cond: Lit, sink: &mut Sink<'_>);
 
+    /// The encoding's name in messages, e.g. `sequential counter`.
     fn name(&self) -> &'static str;
 }
 
@@ -58,6 +63,7 @@ pub fn at_most(enc: &dyn CardinalityEncoding, lits: &[Lit], bound: usize, cond: 
 }
 
 impl CardEncoding {
+    /// The encoder that implements this choice.
     pub fn encoder(self) -> &'static dyn CardinalityEncoding {
         match self {
             CardEncoding::SeqCounter => &super::seqcounter::SequentialCounter,

@@ -9,6 +9,7 @@
 use super::card::{CardinalityEncoding, Sink};
 use rustsat::types::Lit;
 
+/// Sinz's sequential counter, reified and upward-only: (n−1)·k registers and O(n·k) clauses for at most k of n.
 pub struct SequentialCounter;
 
 impl CardinalityEncoding for SequentialCounter {

@@ -21,7 +21,9 @@ use rustsat::types::Lit;
 /// What one call to the SAT solver found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Answer {
+    /// A model with every assumption true exists; it can be read with [`SatSolver::value`].
     Sat,
+    /// No model satisfies the clauses under the assumptions; [`SatSolver::failed`] gives a core.
     Unsat,
     /// Stopped by the deadline.
     Interrupted,

@@ -89,7 +89,7 @@ fn compile_writes_a_wcnf_whose_optimum_is_the_solved_weight() {
         }
         let solved: serde_json::Value =
             serde_json::from_str(&ok(&["solve", "examples/office.map", "--json"])).expect("json");
-        let optimum = support::lsu::optimum(&support::lsu::parse(&wcnf));
+        let optimum = support::wpm1::optimum(&support::wpm1::parse(&wcnf));
         assert_eq!(Some(optimum), solved["falsified_weight"].as_u64());
     }
     let names = dir.path().join("names.txt");
@@ -172,6 +172,24 @@ fn maxsat_solves_a_wcnf_file_with_the_evaluation_output() {
         }
     }
     assert_eq!(cost, 36);
+}
+
+/// An empty hard clause touches no variable, so no component carries it:
+/// with decomposition (the default) it once went missing and the file was
+/// reported `UNKNOWN` with a model instead of unsatisfiable.
+#[test]
+fn an_empty_hard_clause_is_unsatisfiable_with_and_without_decomposition() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("empty.wcnf");
+    std::fs::write(&path, "h 0\n1 1 0\nh 1 2 0\n").expect("write");
+    let path = path.to_str().expect("utf-8");
+    for extra in [&[][..], &["--no-decompose"][..]] {
+        let mut args = vec!["maxsat", path];
+        args.extend_from_slice(extra);
+        let out = ok(&args);
+        let verdict: Vec<&str> = out.lines().filter(|l| l.starts_with("s ") || l.starts_with("o ")).collect();
+        assert_eq!(verdict, ["s UNSATISFIABLE"], "{extra:?}: {out}");
+    }
 }
 
 #[test]

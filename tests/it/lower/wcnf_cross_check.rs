@@ -11,7 +11,7 @@ use gridlore::format::wcnf::{write_wcnf, Names, WcnfFormat};
 use gridlore::generate::rng::Rng;
 use gridlore::ir::Program;
 use gridlore::map::{CategoricalMap, Grid, State};
-use support::{brute_force_ir, lsu};
+use support::{brute_force_ir, wpm1};
 
 fn program(source: &str, overrides: &[(&str, String)]) -> Program {
     let overrides: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
@@ -49,7 +49,7 @@ fn check_tiny(source: &str, params: impl Fn(&mut Rng) -> Vec<(&'static str, Stri
         let map = random_map(&mut rng, w, h, uncertain, 0.45);
         let p = program(source, &params(&mut rng));
         let expected = brute_force_ir(&p, &map);
-        let from_file = lsu::optimum(&lsu::parse(&wcnf_text(&p, &map)));
+        let from_file = wpm1::optimum(&wpm1::parse(&wcnf_text(&p, &map)));
         assert_eq!(
             from_file,
             expected,
@@ -111,7 +111,7 @@ fn solve_matches_an_independent_solve_of_the_wcnf_on_maps_up_to_50_by_50() {
         let p = program(gridlore::OFFICE_RULES, &[("wall_len", rng.range(3, 8).to_string())]);
         let d = derive(&p, &map, &DeriveOptions::default()).expect("derive");
         assert!(d.optimal);
-        let independent = lsu::optimum(&lsu::parse(&wcnf_text(&p, &map)));
+        let independent = wpm1::optimum(&wpm1::parse(&wcnf_text(&p, &map)));
         assert_eq!(d.falsified_weight, independent, "map {i} ({w} × {h})");
     }
 }

@@ -1,7 +1,7 @@
 //! Differential tests of the exact solver: every way gridlore can solve a map
 //! (sequential counter or totalizer, decomposed or monolithic, each SAT
 //! back-end) must find the same optimum as an independent solver (weighted
-//! Fu–Malik, `support::lsu`) on the exported WCNF and, where the map is small
+//! Fu–Malik, `support::wpm1`) on the exported WCNF and, where the map is small
 //! enough, as enumeration of the rule
 //! semantics. Every disagreement fails with the map printed.
 //!
@@ -22,7 +22,7 @@ use gridlore::solve::components::{split, Component};
 use gridlore::solve::sat::Backend;
 use gridlore::solve::{solve, solve_by_oll, Deadline, SolveOptions};
 use std::time::Duration;
-use support::{brute_force_ir, lsu, map_from_rows};
+use support::{brute_force_ir, map_from_rows, wpm1};
 
 fn office(overrides: &[(&str, String)]) -> Program {
     let overrides: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
@@ -61,10 +61,10 @@ fn agreed_optimum(p: &Program, map: &CategoricalMap, what: &str) -> u64 {
 /// (when it did not, the eight paths must still agree with each other).
 fn agreed_optimum_within(p: &Program, map: &CategoricalMap, what: &str, limit: Option<Duration>) -> (u64, bool) {
     let text = gridlore::format::to_text_map(map);
-    let reference = lsu::optimum_within(&lsu::parse(&wcnf_text(p, map, CardEncoding::SeqCounter)), limit);
+    let reference = wpm1::optimum_within(&wpm1::parse(&wcnf_text(p, map, CardEncoding::SeqCounter)), limit);
     let checked = reference.is_some();
     if let Some(independent) = reference {
-        let totalizer_file = lsu::optimum_within(&lsu::parse(&wcnf_text(p, map, CardEncoding::Totalizer)), limit);
+        let totalizer_file = wpm1::optimum_within(&wpm1::parse(&wcnf_text(p, map, CardEncoding::Totalizer)), limit);
         if let Some(t) = totalizer_file {
             assert_eq!(independent, t, "{what}: the two encodings' WCNF optima differ\n{text}");
         }
@@ -192,12 +192,12 @@ fn regression_wcnf(name: &str) -> String {
 }
 
 /// The shrunk OLL reproducers: solved on the file by `solve` (every back-end,
-/// with and without decomposition) and by the independent linear search.
+/// with and without decomposition) and by the independent WPM1 solver.
 #[test]
 fn oll_lost_weight_reproducers() {
     for (name, optimum) in [("oll-lost-weight.wcnf", 36), ("oll-lost-weight-component.wcnf", 121)] {
         let text = regression_wcnf(name);
-        assert_eq!(lsu::optimum(&lsu::parse(&text)), optimum, "{name}: linear search");
+        assert_eq!(wpm1::optimum(&wpm1::parse(&text)), optimum, "{name}: WPM1");
         let (cnf, _) = read_wcnf(&text).expect("reads");
         for backend in Backend::all() {
             for decompose in [true, false] {
@@ -211,8 +211,8 @@ fn oll_lost_weight_reproducers() {
 }
 
 /// A component (already numbered densely) as the independent solver's instance.
-fn as_lsu(c: &Component) -> lsu::Wcnf {
-    lsu::Wcnf {
+fn as_wpm1(c: &Component) -> wpm1::Wcnf {
+    wpm1::Wcnf {
         n_vars: c.vars.len() as u32,
         hard: c.hard.clone(),
         soft: c.soft.iter().map(|(l, w)| (vec![*l], *w)).collect(),
@@ -222,7 +222,7 @@ fn as_lsu(c: &Component) -> lsu::Wcnf {
 
 /// Every component of at least 100 variables of the Intel-like generated map
 /// at the window lengths of the published tables: OLL on each back-end equals
-/// the linear search, with a matching bound.
+/// the WPM1 solver, with a matching bound.
 #[test]
 fn large_real_components_match_an_independent_solver() {
     let map = gridlore::generate::synth::office(569, 567, 1, gridlore::generate::synth::Uncertainty::INTEL_LIKE).fused;
@@ -232,7 +232,7 @@ fn large_real_components_match_an_independent_solver() {
         let (_, cnf) = compile(&p, &map, CardEncoding::SeqCounter).expect("compile");
         let comps = split(cnf.n_vars, cnf.hard.iter().map(|c| &c[..]), &cnf.soft);
         for c in comps.iter().filter(|c| c.vars.len() >= 100) {
-            let independent = lsu::optimum(&as_lsu(c));
+            let independent = wpm1::optimum(&as_wpm1(c));
             for backend in Backend::all() {
                 let Ok(out) = solve_by_oll(c, &Deadline::after(None), *backend) else { panic!("infeasible") };
                 assert_eq!(
@@ -301,7 +301,7 @@ fn thousand_square_map_per_component_benchmark() {
             assert_eq!(out.cost, out.lower_bound, "wall_len {wall_len}: a component not proven");
             ours_total += out.cost;
             let t = std::time::Instant::now();
-            match lsu::optimum_within(&as_lsu(c), Some(Duration::from_secs(20))) {
+            match wpm1::optimum_within(&as_wpm1(c), Some(Duration::from_secs(20))) {
                 Some(independent) => {
                     assert_eq!(out.cost, independent, "wall_len {wall_len}: component of {} variables", c.vars.len());
                     checked += 1;

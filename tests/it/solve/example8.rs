@@ -60,3 +60,22 @@ fn explanation_of_cell_1_3() {
     assert_eq!(cost(State::Occupied), Some(5));
     assert_eq!(cost(State::Conflict), None, "a cell fused unknown may not become a conflict");
 }
+
+/// A cell fused ∅ has no `E ∨ O` clause, so rules that read only E
+/// (`{empty, unknown}`) and only O (`{occupied, unknown}`) put its two
+/// variables in different components: forcing a state must re-solve both.
+#[test]
+fn counterfactuals_of_a_conflict_cell_whose_variables_lie_apart() {
+    let source = "rule e weight 3 {\n  at conflict\n  then cell(here) is {empty, unknown}\n}\n\
+                  rule o weight 2 {\n  at conflict\n  then cell(here) is {occupied, unknown}\n}\n";
+    let program = gridlore::check::load("apart.rules", source, &[]).expect("rules").program;
+    let map = map_from_rows(&["...", ".!.", "..."]);
+    let r = run(&program, &map, &DeriveOptions::default()).expect("derive");
+    assert_eq!(*r.derivation.derived.get(Cell::new(1, 1)), State::Unknown);
+    assert_eq!(r.derivation.falsified_weight, 0);
+    let report = explain_cell(&program, &map, &r, Cell::new(1, 1));
+    let cost = |s: State| report.counterfactuals.iter().find(|c| c.state == s).and_then(|c| c.extra_cost);
+    assert_eq!(cost(State::Empty), Some(2), "empty falsifies rule o");
+    assert_eq!(cost(State::Occupied), Some(3), "occupied falsifies rule e");
+    assert_eq!(cost(State::Conflict), Some(5), "conflict falsifies both");
+}

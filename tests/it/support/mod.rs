@@ -4,8 +4,8 @@
 #![allow(dead_code)]
 
 pub mod cli;
-pub mod lsu;
 pub mod office;
+pub mod wpm1;
 
 use gridlore::map::{CategoricalMap, Grid, State};
 

@@ -93,7 +93,7 @@ pub fn optimum_within(w: &Wcnf, limit: Option<std::time::Duration>) -> Option<u6
     let deadline = Deadline::after(limit);
     let mut total = w.offset;
     for part in parts.values() {
-        total += lsu(part, &deadline)?;
+        total += wpm1(part, &deadline)?;
     }
     Some(total)
 }
@@ -109,7 +109,7 @@ pub fn optimum_within(w: &Wcnf, limit: Option<std::time::Duration>) -> Option<u6
 /// of them true. When the assumptions hold, the bound is the optimum. A
 /// different algorithm and different bookkeeping from gridlore's OLL, so the
 /// two do not share a bug.
-fn lsu(part: &Wcnf, deadline: &Deadline) -> Option<u64> {
+fn wpm1(part: &Wcnf, deadline: &Deadline) -> Option<u64> {
     let mut local: std::collections::BTreeMap<Var, Var> = std::collections::BTreeMap::new();
     let mut rename = |l: &Lit| {
         let next = Var::new(local.len() as u32);
