@@ -274,7 +274,7 @@ pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) 
 pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Run, DeriveError> {
     // The timeout covers the whole job: the clock starts before the size check.
     let start = Instant::now();
-    let deadline = options.solve.timeout.and_then(|t| start.checked_add(t).map(|at| (at, t)));
+    let deadline = Deadline::from(start, options.solve.timeout);
     check_size(map, options.memory_limit)?;
     let t0 = Instant::now();
     let budget = Budget { deadline, memory: options.memory_limit };
@@ -285,7 +285,7 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
     let cnf = lower(program, &g, options.encoding);
     let t2 = Instant::now();
     let fallback = keep_fused(&g, map);
-    let sol = solve_until(&cnf, &fallback, &options.solve, &Deadline::at(deadline.map(|(at, _)| at)))?;
+    let sol = solve_until(&cnf, &fallback, &options.solve, &deadline)?;
     let t3 = Instant::now();
 
     let derived = derived_map(&g, map, &sol.model);

@@ -29,6 +29,7 @@ pub mod ast;
 pub mod bench;
 pub mod check;
 pub mod cnf;
+pub mod deadline;
 pub mod derive;
 pub mod diag;
 pub mod eval;

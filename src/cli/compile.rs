@@ -49,7 +49,8 @@ pub fn run(args: Args) -> miette::Result<()> {
     let map = format::read_categorical(&args.map)?;
     let memory = Some(args.memory.limit());
     check_size(&map, memory).map_err(|e| miette::Report::new(*e))?;
-    let (g, cnf) = compile_within(&program, &map, args.encoding, &Budget { deadline: None, memory })?;
+    let (g, cnf) =
+        compile_within(&program, &map, args.encoding, &Budget { deadline: gridlore::solve::Deadline::NONE, memory })?;
     let wrote = |path: &Path| format!("cannot write `{}`", path.display());
     match &args.names {
         Some(names_path) => {

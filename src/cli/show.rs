@@ -49,7 +49,12 @@ pub fn run(args: Args) -> miette::Result<()> {
         }
         let memory = Some(args.memory.limit());
         check_size(&map, memory).map_err(|e| miette::Report::new(*e))?;
-        let (g, cnf) = compile_within(&program, &map, args.encoding, &Budget { deadline: None, memory })?;
+        let (g, cnf) = compile_within(
+            &program,
+            &map,
+            args.encoding,
+            &Budget { deadline: gridlore::solve::Deadline::NONE, memory },
+        )?;
         out!("{}", cell_listing(&program, &g, &cnf, Cell::new(x, y)))?;
         return Ok(());
     }

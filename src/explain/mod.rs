@@ -180,7 +180,7 @@ pub fn counterfactuals(run: &Run, fused: &CategoricalMap, c: Cell) -> Vec<Counte
     // The link clause came last, so it is the component's last hard clause.
     comp.hard.pop();
     let local = |v: Var| comp.vars.binary_search(&v.idx32()).ok().map(|i| Var::new(i as u32));
-    let deadline = Deadline::after(None);
+    let deadline = Deadline::NONE;
     let Ok(base) = solve_component(&comp, &deadline, sat::Backend::default()) else { return Vec::new() };
     if base.lower_bound != base.cost {
         return Vec::new();

@@ -130,7 +130,7 @@ pub enum GroundError {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Budget {
     /// When grounding must stop, with the timeout it came from (for the message).
-    pub deadline: Option<(std::time::Instant, std::time::Duration)>,
+    pub deadline: crate::deadline::Deadline,
     /// The most bytes the whole job may need; `None`: no limit.
     pub memory: Option<u64>,
 }
@@ -184,10 +184,9 @@ pub fn ground_within(program: &Program, map: &CategoricalMap, budget: &Budget) -
     };
     for y in 0..rows {
         fits(&formulas, instances.len(), y)?;
-        if let Some((at, timeout)) = budget.deadline.filter(|_| y > 0 && y % ROWS_PER_CHECK == 0) {
-            if std::time::Instant::now() >= at {
-                return Err(GroundError::Timeout { seconds: timeout.as_secs_f64(), rows_done: y, rows });
-            }
+        if y > 0 && y % ROWS_PER_CHECK == 0 && budget.deadline.passed() {
+            let seconds = budget.deadline.timeout().map_or(0.0, |t| t.as_secs_f64());
+            return Err(GroundError::Timeout { seconds, rows_done: y, rows });
         }
         for x in 0..map.width() {
             let c = Cell::new(x, y);
@@ -254,6 +253,7 @@ impl Grounding {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::deadline::Deadline;
     use crate::map::{Grid, State};
     use std::time::{Duration, Instant};
 
@@ -266,7 +266,7 @@ mod tests {
     #[test]
     fn a_passed_deadline_stops_after_the_first_rows() {
         let p = program(RULE);
-        let passed = Budget { deadline: Some((Instant::now(), Duration::ZERO)), memory: None };
+        let passed = Budget { deadline: Deadline::from(Instant::now(), Some(Duration::ZERO)), memory: None };
         let tall = Grid::filled(5, 3 * ROWS_PER_CHECK, State::Unknown);
         match ground_within(&p, &tall, &passed) {
             Err(GroundError::Timeout { rows_done, rows, .. }) => {
@@ -278,10 +278,7 @@ mod tests {
         let short = Grid::filled(5, ROWS_PER_CHECK, State::Unknown);
         let g = ground_within(&p, &short, &passed).expect("ground whole");
         assert_eq!(g.instances, ground(&p, &short).expect("ground").instances);
-        let later = Budget {
-            deadline: Some((Instant::now() + Duration::from_secs(3600), Duration::from_secs(3600))),
-            memory: None,
-        };
+        let later = Budget { deadline: Deadline::after(Some(Duration::from_secs(3600))), memory: None };
         assert!(ground_within(&p, &tall, &later).is_ok());
     }
 
@@ -292,10 +289,10 @@ mod tests {
         let whole = ground(&p, &map).expect("ground");
         let full = estimate::projected_bytes(whole.formulas.sizes(), whole.instances.len() as u64, &map, 0);
         // Exactly enough: the whole job fits.
-        let exact = Budget { deadline: None, memory: Some(full) };
+        let exact = Budget { deadline: Deadline::NONE, memory: Some(full) };
         assert!(ground_within(&p, &map, &exact).is_ok());
         // Half of it: stopped part way, with the projection of what was built, just above the limit.
-        let half = Budget { deadline: None, memory: Some(full / 2) };
+        let half = Budget { deadline: Deadline::NONE, memory: Some(full / 2) };
         match ground_within(&p, &map, &half) {
             Err(GroundError::TooLarge { projected, limit, rows_done, rows, .. }) => {
                 assert!(projected > limit && projected < full, "{projected} {limit} {full}");
@@ -304,7 +301,7 @@ mod tests {
             other => panic!("expected too_large, got {other:?}"),
         }
         // One byte short: the check after the last row refuses it.
-        let short = Budget { deadline: None, memory: Some(full - 1) };
+        let short = Budget { deadline: Deadline::NONE, memory: Some(full - 1) };
         assert!(matches!(ground_within(&p, &map, &short), Err(GroundError::TooLarge { rows_done: 40, .. })));
     }
 }

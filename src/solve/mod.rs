@@ -10,10 +10,11 @@ pub mod exhaustive;
 pub mod oll;
 pub mod sat;
 
+pub use crate::deadline::Deadline;
+
 use crate::cnf::WeightedCnf;
 use rayon::prelude::*;
-use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// How [`solve`] runs: threads, timeout, decomposition and SAT back-end.
 #[derive(Clone, Debug)]
@@ -31,33 +32,6 @@ pub struct SolveOptions {
 impl Default for SolveOptions {
     fn default() -> Self {
         SolveOptions { threads: 0, timeout: None, decompose: true, backend: sat::Backend::default() }
-    }
-}
-
-/// A point in time after which solving stops.
-#[derive(Clone, Debug)]
-pub struct Deadline(Option<Arc<Instant>>);
-
-impl Deadline {
-    /// The point `timeout` from now; a timeout beyond what the clock can
-    /// represent (hundreds of years) means no deadline.
-    pub fn after(timeout: Option<Duration>) -> Deadline {
-        Deadline(timeout.and_then(|t| Instant::now().checked_add(t)).map(Arc::new))
-    }
-
-    /// The point `at`; `None`: no deadline.
-    pub fn at(at: Option<Instant>) -> Deadline {
-        Deadline(at.map(Arc::new))
-    }
-
-    /// True when there is a deadline at all.
-    pub fn is_set(&self) -> bool {
-        self.0.is_some()
-    }
-
-    /// True once the deadline is reached; never when there is none.
-    pub fn passed(&self) -> bool {
-        self.0.as_ref().is_some_and(|t| Instant::now() >= **t)
     }
 }
 
@@ -148,7 +122,7 @@ pub fn solve_until(
     if cnf.hard.iter().any(|c| c.is_empty()) {
         return Err(SolveError::Infeasible);
     }
-    let deadline = deadline.clone();
+    let deadline = *deadline;
     let hard = cnf.hard.iter().map(|c| &c[..]);
     let comps = if options.decompose {
         components::split(cnf.n_vars, hard, &cnf.soft)

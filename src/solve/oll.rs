@@ -54,7 +54,7 @@ struct Card {
 /// Solves one component with the SAT back-end `S`.
 pub fn solve<S: SatSolver>(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> {
     let n = c.vars.len() as u32;
-    let mut solver = S::new(n, deadline.clone());
+    let mut solver = S::new(n, *deadline);
     for clause in &c.hard {
         solver.add(clause);
     }

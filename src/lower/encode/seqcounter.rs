@@ -66,7 +66,7 @@ mod tests {
                 let cond = vars.new_var().pos_lit();
                 let mut cnf = Cnf::new();
                 at_most(enc.encoder(), &x, k, cond, &mut Sink { cnf: &mut cnf, vars: &mut vars });
-                let mut solver = S::new(0, Deadline::after(None));
+                let mut solver = S::new(0, Deadline::NONE);
                 for clause in cnf.iter() {
                     solver.add(&clause[..]);
                 }

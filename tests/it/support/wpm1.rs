@@ -127,7 +127,7 @@ fn wpm1(part: &Wcnf, deadline: &Deadline) -> Option<u64> {
         next_var += 1;
         Var::new(next_var - 1).pos_lit()
     };
-    let mut solver = Cadical::new(next_var_hint(&soft, local.len() as u32), deadline.clone());
+    let mut solver = Cadical::new(next_var_hint(&soft, local.len() as u32), *deadline);
     for c in &hard {
         solver.add(c);
     }
