@@ -5,10 +5,11 @@ use super::outputs::{out, outln};
 use super::program::RulesArgs;
 use super::solve::{with_spinner, SolverArgs};
 use gridlore::derive::run as run_pipeline;
-use gridlore::explain::{decisions, explain_cell, CellReport, Decision};
+use gridlore::explain::{decisions, explain_cell, CellReport};
 use gridlore::format;
 use gridlore::format::output::{bytes_writer, write_together};
-use gridlore::map::{CategoricalMap, Cell, State};
+use gridlore::map::Cell;
+use gridlore::render::decisions::{decision_image, rule_colour};
 use miette::{miette, IntoDiagnostic};
 use std::path::{Path, PathBuf};
 
@@ -126,40 +127,4 @@ fn report_text(r: &CellReport) -> String {
         }
     }
     out
-}
-
-/// A distinct colour per rule (a fixed palette, then hues by golden-ratio steps).
-pub fn rule_colour(i: usize) -> [u8; 3] {
-    const PALETTE: [[u8; 3]; 8] = [
-        [31, 119, 180],
-        [44, 160, 44],
-        [214, 39, 40],
-        [255, 127, 14],
-        [148, 103, 189],
-        [140, 86, 75],
-        [227, 119, 194],
-        [23, 190, 207],
-    ];
-    PALETTE[i % PALETTE.len()]
-}
-
-/// Changed cells in their deciding rule's colour (black when no single rule decided);
-/// unchanged cells in pale paper colours.
-fn decision_image(map: &CategoricalMap, ds: &[Decision], names: &[&str]) -> image::RgbImage {
-    let (w, h) = (map.width(), map.height());
-    let mut img = image::RgbImage::new(w, h);
-    for c in map.positions() {
-        let pale = match map.get(c) {
-            State::Empty => [255, 255, 255],
-            State::Occupied => [150, 150, 150],
-            State::Unknown => [215, 215, 215],
-            State::Conflict => [255, 200, 200],
-        };
-        img.put_pixel(c.x, h - 1 - c.y, image::Rgb(pale));
-    }
-    for d in ds {
-        let colour = d.rule.as_ref().and_then(|r| names.iter().position(|n| n == r)).map_or([0, 0, 0], rule_colour);
-        img.put_pixel(d.cell.0, h - 1 - d.cell.1, image::Rgb(colour));
-    }
-    img
 }

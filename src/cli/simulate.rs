@@ -6,9 +6,8 @@ use super::outputs::{ensure_not_input, print_warnings};
 use super::sensor_args::{fractions_line, scan_progress, SensorArgs};
 use gridlore::format::output::write_atomically;
 use gridlore::format::{self, picture};
-use gridlore::map::State;
 use gridlore::mapping::plan::{load_plan, PlanStyle};
-use gridlore::mapping::simulate::{experiment_frame, office_experiment, SimOptions};
+use gridlore::mapping::simulate::{experiment_frame, inside_fractions, office_experiment, SimOptions};
 use gridlore::mapping::{carmen, BYTES_PER_CELL};
 use gridlore::render::{categorical_image, mass_image};
 use miette::{IntoDiagnostic, WrapErr};
@@ -109,22 +108,13 @@ pub fn run(args: Args) -> miette::Result<()> {
             .into_diagnostic()
             .wrap_err_with(|| format!("cannot write `{}`", path.display()))?;
     }
-    // The fractions over the environment skip the outside (unknown in the truth).
-    let inside: Vec<State> =
-        input.cells().iter().zip(ex.truth.cells()).filter(|(_, t)| **t != State::Unknown).map(|(i, _)| *i).collect();
-    let share = |s: State| inside.iter().filter(|&&c| c == s).count() as f64 / inside.len().max(1) as f64;
     errln!(
         "{} scans → {}×{} cells; all cells: {}; inside the building: {}",
         ex.drive.scans.len(),
         input.width(),
         input.height(),
         fractions_line(&input.fractions()),
-        fractions_line(&gridlore::map::Fractions {
-            empty: share(State::Empty),
-            occupied: share(State::Occupied),
-            unknown: share(State::Unknown),
-            conflict: share(State::Conflict),
-        })
+        fractions_line(&inside_fractions(&input, &ex.truth))
     );
     Ok(())
 }

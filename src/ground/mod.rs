@@ -8,6 +8,7 @@ pub mod cells;
 pub mod estimate;
 pub mod eval;
 pub mod formula;
+pub mod limit;
 pub mod line_counts;
 pub mod patterns;
 

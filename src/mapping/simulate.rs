@@ -10,7 +10,7 @@ use super::raycast::traverse;
 use super::sensor::SensorModel;
 use super::tour::{coverage_tour, TourOptions};
 use crate::generate::rng::Rng;
-use crate::map::{CategoricalMap, MassMap};
+use crate::map::{CategoricalMap, Fractions, MassMap, State};
 use rayon::prelude::*;
 
 /// The range a simulated reading without return reports (as a SICK LMS does).
@@ -175,6 +175,20 @@ pub fn office_experiment(
     let input = build_mass_map(&drive.scans, &frame, model, fusion, progress);
     let truth = truth_map(plan, options.plan_resolution, &frame);
     Ok(Experiment { frame, drive, input, truth })
+}
+
+/// The state fractions of `input` over the cells inside the building: those
+/// whose ground truth is e or o (the truth is Θ outside the plan).
+pub fn inside_fractions(input: &CategoricalMap, truth: &CategoricalMap) -> Fractions {
+    let inside: Vec<State> =
+        input.cells().iter().zip(truth.cells()).filter(|(_, t)| t.is_fixed()).map(|(i, _)| *i).collect();
+    let share = |s: State| inside.iter().filter(|&&c| c == s).count() as f64 / inside.len().max(1) as f64;
+    Fractions {
+        empty: share(State::Empty),
+        occupied: share(State::Occupied),
+        unknown: share(State::Unknown),
+        conflict: share(State::Conflict),
+    }
 }
 
 /// The frame the experiment maps into, after checking every option: errors

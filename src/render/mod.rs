@@ -2,6 +2,7 @@
 //! mass maps with every cell's four masses visible. The top row of a picture
 //! is y = h−1, as in the paper's figures.
 
+pub mod decisions;
 pub mod font;
 pub mod palette;
 pub mod plot;

@@ -2,9 +2,9 @@
 //! and the plan gives the ground truth.
 
 use super::table::fractions_sentence;
-use crate::map::{CategoricalMap, Fractions, State};
+use crate::map::CategoricalMap;
 use crate::mapping::plan::{load_plan, PlanError, PlanStyle};
-use crate::mapping::simulate::{office_experiment, SimError, SimOptions};
+use crate::mapping::simulate::{inside_fractions, office_experiment, SimError, SimOptions};
 use crate::mapping::{FusionOptions, SensorModel};
 use std::path::Path;
 
@@ -29,19 +29,6 @@ pub enum OfficeError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Simulation(#[from] SimError),
-}
-
-/// The fractions of the cells whose ground truth is e or o (inside the building).
-fn inside_fractions(input: &CategoricalMap, truth: &CategoricalMap) -> Fractions {
-    let inside: Vec<State> =
-        input.cells().iter().zip(truth.cells()).filter(|(_, t)| t.is_fixed()).map(|(i, _)| *i).collect();
-    let share = |s: State| inside.iter().filter(|&&c| c == s).count() as f64 / inside.len().max(1) as f64;
-    Fractions {
-        empty: share(State::Empty),
-        occupied: share(State::Occupied),
-        unknown: share(State::Unknown),
-        conflict: share(State::Conflict),
-    }
 }
 
 /// Simulates the robot in the plan at `plan_path` with sensor and pose noise
