@@ -230,6 +230,11 @@ pub fn check_size(map: &CategoricalMap, limit: Option<u64>) -> Result<(), Box<To
 }
 
 /// Grounds and lowers: the weighted CNF of a program over a map.
+///
+/// # Errors
+/// [`GroundError::HardRuleViolated`] when the fused map already contradicts a hard rule at some cell, or
+/// [`GroundError::WeightOverflow`] when the instance weights add up beyond 64 bits (no timeout or memory limit
+/// applies).
 pub fn compile(
     program: &Program,
     map: &CategoricalMap,
@@ -266,11 +271,20 @@ pub struct Run {
 }
 
 /// Derives the map: the assumed states of an optimal (or, after a timeout, the best found) assignment.
+///
+/// # Errors
+/// Those of [`run`]: the map alone too large for the memory limit, grounding or solving failed (a hard rule the map
+/// contradicts, a timeout while grounding), the result failed its check, or a timeout left a hard rule unmet.
 pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Derivation, DeriveError> {
     run(program, map, options).map(|r| r.derivation)
 }
 
 /// [`derive()`], keeping the grounding, the CNF and the model.
+///
+/// # Errors
+/// [`DeriveError::TooLarge`] ([`check_size`]); [`DeriveError::Ground`] from [`ground_within`] (also timeout or memory
+/// limit); [`DeriveError::Solve`] (e.g. [`SolveError::Infeasible`]); [`DeriveError::Uncertified`] if the result fails
+/// its check; [`DeriveError::HardRuleUnmet`] when a timeout left fused states breaking a hard rule.
 pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Run, DeriveError> {
     // The timeout covers the whole job: the clock starts before the size check.
     let start = Instant::now();

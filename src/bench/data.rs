@@ -18,6 +18,10 @@ pub struct NoData {
 
 /// `given` when present; otherwise `data/<relative>` from the current folder,
 /// then in this repository's checkout.
+///
+/// # Errors
+/// [`NoData`] when no path is `given` and `data/<relative>` is a file neither under the current folder nor in this
+/// repository's checkout; the error lists both paths tried.
 pub fn resolve(
     given: Option<PathBuf>,
     relative: &'static str,

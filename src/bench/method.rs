@@ -19,10 +19,18 @@ pub trait Method {
     /// The short label of the benchmark tables (`BL`, `BK`).
     fn name(&self) -> &str;
     /// Derives D from Y; D must have Y's shape.
+    ///
+    /// # Errors
+    /// When the method gives no map, as a [`MethodError`]: for [`Rules`], the `DeriveError` of [`derive()`] or a run
+    /// that stopped before proving the optimum; [`Baseline`] never fails.
     fn derive(&self, input: &CategoricalMap) -> Result<CategoricalMap, MethodError>;
     /// Derives D and, for a method that runs where the caller cannot measure
     /// it (a child process), its own seconds and memory. By default the
     /// caller measures: `None`.
+    ///
+    /// # Errors
+    /// Those of [`Method::derive`]; a method run in a child process (`Isolated`) also fails when the child cannot be
+    /// started or exits unsuccessfully, or its measurement or derived map does not read.
     fn derive_self_measured(
         &self,
         input: &CategoricalMap,
@@ -59,6 +67,9 @@ pub struct Measurement {
 /// Derives with `method` and measures the derivation: the method's own
 /// figures where it reports them, else the time and peak memory of this
 /// process around the call (the peak reset before it where Linux allows).
+///
+/// # Errors
+/// The method's own [`MethodError`] from [`Method::derive_self_measured`], passed on unchanged.
 pub fn measure(method: &dyn Method, input: &CategoricalMap) -> Result<(CategoricalMap, Measurement), MethodError> {
     let probe = memory::start();
     let started = Instant::now();

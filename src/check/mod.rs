@@ -40,6 +40,10 @@ pub struct Checked {
 }
 
 /// Checks a parsed program; `overrides` are `--set NAME=VALUE` pairs.
+///
+/// # Errors
+/// Every [`CheckError`] found, sorted by position: e.g. an unknown name, a type mismatch, a bad stencil, or an override
+/// naming no parameter ([`CheckError::UnknownOverride`]) or with a bad value ([`CheckError::OverrideValue`]).
 pub fn check(file: &ast::File, overrides: &[(String, String)]) -> Result<Checked, Vec<CheckError>> {
     let mut checker = Checker::default();
     checker.run(file, overrides);
@@ -77,6 +81,10 @@ impl Failure {
 }
 
 /// Parses and checks `source`, keeping the diagnostics as data.
+///
+/// # Errors
+/// [`Failure::Parse`] with the first syntax error ([`parse::parse`]), or [`Failure::Check`] with every check error of a
+/// well-formed program ([`check`]).
 pub fn analyse(source: &str, overrides: &[(String, String)]) -> Result<Checked, Failure> {
     let file = parse::parse(source).map_err(Failure::Parse)?;
     check(&file, overrides).map_err(Failure::Check)

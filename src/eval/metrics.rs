@@ -99,6 +99,9 @@ impl Metrics {
 }
 
 /// Counts the evaluated cells of `input` (Y), `derived` (D) and `truth` (GT).
+///
+/// # Errors
+/// [`ShapeMismatch`] when `derived` or `truth` has another width or height than `input`.
 pub fn count(
     input: &CategoricalMap,
     derived: &CategoricalMap,
@@ -165,6 +168,9 @@ impl Counts {
 }
 
 /// Counts and turns the counts into the paper's criteria.
+///
+/// # Errors
+/// [`ShapeMismatch`] when the three maps do not all have the same width and height, as for [`count`].
 pub fn evaluate(
     input: &CategoricalMap,
     derived: &CategoricalMap,

@@ -30,6 +30,11 @@ pub fn sidecar_bytes(frame: &MapFrame, width: u32, height: u32) -> Vec<u8> {
 }
 
 /// The frame of the `width` × `height` map at `npy`, if a sidecar is beside it.
+///
+/// # Errors
+/// Those of [`super::read_text`] for the sidecar; [`FormatError::Frame`] with line and column when it is not the
+/// expected JSON or its resolution or origin is out of range; [`FormatError::FrameMismatch`] when it records another
+/// size.
 pub fn read_sidecar(npy: &Path, width: u32, height: u32) -> Result<Option<MapFrame>, FormatError> {
     let path = sidecar_for(npy);
     if !path.exists() {

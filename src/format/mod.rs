@@ -90,6 +90,10 @@ pub enum Format {
 
 impl Format {
     /// The format of `path` by its extension (case-insensitive).
+    ///
+    /// # Errors
+    /// [`FormatError::UnknownExtension`] when the extension is missing or none of `.map`, `.png`, `.yaml`, `.yml`,
+    /// `.npy`.
     pub fn of(path: &Path) -> Result<Format, FormatError> {
         let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         match ext.as_deref() {
@@ -103,6 +107,10 @@ impl Format {
 }
 
 /// Reads a map of any format (by extension).
+///
+/// # Errors
+/// [`FormatError::UnknownExtension`] for an unknown extension, else the errors of the format's reader: [`text::read`],
+/// [`picture::read`], [`ros::read`] or [`npy::read`] (missing file, malformed content, ...).
 pub fn read_map(path: &Path) -> Result<AnyMap, FormatError> {
     match Format::of(path)? {
         Format::Text => text::read(path).map(AnyMap::Categorical),
@@ -113,17 +121,27 @@ pub fn read_map(path: &Path) -> Result<AnyMap, FormatError> {
 }
 
 /// Reads a categorical map; a mass map (`.npy`) is categorized.
+///
+/// # Errors
+/// Those of [`read_map`].
 pub fn read_categorical(path: &Path) -> Result<CategoricalMap, FormatError> {
     read_map(path).map(AnyMap::into_categorical)
 }
 
 /// Reads a mass map; a categorical format gives categorical masses.
+///
+/// # Errors
+/// Those of [`read_map`].
 pub fn read_mass(path: &Path) -> Result<MassMap, FormatError> {
     read_map(path).map(AnyMap::into_mass)
 }
 
 /// The metric frame of the `width` × `height` map at `path`, if its format
 /// keeps one: a ROS YAML's resolution and origin, a `.npy`'s sidecar.
+///
+/// # Errors
+/// [`FormatError::UnknownExtension`] for an unknown extension; for a ROS map, the errors of [`read_text`] and
+/// [`ros::parse_yaml`] on the YAML; for a `.npy`, those of [`frame::read_sidecar`] (a bad or stale sidecar).
 pub fn read_frame(path: &Path, width: u32, height: u32) -> Result<Option<MapFrame>, FormatError> {
     match Format::of(path)? {
         Format::Text | Format::Picture => Ok(None),
@@ -138,6 +156,10 @@ pub fn read_frame(path: &Path, width: u32, height: u32) -> Result<Option<MapFram
 /// Writes a categorical map in the format of `path`'s extension (`.npy` gets
 /// categorical masses), with its frame where the format keeps one. Returns
 /// warnings for the user, e.g. cells the format cannot hold.
+///
+/// # Errors
+/// [`FormatError::UnknownExtension`] for an unknown extension, or [`FormatError::Write`] naming the file (the map, a
+/// ROS map's image or a `.npy`'s sidecar) that cannot be written.
 pub fn write_categorical(
     path: &Path,
     map: &CategoricalMap,
@@ -157,6 +179,10 @@ pub fn write_categorical(
 }
 
 /// Writes a mass map as `.npy` float64 (and its frame's sidecar, if given).
+///
+/// # Errors
+/// [`FormatError::Write`] naming the `.npy` or its sidecar when either cannot be written (the extension is not
+/// checked).
 pub fn write_mass(path: &Path, map: &MassMap, frame: Option<&MapFrame>) -> Result<(), FormatError> {
     npy::write(path, map, frame)
 }
@@ -210,6 +236,11 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FormatError> {
 }
 
 /// The whole file as UTF-8 text, without a leading byte order mark.
+///
+/// # Errors
+/// [`FormatError::NotFound`] when the file does not exist, [`FormatError::IsDirectory`] for a folder,
+/// [`FormatError::Read`] when reading fails, [`FormatError::NotUtf8`] with the line and column of the first byte that
+/// is not UTF-8.
 pub fn read_text(path: &Path) -> Result<String, FormatError> {
     let bytes = read_bytes(path)?;
     match String::from_utf8(bytes) {

@@ -77,11 +77,19 @@ impl Header {
 
 /// Reads a mass map from a `.npy` file (SEMANTICS §2.6), validating every cell:
 /// [`read_with_progress`] without progress.
+///
+/// # Errors
+/// Those of [`read_with_progress`].
 pub fn read(path: &Path) -> Result<MassMap, FormatError> {
     read_with_progress(path, &mut |_, _| {})
 }
 
 /// Reads a mass map, calling `progress(rows_done, rows_total)` after each batch of rows.
+///
+/// # Errors
+/// [`FormatError::NotFound`], [`FormatError::IsDirectory`], [`FormatError::Read`] and those of [`read_header`];
+/// [`NpyProblem::Truncated`]/[`NpyProblem::TrailingBytes`] when the data do not match the header's shape;
+/// [`FormatError::BadMass`] naming the first cell (file order) with masses NaN, negative or not summing to 1.
 pub fn read_with_progress(path: &Path, progress: &mut dyn FnMut(u64, u64)) -> Result<MassMap, FormatError> {
     let file = super::open(path)?;
     let file_len = file.metadata().map_err(|e| FormatError::read(path, e))?.len();
@@ -189,6 +197,11 @@ fn renormalised_f32(m: Mass) -> Mass {
 }
 
 /// Reads the magic string, version and header dict.
+///
+/// # Errors
+/// [`FormatError::Npy`] for a bad magic string, version, truncated or malformed header, a dtype other than
+/// float64/float32, Fortran order or a shape other than (h, w, 4); [`FormatError::EmptyMap`] for a zero side,
+/// [`FormatError::TooLarge`] for a map that cannot be held; [`FormatError::Read`] when reading fails.
 pub fn read_header(reader: &mut impl Read, path: &Path) -> Result<Header, FormatError> {
     let err = |p| FormatError::npy(path, p);
     let mut start = [0u8; 8];
@@ -352,6 +365,9 @@ fn header_bytes(width: u32, height: u32) -> Vec<u8> {
 
 /// Writes a mass map as little-endian float64, top row first, atomically;
 /// with a frame, its sidecar (see [`super::frame`]) is written together with it.
+///
+/// # Errors
+/// [`FormatError::Write`] naming the `.npy` or its sidecar, whichever cannot be written.
 pub fn write(path: &Path, map: &MassMap, frame: Option<&MapFrame>) -> Result<(), FormatError> {
     let Some(frame) = frame else {
         return write_atomically(path, |out| write_array(out, map)).map_err(|e| FormatError::write(path, e));

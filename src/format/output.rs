@@ -17,6 +17,10 @@ use std::sync::{Mutex, MutexGuard};
 ///
 /// While it runs the temporary file is listed in [`remove_pending`]'s
 /// registry, so a signal handler can delete it before the process exits.
+///
+/// # Errors
+/// An [`io::Error`] when `path` is a folder, socket or block device, its links nest more than 40 deep, the temporary
+/// file cannot be created (folder missing or read-only), or `write`, flushing, syncing or the rename fails.
 pub fn write_atomically<F>(path: &Path, write: F) -> io::Result<()>
 where
     F: FnOnce(&mut BufWriter<File>) -> io::Result<()>,
@@ -129,6 +133,10 @@ pub type Writer<'a> = Box<dyn FnOnce(&mut BufWriter<File>) -> io::Result<()> + '
 /// registry's lock, so a signal never leaves one new file beside an old
 /// partner. On an error before the renames nothing is replaced; the failing
 /// path is returned.
+///
+/// # Errors
+/// The first path that fails and its [`io::Error`], for the reasons of [`write_atomically`]; a stream target is already
+/// written then, and a failed rename leaves the files renamed before it replaced.
 pub fn write_together(files: Vec<(&Path, Writer<'_>)>) -> Result<(), (PathBuf, io::Error)> {
     let mut written: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
     for (path, write) in files {
@@ -255,6 +263,9 @@ pub struct ScratchDir(tempfile::TempDir);
 
 impl ScratchDir {
     /// A new folder `PREFIX-XXXXXX` (random) in `base`.
+    ///
+    /// # Errors
+    /// An [`io::Error`] when the folder cannot be created in `base` (e.g. `base` does not exist or is read-only).
     pub fn new_in(base: &Path, prefix: &str) -> io::Result<ScratchDir> {
         let dir = tempfile::Builder::new().prefix(&format!("{prefix}-")).tempdir_in(base)?;
         remove_on_signal(dir.path());

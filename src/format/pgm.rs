@@ -25,6 +25,10 @@ impl Pgm {
 }
 
 /// Reads and decodes the PGM file at `path` ([`decode`]); errors name the file.
+///
+/// # Errors
+/// [`FormatError::NotFound`], [`FormatError::IsDirectory`] or [`FormatError::Read`] for the file, or
+/// [`FormatError::Pgm`] with the problem [`decode`] finds.
 pub fn read(path: &Path) -> Result<Pgm, FormatError> {
     let bytes = super::read_bytes(path)?;
     decode(&bytes).map_err(|p| FormatError::pgm(path, p))
@@ -32,6 +36,11 @@ pub fn read(path: &Path) -> Result<Pgm, FormatError> {
 
 /// Decodes `P5` or `P2` bytes: width, height and maxval (`#` comments allowed), then
 /// width × height values; bytes after them are ignored.
+///
+/// # Errors
+/// [`PgmProblem::BadMagic`] unless it starts with `P5` or `P2`; [`PgmProblem::BadHeaderNumber`] or
+/// [`PgmProblem::BadMaxval`] for a bad header; [`PgmProblem::Truncated`] for too few pixels;
+/// [`PgmProblem::ValueAboveMaxval`] or [`PgmProblem::BadAsciiPixel`] naming the first bad pixel.
 pub fn decode(bytes: &[u8]) -> Result<Pgm, PgmProblem> {
     let ascii = match bytes.get(..2) {
         Some(b"P5") => false,

@@ -12,6 +12,10 @@ use std::path::Path;
 pub const MAX_PICTURE_CELLS: u64 = 1 << 32;
 
 /// A categorical map from a picture in the paper's colours.
+///
+/// # Errors
+/// Those of [`read_rgb`]; [`FormatError::EmptyMap`] for a picture without pixels; [`FormatError::UnknownColour`] naming
+/// the first pixel (and its cell) in no map colour.
 pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
     let img = read_rgb(path)?;
     let (w, h) = img.dimensions();
@@ -41,11 +45,18 @@ pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
 }
 
 /// Writes `map` atomically as an 8-bit RGB PNG, one pixel per cell in the paper's colours (SEMANTICS §2.4).
+///
+/// # Errors
+/// [`FormatError::Write`] when the PNG cannot be encoded or written.
 pub fn write(path: &Path, map: &CategoricalMap) -> Result<(), FormatError> {
     write_png(path, &crate::render::categorical_image(map, 1))
 }
 
 /// Any PNG file as RGB pixels (a ROS map's image too).
+///
+/// # Errors
+/// [`FormatError::NotFound`], [`FormatError::IsDirectory`] or [`FormatError::Read`] for the file; [`FormatError::Png`]
+/// when it does not decode as PNG; [`FormatError::TooLarge`] above [`MAX_PICTURE_CELLS`] pixels.
 pub fn read_rgb(path: &Path) -> Result<RgbImage, FormatError> {
     let bytes = super::read_bytes(path)?;
     let png = |error| FormatError::Png { path: path.to_path_buf(), error };
@@ -68,6 +79,9 @@ pub fn read_rgb(path: &Path) -> Result<RgbImage, FormatError> {
 }
 
 /// Writes any RGB picture as PNG, atomically.
+///
+/// # Errors
+/// [`FormatError::Write`] when the PNG cannot be encoded or written.
 pub fn write_png(path: &Path, img: &RgbImage) -> Result<(), FormatError> {
     write_atomically(path, |w| img.write_to(w, ImageFormat::Png).map_err(std::io::Error::other))
         .map_err(|e| FormatError::write(path, e))

@@ -41,6 +41,11 @@ pub struct MapYaml {
 
 /// Reads the YAML at `path`, then its image, classified as map_server's `trinary` mode does;
 /// [`super::read_frame`] reads the frame.
+///
+/// # Errors
+/// Those of [`super::read_text`] and [`parse_yaml`] for the YAML; [`FormatError::Ros`] with
+/// [`YamlProblem::UnsupportedImage`] for an image neither `.pgm` nor `.png`; the errors of [`pgm::read`] or
+/// [`super::picture::read_rgb`] naming the image; [`FormatError::EmptyMap`] for an image without pixels.
 pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
     let text = super::read_text(path)?;
     let meta = parse_yaml(&text, path)?;
@@ -59,6 +64,9 @@ pub fn image_path_for(yaml: &Path) -> PathBuf {
 /// Writes the PGM (P5) and then the YAML that names it, with the map's frame
 /// (or [`MapFrame::DEFAULT`]). A conflict has no ROS value: such cells are
 /// written as unknown, with a warning.
+///
+/// # Errors
+/// [`FormatError::Write`] naming the image or the YAML, whichever cannot be written.
 pub fn write(path: &Path, map: &CategoricalMap, frame: Option<&MapFrame>) -> Result<Vec<String>, FormatError> {
     let frame = frame.unwrap_or(&MapFrame::DEFAULT);
     let image_path = image_path_for(path);
@@ -137,6 +145,11 @@ fn read_image(image: &Path, yaml: &Path) -> Result<Pgm, FormatError> {
 }
 
 /// Reads and checks the keys map_server requires.
+///
+/// # Errors
+/// [`FormatError::Yaml`] naming the line: not `key: value`, a duplicate key, a bad value (e.g. `resolution: fine`) or a
+/// mode other than `trinary` and `scale`; [`FormatError::Ros`] for a missing required key ([`YamlProblem::MissingKey`])
+/// or thresholds out of order ([`YamlProblem::BadThresholds`]).
 pub fn parse_yaml(text: &str, path: &Path) -> Result<MapYaml, FormatError> {
     let at = |line: usize, problem: YamlProblem| FormatError::Yaml { path: path.to_path_buf(), line, problem };
     let entries = yaml::parse(text).map_err(|(line, p)| at(line, p))?;

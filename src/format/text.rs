@@ -11,12 +11,20 @@ use std::path::Path;
 const INLINE: &str = "<text>";
 
 /// Reads a `.map` file.
+///
+/// # Errors
+/// Those of [`super::read_text`]; [`FormatError::Text`] with line and column for an unknown cell character
+/// ([`TextProblem::UnknownChar`]) or a ragged row ([`TextProblem::RaggedRow`]); [`FormatError::EmptyMap`] for no cells.
 pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
     let text = super::read_text(path)?;
     parse(&text, path)
 }
 
 /// Parses `.map` text that comes from no file.
+///
+/// # Errors
+/// [`FormatError::Text`] (file `<text>`) with line and column for an unknown cell character or a ragged row;
+/// [`FormatError::EmptyMap`] for text without cells.
 pub fn parse_text_map(text: &str) -> Result<CategoricalMap, FormatError> {
     parse(text.strip_prefix('\u{feff}').unwrap_or(text), Path::new(INLINE))
 }

@@ -120,7 +120,10 @@ impl Xoshiro256 {
     }
 
     /// A uniform integer in `0..n` without modulo bias (Lemire's method with
-    /// rejection); `n` must be positive.
+    /// rejection).
+    ///
+    /// # Panics
+    /// When `n` is 0: `0..0` holds no integer.
     pub fn below(&mut self, n: u64) -> u64 {
         assert!(n > 0, "Xoshiro256::below(0)");
         let threshold = n.wrapping_neg() % n;

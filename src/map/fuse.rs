@@ -53,6 +53,9 @@ impl Fusion {
     }
 
     /// Adds a map to the fusion.
+    ///
+    /// # Errors
+    /// [`ShapeMismatch`] when `map`'s width or height differs from the first map added; the fusion is left as it was.
     pub fn add(&mut self, name: impl Into<PathBuf>, map: MassMap) -> Result<(), ShapeMismatch> {
         match &mut self.acc {
             None => self.acc = Some((name.into(), map)),
@@ -78,6 +81,9 @@ impl Fusion {
 }
 
 /// Fuses named maps; `None` for an empty list.
+///
+/// # Errors
+/// [`ShapeMismatch`] naming the first map whose width or height differs from the first map's.
 pub fn fuse<N: Into<PathBuf>>(maps: impl IntoIterator<Item = (N, MassMap)>) -> Result<Option<MassMap>, ShapeMismatch> {
     let mut fusion = Fusion::new();
     for (name, map) in maps {

@@ -59,6 +59,10 @@ impl Mass {
     }
 
     /// Why this is not a valid mass function, if it is not.
+    ///
+    /// # Errors
+    /// [`MassError::NotANumber`] or [`MassError::Negative`] naming the first bad subset (∅, e, o, Θ order), or
+    /// [`MassError::BadSum`] when the masses miss 1 by more than [`SUM_TOLERANCE`].
     pub fn validate(&self) -> Result<(), MassError> {
         for s in State::ALL {
             let v = self.get(s);

@@ -145,6 +145,9 @@ impl<R: BufRead> Iterator for CarmenReader<R> {
 }
 
 /// Opens a log, plain or gzip-compressed.
+///
+/// # Errors
+/// [`CarmenError::Io`] when the file cannot be opened or its first bytes read (e.g. it does not exist, or is a folder).
 pub fn open_log(path: &Path) -> Result<CarmenReader<Box<dyn BufRead + Send>>, CarmenError> {
     let io_err = |source| CarmenError::Io { path: path.to_path_buf(), source };
     let mut file = BufReader::new(File::open(path).map_err(io_err)?);
@@ -155,11 +158,19 @@ pub fn open_log(path: &Path) -> Result<CarmenReader<Box<dyn BufRead + Send>>, Ca
 }
 
 /// Reads every scan of a log into memory (a few MB even for long logs).
+///
+/// # Errors
+/// Those of [`open_log`]; [`CarmenError::Io`] when reading fails (a truncated or corrupt gzip stream);
+/// [`CarmenError::BadLine`] with the line number of the first `FLASER` line that does not parse ([`LineError`]).
 pub fn read_log(path: &Path) -> Result<Vec<Scan>, CarmenError> {
     open_log(path)?.collect()
 }
 
 /// Reads scans from any reader (for example an in-memory log in tests).
+///
+/// # Errors
+/// [`CarmenError::Io`] when `reader` fails, or [`CarmenError::BadLine`] (named `name`) with the line number of the
+/// first `FLASER` line that does not parse ([`LineError`]).
 pub fn read_scans(reader: impl Read, name: &str) -> Result<Vec<Scan>, CarmenError> {
     CarmenReader::new(BufReader::new(reader), name).collect()
 }
@@ -197,6 +208,9 @@ fn parse_flaser(line: &str) -> Result<Scan, LineError> {
 /// `true_poses` has one (CARMEN's simulator message; readers that do not know
 /// it skip it). Numbers are written in Rust's shortest round-trip form.
 /// Scans must use the FLASER beam layout of their beam count ([`beam_layout`]).
+///
+/// # Errors
+/// An [`io::Error`] when a scan's beams are not the [`beam_layout`] of its beam count, or writing to `out` fails.
 pub fn write_log(out: &mut impl Write, scans: &[Scan], true_poses: &[Pose], source: &str) -> io::Result<()> {
     writeln!(out, "# CARMEN log written by gridlore: {source}")?;
     writeln!(out, "# FLASER num_readings [range_readings] x y theta odom_x odom_y odom_theta ipc_timestamp ipc_hostname logger_timestamp")?;

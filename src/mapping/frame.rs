@@ -37,6 +37,10 @@ fn cells_along(extent: f64, resolution: f64) -> f64 {
 }
 
 /// The sides as `u32` when the grid has at most `max_cells` cells.
+///
+/// # Errors
+/// [`GridTooLarge`] (without a culprit) when a side is NaN, infinite or above `u32::MAX`, or `width` × `height` is
+/// above `max_cells`.
 pub fn checked_size(width: f64, height: f64, max_cells: u64) -> Result<(u32, u32), GridTooLarge> {
     let side_ok = |s: f64| s.is_finite() && s <= u32::MAX as f64;
     if side_ok(width) && side_ok(height) && width * height <= max_cells as f64 {
@@ -49,6 +53,10 @@ pub fn checked_size(width: f64, height: f64, max_cells: u64) -> Result<(u32, u32
 impl GridFrame {
     /// The smallest frame of the given resolution that covers the box [min, max],
     /// if it has at most `max_cells` cells.
+    ///
+    /// # Errors
+    /// [`GridTooLarge`] when the box at `resolution` has more than `max_cells` cells or a side beyond `u32` (see
+    /// [`checked_size`]).
     pub fn covering(min: [f64; 2], max: [f64; 2], resolution: f64, max_cells: u64) -> Result<GridFrame, GridTooLarge> {
         let (width, height) = checked_size(
             cells_along(max[0] - min[0], resolution),
@@ -86,6 +94,10 @@ impl GridFrame {
     /// `margin` metres. `is_hit` says which readings are hits. `None` when no
     /// scan has a hit; an error when the frame would have more than `max_cells`
     /// cells (a pose far from the rest, or a tiny resolution).
+    ///
+    /// # Errors
+    /// [`GridTooLarge`] when the frame would have more than `max_cells` cells or a side beyond `u32`; its `culprit` is
+    /// the scan farthest from the median pose when the frame would fit without it.
     pub fn around_scans(
         scans: &[Scan],
         resolution: f64,
@@ -94,44 +106,18 @@ impl GridFrame {
         max_cells: u64,
         is_hit: impl Fn(f64) -> bool,
     ) -> Result<Option<GridFrame>, GridTooLarge> {
-        let mut xs = Vec::new();
-        let mut ys = Vec::new();
-        for scan in scans {
-            for (i, &r) in scan.ranges.iter().enumerate() {
-                if is_hit(r) {
-                    let a = scan.beam_angle(i);
-                    xs.push(scan.pose.x + r * a.cos());
-                    ys.push(scan.pose.y + r * a.sin());
-                }
-            }
-        }
-        let (mut min, mut max) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for (axis, values) in [&mut xs, &mut ys].into_iter().enumerate() {
-            values.sort_by(f64::total_cmp);
-            if let (Some(lo), Some(hi)) = (trimmed(values, trim, false), trimmed(values, trim, true)) {
-                min[axis] = lo;
-                max[axis] = hi;
-            }
-        }
-        for scan in scans {
-            let p = [scan.pose.x, scan.pose.y];
-            for axis in 0..2 {
-                min[axis] = min[axis].min(p[axis]);
-                max[axis] = max[axis].max(p[axis]);
-            }
-        }
-        if !(min[0].is_finite() && min[1].is_finite() && max[0].is_finite() && max[1].is_finite()) {
-            return Ok(None);
-        }
-        let lo = [min[0] - margin, min[1] - margin];
-        let hi = [max[0] + margin, max[1] + margin];
+        let Some((lo, hi)) = scan_bounds(scans, None, trim, margin, &is_hit) else { return Ok(None) };
         GridFrame::covering(lo, hi, resolution, max_cells).map(Some).map_err(|mut e| {
-            // Blame the scan farthest from the median pose if the grid fits without it.
+            // Blame the scan farthest from the median pose if the grid fits
+            // without it (one more bounds pass, not a search: a tiny resolution
+            // fails without any one scan too).
             let far = farthest_from_median(scans);
-            let rest: Vec<Scan> =
-                scans.iter().enumerate().filter(|&(i, _)| Some(i) != far).map(|(_, s)| s.clone()).collect();
-            if !rest.is_empty() && GridFrame::around_scans(&rest, resolution, trim, margin, max_cells, is_hit).is_ok() {
-                e.culprit = far;
+            if scans.len() > 1 {
+                if let Some((lo, hi)) = scan_bounds(scans, far, trim, margin, &is_hit) {
+                    if GridFrame::covering(lo, hi, resolution, max_cells).is_ok() {
+                        e.culprit = far;
+                    }
+                }
             }
             e
         })
@@ -158,4 +144,47 @@ fn trimmed(values: &[f64], trim: f64, high: bool) -> Option<f64> {
     let k = ((values.len() as f64) * trim.clamp(0.0, 0.5)).floor() as usize;
     let k = k.min(values.len() - 1);
     Some(if high { values[values.len() - 1 - k] } else { values[k] })
+}
+
+/// The corners (low, high) of the area the scans cover, `margin` added: the
+/// hits with `trim` of them left out on each side, and every pose; the scan
+/// `skip` left out. `None` when nothing finite is left.
+fn scan_bounds(
+    scans: &[Scan],
+    skip: Option<usize>,
+    trim: f64,
+    margin: f64,
+    is_hit: &impl Fn(f64) -> bool,
+) -> Option<([f64; 2], [f64; 2])> {
+    let kept = || scans.iter().enumerate().filter(move |&(i, _)| Some(i) != skip).map(|(_, s)| s);
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    for scan in kept() {
+        for (i, &r) in scan.ranges.iter().enumerate() {
+            if is_hit(r) {
+                let a = scan.beam_angle(i);
+                xs.push(scan.pose.x + r * a.cos());
+                ys.push(scan.pose.y + r * a.sin());
+            }
+        }
+    }
+    let (mut min, mut max) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for (axis, values) in [&mut xs, &mut ys].into_iter().enumerate() {
+        values.sort_by(f64::total_cmp);
+        if let (Some(lo), Some(hi)) = (trimmed(values, trim, false), trimmed(values, trim, true)) {
+            min[axis] = lo;
+            max[axis] = hi;
+        }
+    }
+    for scan in kept() {
+        let p = [scan.pose.x, scan.pose.y];
+        for axis in 0..2 {
+            min[axis] = min[axis].min(p[axis]);
+            max[axis] = max[axis].max(p[axis]);
+        }
+    }
+    if !(min[0].is_finite() && min[1].is_finite() && max[0].is_finite() && max[1].is_finite()) {
+        return None;
+    }
+    Some(([min[0] - margin, min[1] - margin], [max[0] + margin, max[1] + margin]))
 }

@@ -65,6 +65,10 @@ pub enum PlanError {
 
 /// Reads a floor-plan picture (any format the `image` crate reads; colours are
 /// converted to grey).
+///
+/// # Errors
+/// [`PlanError::Read`] when the picture cannot be opened or decoded (missing file, unknown format, above the `image`
+/// crate's default memory limit); [`PlanError::NoFreeSpace`] when no pixel is at least `free_at_least` bright.
 pub fn load_plan(path: &Path, style: &PlanStyle) -> Result<FloorPlan, PlanError> {
     let img = image::open(path).map_err(|source| PlanError::Read { path: path.to_path_buf(), source })?.to_luma8();
     let (w, h) = img.dimensions();
@@ -191,6 +195,9 @@ pub fn truth_map(plan: &FloorPlan, plan_resolution: f64, frame: &GridFrame) -> C
 
 /// The frame of a plan at `resolution`: origin at the plan's bottom-left corner.
 /// An error when it would have more than `max_cells` cells.
+///
+/// # Errors
+/// [`GridTooLarge`] when the plan at `resolution` needs more than `max_cells` cells or a side beyond `u32`.
 pub fn plan_frame(
     plan: &FloorPlan,
     plan_resolution: f64,

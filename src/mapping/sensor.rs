@@ -93,6 +93,11 @@ pub enum ModelError {
 
 impl SensorModel {
     /// Checks that the masses are masses and the lengths are lengths.
+    ///
+    /// # Errors
+    /// [`ModelError::MassOutOfRange`] for an `occupied_mass` or `free_mass` outside [0, 1] or NaN;
+    /// [`ModelError::BadLength`] for a length (`hit_thickness`, a range, `free_cutoff`) that is negative, infinite or
+    /// NaN.
     pub fn validate(&self) -> Result<(), ModelError> {
         for (name, value) in [("occupied_mass", self.occupied_mass), ("free_mass", self.free_mass)] {
             if !(0.0..=1.0).contains(&value) {

@@ -162,6 +162,9 @@ impl SimOptions {
 }
 
 /// Runs the whole experiment: drive, map at `resolution`, truth in the same frame.
+///
+/// # Errors
+/// Those of [`experiment_frame`] and [`drive`]: an option out of range, a map too large, no room for the robot.
 pub fn office_experiment(
     plan: &FloorPlan,
     options: &SimOptions,
@@ -193,6 +196,10 @@ pub fn inside_fractions(input: &CategoricalMap, truth: &CategoricalMap) -> Fract
 
 /// The frame the experiment maps into, after checking every option: errors
 /// come here, before any work (or any output folder) is made.
+///
+/// # Errors
+/// [`SimError::BadOption`] for an option out of range or a `resolution` that is not finite and positive;
+/// [`SimError::TooLarge`] when the map would have more than `max_cells` cells.
 pub fn experiment_frame(plan: &FloorPlan, options: &SimOptions, resolution: f64) -> Result<GridFrame, SimError> {
     options.validate()?;
     if !(resolution.is_finite() && resolution > 0.0) {
@@ -203,6 +210,10 @@ pub fn experiment_frame(plan: &FloorPlan, options: &SimOptions, resolution: f64)
 }
 
 /// Drives the robot through the plan and records its scans.
+///
+/// # Errors
+/// [`SimError::BadOption`] for an option out of range; [`SimError::NoRoom`] when no free pixel keeps `clearance` from
+/// every wall.
 pub fn drive(plan: &FloorPlan, options: &SimOptions) -> Result<Drive, SimError> {
     options.validate()?;
     let res = options.plan_resolution;

@@ -17,6 +17,11 @@ use pest::Parser as _;
 use syntax::{Grammar, Rule};
 
 /// Parses a whole program.
+///
+/// # Errors
+/// [`ParseError::TooDeep`] for brackets, `not`s or `except`s nested past their limits; [`ParseError::Syntax`] at the
+/// first text that breaks the grammar; [`ParseError::NumberTooLarge`] for a number beyond 64 bits;
+/// [`ParseError::Internal`] (a bug).
 pub fn parse(source: &str) -> Result<File, ParseError> {
     depth::check(source)?;
     let mut pairs = Grammar::parse(Rule::file, source).map_err(|e| syntax::syntax_error(&e, source))?;
@@ -25,6 +30,10 @@ pub fn parse(source: &str) -> Result<File, ParseError> {
 }
 
 /// Parses a parameter value as written after `=` or in `--set NAME=VALUE`.
+///
+/// # Errors
+/// [`ParseError::Syntax`] unless `text` is one integer, decimal, percentage or fraction; [`ParseError::NumberTooLarge`]
+/// for a number beyond 64 bits; [`ParseError::Internal`] (a bug).
 pub fn parse_literal(text: &str) -> Result<Literal, ParseError> {
     let mut pairs = Grammar::parse(Rule::literal_only, text).map_err(|e| syntax::syntax_error(&e, text))?;
     let top = pairs.next().ok_or(ParseError::Internal { rule: "literal_only".into(), span: (0, 0).into() })?;

@@ -36,6 +36,9 @@ impl Default for SolveOptions {
 }
 
 /// Solves one component: by enumeration when it is tiny, else by OLL.
+///
+/// # Errors
+/// [`oll::Infeasible`] when the component's hard clauses are unsatisfiable; a deadline that passes is no error.
 pub fn solve_component(
     c: &components::Component,
     deadline: &Deadline,
@@ -51,6 +54,9 @@ pub fn solve_component(
 }
 
 /// Solves one component by OLL on the chosen back-end.
+///
+/// # Errors
+/// [`oll::Infeasible`] when the component's hard clauses are unsatisfiable; a deadline that passes is no error.
 pub fn solve_by_oll(
     c: &components::Component,
     deadline: &Deadline,
@@ -105,12 +111,20 @@ pub enum SolveError {
 /// value of every variable of a component the deadline cut off before its
 /// first model (it must satisfy the hard clauses that do not involve rules:
 /// the caller passes "every cell keeps its fused state").
+///
+/// # Errors
+/// Those of [`solve_until`]; the timeout is no error.
 pub fn solve(cnf: &WeightedCnf, fallback: &[bool], options: &SolveOptions) -> Result<Solution, SolveError> {
     solve_until(cnf, fallback, options, &Deadline::after(options.timeout))
 }
 
 /// [`solve`] with the deadline given (`options.timeout` is not read): a
 /// pipeline that started the clock before grounding passes what is left.
+///
+/// # Errors
+/// [`SolveError::Infeasible`] when no assignment satisfies the hard clauses (an empty hard clause included);
+/// [`SolveError::Threads`] when the worker pool cannot be built; [`SolveError::Unsound`] (a bug). A deadline that
+/// passes is no error: the best model found is returned, not proven optimal.
 pub fn solve_until(
     cnf: &WeightedCnf,
     fallback: &[bool],

@@ -52,6 +52,10 @@ struct Card {
 }
 
 /// Solves one component with the SAT back-end `S`.
+///
+/// # Errors
+/// [`Infeasible`] when the hard clauses are unsatisfiable. A deadline that passes is no error: the best model found is
+/// returned, or `model: None` when it came before the first one.
 pub fn solve<S: SatSolver>(c: &Component, deadline: &Deadline) -> Result<Outcome, Infeasible> {
     let n = c.vars.len() as u32;
     let mut solver = S::new(n, *deadline);

@@ -31,6 +31,11 @@ pub const MAX_VARS: u64 = 1 << 30;
 
 /// Parses a WCNF text: the instance, and how many variables the file itself names
 /// (the relaxation variables come after them).
+///
+/// # Errors
+/// [`WcnfError`] with line and column: a `p` line other than `p wcnf`, a bad weight, literal or `c offset`, a variable
+/// above [`MAX_VARS`], a clause without its closing `0` or with tokens after it; line 0 when the soft weights overflow
+/// 64 bits.
 pub fn read_wcnf(text: &str) -> Result<(WeightedCnf, u32), WcnfError> {
     let mut hard = Cnf::new();
     let mut softs: Vec<(Vec<Lit>, u64)> = Vec::new();

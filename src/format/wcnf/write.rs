@@ -44,6 +44,9 @@ fn dimacs(l: Lit) -> String {
 
 /// Writes `cnf`, lowered from `program` over `g`, as WCNF: comment lines (counts, `c offset W`, names as `names` says),
 /// then the hard and the soft clauses in `format` (old format: hard clauses weighted TOP = soft weight + 1).
+///
+/// # Errors
+/// The [`io::Error`] of writing to `out`, or with [`Names::File`] to the names writer.
 pub fn write_wcnf(
     out: &mut dyn Write,
     program: &Program,

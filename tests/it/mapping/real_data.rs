@@ -75,3 +75,17 @@ fn lab_plan_aligns_to_the_intel_map() {
     assert!((found.transform.scale - 0.85).abs() < 0.05, "{:?}", found.transform);
     assert!(found.agreement > 0.8, "agreement {}", found.agreement);
 }
+
+/// A resolution too fine for the whole log fails without any one scan too:
+/// the search for a culprit is one more bounds pass, not one per scan (it
+/// once recursed scan by scan, cloning the rest: more than 15 s on the 910
+/// scans of the Intel log, now a fraction of a second).
+#[test]
+fn a_too_fine_resolution_on_a_long_log_is_refused_with_no_culprit() {
+    let scans = read_log(Path::new("data/logs/intel.gfs.log")).expect("the shipped log");
+    let model = SensorModel::default();
+    let err = GridFrame::around_scans(&scans, 1e-7, 0.001, 0.05, 1 << 40, |r| model.is_hit(r))
+        .expect_err("far more cells than allowed");
+    assert_eq!(err.culprit, None, "no single scan is to blame");
+    assert!(err.width * err.height > (1u64 << 40) as f64);
+}
