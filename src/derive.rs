@@ -14,7 +14,7 @@ use crate::solve::{solve_until, Deadline, SolveError, SolveOptions};
 use rustsat::types::Lit;
 use std::time::Instant;
 
-/// How [`derive`] and [`run`] work: solver settings, cardinality encoding, memory limit and result check.
+/// How [`derive()`] and [`run`] work: solver settings, cardinality encoding, memory limit and result check.
 #[derive(Clone, Debug, Default)]
 pub struct DeriveOptions {
     /// Threads, timeout, decomposition and SAT back-end; here `timeout` covers the whole job, grounding included.
@@ -106,7 +106,7 @@ pub struct StageSeconds {
     pub certify: f64,
 }
 
-/// Why [`derive`] or [`run`] gave no map.
+/// Why [`derive()`] or [`run`] gave no map.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum DeriveError {
     /// Grounding failed: e.g. a hard rule folds to `false` at a cell, or the timeout passed while grounding.

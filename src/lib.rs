@@ -10,9 +10,9 @@
 //! ```
 //!
 //! Beside it: the map model ([`map`]), its file formats and atomic output
-//! ([`format`]), pictures ([`render`]), mapping laser logs ([`mapping`]),
+//! ([`mod@format`]), pictures ([`render`]), mapping laser logs ([`mapping`]),
 //! generators ([`generate`]), the paper's metrics and baseline ([`eval`])
-//! and the benchmarks ([`bench`]).
+//! and the benchmarks ([`mod@bench`]).
 //!
 //! The front door is [`derive()`]: rules as text and a fused map in, the derived map out.
 //!

@@ -239,7 +239,7 @@ fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
 }
 
 /// Deletes every temporary file a [`write_atomically`] is writing now and
-/// every folder given to [`remove_on_signal`], and keeps the registry locked
+/// every folder given to `remove_on_signal`, and keeps the registry locked
 /// (so no write can rename one afterwards) until the returned guard is
 /// dropped. For a signal handler about to exit.
 pub fn remove_pending() -> MutexGuard<'static, Vec<PathBuf>> {

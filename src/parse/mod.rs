@@ -1,4 +1,4 @@
-//! Parsing `.rules` text into the spanned [`ast`].
+//! Parsing `.rules` text into the spanned [`crate::ast`].
 //!
 //! pest stays inside this module: one builder function per grammar rule,
 //! children taken through a checked cursor (a tree the builder does not

@@ -3,7 +3,7 @@
 //!
 //! | concern | module |
 //! |---|---|
-//! | the 15 × 15 ground truths | [`structures`] |
+//! | the 15 × 15 ground truths | [`mod@structures`] |
 //! | seeded Θ/∅ insertion | [`crate::generate::uncertainty`] |
 //! | averaging per (structure, level, method) and over levels | [`summary`] |
 //! | the Markdown table | [`table`] |
