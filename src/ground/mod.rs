@@ -65,7 +65,7 @@ pub enum GroundError {
     #[error(
         "the rule instances weigh {total} in all, more than the largest weight gridlore can add up \
          ({}); rule `{rule}` alone weighs {rule_total}",
-        u64::MAX
+        MAX_TOTAL_WEIGHT
     )]
     #[diagnostic(
         code(gridlore::ground::weight_overflow),
@@ -135,6 +135,10 @@ pub struct Budget {
     /// The most bytes the whole job may need; `None`: no limit.
     pub memory: Option<u64>,
 }
+
+/// The most all instances may weigh together: one below `u64::MAX`, so that
+/// the old WCNF format's `top` (the total plus one) is a `u64` too.
+pub const MAX_TOTAL_WEIGHT: u64 = u64::MAX - 1;
 
 /// Rows ground between two readings of the clock: a map of at most this many
 /// rows is always ground whole. The sizes are checked after every row.
@@ -210,7 +214,7 @@ pub fn ground_within(program: &Program, map: &CategoricalMap, budget: &Budget) -
         return Err(GroundError::HardRuleViolated { rule, cells, total: violated.len() });
     }
     let total: u128 = weight_of_rule.iter().sum();
-    if total > u64::MAX as u128 {
+    if total > u128::from(MAX_TOTAL_WEIGHT) {
         let (heaviest, rule_total) =
             weight_of_rule.iter().enumerate().max_by_key(|(_, w)| **w).map(|(r, w)| (r, *w)).unwrap_or_default();
         return Err(GroundError::WeightOverflow { rule: program.rules[heaviest].name.clone(), rule_total, total });

@@ -162,3 +162,44 @@ fn small_timeout_on_a_large_map_returns_a_valid_map_or_nothing() {
     }
     assert_eq!(solve_with_timeout(&input, "600"), Some(true), "ten minutes suffice for this map");
 }
+
+/// The old WCNF format's `top` is the total weight plus one: a program
+/// weighing exactly `u64::MAX` once wrote `top` 0 (wrapped), so its hard
+/// clauses read back as weightless. One below is the most a program may weigh.
+#[test]
+fn a_program_weighing_u64_max_is_refused_and_one_below_gets_a_top() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let map = dir.path().join("heavy.map");
+    std::fs::write(&map, "??#\n").expect("map");
+    let heavy = "rule a weight 9223372036854775807 {\n  then cell(here) is empty\n}\n";
+    let one_more =
+        "rule b weight 1 {\n  when count(n in moore(1): fused(n) is occupied) >= 1\n  then cell(here) is empty\n}\n";
+    let compile = |rules: &str| {
+        let path = dir.path().join("r.rules");
+        std::fs::write(&path, rules).expect("rules");
+        let out = dir.path().join("o.wcnf");
+        let _ = std::fs::remove_file(&out);
+        let o = gridlore(&[
+            "compile",
+            map.to_str().expect("utf-8"),
+            "--rules",
+            path.to_str().expect("utf-8"),
+            "--format",
+            "wcnf-old",
+            "-o",
+            out.to_str().expect("utf-8"),
+        ]);
+        (o, std::fs::read_to_string(&out).ok())
+    };
+    // 2 × (2^63 − 1) + 1 = u64::MAX.
+    let (o, written) = compile(&format!("{heavy}{one_more}"));
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(text(&o).contains("morethanthelargestweight"), "{}", text(&o));
+    assert!(written.is_none(), "nothing written");
+    // 2 × (2^63 − 1) = u64::MAX − 1: top is u64::MAX.
+    let (o, written) = compile(heavy);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = written.expect("the WCNF");
+    let header = text.lines().find(|l| l.starts_with("p wcnf")).expect("header");
+    assert!(header.ends_with(&format!(" {}", u64::MAX)), "{header}");
+}
