@@ -337,6 +337,8 @@ pub enum ArgKind {
     Int(u64),
     /// A name: an `int` parameter, a direction (`horizontal`, ...) or a stencil (`placements(S)`).
     Name(Ident),
+    /// Integer arithmetic with at least one operator: `len - 1`, `2 * k`.
+    Expr(IntExpr),
     /// `S on L`.
     On {
         /// The stencil `S`.
@@ -367,4 +369,42 @@ pub enum OffsetKind {
     Int(i64),
     /// An `int` parameter, so never negative.
     Name(Ident),
+    /// Integer arithmetic: `-(half + 1)`, `w - 1`.
+    Expr(IntExpr),
+}
+
+/// Integer arithmetic with its span.
+pub type IntExpr = Spanned<IntExprKind>;
+
+/// A node of integer arithmetic on literals and `int` parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum IntExprKind {
+    /// A whole number.
+    Int(u64),
+    /// An `int` parameter.
+    Name(Ident),
+    /// `-E`.
+    Neg(Box<IntExpr>),
+    /// `A op B`.
+    Binary {
+        /// Which operation.
+        op: IntOp,
+        /// The left operand.
+        lhs: Box<IntExpr>,
+        /// The right operand.
+        rhs: Box<IntExpr>,
+    },
+}
+
+/// An operation of integer arithmetic.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IntOp {
+    /// `+`.
+    Add,
+    /// `-`.
+    Sub,
+    /// `*`.
+    Mul,
+    /// `/`, rounding toward zero.
+    Div,
 }

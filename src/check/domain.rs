@@ -210,7 +210,7 @@ impl Checker {
                 let (stencil_name, group) = match &args[0].node {
                     ArgKind::Name(n) => (n, None),
                     ArgKind::On { stencil, group } => (stencil, Some(group)),
-                    ArgKind::Int(_) => {
+                    ArgKind::Int(_) | ArgKind::Expr(_) => {
                         self.errors.push(CheckError::TypeMismatch {
                             expected: Type::Stencil.into(),
                             found: Type::Int.into(),
@@ -270,6 +270,7 @@ impl Checker {
                 let arg = crate::diag::Spanned::new(ArgKind::Name(name.clone()), name.span);
                 i64::try_from(self.int_operand(&arg)?).unwrap_or(i64::MAX)
             }
+            OffsetKind::Expr(e) => self.int_expr(e)?,
         };
         if value.abs() > MAX_OFFSET {
             self.errors.push(CheckError::SizeOutOfRange {
@@ -292,7 +293,11 @@ impl Checker {
             let ArgKind::Name(name) = &arg.node else {
                 self.errors.push(CheckError::TypeMismatch {
                     expected: Kind::Direction,
-                    found: if matches!(arg.node, ArgKind::Int(_)) { Kind::Type(Type::Int) } else { Kind::StencilGroup },
+                    found: if matches!(arg.node, ArgKind::Int(_) | ArgKind::Expr(_)) {
+                        Kind::Type(Type::Int)
+                    } else {
+                        Kind::StencilGroup
+                    },
                     span: arg.span.into(),
                     help: Some("directions are `horizontal`, `vertical`, `diagonal` and `antidiagonal`".into()),
                 });

@@ -262,6 +262,27 @@ pub enum CheckError {
         help: String,
     },
 
+    /// Integer arithmetic beyond 64 bits: `lines(9223372036854775807 + 1)`.
+    #[error("the arithmetic overflows 64-bit integers")]
+    #[diagnostic(
+        code(gridlore::check::arithmetic_overflow),
+        help("sizes and offsets are small numbers; check the parameters in this expression")
+    )]
+    ArithmeticOverflow {
+        /// The operation that overflows.
+        #[label("beyond ±9223372036854775807")]
+        span: SourceSpan,
+    },
+
+    /// `rect(w / (k - k), 1)`: integer division by zero.
+    #[error("division by zero")]
+    #[diagnostic(code(gridlore::check::division_by_zero), help("the divisor is 0 with these parameter values"))]
+    DivisionByZero {
+        /// The divisor.
+        #[label("this is 0")]
+        span: SourceSpan,
+    },
+
     /// `moore(1) at (0, 0)`: only `rect(w, h)` takes an offset.
     #[error("`at (dx, dy)` applies only to `rect`")]
     #[diagnostic(

@@ -214,22 +214,27 @@ impl Checker {
         }
     }
 
-    /// An integer argument: a literal or an `int` parameter.
+    /// An integer argument: a literal, an `int` parameter or arithmetic on
+    /// them, which must not be negative here (a size, radius or count).
     pub(super) fn int_operand(&mut self, value: &ast::Arg) -> Option<u64> {
         match &value.node {
             ast::ArgKind::Int(n) => Some(*n),
-            ast::ArgKind::Name(name) => match self.param_value(name)? {
-                Value::Int(n) => Some(n.unsigned_abs()),
-                found => {
-                    self.errors.push(CheckError::TypeMismatch {
-                        expected: Type::Int.into(),
-                        found: value_type(found).into(),
-                        span: name.span.into(),
-                        help: Some(format!("`{}` must be declared as `int`", name.node)),
+            ast::ArgKind::Name(name) => self.int_param(name).map(i64::unsigned_abs),
+            ast::ArgKind::Expr(e) => {
+                let v = self.int_expr(e)?;
+                if v < 0 {
+                    self.errors.push(CheckError::SizeOutOfRange {
+                        what: "the value".into(),
+                        value: i128::from(v),
+                        min: 0,
+                        max: i64::MAX,
+                        span: e.span.into(),
+                        help: "sizes, radii, lengths and counts are at least 0".into(),
                     });
-                    None
+                    return None;
                 }
-            },
+                Some(v.unsigned_abs())
+            }
             ast::ArgKind::On { .. } => {
                 self.errors.push(CheckError::TypeMismatch {
                     expected: Type::Int.into(),
@@ -240,6 +245,65 @@ impl Checker {
                 None
             }
         }
+    }
+
+    /// The value of an `int` parameter (a type error for any other).
+    fn int_param(&mut self, name: &ast::Ident) -> Option<i64> {
+        match self.param_value(name)? {
+            Value::Int(n) => Some(n),
+            found => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Type::Int.into(),
+                    found: value_type(found).into(),
+                    span: name.span.into(),
+                    help: Some(format!("`{}` must be declared as `int`", name.node)),
+                });
+                None
+            }
+        }
+    }
+
+    /// The value of integer arithmetic, computed exactly in 64 bits: an
+    /// overflow or a division by zero is an error at the operation.
+    pub(super) fn int_expr(&mut self, e: &ast::IntExpr) -> Option<i64> {
+        use ast::{IntExprKind, IntOp};
+        match &e.node {
+            IntExprKind::Int(n) => match i64::try_from(*n) {
+                Ok(v) => Some(v),
+                Err(_) => {
+                    self.errors.push(CheckError::ArithmeticOverflow { span: e.span.into() });
+                    None
+                }
+            },
+            IntExprKind::Name(name) => self.int_param(name),
+            IntExprKind::Neg(inner) => {
+                let v = self.int_expr(inner)?;
+                self.checked(v.checked_neg(), e)
+            }
+            IntExprKind::Binary { op, lhs, rhs } => {
+                // Both sides, so that every error in them is reported.
+                let (a, b) = (self.int_expr(lhs), self.int_expr(rhs));
+                let (a, b) = (a?, b?);
+                let value = match op {
+                    IntOp::Add => a.checked_add(b),
+                    IntOp::Sub => a.checked_sub(b),
+                    IntOp::Mul => a.checked_mul(b),
+                    IntOp::Div if b == 0 => {
+                        self.errors.push(CheckError::DivisionByZero { span: rhs.span.into() });
+                        return None;
+                    }
+                    IntOp::Div => a.checked_div(b),
+                };
+                self.checked(value, e)
+            }
+        }
+    }
+
+    fn checked(&mut self, value: Option<i64>, e: &ast::IntExpr) -> Option<i64> {
+        if value.is_none() {
+            self.errors.push(CheckError::ArithmeticOverflow { span: e.span.into() });
+        }
+        value
     }
 }
 

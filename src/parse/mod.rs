@@ -450,12 +450,67 @@ fn build_arg(pair: Pair<'_, Rule>) -> Result<Arg, ParseError> {
             p.end()?;
             ArgKind::On { stencil, group }
         }
-        Rule::integer => ArgKind::Int(parse_u64(inner.as_str(), span_of(&inner))?),
-        Rule::name => ArgKind::Name(build_name(inner)),
+        Rule::arith => {
+            let e = build_arith(inner)?;
+            match e.node {
+                IntExprKind::Int(n) => ArgKind::Int(n),
+                IntExprKind::Name(name) => ArgKind::Name(name),
+                _ => ArgKind::Expr(e),
+            }
+        }
         other => return Err(internal(other, span_of(&inner))),
     };
     c.end()?;
     Ok(Spanned::new(kind, span))
+}
+
+/// Integer arithmetic, folded to the left within a precedence level.
+fn build_arith(pair: Pair<'_, Rule>) -> Result<IntExpr, ParseError> {
+    let rule = pair.as_rule();
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    match rule {
+        Rule::arith | Rule::arith_term => {
+            let mut acc = build_arith(c.next()?)?;
+            while c.has_more() {
+                let op_pair = c.next()?;
+                let op = match op_pair.as_str() {
+                    "+" => IntOp::Add,
+                    "-" => IntOp::Sub,
+                    "*" => IntOp::Mul,
+                    "/" => IntOp::Div,
+                    _ => return Err(internal(op_pair.as_rule(), span_of(&op_pair))),
+                };
+                let rhs = build_arith(c.next()?)?;
+                let joined = acc.span.to(rhs.span);
+                acc = Spanned::new(IntExprKind::Binary { op, lhs: Box::new(acc), rhs: Box::new(rhs) }, joined);
+            }
+            Ok(acc)
+        }
+        Rule::arith_factor => {
+            let first = c.next()?;
+            let e = match first.as_rule() {
+                Rule::neg_op => Spanned::new(IntExprKind::Neg(Box::new(build_arith(c.next()?)?)), span),
+                // Parentheses are tokens: the child is the inner `arith`, the span the whole factor.
+                Rule::arith => {
+                    let inner = build_arith(first)?;
+                    Spanned::new(inner.node, span)
+                }
+                Rule::arith_int => {
+                    Spanned::new(IntExprKind::Int(parse_u64(first.as_str(), span_of(&first))?), span_of(&first))
+                }
+                Rule::name => {
+                    let name = build_name(first);
+                    let at = name.span;
+                    Spanned::new(IntExprKind::Name(name), at)
+                }
+                other => return Err(internal(other, span_of(&first))),
+            };
+            c.end()?;
+            Ok(e)
+        }
+        other => Err(internal(other, span)),
+    }
 }
 
 fn build_shift(pair: Pair<'_, Rule>) -> Result<Shift, ParseError> {
@@ -472,12 +527,21 @@ fn build_offset(pair: Pair<'_, Rule>) -> Result<Offset, ParseError> {
     let mut c = Children::of(pair);
     let inner = c.next()?;
     let kind = match inner.as_rule() {
-        Rule::signed => {
-            let text = inner.as_str();
-            let value = text.parse::<i64>().map_err(|_| too_large(text, span_of(&inner)))?;
-            OffsetKind::Int(value)
+        Rule::arith => {
+            let text = inner.as_str().to_owned();
+            let e = build_arith(inner)?;
+            let literal = |n: u64| i64::try_from(n).map_err(|_| too_large(&text, span));
+            match e.node {
+                IntExprKind::Int(n) => OffsetKind::Int(literal(n)?),
+                // `-2`: a signed literal, as before arithmetic.
+                IntExprKind::Neg(ref negated) if matches!(negated.node, IntExprKind::Int(_)) => {
+                    let IntExprKind::Int(n) = negated.node else { return Err(internal(Rule::arith, span)) };
+                    OffsetKind::Int(-literal(n)?)
+                }
+                IntExprKind::Name(name) => OffsetKind::Name(name),
+                _ => OffsetKind::Expr(e),
+            }
         }
-        Rule::name => OffsetKind::Name(build_name(inner)),
         other => return Err(internal(other, span_of(&inner))),
     };
     c.end()?;

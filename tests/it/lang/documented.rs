@@ -92,6 +92,12 @@ fn each_documented_snippet_reports_its_code() {
         ("arity", rule("", "", "all(n in moore(1, 2): true)"), &[]),
         ("arity", rule("", "", "all(n in rect(3): true)"), &[]),
         ("misplaced_offset", rule("", "", "all(n in moore(1) at (0, 0): true)"), &[]),
+        ("arithmetic_overflow", rule("", "for some w in lines(9223372036854775807 + 1)", "cell(here) is empty"), &[]),
+        (
+            "division_by_zero",
+            rule("param w: int = 4\nparam k: int = 2", "", "all(n in rect(w / (k - k), 1): true)"),
+            &[],
+        ),
         (
             "unknown_override",
             rule("param wall_len: int = 5", "for some w in lines(wall_len)", "all(n in w: cell(n) is occupied)"),

@@ -234,3 +234,23 @@ fn ratio_literals_are_exact() {
     assert_eq!(r("c").ceil_of(10), 7);
     assert_eq!(r("d"), Ratio { num: 333_333, den: 1_000_000 });
 }
+
+/// Arithmetic is folded by the checker: a program written with it has the
+/// IR of the same program written with the values.
+#[test]
+fn arithmetic_gives_the_ir_of_its_values() {
+    let with = "param half: int = 2\nparam len: int = 5\nrule r weight 1 {\n  for some w in lines(2 * half + 1, horizontal)\n  \
+                then all(n in rect((len + 1) / 2, len - 4) at (-(half + 1), 1 - len): cell(n) is empty) and all(n in w: true)\n}\n";
+    let without =
+        "param half: int = 2\nparam len: int = 5\nrule r weight 1 {\n  for some w in lines(5, horizontal)\n  \
+                   then all(n in rect(3, 1) at (-3, -4): cell(n) is empty) and all(n in w: true)\n}\n";
+    let a = checked(with, &[]).program;
+    let b = checked(without, &[]).program;
+    assert_eq!(a.rules.len(), 1);
+    assert_eq!(unspan(&a.rules[0].body), unspan(&b.rules[0].body));
+    assert_eq!(a.rules[0].binder.as_ref().map(|b| &b.family), b.rules[0].binder.as_ref().map(|b| &b.family));
+    // `--set` reaches the arithmetic too: half = 4 gives windows of 9 and an offset of -5.
+    let set = checked(with, &[("half", "4")]).program;
+    let text = set.to_string();
+    assert!(text.contains("lines(9, horizontal)") && text.contains("at (-5, -4)"), "{text}");
+}
