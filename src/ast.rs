@@ -105,6 +105,8 @@ pub enum Operand {
     Literal(Literal),
     /// A parameter name, resolved by the checker (`weight w_wall`, `>= wall_ratio`).
     Name(Ident),
+    /// Integer arithmetic with an operator, as a count bound (`>= k - 1`).
+    Expr(IntExpr),
 }
 
 impl Operand {
@@ -113,6 +115,7 @@ impl Operand {
         match self {
             Operand::Literal(l) => l.span,
             Operand::Name(n) => n.span,
+            Operand::Expr(e) => e.span,
         }
     }
 }

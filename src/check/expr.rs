@@ -198,6 +198,21 @@ impl Checker {
                     }
                 },
             },
+            Operand::Expr(e) => {
+                let v = self.int_expr(e)?;
+                if v < 0 {
+                    self.errors.push(CheckError::SizeOutOfRange {
+                        what: "the count bound".into(),
+                        value: i128::from(v),
+                        min: 0,
+                        max: i64::MAX,
+                        span: e.span.into(),
+                        help: "a count is at least 0: compare with 0 or write the test the other way round".into(),
+                    });
+                    return None;
+                }
+                Some(Bound::Count(v.unsigned_abs()))
+            }
             Operand::Name(name) => match self.param_value(name)? {
                 Value::Int(n) => Some(Bound::Count(n.unsigned_abs())),
                 Value::Ratio(r) => Some(Bound::Fraction(r)),

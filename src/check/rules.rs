@@ -92,6 +92,16 @@ impl Checker {
                     None
                 }
             },
+            // The grammar has no arithmetic in weights; a hand-built AST may.
+            Operand::Expr(e) => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Type::Weight.into(),
+                    found: Type::Int.into(),
+                    span: e.span.into(),
+                    help: Some("a weight is a positive integer literal or a weight parameter".into()),
+                });
+                None
+            }
             Operand::Name(name) => match self.param_value(name)? {
                 Value::Weight(n) => Some(RuleWeight::Soft(n)),
                 Value::Int(n) if n > 0 => Some(RuleWeight::Soft(n.unsigned_abs())),

@@ -328,8 +328,15 @@ fn build_bound(pair: Pair<'_, Rule>) -> Result<Operand, ParseError> {
     let mut c = Children::of(pair);
     let inner = c.next()?;
     let operand = match inner.as_rule() {
-        Rule::literal => Operand::Literal(build_literal(inner)?),
-        Rule::name => Operand::Name(build_name(inner)),
+        Rule::bound_ratio => Operand::Literal(build_literal(inner)?),
+        Rule::arith => {
+            let e = build_arith(inner)?;
+            match e.node {
+                IntExprKind::Int(n) => Operand::Literal(Spanned::new(LiteralKind::Int(n), e.span)),
+                IntExprKind::Name(name) => Operand::Name(name),
+                _ => Operand::Expr(e),
+            }
+        }
         other => return Err(internal(other, span_of(&inner))),
     };
     c.end()?;

@@ -91,7 +91,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::integer | Rule::signed | Rule::arith_int => "an integer",
         Rule::arith | Rule::arith_term | Rule::arith_factor => "an integer expression",
         Rule::add_op | Rule::mul_op | Rule::neg_op => "an operator (`+`, `-`, `*`, `/`)",
-        Rule::literal | Rule::percent | Rule::fraction | Rule::decimal | Rule::bound => "a number",
+        Rule::literal | Rule::percent | Rule::fraction | Rule::decimal | Rule::bound | Rule::bound_ratio => "a number",
         Rule::EOI => "end of file",
         Rule::param | Rule::stencil | Rule::rule_decl | Rule::file => "a declaration",
         Rule::expr

@@ -254,3 +254,20 @@ fn arithmetic_gives_the_ir_of_its_values() {
     let text = set.to_string();
     assert!(text.contains("lines(9, horizontal)") && text.contains("at (-5, -4)"), "{text}");
 }
+
+/// A count bound written as arithmetic is the count of its value; a ratio
+/// literal (`3/8`, no spaces) stays a ratio, `6 / 2` is a division.
+#[test]
+fn arithmetic_count_bounds_are_counts_and_ratios_stay_ratios() {
+    let program = |bound: &str| {
+        let source = format!(
+            "param k: int = 4\nrule r weight 1 {{\n  when count(n in moore(1): fused(n) is empty) >= {bound}\n  then cell(here) is empty\n}}\n"
+        );
+        unspan(&checked(&source, &[]).program.rules[0].guard)
+    };
+    assert_eq!(program("2 * k - 5"), program("3"));
+    assert_eq!(program("6 / 2"), program("3"));
+    assert_eq!(program("(k + 2) / 2"), program("3"));
+    assert_ne!(program("3/8"), program("3"), "a ratio");
+    assert_eq!(program("3/8"), program("37.5%"));
+}
