@@ -318,12 +318,16 @@ pub enum Family {
         /// The directions, sorted as in [`Direction::ALL`] and without repeats; all four if none is written.
         dirs: Vec<Direction>,
     },
-    /// `rects(w, h)`: every `w × h` rectangle that contains the cell.
+    /// `rects(w, h)`: every `w × h` rectangle that contains the cell;
+    /// `rects(w, h, rotations)` also every `h × w` one.
     Rects {
         /// Window width in cells (1..=32).
         w: u32,
         /// Window height in cells (1..=32).
         h: u32,
+        /// Both orientations; never set for a square, whose turn is itself
+        /// (the checker drops it so that each window is placed once).
+        rotations: bool,
     },
     /// `placements(S)` / `placements(S on G)`: every translation of the stencil
     /// that puts one of its cells (of group G) on the instance's cell.

@@ -178,12 +178,22 @@ impl Checker {
                 Some(Dom::Pattern(Pattern::Rect { w, h, dx: -(((w - 1) / 2) as i32), dy: -(((h - 1) / 2) as i32) }))
             }
             "rects" => {
-                if !arity(self, "two arguments", args.len() == 2, "write width and height, as in `rects(3, 2)`") {
+                if !arity(
+                    self,
+                    "two or three arguments",
+                    (2..=3).contains(&args.len()),
+                    "write width and height, then optionally `rotations`, as in `rects(3, 2, rotations)`",
+                ) {
                     return None;
                 }
                 let w = self.size(&args[0], "the width of `rects`", 1, MAX_RECTS_SIDE);
                 let h = self.size(&args[1], "the height of `rects`", 1, MAX_RECTS_SIDE);
-                Some(Dom::Family(Family::Rects { w: w?, h: h? }))
+                let rotations = match args.get(2) {
+                    None => Some(false),
+                    Some(arg) => self.orientations(arg),
+                };
+                let (w, h, rotations) = (w?, h?, rotations?);
+                Some(Dom::Family(Family::Rects { w, h, rotations: rotations && w != h }))
             }
             "lines" => {
                 if !arity(
@@ -240,6 +250,32 @@ impl Checker {
                     name: other.into(),
                     span: name.span.into(),
                     help: Some(help),
+                });
+                None
+            }
+        }
+    }
+
+    /// `rotations` or `symmetries` (the same for rectangles: a mirrored
+    /// rectangle is the rectangle): true; any other argument is an error.
+    fn orientations(&mut self, arg: &ast::Arg) -> Option<bool> {
+        match &arg.node {
+            ArgKind::Name(n) if n.node == "rotations" || n.node == "symmetries" => Some(true),
+            ArgKind::Name(n) => {
+                self.errors.push(CheckError::UnknownName {
+                    kind: "orientation option",
+                    name: n.node.clone(),
+                    span: n.span.into(),
+                    help: Some("write `rotations` (or `symmetries`) to take both orientations".into()),
+                });
+                None
+            }
+            _ => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Kind::Orientations,
+                    found: Type::Int.into(),
+                    span: arg.span.into(),
+                    help: Some("the third argument of `rects` is `rotations`".into()),
                 });
                 None
             }

@@ -455,6 +455,8 @@ pub enum Kind {
     RectsWindow,
     /// `horizontal`, `vertical`, `diagonal` or `antidiagonal`.
     Direction,
+    /// `rotations` or `symmetries`.
+    Orientations,
     /// `w.g` for a stencil group `g`.
     StencilGroup,
     /// The name of a parameter, such as `wall_len`.
@@ -481,6 +483,7 @@ impl fmt::Display for Kind {
             Kind::LinesWindow => f.write_str("a window of `lines`"),
             Kind::RectsWindow => f.write_str("a window of `rects`"),
             Kind::Direction => f.write_str("a direction"),
+            Kind::Orientations => f.write_str("`rotations` or `symmetries`"),
             Kind::StencilGroup => f.write_str("a stencil group"),
             Kind::Parameter => f.write_str("a parameter"),
             Kind::IntOrRatio => f.write_str("an integer or a ratio"),

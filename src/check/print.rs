@@ -189,7 +189,8 @@ impl<'a> Printer<'a> {
                 }
                 f.write_str(")")
             }
-            Family::Rects { w, h } => write!(f, "rects({w}, {h})"),
+            Family::Rects { w, h, rotations: false } => write!(f, "rects({w}, {h})"),
+            Family::Rects { w, h, rotations: true } => write!(f, "rects({w}, {h}, rotations)"),
             Family::Placements { stencil, on } => {
                 let name = self.stencil(*stencil).map_or("?", |s| s.name.as_str());
                 match on {

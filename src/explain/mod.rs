@@ -82,7 +82,7 @@ pub fn reach(program: &Program) -> u32 {
     fn family(program: &Program, f: &Family) -> u32 {
         match f {
             Family::Lines { len, .. } => len.saturating_sub(1),
-            Family::Rects { w, h } => w.max(h).saturating_sub(1),
+            Family::Rects { w, h, .. } => w.max(h).saturating_sub(1),
             Family::Placements { stencil, .. } => {
                 let s = &program.stencils[stencil.0 as usize];
                 s.width.max(s.height).saturating_sub(1)

@@ -534,7 +534,8 @@ fn family_text(program: &Program, f: &Family) -> String {
             let names: Vec<&str> = dirs.iter().map(|d| d.name()).collect();
             format!("lines of {len} ({})", names.join(", "))
         }
-        Family::Rects { w, h } => format!("{w}×{h} rectangles"),
+        Family::Rects { w, h, rotations: false } => format!("{w}×{h} rectangles"),
+        Family::Rects { w, h, rotations: true } => format!("{w}×{h} and {h}×{w} rectangles"),
         Family::Placements { stencil, .. } => format!("placements of `{}`", program.stencils[stencil.0 as usize].name),
     }
 }

@@ -369,7 +369,7 @@ fn pattern_cells(program: &Program, bound: &Bound, p: &Pattern) -> u64 {
 fn window_cells(program: &Program, f: &Family) -> u64 {
     match f {
         Family::Lines { len, .. } => *len as u64,
-        Family::Rects { w, h } => *w as u64 * *h as u64,
+        Family::Rects { w, h, .. } => *w as u64 * *h as u64,
         Family::Placements { stencil, .. } => {
             program.stencils.get(stencil.0 as usize).map_or(0, |s| s.groups.iter().map(|g| g.cells.len() as u64).sum())
         }
@@ -380,7 +380,7 @@ fn window_cells(program: &Program, f: &Family) -> u64 {
 fn family_windows(program: &Program, f: &Family) -> u64 {
     match f {
         Family::Lines { len, dirs } => *len as u64 * dirs.len() as u64,
-        Family::Rects { w, h } => *w as u64 * *h as u64,
+        Family::Rects { w, h, rotations } => *w as u64 * *h as u64 * if *rotations { 2 } else { 1 },
         Family::Placements { stencil, on } => {
             let Some(s) = program.stencils.get(stencil.0 as usize) else { return 0 };
             match on {

@@ -200,12 +200,16 @@ pub fn family_windows(program: &Program, map: &CategoricalMap, here: Cell, famil
                 }
             }
         }
-        Family::Rects { w, h } => {
-            for oy in 0..*h as i64 {
-                for ox in 0..*w as i64 {
-                    let (x, y) = (hx - ox, hy - oy);
-                    if map.contains(x, y) && map.contains(x + *w as i64 - 1, y + *h as i64 - 1) {
-                        windows.push(Window::Rect { x, y, w: *w, h: *h });
+        Family::Rects { w, h, rotations } => {
+            // The w × h windows, then (turned) the h × w ones.
+            let sizes: &[(u32, u32)] = if *rotations { &[(*w, *h), (*h, *w)] } else { &[(*w, *h)] };
+            for &(w, h) in sizes {
+                for oy in 0..h as i64 {
+                    for ox in 0..w as i64 {
+                        let (x, y) = (hx - ox, hy - oy);
+                        if map.contains(x, y) && map.contains(x + w as i64 - 1, y + h as i64 - 1) {
+                            windows.push(Window::Rect { x, y, w, h });
+                        }
                     }
                 }
             }

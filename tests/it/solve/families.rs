@@ -1,0 +1,74 @@
+//! Families with orientations: `rects(w, h, rotations)` means the windows of
+//! both `rects(w, h)` and `rects(h, w)`, checked by brute-force enumeration of
+//! the rule semantics and against the same rule written with the two families.
+
+use crate::support::{brute_force_ir, map_from_rows};
+use gridlore::check;
+use gridlore::derive::{derive, DeriveOptions};
+use gridlore::generate::rng::Rng;
+use gridlore::map::{CategoricalMap, Grid, State};
+
+fn program(source: &str) -> gridlore::ir::Program {
+    check::load("families.rules", source, &[]).expect("rules").program
+}
+
+fn random_map(rng: &mut Rng) -> CategoricalMap {
+    let (w, h) = (rng.range(2, 5) as u32, rng.range(2, 5) as u32);
+    let n = (w * h) as usize;
+    let mut cells: Vec<State> = (0..n).map(|_| if rng.chance(0.4) { State::Occupied } else { State::Empty }).collect();
+    for _ in 0..rng.range(1, 4) {
+        let i = rng.range(0, n as u64 - 1) as usize;
+        cells[i] = if rng.chance(0.6) { State::Unknown } else { State::Conflict };
+    }
+    Grid::from_cells(w, h, cells).expect("shape")
+}
+
+const DEFAULT: &str = "rule keep weight 2 {\n  then cell(here) is fused(here)\n}\n";
+
+#[test]
+fn rotated_rects_are_both_orientations_on_random_maps() {
+    let rotated = program(&format!(
+        "{DEFAULT}rule block weight 3 {{\n  for some w in rects(3, 2, rotations)\n  \
+         when count(n in w except here: fused(n) is occupied) >= 4\n  then all(n in w: cell(n) is occupied)\n}}\n"
+    ));
+    let both = program(&format!(
+        "{DEFAULT}rule block weight 3 {{\n  when some(w in rects(3, 2): count(n in w except here: fused(n) is occupied) >= 4) \
+         or some(w in rects(2, 3): count(n in w except here: fused(n) is occupied) >= 4)\n  \
+         then some(w in rects(3, 2): count(n in w except here: fused(n) is occupied) >= 4 and all(n in w: cell(n) is occupied)) \
+         or some(w in rects(2, 3): count(n in w except here: fused(n) is occupied) >= 4 and all(n in w: cell(n) is occupied))\n}}\n"
+    ));
+    let mut rng = Rng::new(15);
+    let mut fired = 0;
+    for _ in 0..150 {
+        let map = random_map(&mut rng);
+        let d = derive(&rotated, &map, &DeriveOptions::default()).expect("derive");
+        assert!(d.optimal);
+        assert_eq!(d.falsified_weight, brute_force_ir(&rotated, &map), "{map:?}");
+        let e = derive(&both, &map, &DeriveOptions::default()).expect("derive");
+        assert_eq!(d.falsified_weight, e.falsified_weight, "{map:?}");
+        fired += usize::from(d.per_rule[1].instances > 0);
+    }
+    assert!(fired > 10, "the block rule fired on {fired} maps only");
+}
+
+#[test]
+fn a_turned_rectangle_is_found_and_a_square_is_placed_once() {
+    // A vertical 2 × 3 block of walls with one unknown cell: only the turned window sees it.
+    let map = map_from_rows(&["....", ".##.", ".#?.", ".##.", "...."]);
+    let rule = |family: &str| {
+        program(&format!(
+            "rule block weight 3 {{\n  for some w in {family}\n  \
+             when count(n in w except here: fused(n) is occupied) >= 5\n  then all(n in w: cell(n) is occupied)\n}}\n"
+        ))
+    };
+    let flat = derive(&rule("rects(3, 2)"), &map, &DeriveOptions::default()).expect("derive");
+    let turned = derive(&rule("rects(3, 2, rotations)"), &map, &DeriveOptions::default()).expect("derive");
+    let cell = gridlore::map::Cell::new(2, 2);
+    assert_eq!(flat.per_rule[0].instances, 0);
+    assert_eq!(turned.per_rule[0].instances, 1);
+    assert_eq!(*turned.derived.get(cell), State::Occupied);
+    // rects(2, 2, rotations) is rects(2, 2): the same IR, windows placed once.
+    let family = |f: &str| rule(f).rules[0].binder.as_ref().map(|b| b.family.clone());
+    assert_eq!(family("rects(2, 2, rotations)"), family("rects(2, 2)"));
+    assert!(rule("rects(3, 2, rotations)").to_string().contains("rects(3, 2, rotations)"));
+}
