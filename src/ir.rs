@@ -336,6 +336,11 @@ pub enum Family {
         stencil: StencilId,
         /// The group that must have a cell on the instance's cell; `None`: any group.
         on: Option<GroupId>,
+        /// As written: the stencil only, `rotations` or `symmetries` (for printing).
+        orientations: Orientations,
+        /// The distinct turns placed, the identity first: a turn that gives the
+        /// same cells in the same groups as an earlier one is left out.
+        turns: Vec<Turn>,
     },
 }
 
@@ -400,6 +405,82 @@ pub struct Stencil {
     pub height: u32,
     /// Groups in order of first appearance; indexed by [`GroupId`].
     pub groups: Vec<Group>,
+}
+
+/// Which orientations of a stencil `placements` puts down.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Orientations {
+    /// The stencil as drawn.
+    One,
+    /// `rotations`: the four quarter turns.
+    Rotations,
+    /// `symmetries`: the four quarter turns of the drawing and of its mirror image.
+    Symmetries,
+}
+
+/// A turn of a stencil: mirrored left to right first (when `mirror`), then
+/// `quarter` quarter turns counter-clockwise; the result is shifted back into
+/// its bounding box, so offsets stay non-negative.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Turn {
+    /// Mirror x before turning.
+    pub mirror: bool,
+    /// Quarter turns counter-clockwise, 0..=3.
+    pub quarter: u8,
+}
+
+impl Turn {
+    /// The stencil as drawn.
+    pub const IDENTITY: Turn = Turn { mirror: false, quarter: 0 };
+
+    /// Where the offset `(dx, dy)` of a `w × h` drawing lands.
+    pub fn apply(self, (dx, dy): (i32, i32), w: u32, h: u32) -> (i32, i32) {
+        let (mut x, mut y) = (dx, dy);
+        let (mut w, mut h) = (w as i32, h as i32);
+        if self.mirror {
+            x = w - 1 - x;
+        }
+        for _ in 0..self.quarter {
+            // (x, y) in a w × h box → (h − 1 − y, x) in an h × w box.
+            (x, y) = (h - 1 - y, x);
+            std::mem::swap(&mut w, &mut h);
+        }
+        (x, y)
+    }
+}
+
+impl Stencil {
+    /// The cells of group `g` turned by `t`, sorted by (dy, dx).
+    pub fn turned_cells(&self, g: GroupId, t: Turn) -> Vec<(i32, i32)> {
+        let mut cells: Vec<(i32, i32)> =
+            self.groups[g.0 as usize].cells.iter().map(|&c| t.apply(c, self.width, self.height)).collect();
+        cells.sort_unstable_by_key(|&(dx, dy)| (dy, dx));
+        cells
+    }
+
+    /// The distinct turns of `orientations`, the identity first, each kept
+    /// only when its groups' cells differ from every earlier turn's.
+    pub fn turns(&self, orientations: Orientations) -> Vec<Turn> {
+        let candidates: Vec<Turn> = match orientations {
+            Orientations::One => vec![Turn::IDENTITY],
+            Orientations::Rotations => (0..4).map(|quarter| Turn { mirror: false, quarter }).collect(),
+            Orientations::Symmetries => [false, true]
+                .into_iter()
+                .flat_map(|mirror| (0..4).map(move |quarter| Turn { mirror, quarter }))
+                .collect(),
+        };
+        let mut seen: Vec<Vec<Vec<(i32, i32)>>> = Vec::new();
+        let mut turns = Vec::new();
+        for t in candidates {
+            let cells: Vec<Vec<(i32, i32)>> =
+                (0..self.groups.len()).map(|g| self.turned_cells(GroupId(g as u32), t)).collect();
+            if !seen.contains(&cells) {
+                seen.push(cells);
+                turns.push(t);
+            }
+        }
+        turns
+    }
 }
 
 /// The cells of a stencil marked with one character.

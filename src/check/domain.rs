@@ -8,7 +8,7 @@ use super::{Checker, Global};
 use crate::ast::{self, ArgKind, DomainKind, OffsetKind};
 use crate::diag::suggest;
 use crate::diag::Span;
-use crate::ir::{Direction, Family, GroupId, Pattern, StencilId, VarKind};
+use crate::ir::{Direction, Family, GroupId, Orientations, Pattern, StencilId, VarKind};
 
 /// A checked domain: which of the two it is decides where it may stand.
 enum Dom {
@@ -211,12 +211,16 @@ impl Checker {
             "placements" => {
                 if !arity(
                     self,
-                    "one argument",
-                    args.len() == 1,
-                    "write the stencil, as in `placements(chair)` or `placements(chair on L)`",
+                    "one or two arguments",
+                    (1..=2).contains(&args.len()),
+                    "write the stencil, then optionally `rotations` or `symmetries`, as in `placements(chair on L, rotations)`",
                 ) {
                     return None;
                 }
+                let orientations = match args.get(1) {
+                    None => Some(Orientations::One),
+                    Some(arg) => self.orientation_kind(arg),
+                };
                 let (stencil_name, group) = match &args[0].node {
                     ArgKind::Name(n) => (n, None),
                     ArgKind::On { stencil, group } => (stencil, Some(group)),
@@ -235,7 +239,9 @@ impl Checker {
                     Some(g) => Some(self.group_id(stencil, g)?),
                     None => None,
                 };
-                Some(Dom::Family(Family::Placements { stencil, on }))
+                let orientations = orientations?;
+                let turns = self.stencils.get(stencil.0 as usize).map(|s| s.turns(orientations))?;
+                Some(Dom::Family(Family::Placements { stencil, on, orientations, turns }))
             }
             other => {
                 let help = match suggest::closest(other, SHAPES) {
@@ -259,8 +265,14 @@ impl Checker {
     /// `rotations` or `symmetries` (the same for rectangles: a mirrored
     /// rectangle is the rectangle): true; any other argument is an error.
     fn orientations(&mut self, arg: &ast::Arg) -> Option<bool> {
+        self.orientation_kind(arg).map(|o| o != Orientations::One)
+    }
+
+    /// `rotations` or `symmetries`; any other argument is an error.
+    fn orientation_kind(&mut self, arg: &ast::Arg) -> Option<Orientations> {
         match &arg.node {
-            ArgKind::Name(n) if n.node == "rotations" || n.node == "symmetries" => Some(true),
+            ArgKind::Name(n) if n.node == "rotations" => Some(Orientations::Rotations),
+            ArgKind::Name(n) if n.node == "symmetries" => Some(Orientations::Symmetries),
             ArgKind::Name(n) => {
                 self.errors.push(CheckError::UnknownName {
                     kind: "orientation option",
@@ -275,7 +287,7 @@ impl Checker {
                     expected: Kind::Orientations,
                     found: Type::Int.into(),
                     span: arg.span.into(),
-                    help: Some("the third argument of `rects` is `rotations`".into()),
+                    help: Some("the orientations of `rects` and `placements` are `rotations` or `symmetries`".into()),
                 });
                 None
             }

@@ -191,11 +191,16 @@ impl<'a> Printer<'a> {
             }
             Family::Rects { w, h, rotations: false } => write!(f, "rects({w}, {h})"),
             Family::Rects { w, h, rotations: true } => write!(f, "rects({w}, {h}, rotations)"),
-            Family::Placements { stencil, on } => {
+            Family::Placements { stencil, on, orientations, .. } => {
                 let name = self.stencil(*stencil).map_or("?", |s| s.name.as_str());
                 match on {
-                    Some(g) => write!(f, "placements({name} on {})", self.group_name(*stencil, *g)),
-                    None => write!(f, "placements({name})"),
+                    Some(g) => write!(f, "placements({name} on {}", self.group_name(*stencil, *g))?,
+                    None => write!(f, "placements({name}")?,
+                }
+                match orientations {
+                    Orientations::One => f.write_str(")"),
+                    Orientations::Rotations => f.write_str(", rotations)"),
+                    Orientations::Symmetries => f.write_str(", symmetries)"),
                 }
             }
         }

@@ -536,7 +536,13 @@ fn family_text(program: &Program, f: &Family) -> String {
         }
         Family::Rects { w, h, rotations: false } => format!("{w}×{h} rectangles"),
         Family::Rects { w, h, rotations: true } => format!("{w}×{h} and {h}×{w} rectangles"),
-        Family::Placements { stencil, .. } => format!("placements of `{}`", program.stencils[stencil.0 as usize].name),
+        Family::Placements { stencil, turns, .. } => {
+            let name = &program.stencils[stencil.0 as usize].name;
+            match turns.len() {
+                1 => format!("placements of `{name}`"),
+                n => format!("placements of `{name}` in {n} orientations"),
+            }
+        }
     }
 }
 

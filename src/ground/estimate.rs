@@ -381,12 +381,13 @@ fn family_windows(program: &Program, f: &Family) -> u64 {
     match f {
         Family::Lines { len, dirs } => *len as u64 * dirs.len() as u64,
         Family::Rects { w, h, rotations } => *w as u64 * *h as u64 * if *rotations { 2 } else { 1 },
-        Family::Placements { stencil, on } => {
+        Family::Placements { stencil, on, turns, .. } => {
             let Some(s) = program.stencils.get(stencil.0 as usize) else { return 0 };
-            match on {
+            let per_turn = match on {
                 Some(g) => s.groups.get(g.0 as usize).map_or(0, |g| g.cells.len() as u64),
                 None => s.groups.iter().map(|g| g.cells.len() as u64).sum(),
-            }
+            };
+            per_turn * turns.len() as u64
         }
     }
 }

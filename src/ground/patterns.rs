@@ -5,7 +5,7 @@
 //! 23-cell windows has 92 windows per cell, most of which are rejected by the
 //! guard after a count.
 
-use crate::ir::{Direction, Family, Pattern, Program, StencilId, VarId};
+use crate::ir::{Direction, Family, Pattern, Program, StencilId, Turn, VarId};
 use crate::map::{CategoricalMap, Cell};
 
 /// One window of a family, fully inside the grid.
@@ -39,6 +39,8 @@ pub enum Window {
     Placement {
         /// The stencil placed.
         stencil: StencilId,
+        /// How it is turned.
+        turn: Turn,
         /// Column of the stencil's bottom-left corner; its cell offsets are added to it.
         x: i64,
         /// Row of the stencil's bottom-left corner.
@@ -57,10 +59,13 @@ impl Window {
                     out.extend((0..w as i64).map(|dx| cell(x + dx, y + dy)));
                 }
             }
-            Window::Placement { stencil, x, y } => {
+            Window::Placement { stencil, turn, x, y } => {
                 let s = &program.stencils[stencil.0 as usize];
                 for g in &s.groups {
-                    out.extend(g.cells.iter().map(|(dx, dy)| cell(x + *dx as i64, y + *dy as i64)));
+                    out.extend(g.cells.iter().map(|&c| {
+                        let (dx, dy) = turn.apply(c, s.width, s.height);
+                        cell(x + dx as i64, y + dy as i64)
+                    }));
                 }
             }
         }
@@ -146,10 +151,11 @@ fn collect(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cell
             }
         }
         Pattern::Group(v, g) => {
-            if let Some(Window::Placement { stencil, x, y }) = &env.windows[v.0 as usize] {
-                let group = &program.stencils[stencil.0 as usize].groups[g.0 as usize];
-                for (dx, dy) in &group.cells {
-                    cells.extend(offset(map, Cell::new(0, 0), x + *dx as i64, y + *dy as i64));
+            if let Some(Window::Placement { stencil, turn, x, y }) = &env.windows[v.0 as usize] {
+                let s = &program.stencils[stencil.0 as usize];
+                for &c in &s.groups[g.0 as usize].cells {
+                    let (dx, dy) = turn.apply(c, s.width, s.height);
+                    cells.extend(offset(map, Cell::new(0, 0), x + dx as i64, y + dy as i64));
                 }
             }
         }
@@ -214,23 +220,22 @@ pub fn family_windows(program: &Program, map: &CategoricalMap, here: Cell, famil
                 }
             }
         }
-        Family::Placements { stencil, on } => {
+        Family::Placements { stencil, on, turns, .. } => {
             let s = &program.stencils[stencil.0 as usize];
-            let mut anchors: Vec<(i32, i32)> = match on {
-                Some(g) => s.groups[g.0 as usize].cells.clone(),
-                None => s.groups.iter().flat_map(|g| g.cells.iter().copied()).collect(),
-            };
-            anchors.sort_unstable_by_key(|(dx, dy)| (*dy, *dx));
-            anchors.dedup();
-            for (ax, ay) in anchors {
-                let (x, y) = (hx - ax as i64, hy - ay as i64);
-                let inside = s
-                    .groups
-                    .iter()
-                    .flat_map(|g| g.cells.iter())
-                    .all(|(dx, dy)| map.contains(x + *dx as i64, y + *dy as i64));
-                if inside {
-                    windows.push(Window::Placement { stencil: *stencil, x, y });
+            for &turn in turns {
+                let all: Vec<(i32, i32)> =
+                    (0..s.groups.len()).flat_map(|g| s.turned_cells(crate::ir::GroupId(g as u32), turn)).collect();
+                let mut anchors: Vec<(i32, i32)> = match on {
+                    Some(g) => s.turned_cells(*g, turn),
+                    None => all.clone(),
+                };
+                anchors.sort_unstable_by_key(|(dx, dy)| (*dy, *dx));
+                anchors.dedup();
+                for (ax, ay) in anchors {
+                    let (x, y) = (hx - ax as i64, hy - ay as i64);
+                    if all.iter().all(|(dx, dy)| map.contains(x + *dx as i64, y + *dy as i64)) {
+                        windows.push(Window::Placement { stencil: *stencil, turn, x, y });
+                    }
                 }
             }
         }

@@ -72,3 +72,71 @@ fn a_turned_rectangle_is_found_and_a_square_is_placed_once() {
     assert_eq!(family("rects(2, 2, rotations)"), family("rects(2, 2)"));
     assert!(rule("rects(3, 2, rotations)").to_string().contains("rects(3, 2, rotations)"));
 }
+
+const ELL: &str = "stencil ell {\n  \"A.\"\n  \"AB\"\n}\n";
+/// `ell` turned by hand: a quarter, a half and three quarters counter-clockwise.
+const TURNED: [&str; 4] = [
+    "stencil e0 {\n  \"A.\"\n  \"AB\"\n}\n",
+    "stencil e1 {\n  \".B\"\n  \"AA\"\n}\n",
+    "stencil e2 {\n  \"BA\"\n  \".A\"\n}\n",
+    "stencil e3 {\n  \"AA\"\n  \"B.\"\n}\n",
+];
+
+#[test]
+fn rotated_placements_are_the_four_turned_stencils_on_random_maps() {
+    let when = |s: &str| format!("some(p in placements({s} on B): all(n in p.A: fused(n) is occupied))");
+    let then = |s: &str| {
+        format!(
+            "some(p in placements({s} on B): all(n in p.A: fused(n) is occupied) and all(n in p: cell(n) is occupied))"
+        )
+    };
+    let rotated = program(&format!(
+        "{ELL}{DEFAULT}rule fill weight 3 {{\n  for some p in placements(ell on B, rotations)\n  \
+         when all(n in p.A: fused(n) is occupied)\n  then all(n in p: cell(n) is occupied)\n}}\n"
+    ));
+    let names = ["e0", "e1", "e2", "e3"];
+    let by_hand = program(&format!(
+        "{}{DEFAULT}rule fill weight 3 {{\n  when {}\n  then {}\n}}\n",
+        TURNED.concat(),
+        names.map(when).join(" or "),
+        names.map(then).join(" or ")
+    ));
+    let mut rng = Rng::new(27);
+    let mut fired = 0;
+    for _ in 0..150 {
+        let map = random_map(&mut rng);
+        let d = derive(&rotated, &map, &DeriveOptions::default()).expect("derive");
+        assert!(d.optimal);
+        assert_eq!(d.falsified_weight, brute_force_ir(&rotated, &map), "{map:?}");
+        let e = derive(&by_hand, &map, &DeriveOptions::default()).expect("derive");
+        assert_eq!(d.falsified_weight, e.falsified_weight, "{map:?}");
+        assert_eq!(d.per_rule[1].instances, e.per_rule[1].instances, "{map:?}");
+        fired += usize::from(d.per_rule[1].instances > 0);
+    }
+    assert!(fired > 10, "the fill rule fired on {fired} maps only");
+}
+
+#[test]
+fn symmetric_turns_are_placed_once() {
+    let turns = |stencil: &str, option: &str| {
+        let p = program(&format!(
+            "{stencil}rule r weight 1 {{\n  then some(p in placements(ell, {option}): all(n in p: cell(n) is empty))\n}}\n"
+        ));
+        p.stencils[0]
+            .turns(match option {
+                "rotations" => gridlore::ir::Orientations::Rotations,
+                _ => gridlore::ir::Orientations::Symmetries,
+            })
+            .len()
+    };
+    assert_eq!(turns(ELL, "rotations"), 4);
+    assert_eq!(turns(ELL, "symmetries"), 8, "the mirrored L with its B is no turn of the L");
+    let plain_ell = "stencil ell {\n  \"A.\"\n  \"AA\"\n}\n";
+    assert_eq!(turns(plain_ell, "symmetries"), 4, "an unlabelled L's mirror image is one of its turns");
+    let square = "stencil ell {\n  \"AA\"\n  \"AA\"\n}\n";
+    assert_eq!(turns(square, "symmetries"), 1);
+    let bar = "stencil ell {\n  \"AAA\"\n}\n";
+    assert_eq!(turns(bar, "rotations"), 2);
+    let p = program(&format!("{ELL}rule r weight 1 {{\n  for some p in placements(ell on B, symmetries)\n  then all(n in p: cell(n) is empty)\n}}\n"));
+    assert!(p.to_string().contains("placements(ell on B, symmetries)"), "{p}");
+}
