@@ -23,6 +23,25 @@ fn random_map(rng: &mut Rng) -> CategoricalMap {
     Grid::from_cells(w, h, cells).expect("shape")
 }
 
+/// On 150 random maps `oriented` (whose rule 1 uses an orientation option)
+/// is solved to the optimum of brute-force enumeration, and `spelled_out` (the
+/// same rule without the option) has that optimum and as many instances.
+fn agree_on_random_maps(oriented: &gridlore::ir::Program, spelled_out: &gridlore::ir::Program, seed: u64) {
+    let mut rng = Rng::new(seed);
+    let mut fired = 0;
+    for _ in 0..150 {
+        let map = random_map(&mut rng);
+        let d = derive(oriented, &map, &DeriveOptions::default()).expect("derive");
+        assert!(d.optimal);
+        assert_eq!(d.falsified_weight, brute_force_ir(oriented, &map), "{map:?}");
+        let e = derive(spelled_out, &map, &DeriveOptions::default()).expect("derive");
+        assert_eq!(d.falsified_weight, e.falsified_weight, "{map:?}");
+        assert_eq!(d.per_rule[1].instances, e.per_rule[1].instances, "{map:?}");
+        fired += usize::from(d.per_rule[1].instances > 0);
+    }
+    assert!(fired > 10, "the rule fired on {fired} maps only");
+}
+
 const DEFAULT: &str = "rule keep weight 2 {\n  then cell(here) is fused(here)\n}\n";
 
 #[test]
@@ -37,18 +56,7 @@ fn rotated_rects_are_both_orientations_on_random_maps() {
          then some(w in rects(3, 2): count(n in w except here: fused(n) is occupied) >= 4 and all(n in w: cell(n) is occupied)) \
          or some(w in rects(2, 3): count(n in w except here: fused(n) is occupied) >= 4 and all(n in w: cell(n) is occupied))\n}}\n"
     ));
-    let mut rng = Rng::new(15);
-    let mut fired = 0;
-    for _ in 0..150 {
-        let map = random_map(&mut rng);
-        let d = derive(&rotated, &map, &DeriveOptions::default()).expect("derive");
-        assert!(d.optimal);
-        assert_eq!(d.falsified_weight, brute_force_ir(&rotated, &map), "{map:?}");
-        let e = derive(&both, &map, &DeriveOptions::default()).expect("derive");
-        assert_eq!(d.falsified_weight, e.falsified_weight, "{map:?}");
-        fired += usize::from(d.per_rule[1].instances > 0);
-    }
-    assert!(fired > 10, "the block rule fired on {fired} maps only");
+    agree_on_random_maps(&rotated, &both, 15);
 }
 
 #[test]
@@ -101,19 +109,7 @@ fn rotated_placements_are_the_four_turned_stencils_on_random_maps() {
         names.map(when).join(" or "),
         names.map(then).join(" or ")
     ));
-    let mut rng = Rng::new(27);
-    let mut fired = 0;
-    for _ in 0..150 {
-        let map = random_map(&mut rng);
-        let d = derive(&rotated, &map, &DeriveOptions::default()).expect("derive");
-        assert!(d.optimal);
-        assert_eq!(d.falsified_weight, brute_force_ir(&rotated, &map), "{map:?}");
-        let e = derive(&by_hand, &map, &DeriveOptions::default()).expect("derive");
-        assert_eq!(d.falsified_weight, e.falsified_weight, "{map:?}");
-        assert_eq!(d.per_rule[1].instances, e.per_rule[1].instances, "{map:?}");
-        fired += usize::from(d.per_rule[1].instances > 0);
-    }
-    assert!(fired > 10, "the fill rule fired on {fired} maps only");
+    agree_on_random_maps(&rotated, &by_hand, 27);
 }
 
 #[test]
