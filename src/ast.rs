@@ -270,6 +270,13 @@ pub enum PositionKind {
     Here,
     /// A variable name, which the checker resolves to a cell variable.
     Name(String),
+    /// `first(w)` (`last` false) or `last(w)`: an end of the line window `w`.
+    End {
+        /// `last(w)` rather than `first(w)`.
+        last: bool,
+        /// The window variable.
+        window: String,
+    },
 }
 
 /// The comparison operator of a `count`.

@@ -167,6 +167,11 @@ pub enum Pos {
     Here,
     /// A cell variable bound by `count`, `all` or `any`.
     Var(VarId),
+    /// `first(w)`: the start cell of the line window `w` (leftmost; bottom for
+    /// vertical lines; bottom-left for diagonal, top-left for antidiagonal ones).
+    First(VarId),
+    /// `last(w)`: the other end.
+    Last(VarId),
 }
 
 /// A Boolean expression.

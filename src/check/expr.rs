@@ -105,12 +105,34 @@ impl Checker {
                 text: match &view.at.node {
                     ast::PositionKind::Here => "cell(here)".into(),
                     ast::PositionKind::Name(n) => format!("cell({n})"),
+                    ast::PositionKind::End { last, window } => {
+                        format!("cell({}({window}))", if *last { "last" } else { "first" })
+                    }
                 },
                 span: view.span.into(),
             });
         }
         match &view.at.node {
             ast::PositionKind::Here => Some(Pos::Here),
+            ast::PositionKind::End { last, window } => {
+                let ident = crate::diag::Spanned::new(window.clone(), view.at.span);
+                let var = self.variable(sc, &ident, Type::Window)?;
+                match (sc.info(var).map(|i| i.kind), sc.family(var)) {
+                    (Some(VarKind::Window), Some(crate::ir::Family::Lines { .. })) => {
+                        Some(if *last { Pos::Last(var) } else { Pos::First(var) })
+                    }
+                    (Some(VarKind::Window), None) => None,
+                    (kind, _) => {
+                        self.errors.push(CheckError::TypeMismatch {
+                            expected: Kind::LinesWindow,
+                            found: if kind == Some(VarKind::Cell) { Type::Cell.into() } else { Type::Window.into() },
+                            span: view.at.span.into(),
+                            help: Some("`first` and `last` are the end cells of a window of `lines(...)`".into()),
+                        });
+                        None
+                    }
+                }
+            }
             ast::PositionKind::Name(name) => {
                 let ident = crate::diag::Spanned::new(name.clone(), view.at.span);
                 let var = self.variable(sc, &ident, Type::Cell)?;

@@ -165,10 +165,12 @@ impl<'a> Printer<'a> {
         self.rule.vars.get(v.0 as usize).map_or("?", |i| i.name.as_str())
     }
 
-    fn pos(&self, p: Pos) -> &str {
+    fn pos(&self, p: Pos) -> String {
         match p {
-            Pos::Here => "here",
-            Pos::Var(v) => self.var(v),
+            Pos::Here => "here".to_owned(),
+            Pos::Var(v) => self.var(v).to_owned(),
+            Pos::First(v) => format!("first({})", self.var(v)),
+            Pos::Last(v) => format!("last({})", self.var(v)),
         }
     }
 

@@ -144,6 +144,8 @@ impl Reasoner<'_> {
         match p {
             Pos::Here => env.here,
             Pos::Var(v) => env.cell(v),
+            Pos::First(v) => env.line_end(v, false),
+            Pos::Last(v) => env.line_end(v, true),
         }
     }
 

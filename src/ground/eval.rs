@@ -59,6 +59,8 @@ impl<'a> Evaluator<'a> {
         match p {
             Pos::Here => env.here,
             Pos::Var(v) => env.cell(v),
+            Pos::First(v) => env.line_end(v, false),
+            Pos::Last(v) => env.line_end(v, true),
         }
     }
 

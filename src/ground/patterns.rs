@@ -93,6 +93,18 @@ impl Env {
     pub fn cell(&self, var: VarId) -> Cell {
         self.cells[var.0 as usize].unwrap_or(self.here)
     }
+
+    /// An end of the line window bound to `var`: its start cell, or (`last`)
+    /// its final one; the instance's cell when `var` holds no line window.
+    pub fn line_end(&self, var: VarId, last: bool) -> Cell {
+        match self.windows[var.0 as usize] {
+            Some(Window::Line { x, y, sx, sy, len }) => {
+                let k = if last { len as i64 - 1 } else { 0 };
+                Cell::new((x + k * sx) as u32, (y + k * sy) as u32)
+            }
+            _ => self.here,
+        }
+    }
 }
 
 fn offset(map: &CategoricalMap, c: Cell, dx: i64, dy: i64) -> Option<Cell> {

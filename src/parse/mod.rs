@@ -398,6 +398,13 @@ fn build_position(pair: Pair<'_, Rule>) -> Result<Position, ParseError> {
     match pair.as_rule() {
         Rule::here => Ok(Spanned::new(PositionKind::Here, span)),
         Rule::name => Ok(Spanned::new(PositionKind::Name(pair.as_str().to_string()), span)),
+        Rule::window_end => {
+            let mut c = Children::of(pair);
+            let last = c.expect(Rule::window_end_kind)?.as_str() == "last";
+            let window = c.expect(Rule::name)?.as_str().to_string();
+            c.end()?;
+            Ok(Spanned::new(PositionKind::End { last, window }, span))
+        }
         other => Err(internal(other, span)),
     }
 }

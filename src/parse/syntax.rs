@@ -104,6 +104,7 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::test
         | Rule::view
         | Rule::view_kind => "an expression",
+        Rule::window_end | Rule::window_end_kind => "`first(w)` or `last(w)`",
         Rule::domain | Rule::shape | Rule::group | Rule::here => "a pattern or family",
         Rule::states | Rule::state_set => "a state",
         Rule::stencil_row | Rule::row_text => "a stencil row",

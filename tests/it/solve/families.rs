@@ -136,3 +136,28 @@ fn symmetric_turns_are_placed_once() {
     let p = program(&format!("{ELL}rule r weight 1 {{\n  for some p in placements(ell on B, symmetries)\n  then all(n in p: cell(n) is empty)\n}}\n"));
     assert!(p.to_string().contains("placements(ell on B, symmetries)"), "{p}");
 }
+
+/// `first(w)` and `last(w)` are the ends of a line window: leftmost and
+/// rightmost for horizontal lines, bottom and top for vertical ones.
+#[test]
+fn line_window_ends() {
+    let rule = |dir: &str, first: &str, last: &str| {
+        program(&format!(
+            "rule span weight 3 {{\n  for some w in lines(3, {dir})\n  \
+             when fused(first(w)) is {first} and fused(last(w)) is {last}\n  then cell(here) is occupied\n}}\n"
+        ))
+    };
+    let instances = |p: &gridlore::ir::Program, rows: &[&str]| {
+        let map = map_from_rows(rows);
+        let d = derive(p, &map, &DeriveOptions::default()).expect("derive");
+        (d.per_rule[0].instances, d.derived)
+    };
+    let (n, derived) = instances(&rule("horizontal", "occupied", "empty"), &["#?."]);
+    assert_eq!(n, 1);
+    assert_eq!(*derived.get(gridlore::map::Cell::new(1, 0)), State::Occupied);
+    assert_eq!(instances(&rule("horizontal", "empty", "occupied"), &["#?."]).0, 0, "first is the left end");
+    // A column, top row first: `#` on top, `.` at the bottom.
+    assert_eq!(instances(&rule("vertical", "empty", "occupied"), &["#", "?", "."]).0, 1, "first is the bottom end");
+    assert_eq!(instances(&rule("vertical", "occupied", "empty"), &["#", "?", "."]).0, 0);
+    assert!(rule("vertical", "empty", "occupied").to_string().contains("fused(first(w)) is empty"));
+}
