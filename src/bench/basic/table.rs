@@ -1,6 +1,8 @@
 //! The Markdown table in the layout of the paper's Table 2.
 
-use super::summary::{means, summarise, Row};
+#[cfg(doc)]
+use super::summary::summarise;
+use super::summary::{means, Row};
 use super::CaseResult;
 use crate::bench::markdown::{percent, push_row};
 
@@ -113,14 +115,20 @@ fn process_peak(rows: &[Row]) -> Option<f64> {
 
 /// The whole report: the table, the means over the structures, the legend and
 /// BK's configuration.
-pub fn report(results: &[CaseResult], seeds: u32, wall_len: u32, overrides: &[(String, String)]) -> String {
-    let rows = summarise(results);
+/// `rows` are [`summarise`]`(results)`.
+pub fn report(
+    results: &[CaseResult],
+    rows: &[Row],
+    seeds: u32,
+    wall_len: u32,
+    overrides: &[(String, String)],
+) -> String {
     let reset = results.iter().flat_map(|r| &r.runs).all(|r| r.memory.reset);
     format!(
         "{}\nMeans over the structures, each counting once:\n\n{}\n{}{}",
-        markdown(&rows),
-        means_markdown(&means(&rows)),
-        legend(seeds, reset, process_peak(&rows)),
+        markdown(rows),
+        means_markdown(&means(rows)),
+        legend(seeds, reset, process_peak(rows)),
         configuration(wall_len, overrides)
     )
 }

@@ -2,23 +2,13 @@
 //! poses, and a ground truth estimated by aligning the lab's floor plan to it.
 
 use super::table::fractions_sentence;
-use crate::map::CategoricalMap;
+use super::RealMap;
 use crate::mapping::align::{align_plan, AlignOptions, NoWalls};
 use crate::mapping::plan::{load_plan, PlanError, PlanStyle};
 #[cfg(doc)]
 use crate::mapping::read_log;
 use crate::mapping::{map_log, FusionOptions, LogGrid, MapLogError, Scan, SensorModel};
 use std::path::Path;
-
-/// The Intel map with its estimated ground truth and the lines printed under the table.
-pub struct IntelMap {
-    /// The log mapped with `map-log`'s defaults (5 cm cells), categorized.
-    pub input: CategoricalMap,
-    /// The floor plan aligned to `input` and drawn in its cells: walls o, free e, outside Θ.
-    pub truth: CategoricalMap,
-    /// Lines printed under the table: the map's size and fractions, the paper's, and the alignment.
-    pub notes: Vec<String>,
-}
 
 /// The log gives no grid, the plan does not read, or it does not align.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
@@ -48,7 +38,7 @@ pub fn intel_map(
     scans: &[Scan],
     plan_path: &Path,
     progress: &(dyn Fn(usize) + Sync),
-) -> Result<IntelMap, IntelError> {
+) -> Result<RealMap, IntelError> {
     let (mass, _) =
         map_log(log, scans, &LogGrid::default(), &SensorModel::default(), &FusionOptions::default(), progress)?;
     let input = mass.map(|m| m.categorize());
@@ -77,5 +67,5 @@ pub fn intel_map(
             100.0 * aligned.agreement
         ),
     ];
-    Ok(IntelMap { input, truth: aligned.truth, notes })
+    Ok(RealMap { input, truth: aligned.truth, notes })
 }

@@ -25,6 +25,17 @@ use crate::check::LoadFailure;
 use crate::map::CategoricalMap;
 use std::path::{Path, PathBuf};
 
+/// A real map with its ground truth and the lines printed under its table:
+/// what [`office::office_map`] and [`intel::intel_map`] make.
+pub struct RealMap {
+    /// The fused map, categorized: the methods' input.
+    pub input: CategoricalMap,
+    /// The ground truth in the same cells: walls o, free e, outside Θ.
+    pub truth: CategoricalMap,
+    /// Lines printed under the table: the map's provenance, size and fractions, and the paper's.
+    pub notes: Vec<String>,
+}
+
 /// One real-map benchmark, ready to run.
 pub struct Bench<'a> {
     /// "office" or "intel": the sheet's title and the JSON's `benchmark`.

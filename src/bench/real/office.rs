@@ -2,21 +2,11 @@
 //! and the plan gives the ground truth.
 
 use super::table::fractions_sentence;
-use crate::map::CategoricalMap;
+use super::RealMap;
 use crate::mapping::plan::{load_plan, PlanError, PlanStyle};
 use crate::mapping::simulate::{inside_fractions, office_experiment, SimError, SimOptions};
 use crate::mapping::{FusionOptions, SensorModel};
 use std::path::Path;
-
-/// The office map with its ground truth and the lines printed under the table.
-pub struct OfficeMap {
-    /// The simulated robot's evidential map of the plan, categorized.
-    pub input: CategoricalMap,
-    /// The plan's ground truth in the same frame: walls o, free e, outside Θ.
-    pub truth: CategoricalMap,
-    /// Lines printed under the table: size, seed, scan count and fractions (all cells, and inside the building).
-    pub notes: Vec<String>,
-}
 
 /// The plan does not read, or the robot cannot drive it.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
@@ -36,7 +26,7 @@ pub enum OfficeError {
 ///
 /// # Errors
 /// The plan does not read, or the simulation fails.
-pub fn office_map(plan_path: &Path, seed: u64, progress: &(dyn Fn(usize) + Sync)) -> Result<OfficeMap, OfficeError> {
+pub fn office_map(plan_path: &Path, seed: u64, progress: &(dyn Fn(usize) + Sync)) -> Result<RealMap, OfficeError> {
     let plan = load_plan(plan_path, &PlanStyle::default())?;
     let options = SimOptions { seed, ..SimOptions::default() };
     let ex = office_experiment(
@@ -63,5 +53,5 @@ pub fn office_map(plan_path: &Path, seed: u64, progress: &(dyn Fn(usize) + Sync)
         "Paper (Table 3, Evidential FastSLAM, 188×259 cells): 5% occupied, 90% empty, 1% unknown, 4% conflicting."
             .to_owned(),
     ];
-    Ok(OfficeMap { input, truth: ex.truth, notes })
+    Ok(RealMap { input, truth: ex.truth, notes })
 }

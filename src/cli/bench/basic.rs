@@ -36,10 +36,11 @@ pub fn run(args: Args) -> miette::Result<()> {
     let results = basic::run(cases, &methods.refs(), || bar.inc(1))?;
     bar.finish_and_clear();
 
-    let text = table::report(&results, args.seeds, wall_len, &overrides);
+    let rows = basic::summarise(&results);
+    let text = table::report(&results, &rows, args.seeds, wall_len, &overrides);
     out!("{text}")?;
     if let Some(dir) = &args.out {
-        let written = artifacts::write_all(dir, &results, &basic::summarise(&results), &text)?;
+        let written = artifacts::write_all(dir, &results, &rows, &text)?;
         errln!("wrote {} files to `{}`", written.len(), dir.display());
     }
     Ok(())
