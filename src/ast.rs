@@ -171,10 +171,12 @@ pub enum StatesKind {
     Set(Vec<Ident>),
 }
 
-/// `for some NAME in FAMILY`.
+/// `for some NAME in FAMILY` or `for each NAME in regions(...)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Binder {
-    /// The window variable, visible in the guard and the body.
+    /// `for each` (one instance per region) rather than `for some`.
+    pub each: bool,
+    /// The window or region variable, visible in the guard and the body.
     pub var: Ident,
     /// The family after `in`; the checker rejects a pattern here.
     pub domain: Domain,
@@ -205,18 +207,14 @@ pub enum ExprKind {
         /// A state set, or the `fused(Q)` of `cell(P) is fused(Q)`.
         rhs: IsRhs,
     },
-    /// `count(var in domain: cond) cmp bound`.
-    Count {
-        /// The cell variable, visible in `cond` only.
-        var: Ident,
-        /// The pattern counted over; the checker rejects a family.
-        domain: Domain,
-        /// The condition tested at each cell of the pattern.
-        cond: Box<Expr>,
+    /// `SUM cmp SUM` or `count(...) cmp RATIO`: `count(n in moore(1): E) >= 6`.
+    Compare {
+        /// The left side: integer arithmetic over counts, sizes, numbers and parameters.
+        lhs: Box<IntExpr>,
         /// The comparison operator, with its span.
         cmp: Spanned<CmpOp>,
-        /// An integer (a number of cells), a ratio (of the pattern's size) or a parameter of either type.
-        bound: Operand,
+        /// The right side.
+        rhs: Box<CompareRhs>,
     },
     /// `all/any/some(var in domain: cond)`.
     Quantified {
@@ -229,6 +227,15 @@ pub enum ExprKind {
         /// The condition tested for each cell or window.
         cond: Box<Expr>,
     },
+}
+
+/// The right side of a comparison.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CompareRhs {
+    /// A ratio literal (`75%`, `3/8`, `0.7`): a fraction of the cells of the one count on the left.
+    Ratio(Literal),
+    /// Integer arithmetic, as on the left (a lone name may be a `ratio` parameter).
+    Sum(IntExpr),
 }
 
 /// What stands right of `is`.
@@ -276,6 +283,13 @@ pub enum PositionKind {
         last: bool,
         /// The window variable.
         window: String,
+    },
+    /// `P + (dx, dy)`: the cell at an offset from another.
+    Shifted {
+        /// The cell moved from (never itself shifted: the parser adds up chained offsets).
+        base: Box<Position>,
+        /// The offsets as written, in order (`here + (1, 0) + (0, 2)` has two).
+        offsets: Vec<(Offset, Offset)>,
     },
 }
 
@@ -332,6 +346,8 @@ pub enum DomainKind {
         args: Vec<Arg>,
         /// `at (dx, dy)`; the checker allows it after `rect(...)` only.
         shift: Option<Shift>,
+        /// `around P`: the pattern centred on the cell P.
+        around: Option<Box<Position>>,
     },
     /// `A except B`: the cells of A not in B; a chain groups to the left.
     Except(Box<Domain>, Box<Domain>),
@@ -356,6 +372,10 @@ pub enum ArgKind {
         /// The group character `L`.
         group: Ident,
     },
+    /// `max N`: the size limit of `regions(...)`.
+    Max(IntExpr),
+    /// `{unknown, conflict}`: the states of `regions(...)`.
+    States(States),
 }
 
 /// `at (dx, dy)`.
@@ -386,13 +406,25 @@ pub enum OffsetKind {
 /// Integer arithmetic with its span.
 pub type IntExpr = Spanned<IntExprKind>;
 
-/// A node of integer arithmetic on literals and `int` parameters.
+/// A node of integer arithmetic on literals and `int` parameters (and, in
+/// comparisons and weights, on counts and sizes).
 #[derive(Clone, Debug, PartialEq)]
 pub enum IntExprKind {
     /// A whole number.
     Int(u64),
     /// An `int` parameter.
     Name(Ident),
+    /// `count(var in domain: cond)`, only in comparisons.
+    Count {
+        /// The cell variable, visible in `cond` only.
+        var: Ident,
+        /// The pattern counted over; the checker rejects a family.
+        domain: Box<Domain>,
+        /// The condition tested at each cell of the pattern.
+        cond: Box<Expr>,
+    },
+    /// `size(r)`: the cells of a region or window variable, only in comparisons and weights.
+    Size(Ident),
     /// `-E`.
     Neg(Box<IntExpr>),
     /// `A op B`.

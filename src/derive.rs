@@ -175,7 +175,10 @@ pub fn semantic_falsified_weight(program: &Program, fused: &CategoricalMap, deri
             for x in 0..fused.width() {
                 let c = crate::map::Cell::new(x, y);
                 for rule in &program.rules {
-                    if let (RuleWeight::Soft(w), Some(false)) = (rule.weight, reasoner.holds(rule, c)) {
+                    if matches!(rule.weight, RuleWeight::Hard) {
+                        continue;
+                    }
+                    if let Some((false, w)) = reasoner.holds_weighted(rule, c) {
                         sum += w;
                     }
                 }
@@ -310,13 +313,10 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
         .map(|r| RuleOutcome { rule: r.name.clone(), instances: 0, satisfied: 0, falsified: 0, falsified_weight: 0 })
         .collect();
     let (mut satisfied_weight, mut falsified_weight) = (0, 0);
-    for inst in &g.instances {
+    for (i, inst) in g.instances.iter().enumerate() {
         let out = &mut per_rule[inst.rule as usize];
         out.instances += 1;
-        let w = match program.rules[inst.rule as usize].weight {
-            RuleWeight::Soft(w) => w,
-            RuleWeight::Hard => 0,
-        };
+        let w = g.weight(program, i).unwrap_or(0);
         if g.formulas.eval(inst.body, &value) {
             out.satisfied += 1;
             satisfied_weight += w;

@@ -85,12 +85,16 @@ fn gcd(a: u64, b: u64) -> u64 {
 }
 
 /// A soft rule's weight, or a hard rule.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum RuleWeight {
     /// `weight W`: the weight lost by every instance whose body is false; W ≥ 1.
     Soft(u64),
     /// `hard`: every instance must hold; it carries no weight.
     Hard,
+    /// `weight w * size(r)`: a weight computed per instance from the sizes of
+    /// its region or windows (no counts); an instance whose weight is below 1
+    /// is dropped.
+    Scaled(IntExpr),
 }
 
 /// A checked rule: a template instantiated at every cell whose fused state is
@@ -108,6 +112,9 @@ pub struct Rule {
     /// `for some w in FAMILY`: the instance exists when the guard holds for some
     /// window, and its body is the disjunction of the bodies of those windows.
     pub binder: Option<Binder>,
+    /// `for each r in regions(...)`: one instance per region instead of one
+    /// per cell (then `binder` is `None` and `scope` is the regions' states).
+    pub each: Option<Each>,
     /// A condition over the fused map only (may mention the binder's window).
     pub guard: Expr,
     /// The condition over assumed states that the instance asks for.
@@ -125,6 +132,57 @@ pub struct Binder {
     pub family: Family,
     /// The `for some ...` clause.
     pub span: Span,
+}
+
+/// The rule-level `for each NAME in regions(...)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Each {
+    /// The region variable, of kind [`VarKind::Region`].
+    pub var: VarId,
+    /// Which connected components are regions.
+    pub regions: Regions,
+    /// The `for each ...` clause.
+    pub span: Span,
+}
+
+/// `regions(STATES, CONNECTIVITY, max N)`: the connected components of the
+/// cells whose fused state is in `states`, of at most `max` cells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Regions {
+    /// The fused states of a region's cells.
+    pub states: StateSet,
+    /// Which neighbours connect.
+    pub connectivity: Connectivity,
+    /// The largest region taken; larger components have no instance.
+    pub max: u32,
+}
+
+/// Which cells are neighbours in a region.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Connectivity {
+    /// The four edge neighbours.
+    VonNeumann,
+    /// The eight edge and corner neighbours.
+    Moore,
+}
+
+impl Connectivity {
+    /// The neighbour offsets, edge neighbours first.
+    pub fn steps(self) -> &'static [(i64, i64)] {
+        const STEPS: [(i64, i64); 8] = [(0, -1), (-1, 0), (1, 0), (0, 1), (-1, -1), (1, -1), (-1, 1), (1, 1)];
+        match self {
+            Connectivity::VonNeumann => &STEPS[..4],
+            Connectivity::Moore => &STEPS,
+        }
+    }
+
+    /// The word in `regions(...)`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Connectivity::VonNeumann => "vonneumann",
+            Connectivity::Moore => "moore",
+        }
+    }
 }
 
 /// A variable bound by a quantifier or binder, local to one rule.
@@ -149,6 +207,8 @@ pub enum VarKind {
     Cell,
     /// Ranges over the windows of a family (`some(w in lines(5): ...)`).
     Window,
+    /// Stands for one region (`for each r in regions(...)`).
+    Region,
 }
 
 /// Which view of a cell an expression reads.
@@ -172,6 +232,53 @@ pub enum Pos {
     First(VarId),
     /// `last(w)`: the other end.
     Last(VarId),
+    /// `P + (dx, dy)`: a cell at an offset from another; off the grid, it has
+    /// no state (`is S` is false for every S).
+    Shifted {
+        /// The cell moved from.
+        base: Anchor,
+        /// Columns to the right.
+        dx: i32,
+        /// Rows up.
+        dy: i32,
+    },
+}
+
+/// A cell a [`Pos::Shifted`] is moved from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Anchor {
+    /// `here`.
+    Here,
+    /// A cell variable.
+    Var(VarId),
+    /// `first(w)`.
+    First(VarId),
+    /// `last(w)`.
+    Last(VarId),
+}
+
+impl Pos {
+    /// The cell a position is measured from, and its offset from it.
+    pub fn split(self) -> (Anchor, i32, i32) {
+        match self {
+            Pos::Here => (Anchor::Here, 0, 0),
+            Pos::Var(v) => (Anchor::Var(v), 0, 0),
+            Pos::First(v) => (Anchor::First(v), 0, 0),
+            Pos::Last(v) => (Anchor::Last(v), 0, 0),
+            Pos::Shifted { base, dx, dy } => (base, dx, dy),
+        }
+    }
+
+    /// `base + (dx, dy)`: the unshifted position when the offset is zero.
+    pub fn shifted(base: Anchor, dx: i32, dy: i32) -> Pos {
+        match (base, dx, dy) {
+            (Anchor::Here, 0, 0) => Pos::Here,
+            (Anchor::Var(v), 0, 0) => Pos::Var(v),
+            (Anchor::First(v), 0, 0) => Pos::First(v),
+            (Anchor::Last(v), 0, 0) => Pos::Last(v),
+            _ => Pos::Shifted { base, dx, dy },
+        }
+    }
 }
 
 /// A Boolean expression.
@@ -203,6 +310,18 @@ pub enum Expr {
         /// The cell whose fused state it must equal.
         of: Pos,
         /// The whole test.
+        span: Span,
+    },
+    /// `lhs CMP rhs` over integers: counts, sizes and constants, linear
+    /// (every product has a constant side; only constants divide).
+    Compare {
+        /// The left side.
+        lhs: IntExpr,
+        /// How the sides compare.
+        cmp: Cmp,
+        /// The right side.
+        rhs: IntExpr,
+        /// The whole comparison.
         span: Span,
     },
     /// `count(var in over: cond) CMP bound`.
@@ -253,6 +372,62 @@ pub enum Expr {
         /// The whole `some(...)`.
         span: Span,
     },
+}
+
+/// Integer arithmetic in comparisons and weights. Constant parts are folded
+/// by the checker, so every product has a [`IntExpr::Const`] operand and
+/// every divisor is a non-zero constant.
+#[derive(Clone, Debug, PartialEq)]
+pub enum IntExpr {
+    /// A number.
+    Const(i64),
+    /// `size(v)`: the cells of the region (or window) bound to `v`.
+    Size(VarId),
+    /// `count(var in over: cond)`.
+    Count {
+        /// The cell variable, bound in `cond`.
+        var: VarId,
+        /// The cells counted over, clipped to the grid.
+        over: Pattern,
+        /// The condition counted at each cell.
+        cond: Box<Expr>,
+    },
+    /// `-e`.
+    Neg(Box<IntExpr>),
+    /// `lhs op rhs`.
+    Binary {
+        /// Which operation.
+        op: IntOp,
+        /// The left operand.
+        lhs: Box<IntExpr>,
+        /// The right operand.
+        rhs: Box<IntExpr>,
+    },
+}
+
+/// An operation of integer arithmetic.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum IntOp {
+    /// `+`.
+    Add,
+    /// `-`.
+    Sub,
+    /// `*`.
+    Mul,
+    /// `/`, rounding toward zero.
+    Div,
+}
+
+impl IntOp {
+    /// The operator as written.
+    pub const fn symbol(self) -> &'static str {
+        match self {
+            IntOp::Add => "+",
+            IntOp::Sub => "-",
+            IntOp::Mul => "*",
+            IntOp::Div => "/",
+        }
+    }
 }
 
 /// Comparison of a count with its bound.
@@ -309,6 +484,14 @@ pub enum Pattern {
     Group(VarId, GroupId),
     /// Cells of the first pattern not in the second.
     Except(Box<Pattern>, Box<Pattern>),
+    /// `P around c`: the pattern centred on the cell `c` instead of the
+    /// instance's cell (`moore`, `vonneumann`, `rect` and `here` only).
+    Around(Box<Pattern>, Pos),
+    /// The cells of the region bound to the variable.
+    Region(VarId),
+    /// `border(r)`: the cells outside the region that neighbour it (in the
+    /// region's connectivity), inside the grid.
+    Border(VarId),
 }
 
 /// A family of windows through the instance's cell; windows reaching outside

@@ -8,22 +8,27 @@ use super::{Checker, Global};
 use crate::ast::{self, ArgKind, DomainKind, OffsetKind};
 use crate::diag::suggest;
 use crate::diag::Span;
-use crate::ir::{Direction, Family, GroupId, Orientations, Pattern, StencilId, VarKind};
+use crate::ir::{Connectivity, Direction, Family, GroupId, Orientations, Pattern, Regions, StencilId, VarKind};
 
-/// A checked domain: which of the two it is decides where it may stand.
+/// A checked domain: which of the three it is decides where it may stand.
 enum Dom {
     Pattern(Pattern),
     Family(Family),
+    Regions(Regions),
 }
 
 /// The shapes, in the order suggestions are tried.
-const SHAPES: [&str; 6] = ["moore", "vonneumann", "rect", "lines", "rects", "placements"];
+const SHAPES: [&str; 8] = ["moore", "vonneumann", "rect", "lines", "rects", "placements", "regions", "border"];
 
 impl Checker {
     /// A domain that must be a pattern.
     pub(super) fn pattern(&mut self, sc: &mut RuleScope, d: &ast::Domain) -> Option<Pattern> {
         match self.domain(sc, d)? {
             Dom::Pattern(p) => Some(p),
+            Dom::Regions(_) => {
+                self.regions_misplaced(d.span);
+                None
+            }
             Dom::Family(_) => {
                 self.errors.push(CheckError::TypeMismatch {
                     expected: Type::Pattern.into(),
@@ -42,6 +47,10 @@ impl Checker {
     pub(super) fn family(&mut self, sc: &mut RuleScope, d: &ast::Domain) -> Option<Family> {
         match self.domain(sc, d)? {
             Dom::Family(f) => Some(f),
+            Dom::Regions(_) => {
+                self.regions_misplaced(d.span);
+                None
+            }
             Dom::Pattern(_) => {
                 self.errors.push(CheckError::TypeMismatch {
                     expected: Type::Family.into(),
@@ -56,6 +65,35 @@ impl Checker {
         }
     }
 
+    /// The domain of `for each`: `regions(...)`.
+    pub(super) fn regions_domain(&mut self, sc: &mut RuleScope, d: &ast::Domain) -> Option<Regions> {
+        match self.domain(sc, d)? {
+            Dom::Regions(r) => Some(r),
+            Dom::Pattern(_) | Dom::Family(_) => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Kind::Regions,
+                    found: Type::Family.into(),
+                    span: d.span.into(),
+                    help: Some(
+                        "`for each` ranges over `regions(STATES, vonneumann | moore, max N)`; windows through a cell \
+                         are bound with `for some w in FAMILY`"
+                            .into(),
+                    ),
+                });
+                None
+            }
+        }
+    }
+
+    fn regions_misplaced(&mut self, span: Span) {
+        self.errors.push(CheckError::Misplaced {
+            what: "`regions(...)` stands only in `for each`".into(),
+            span: span.into(),
+            label: "regions".into(),
+            help: "write `for each r in regions(...)` after the weight: one instance per region".into(),
+        });
+    }
+
     fn domain(&mut self, sc: &mut RuleScope, d: &ast::Domain) -> Option<Dom> {
         match &d.node {
             DomainKind::Here => Some(Dom::Pattern(Pattern::Here)),
@@ -63,6 +101,7 @@ impl Checker {
                 let var = self.variable(sc, name, Type::Pattern)?;
                 match sc.info(var).map(|i| i.kind) {
                     Some(VarKind::Window) => Some(Dom::Pattern(Pattern::Window(var))),
+                    Some(VarKind::Region) => Some(Dom::Pattern(Pattern::Region(var))),
                     _ => {
                         self.errors.push(CheckError::TypeMismatch {
                             expected: Type::Pattern.into(),
@@ -78,9 +117,12 @@ impl Checker {
                 }
             }
             DomainKind::Group { var, group } => self.group(sc, var, group).map(Dom::Pattern),
-            DomainKind::Shape { name, args, shift } => {
+            DomainKind::Shape { name, args, shift: None, around: None } if name.node == "border" => {
+                self.border(sc, args, d.span).map(Dom::Pattern)
+            }
+            DomainKind::Shape { name, args, shift, around } => {
                 let dom = self.shape(name, args, d.span)?;
-                match (dom, shift) {
+                let dom = match (dom, shift) {
                     (dom, None) => Some(dom),
                     (Dom::Pattern(Pattern::Rect { w, h, .. }), Some(shift)) => {
                         let dx = self.offset(&shift.dx);
@@ -91,6 +133,22 @@ impl Checker {
                         self.errors.push(CheckError::MisplacedOffset { span: shift.span.into() });
                         None
                     }
+                }?;
+                let Some(around) = around else { return Some(dom) };
+                let centre = self.position(sc, around);
+                match dom {
+                    Dom::Pattern(p @ (Pattern::Moore(_) | Pattern::VonNeumann(_) | Pattern::Rect { .. })) => {
+                        Some(Dom::Pattern(Pattern::Around(Box::new(p), centre?)))
+                    }
+                    _ => {
+                        self.errors.push(CheckError::Misplaced {
+                            what: "`around` moves a pattern centred on a cell".into(),
+                            span: d.span.into(),
+                            label: "not `moore`, `vonneumann` or `rect`".into(),
+                            help: "write `moore(r) around P`, `vonneumann(r) around P` or `rect(w, h) around P`".into(),
+                        });
+                        None
+                    }
                 }
             }
             DomainKind::Except(a, b) => {
@@ -99,6 +157,129 @@ impl Checker {
                 Some(Dom::Pattern(Pattern::Except(Box::new(a?), Box::new(b?))))
             }
         }
+    }
+
+    /// `border(r)` of a region variable.
+    fn border(&mut self, sc: &RuleScope, args: &[ast::Arg], span: Span) -> Option<Pattern> {
+        let name = match args {
+            [arg] => match &arg.node {
+                ArgKind::Name(n) => Some(n),
+                _ => None,
+            },
+            _ => None,
+        };
+        let Some(name) = name else {
+            self.errors.push(CheckError::Arity {
+                name: "border".into(),
+                expected: "one region",
+                found: args.len(),
+                span: span.into(),
+                help: "write the region variable of `for each`, as in `border(r)`".into(),
+            });
+            return None;
+        };
+        let var = self.variable(sc, name, Type::Region)?;
+        if sc.info(var).map(|i| i.kind) == Some(VarKind::Region) {
+            return Some(Pattern::Border(var));
+        }
+        self.errors.push(CheckError::TypeMismatch {
+            expected: Type::Region.into(),
+            found: match sc.info(var).map(|i| i.kind) {
+                Some(VarKind::Window) => Type::Window.into(),
+                _ => Type::Cell.into(),
+            },
+            span: name.span.into(),
+            help: Some("`border` is the ring of cells around a region bound by `for each r in regions(...)`".into()),
+        });
+        None
+    }
+
+    /// `regions(STATES, vonneumann | moore, max N)`.
+    fn regions(&mut self, name: &ast::Ident, args: &[ast::Arg], span: Span) -> Option<Dom> {
+        if args.len() != 3 {
+            self.errors.push(CheckError::Arity {
+                name: name.node.clone(),
+                expected: "three arguments",
+                found: args.len(),
+                span: span.into(),
+                help: "write the states, the connectivity and the largest size, as in \
+                       `regions({unknown, conflict}, vonneumann, max 40)`"
+                    .into(),
+            });
+            return None;
+        }
+        let states = match &args[0].node {
+            ArgKind::States(s) => self.states(s),
+            ArgKind::Name(n) => {
+                let word = crate::diag::Spanned::new(ast::StatesKind::Word(n.clone()), n.span);
+                self.states(&word)
+            }
+            _ => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Type::States.into(),
+                    found: Type::Int.into(),
+                    span: args[0].span.into(),
+                    help: Some("the first argument names the regions' states, as in `{unknown, conflict}`".into()),
+                });
+                None
+            }
+        };
+        let connectivity = match &args[1].node {
+            ArgKind::Name(n) if n.node == "vonneumann" => Some(Connectivity::VonNeumann),
+            ArgKind::Name(n) if n.node == "moore" => Some(Connectivity::Moore),
+            ArgKind::Name(n) => {
+                let help = match suggest::closest(&n.node, ["vonneumann", "moore"]) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => "`vonneumann`: cells that share an edge connect; `moore`: a corner is enough".into(),
+                };
+                self.errors.push(CheckError::UnknownName {
+                    kind: "connectivity",
+                    name: n.node.clone(),
+                    span: n.span.into(),
+                    help: Some(help),
+                });
+                None
+            }
+            _ => {
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Kind::Connectivity,
+                    found: Type::Int.into(),
+                    span: args[1].span.into(),
+                    help: Some("`vonneumann`: cells that share an edge connect; `moore`: a corner is enough".into()),
+                });
+                None
+            }
+        };
+        let max = match &args[2].node {
+            ArgKind::Max(e) => self.int_expr(e).and_then(|v| {
+                if v < 1 || v > i64::from(MAX_REGION) {
+                    self.errors.push(CheckError::SizeOutOfRange {
+                        what: "the largest region".into(),
+                        value: i128::from(v),
+                        min: 1,
+                        max: i64::from(MAX_REGION),
+                        span: args[2].span.into(),
+                        help: format!("a region's instance reads all its cells; the limit is {MAX_REGION}"),
+                    });
+                    return None;
+                }
+                u32::try_from(v).ok()
+            }),
+            _ => {
+                self.errors.push(CheckError::Misplaced {
+                    what: "the third argument of `regions` is `max N`".into(),
+                    span: args[2].span.into(),
+                    label: "expected `max N`".into(),
+                    help: "write the largest region taken, as in `max 40`; larger components get no instance".into(),
+                });
+                None
+            }
+        };
+        let states = states?;
+        if states.is_empty() {
+            return None;
+        }
+        Some(Dom::Regions(Regions { states, connectivity: connectivity?, max: max? }))
     }
 
     fn group(&mut self, sc: &RuleScope, var: &ast::Ident, group: &ast::Ident) -> Option<Pattern> {
@@ -160,6 +341,16 @@ impl Checker {
             ok
         };
         match name.node.as_str() {
+            "regions" => self.regions(name, args, span),
+            "border" => {
+                self.errors.push(CheckError::Misplaced {
+                    what: "`border(r)` takes no offset and no `around`".into(),
+                    span: span.into(),
+                    label: "border".into(),
+                    help: "write `border(r)` alone: the cells around the region".into(),
+                });
+                None
+            }
             "moore" | "vonneumann" => {
                 if !arity(self, "one argument", args.len() == 1, "write the radius, as in `moore(1)`") {
                     return None;
@@ -224,7 +415,7 @@ impl Checker {
                 let (stencil_name, group) = match &args[0].node {
                     ArgKind::Name(n) => (n, None),
                     ArgKind::On { stencil, group } => (stencil, Some(group)),
-                    ArgKind::Int(_) | ArgKind::Expr(_) => {
+                    ArgKind::Int(_) | ArgKind::Expr(_) | ArgKind::Max(_) | ArgKind::States(_) => {
                         self.errors.push(CheckError::TypeMismatch {
                             expected: Type::Stencil.into(),
                             found: Type::Int.into(),
@@ -311,7 +502,7 @@ impl Checker {
         u32::try_from(value).ok()
     }
 
-    fn offset(&mut self, offset: &ast::Offset) -> Option<i32> {
+    pub(super) fn offset(&mut self, offset: &ast::Offset) -> Option<i32> {
         let value = match &offset.node {
             OffsetKind::Int(n) => *n,
             OffsetKind::Name(name) => {

@@ -295,6 +295,37 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// `count(a) * count(b)`, `count(a) / 2`: a comparison must stay linear in its counts.
+    #[error("{what}")]
+    #[diagnostic(code(gridlore::check::not_linear))]
+    NotLinear {
+        /// What is wrong, in words.
+        what: String,
+        /// The operation.
+        #[label("not linear")]
+        span: SourceSpan,
+        /// How to write it instead.
+        #[help]
+        help: String,
+    },
+
+    /// A construct where it does not belong: `at` with `for each`, `moore(count(...))`,
+    /// `lines(5) around n`, a count in a weight.
+    #[error("{what}")]
+    #[diagnostic(code(gridlore::check::misplaced))]
+    Misplaced {
+        /// What is wrong, in words.
+        what: String,
+        /// The construct.
+        #[label("{label}")]
+        span: SourceSpan,
+        /// A short label under it.
+        label: String,
+        /// How to write it instead.
+        #[help]
+        help: String,
+    },
+
     /// `--set wall_lenn=5`: the program has no such parameter.
     #[error("unknown parameter `{name}` in `--set`")]
     #[diagnostic(code(gridlore::check::unknown_override))]
@@ -467,6 +498,10 @@ pub enum Kind {
     AssumedState,
     /// `fused(...)`: the state of the input map.
     FusedState,
+    /// `regions(...)`: the connected components a `for each` ranges over.
+    Regions,
+    /// `vonneumann` or `moore`, the connectivity of regions.
+    Connectivity,
 }
 
 impl From<Type> for Kind {
@@ -489,6 +524,8 @@ impl fmt::Display for Kind {
             Kind::IntOrRatio => f.write_str("an integer or a ratio"),
             Kind::AssumedState => f.write_str("an assumed state"),
             Kind::FusedState => f.write_str("a fused state"),
+            Kind::Regions => f.write_str("`regions(...)`"),
+            Kind::Connectivity => f.write_str("`vonneumann` or `moore`"),
         }
     }
 }

@@ -27,18 +27,8 @@ impl Checker {
                     test
                 }
             }
-            ExprKind::Count { var, domain, cond, cmp, bound } => {
-                let over = self.pattern(sc, domain);
-                let bound = self.bound(bound);
-                let var = self.bind(sc, var, VarKind::Cell, None);
-                let cond = self.expr(sc, cond);
-                sc.pop();
-                match (over, bound) {
-                    (Some(over), Some(bound)) => {
-                        Expr::Count { var, over, cond: Box::new(cond), cmp: cmp_of(cmp.node), bound, span: e.span }
-                    }
-                    _ => PLACEHOLDER,
-                }
+            ExprKind::Compare { lhs, cmp, rhs } => {
+                self.compare(sc, e.span, lhs, cmp_of(cmp.node), rhs).unwrap_or(PLACEHOLDER)
             }
             ExprKind::Quantified { quantifier, var, domain, cond } => match quantifier.node {
                 Quantifier::Some => {
@@ -102,20 +92,50 @@ impl Checker {
     fn view(&mut self, sc: &mut RuleScope, view: &ast::View) -> Option<Pos> {
         if view.kind == ViewKind::Cell && sc.in_guard {
             self.errors.push(CheckError::AssumedInGuard {
-                text: match &view.at.node {
-                    ast::PositionKind::Here => "cell(here)".into(),
-                    ast::PositionKind::Name(n) => format!("cell({n})"),
-                    ast::PositionKind::End { last, window } => {
-                        format!("cell({}({window}))", if *last { "last" } else { "first" })
-                    }
-                },
+                text: format!("cell({})", position_text(&view.at)),
                 span: view.span.into(),
             });
         }
-        match &view.at.node {
+        self.position(sc, &view.at)
+    }
+
+    /// A cell: `here`, a cell variable, a window end, or one of them moved by offsets.
+    pub(super) fn position(&mut self, sc: &mut RuleScope, at: &ast::Position) -> Option<Pos> {
+        match &at.node {
             ast::PositionKind::Here => Some(Pos::Here),
+            ast::PositionKind::Shifted { base, offsets } => {
+                let base = self.position(sc, base);
+                let (mut dx, mut dy, mut ok) = (0i64, 0i64, true);
+                for (x, y) in offsets {
+                    match (self.offset(x), self.offset(y)) {
+                        (Some(x), Some(y)) => {
+                            dx += i64::from(x);
+                            dy += i64::from(y);
+                        }
+                        _ => ok = false,
+                    }
+                }
+                let (anchor, bx, by) = base?.split();
+                let (dx, dy) = (dx + i64::from(bx), dy + i64::from(by));
+                if !ok {
+                    return None;
+                }
+                let limit = super::limits::MAX_OFFSET;
+                if dx.abs() > limit || dy.abs() > limit {
+                    self.errors.push(CheckError::SizeOutOfRange {
+                        what: "the offset".into(),
+                        value: i128::from(dx.abs().max(dy.abs())),
+                        min: -limit,
+                        max: limit,
+                        span: at.span.into(),
+                        help: format!("offsets are at most {limit} cells"),
+                    });
+                    return None;
+                }
+                Some(Pos::shifted(anchor, dx as i32, dy as i32))
+            }
             ast::PositionKind::End { last, window } => {
-                let ident = crate::diag::Spanned::new(window.clone(), view.at.span);
+                let ident = crate::diag::Spanned::new(window.clone(), at.span);
                 let var = self.variable(sc, &ident, Type::Window)?;
                 match (sc.info(var).map(|i| i.kind), sc.family(var)) {
                     (Some(VarKind::Window), Some(crate::ir::Family::Lines { .. })) => {
@@ -126,7 +146,7 @@ impl Checker {
                         self.errors.push(CheckError::TypeMismatch {
                             expected: Kind::LinesWindow,
                             found: if kind == Some(VarKind::Cell) { Type::Cell.into() } else { Type::Window.into() },
-                            span: view.at.span.into(),
+                            span: at.span.into(),
                             help: Some("`first` and `last` are the end cells of a window of `lines(...)`".into()),
                         });
                         None
@@ -134,15 +154,19 @@ impl Checker {
                 }
             }
             ast::PositionKind::Name(name) => {
-                let ident = crate::diag::Spanned::new(name.clone(), view.at.span);
+                let ident = crate::diag::Spanned::new(name.clone(), at.span);
                 let var = self.variable(sc, &ident, Type::Cell)?;
                 match sc.info(var).map(|i| i.kind) {
                     Some(VarKind::Cell) => Some(Pos::Var(var)),
-                    _ => {
+                    kind => {
                         self.errors.push(CheckError::TypeMismatch {
                             expected: Type::Cell.into(),
-                            found: Type::Window.into(),
-                            span: view.at.span.into(),
+                            found: if kind == Some(VarKind::Region) {
+                                Type::Region.into()
+                            } else {
+                                Type::Window.into()
+                            },
+                            span: at.span.into(),
                             help: Some(format!(
                                 "read the cells of the window with `all(n in {name}: ...)` or `count(n in {name}: ...)`"
                             )),
@@ -208,7 +232,7 @@ impl Checker {
     }
 
     /// The right-hand side of a count comparison.
-    fn bound(&mut self, bound: &Operand) -> Option<Bound> {
+    pub(super) fn bound(&mut self, bound: &Operand) -> Option<Bound> {
         match bound {
             Operand::Literal(lit) => match lit.node {
                 LiteralKind::Int(n) => Some(Bound::Count(n)),
@@ -272,12 +296,17 @@ impl Checker {
                 }
                 Some(v.unsigned_abs())
             }
-            ast::ArgKind::On { .. } => {
+            ast::ArgKind::On { .. } | ast::ArgKind::Max(_) | ast::ArgKind::States(_) => {
+                let (found, help) = match &value.node {
+                    ast::ArgKind::On { .. } => (Kind::StencilGroup, "`S on L` is an argument of `placements` only"),
+                    ast::ArgKind::Max(_) => (Kind::Regions, "`max N` is an argument of `regions` only"),
+                    _ => (Type::States.into(), "a state set is an argument of `regions` only"),
+                };
                 self.errors.push(CheckError::TypeMismatch {
                     expected: Type::Int.into(),
-                    found: Kind::StencilGroup,
+                    found,
                     span: value.span.into(),
-                    help: Some("`S on L` is an argument of `placements` only".into()),
+                    help: Some(help.into()),
                 });
                 None
             }
@@ -313,6 +342,16 @@ impl Checker {
                 }
             },
             IntExprKind::Name(name) => self.int_param(name),
+            IntExprKind::Count { .. } | IntExprKind::Size(_) => {
+                self.errors.push(CheckError::Misplaced {
+                    what: "a count or size is not known before grounding".into(),
+                    span: e.span.into(),
+                    label: "varies from cell to cell".into(),
+                    help: "sizes, radii, offsets and count bounds are numbers and parameters; compare counts in                            `when` or `then`"
+                        .into(),
+                });
+                None
+            }
             IntExprKind::Neg(inner) => {
                 let v = self.int_expr(inner)?;
                 self.checked(v.checked_neg(), e)
@@ -341,6 +380,18 @@ impl Checker {
             self.errors.push(CheckError::ArithmeticOverflow { span: e.span.into() });
         }
         value
+    }
+}
+
+/// A position as written, for messages.
+fn position_text(at: &ast::Position) -> String {
+    match &at.node {
+        ast::PositionKind::Here => "here".into(),
+        ast::PositionKind::Name(n) => n.clone(),
+        ast::PositionKind::End { last, window } => format!("{}({window})", if *last { "last" } else { "first" }),
+        ast::PositionKind::Shifted { base, offsets } => {
+            format!("{}{}", position_text(base), " + (...)".repeat(offsets.len()))
+        }
     }
 }
 

@@ -13,3 +13,8 @@ pub const MAX_LINE: u32 = 1000;
 pub const MAX_RECTS_SIDE: u32 = 32;
 /// Largest side of a stencil drawing.
 pub const MAX_STENCIL_SIDE: u32 = 64;
+/// The largest `max N` of `regions(...)`: a region's instance reads all its cells.
+pub const MAX_REGION: u32 = 1_000_000;
+/// The largest multiple of a count in a comparison (`3 * count(...)`): a count
+/// of k cells taken c times is lowered as a counter over c·k inputs.
+pub const MAX_COEFFICIENT: i64 = 1000;

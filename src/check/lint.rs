@@ -87,6 +87,7 @@ impl Checker {
                     max
                 }
             }
+            Pattern::Around(p, _) => self.max_size(p, families),
             _ => u64::MAX,
         }
     }
@@ -151,6 +152,12 @@ fn static_offsets(p: &Pattern) -> Option<BTreeSet<(i32, i32)>> {
             let b = static_offsets(b)?;
             Some(a.difference(&b).copied().collect())
         }
-        Pattern::Window(_) | Pattern::Group(..) => None,
+        Pattern::Around(p, pos) => match pos.split() {
+            (crate::ir::Anchor::Here, dx, dy) => {
+                Some(static_offsets(p)?.into_iter().map(|(x, y)| (x + dx, y + dy)).collect())
+            }
+            _ => None,
+        },
+        Pattern::Window(_) | Pattern::Group(..) | Pattern::Region(_) | Pattern::Border(_) => None,
     }
 }

@@ -5,6 +5,7 @@
 //! position. [`load`] runs parse and check on source text and renders every
 //! problem together with the source attached.
 
+mod compare;
 mod domain;
 mod error;
 mod expr;

@@ -52,6 +52,7 @@ impl Display for RuleWeight {
         match self {
             RuleWeight::Soft(w) => write!(f, "weight {w}"),
             RuleWeight::Hard => f.write_str("hard"),
+            RuleWeight::Scaled(_) => f.write_str("weight per instance"),
         }
     }
 }
@@ -126,11 +127,29 @@ impl Display for RuleDisplay<'_> {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         let r = self.rule;
         let p = Printer::new(self.program, r);
-        writeln!(f, "rule {}: {} at {}", r.name, r.weight, scope_name(r.scope))?;
+        write!(f, "rule {}: ", r.name)?;
+        match &r.weight {
+            RuleWeight::Scaled(e) => {
+                f.write_str("weight ")?;
+                p.int(f, e, 0)?;
+            }
+            w => write!(f, "{w}")?,
+        }
+        writeln!(f, " at {}", scope_name(r.scope))?;
         if let Some(b) = &r.binder {
             write!(f, "  for some {} in ", p.var(b.var))?;
             p.family(f, &b.family)?;
             writeln!(f)?;
+        }
+        if let Some(each) = &r.each {
+            let Regions { states, connectivity, max } = each.regions;
+            writeln!(
+                f,
+                "  for each {} in regions({}, {}, max {max})",
+                p.var(each.var),
+                states_text(states),
+                connectivity.name()
+            )?;
         }
         f.write_str("  when ")?;
         p.clause(f, &r.guard)?;
@@ -171,7 +190,54 @@ impl<'a> Printer<'a> {
             Pos::Var(v) => self.var(v).to_owned(),
             Pos::First(v) => format!("first({})", self.var(v)),
             Pos::Last(v) => format!("last({})", self.var(v)),
+            Pos::Shifted { base, dx, dy } => {
+                let base = match base {
+                    Anchor::Here => Pos::Here,
+                    Anchor::Var(v) => Pos::Var(v),
+                    Anchor::First(v) => Pos::First(v),
+                    Anchor::Last(v) => Pos::Last(v),
+                };
+                format!("{} + ({dx}, {dy})", self.pos(base))
+            }
         }
+    }
+
+    /// Prints integer arithmetic, in parentheses when its precedence is below
+    /// `min` (0: a sum, 1: a product's operand, 2: an operand of unary minus).
+    fn int(&self, f: &mut Formatter<'_>, e: &IntExpr, min: u8) -> fmt::Result {
+        let prec = match e {
+            IntExpr::Binary { op: IntOp::Add | IntOp::Sub, .. } => 0,
+            IntExpr::Binary { op: IntOp::Mul | IntOp::Div, .. } => 1,
+            IntExpr::Const(c) if *c < 0 => 1,
+            _ => 2,
+        };
+        if prec < min {
+            f.write_str("(")?;
+        }
+        match e {
+            IntExpr::Const(c) => write!(f, "{c}")?,
+            IntExpr::Size(v) => write!(f, "size({})", self.var(*v))?,
+            IntExpr::Count { var, over, cond } => {
+                write!(f, "count({} in ", self.var(*var))?;
+                self.pattern(f, over)?;
+                f.write_str(": ")?;
+                self.expr(f, cond, 0)?;
+                f.write_str(")")?;
+            }
+            IntExpr::Neg(inner) => {
+                f.write_str("-")?;
+                self.int(f, inner, 2)?;
+            }
+            IntExpr::Binary { op, lhs, rhs } => {
+                self.int(f, lhs, prec)?;
+                write!(f, " {} ", op.symbol())?;
+                self.int(f, rhs, prec + 1)?;
+            }
+        }
+        if prec < min {
+            f.write_str(")")?;
+        }
+        Ok(())
     }
 
     fn stencil(&self, id: StencilId) -> Option<&Stencil> {
@@ -222,6 +288,12 @@ impl<'a> Printer<'a> {
                 };
                 write!(f, "{}.{group}", self.var(*v))
             }
+            Pattern::Around(p, at) => {
+                self.pattern(f, p)?;
+                write!(f, " around {}", self.pos(*at))
+            }
+            Pattern::Region(v) => f.write_str(self.var(*v)),
+            Pattern::Border(v) => write!(f, "border({})", self.var(*v)),
             Pattern::Except(a, b) => {
                 self.pattern(f, a)?;
                 f.write_str(" except ")?;
@@ -299,6 +371,11 @@ impl<'a> Printer<'a> {
             Expr::IsFused { at, of, .. } => {
                 write!(f, "cell({}) is fused({})", self.pos(*at), self.pos(*of))
             }
+            Expr::Compare { lhs, cmp, rhs, .. } => {
+                self.int(f, lhs, 0)?;
+                write!(f, " {cmp} ")?;
+                self.int(f, rhs, 0)
+            }
             Expr::Count { var, over, cond, cmp, bound, .. } => {
                 write!(f, "count({} in ", self.var(*var))?;
                 self.pattern(f, over)?;
@@ -326,6 +403,28 @@ impl<'a> Printer<'a> {
     }
 }
 
+/// [`collect_families`] inside the counts of integer arithmetic.
+fn collect_int_families<'a>(e: &'a IntExpr, out: &mut Vec<Option<&'a Family>>) {
+    match e {
+        IntExpr::Const(_) | IntExpr::Size(_) => {}
+        IntExpr::Count { cond, .. } => collect_families(cond, out),
+        IntExpr::Neg(inner) => collect_int_families(inner, out),
+        IntExpr::Binary { lhs, rhs, .. } => {
+            collect_int_families(lhs, out);
+            collect_int_families(rhs, out);
+        }
+    }
+}
+
+/// A state set as `regions(...)` takes it: a word for one state or a named set, else braces.
+fn states_text(states: crate::map::StateSet) -> String {
+    // `any` is a keyword, not an argument.
+    if states == crate::map::StateSet::ALL {
+        return states.to_string();
+    }
+    scope_name(states)
+}
+
 /// `uncertain`, `fixed` and `any` by name, other sets as listed.
 fn scope_name(scope: crate::map::StateSet) -> String {
     use crate::map::StateSet;
@@ -351,6 +450,10 @@ fn collect_families<'a>(e: &'a Expr, out: &mut Vec<Option<&'a Family>>) {
         Expr::Not(inner) => collect_families(inner, out),
         Expr::And(parts) | Expr::Or(parts) => parts.iter().for_each(|p| collect_families(p, out)),
         Expr::Count { cond, .. } | Expr::All { cond, .. } | Expr::Any { cond, .. } => collect_families(cond, out),
+        Expr::Compare { lhs, rhs, .. } => {
+            collect_int_families(lhs, out);
+            collect_int_families(rhs, out);
+        }
         Expr::Some { var, over, cond, .. } => {
             if let Some(slot) = out.get_mut(var.0 as usize) {
                 *slot = Some(over);

@@ -35,17 +35,37 @@ impl Checker {
             self.rule_names.insert(r.name.node.clone(), r.name.span);
         }
         let errors_before = self.errors.len();
-        let weight = self.rule_weight(&r.weight);
-        let scope = match &r.at {
+        let mut scope = match &r.at {
             Some(states) => self.states(states),
             None => Some(StateSet::UNCERTAIN),
         };
         let mut sc = RuleScope::new(r);
-        let binder = r.binder.as_ref().and_then(|b| {
-            let family = self.family(&mut sc, &b.domain);
-            let var = self.bind(&mut sc, &b.var, VarKind::Window, family.clone());
-            family.map(|family| Binder { var, family, span: b.span })
-        });
+        let (mut binder, mut each) = (None, None);
+        match &r.binder {
+            Some(b) if b.each => {
+                let regions = self.regions_domain(&mut sc, &b.domain);
+                let var = self.bind(&mut sc, &b.var, VarKind::Region, None);
+                if let Some(at) = &r.at {
+                    self.errors.push(CheckError::Misplaced {
+                        what: "`at` does not apply to a rule `for each` region".into(),
+                        span: at.span.into(),
+                        label: "remove this".into(),
+                        help: "a region rule has one instance per region; `regions(STATES, ...)` says which cells \
+                               make up a region"
+                            .into(),
+                    });
+                }
+                scope = regions.map(|r| r.states);
+                each = regions.map(|regions| ir::Each { var, regions, span: b.span });
+            }
+            Some(b) => {
+                let family = self.family(&mut sc, &b.domain);
+                let var = self.bind(&mut sc, &b.var, VarKind::Window, family.clone());
+                binder = family.map(|family| Binder { var, family, span: b.span });
+            }
+            None => {}
+        }
+        let weight = self.rule_weight(&mut sc, &r.weight);
         sc.in_guard = true;
         let guard = match &r.guard {
             Some(g) => self.expr(&mut sc, g),
@@ -59,13 +79,22 @@ impl Checker {
         let (Some(weight), Some(scope)) = (weight, scope) else {
             return;
         };
-        let rule =
-            ir::Rule { name: r.name.node.clone(), span: r.span, weight, scope, binder, guard, body, vars: sc.vars };
+        let rule = ir::Rule {
+            name: r.name.node.clone(),
+            span: r.span,
+            weight,
+            scope,
+            binder,
+            each,
+            guard,
+            body,
+            vars: sc.vars,
+        };
         self.lint_rule(&rule, &sc.families);
         self.rules.push(rule);
     }
 
-    fn rule_weight(&mut self, w: &crate::diag::Spanned<ast::Weight>) -> Option<RuleWeight> {
+    fn rule_weight(&mut self, sc: &mut RuleScope, w: &crate::diag::Spanned<ast::Weight>) -> Option<RuleWeight> {
         let operand = match &w.node {
             ast::Weight::Hard => return Some(RuleWeight::Hard),
             ast::Weight::Soft(operand) => operand,
@@ -92,16 +121,7 @@ impl Checker {
                     None
                 }
             },
-            // The grammar has no arithmetic in weights; a hand-built AST may.
-            Operand::Expr(e) => {
-                self.errors.push(CheckError::TypeMismatch {
-                    expected: Type::Weight.into(),
-                    found: Type::Int.into(),
-                    span: e.span.into(),
-                    help: Some("a weight is a positive integer literal or a weight parameter".into()),
-                });
-                None
-            }
+            Operand::Expr(e) => self.weight_expr(sc, e),
             Operand::Name(name) => match self.param_value(name)? {
                 Value::Weight(n) => Some(RuleWeight::Soft(n)),
                 Value::Int(n) if n > 0 => Some(RuleWeight::Soft(n.unsigned_abs())),

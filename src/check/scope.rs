@@ -100,9 +100,31 @@ fn collect(e: &ast::Expr, out: &mut Vec<(String, Span)>, whole: bool) {
                 collect(p, out, whole);
             }
         }
-        ExprKind::Count { var, cond, .. } | ExprKind::Quantified { var, cond, .. } => {
+        ExprKind::Compare { lhs, rhs, .. } => {
+            collect_int(lhs, out, whole);
+            if let ast::CompareRhs::Sum(rhs) = &**rhs {
+                collect_int(rhs, out, whole);
+            }
+        }
+        ExprKind::Quantified { var, cond, .. } => {
             out.push((var.node.clone(), if whole { e.span } else { var.span }));
             collect(cond, out, whole);
+        }
+    }
+}
+
+/// [`collect`] for the counts in integer arithmetic.
+fn collect_int(e: &ast::IntExpr, out: &mut Vec<(String, Span)>, whole: bool) {
+    match &e.node {
+        ast::IntExprKind::Int(_) | ast::IntExprKind::Name(_) | ast::IntExprKind::Size(_) => {}
+        ast::IntExprKind::Count { var, cond, .. } => {
+            out.push((var.node.clone(), if whole { e.span } else { var.span }));
+            collect(cond, out, whole);
+        }
+        ast::IntExprKind::Neg(inner) => collect_int(inner, out, whole),
+        ast::IntExprKind::Binary { lhs, rhs, .. } => {
+            collect_int(lhs, out, whole);
+            collect_int(rhs, out, whole);
         }
     }
 }

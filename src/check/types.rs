@@ -21,6 +21,8 @@ pub enum Type {
     Cell,
     /// A window or placement (a variable of `some`/`for some`).
     Window,
+    /// A connected set of cells (a variable of `for each`).
+    Region,
     /// A set of cells around the instance (`moore(1)`, `w except here`).
     Pattern,
     /// A set of windows through the instance (`lines(5)`, `placements(S)`).
@@ -40,6 +42,7 @@ impl fmt::Display for Type {
             Type::Bool => "a condition",
             Type::Cell => "a cell",
             Type::Window => "a window",
+            Type::Region => "a region",
             Type::Pattern => "a pattern",
             Type::Family => "a family",
             Type::Stencil => "a stencil",

@@ -3,6 +3,9 @@
 //!
 //! `gridlore show [--rules R] MAP --cell X,Y`: print the ground instances at
 //! that cell, their formulas and their clauses with readable names.
+//!
+//! `gridlore show [--rules R] MAP`: the instances of each rule over the map,
+//! and for region rules the components too large to be regions.
 
 use super::explain::parse_cell;
 use super::outputs::{errln, out};
@@ -19,10 +22,11 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The `.rules` file to print (built-in office rules when absent); with `--cell`, the map.
+    /// The `.rules` file to print (built-in office rules when absent), or a map
+    /// (any other extension): its instances per rule, or with `--cell` at one cell.
     file: Option<PathBuf>,
-    /// With `--cell`: the rule program (built-in office rules when absent).
-    #[arg(long, value_name = "FILE", requires = "cell")]
+    /// With a map: the rule program (built-in office rules when absent).
+    #[arg(long, value_name = "FILE")]
     rules: Option<PathBuf>,
     /// Show the ground instances at this cell of the map, `X,Y`, with their clauses.
     #[arg(long, value_name = "X,Y", value_parser = parse_cell)]
@@ -58,6 +62,26 @@ pub fn run(args: Args) -> miette::Result<()> {
         out!("{}", cell_listing(&program, &g, &cnf, Cell::new(x, y)))?;
         return Ok(());
     }
+    if let Some(map_path) = args.file.as_ref().filter(|f| f.extension().is_none_or(|e| e != "rules")) {
+        let program = RulesArgs { rules: args.rules, overrides: args.overrides }.load()?;
+        let map = format::read_categorical(map_path)?;
+        let memory = Some(args.memory.limit());
+        check_size(&map, memory).map_err(|e| miette::Report::new(*e))?;
+        let (g, _) = compile_within(
+            &program,
+            &map,
+            args.encoding,
+            &Budget { deadline: gridlore::solve::Deadline::NONE, memory },
+        )?;
+        out!("{}", instances_report(&program, &map, &g))?;
+        return Ok(());
+    }
+    if args.rules.is_some() {
+        return Err(miette!(
+            help = "gridlore show RULES prints a program; gridlore show --rules RULES MAP reports it over a map",
+            "`--rules` needs a map"
+        ));
+    }
     let program = ProgramArgs { rules: args.file, overrides: args.overrides };
     let source = program.read()?;
     let checked = check::load(&source.name, &source.text, &program.overrides)?;
@@ -66,4 +90,37 @@ pub fn run(args: Args) -> miette::Result<()> {
     }
     out!("{}", checked.program)?;
     Ok(())
+}
+
+/// Instances per rule over a map; for a region rule, how many components were
+/// too large to be regions.
+fn instances_report(
+    program: &gridlore::ir::Program,
+    map: &gridlore::map::CategoricalMap,
+    g: &gridlore::ground::Grounding,
+) -> String {
+    use std::fmt::Write as _;
+    let counts = g.counts_per_rule(program.rules.len());
+    let uncertain = map.cells().iter().filter(|s| s.is_uncertain()).count();
+    let mut text = format!("{} × {} cells, {uncertain} uncertain\n", map.width(), map.height());
+    for (rule, n) in program.rules.iter().zip(counts) {
+        let _ = write!(text, "rule {}: {n} instances", rule.name);
+        if let Some(each) = &rule.each {
+            let found = gridlore::ground::regions::find(map, &each.regions);
+            let _ = write!(text, ", {} regions of at most {} cells", found.regions.len(), each.regions.max);
+            if !found.too_large.is_empty() {
+                let mut sizes = found.too_large.clone();
+                sizes.sort_unstable_by(|a, b| b.cmp(a));
+                let listed: Vec<String> = sizes.iter().take(10).map(u64::to_string).collect();
+                let more = if sizes.len() > 10 { ", ..." } else { "" };
+                let (n, what) = match sizes.len() {
+                    1 => (1, "larger component has"),
+                    n => (n, "larger components have"),
+                };
+                let _ = write!(text, "; {n} {what} no instance (cells: {}{more})", listed.join(", "));
+            }
+        }
+        text.push('\n');
+    }
+    text
 }

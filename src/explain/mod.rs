@@ -6,7 +6,7 @@ pub mod reasons;
 
 use crate::derive::Run;
 use crate::ground::cells::CellVars;
-use crate::ir::{Expr, Family, Pattern, Program, RuleWeight};
+use crate::ir::{Expr, Family, IntExpr, Pattern, Pos, Program};
 use crate::map::{CategoricalMap, Cell, State};
 use crate::solve::{components, sat, solve_component, Deadline};
 use reasons::Reasoner;
@@ -67,9 +67,15 @@ pub struct Decision {
 
 /// How far (in cells, Chebyshev) an instance can look from its cell.
 pub fn reach(program: &Program) -> u32 {
+    fn shift(p: Pos) -> u32 {
+        let (_, dx, dy) = p.split();
+        dx.unsigned_abs().max(dy.unsigned_abs())
+    }
     fn pattern(p: &Pattern) -> u32 {
         match p {
-            Pattern::Here | Pattern::Window(_) | Pattern::Group(..) => 0,
+            // A region's cells and border are within its rule's `max` of the anchor, added per rule.
+            Pattern::Here | Pattern::Window(_) | Pattern::Group(..) | Pattern::Region(_) | Pattern::Border(_) => 0,
+            Pattern::Around(p, at) => pattern(p) + shift(*at),
             Pattern::Moore(r) | Pattern::VonNeumann(r) => *r,
             Pattern::Rect { w, h, dx, dy } => {
                 let xs = dx.unsigned_abs().max((dx + *w as i32 - 1).unsigned_abs());
@@ -89,9 +95,20 @@ pub fn reach(program: &Program) -> u32 {
             }
         }
     }
+    fn int(program: &Program, e: &IntExpr) -> u32 {
+        match e {
+            IntExpr::Const(_) | IntExpr::Size(_) => 0,
+            IntExpr::Count { over, cond, .. } => pattern(over) + expr(program, cond),
+            IntExpr::Neg(inner) => int(program, inner),
+            IntExpr::Binary { lhs, rhs, .. } => int(program, lhs).max(int(program, rhs)),
+        }
+    }
     fn expr(program: &Program, e: &Expr) -> u32 {
         match e {
-            Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } => 0,
+            Expr::Bool(_) => 0,
+            Expr::Is { at, .. } => shift(*at),
+            Expr::IsFused { at, of, .. } => shift(*at).max(shift(*of)),
+            Expr::Compare { lhs, rhs, .. } => int(program, lhs).max(int(program, rhs)),
             Expr::Not(e) => expr(program, e),
             Expr::And(es) | Expr::Or(es) => es.iter().map(|e| expr(program, e)).max().unwrap_or(0),
             Expr::Count { over, cond, .. } | Expr::All { over, cond, .. } | Expr::Any { over, cond, .. } => {
@@ -105,6 +122,7 @@ pub fn reach(program: &Program) -> u32 {
         .iter()
         .map(|r| {
             r.binder.as_ref().map_or(0, |b| family(program, &b.family))
+                + r.each.as_ref().map_or(0, |e| e.regions.max)
                 + expr(program, &r.guard).max(expr(program, &r.body))
         })
         .max()
@@ -146,10 +164,7 @@ pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cel
             Some(InstanceReport {
                 rule: rule.name.clone(),
                 at: (inst.cell.x, inst.cell.y),
-                weight: match rule.weight {
-                    RuleWeight::Soft(w) => Some(w),
-                    RuleWeight::Hard => None,
-                },
+                weight: run.grounding.weight(program, i),
                 satisfied: j.satisfied,
                 reasons: j.guard.into_iter().chain(j.body).collect(),
             })
@@ -218,8 +233,8 @@ pub fn decisions(program: &Program, fused: &CategoricalMap, run: &Run) -> Vec<De
     let value = |l: Lit| model[l.var().idx()] != l.is_neg();
     // Per changed cell: (weight, rule index) of the heaviest instance that needs the change.
     let mut best: Vec<Option<(u64, u32)>> = vec![None; fused.len()];
-    for inst in &g.instances {
-        let RuleWeight::Soft(w) = program.rules[inst.rule as usize].weight else { continue };
+    for (i, inst) in g.instances.iter().enumerate() {
+        let Some(w) = g.weight(program, i) else { continue };
         if !g.formulas.eval(inst.body, &value) {
             continue;
         }

@@ -4,9 +4,10 @@
 //! This evaluator reads the IR without formulas or CNF, so it also serves as
 //! an independent check of grounding and lowering.
 
-use crate::ground::eval::compare;
+use crate::ground::eval::{apply, compare, holds, size_of};
 use crate::ground::patterns::{family_windows, pattern_cells, pattern_cells_unordered, Env, Window};
-use crate::ir::{Bound, Cmp, Expr, Family, Pattern, Pos, Program, Rule, VarId, View};
+use crate::ground::regions;
+use crate::ir::{Bound, Cmp, Expr, Family, IntExpr, Pattern, Pos, Program, Rule, RuleWeight, VarId, View};
 use crate::map::{CategoricalMap, Cell};
 
 /// Judges rule instances straight from the checked program on a fused map Y and an assumed map a.
@@ -67,19 +68,51 @@ impl Reasoner<'_> {
     /// both qualifies and holds; the guard of a window whose body fails matters
     /// only until one window qualifies.
     pub fn holds(&self, rule: &Rule, c: Cell) -> Option<bool> {
+        self.holds_weighted(rule, c).map(|(holds, _)| holds)
+    }
+
+    /// [`Self::holds`] with the instance's weight (0 for a hard rule).
+    pub fn holds_weighted(&self, rule: &Rule, c: Cell) -> Option<(bool, u64)> {
+        let (mut env, weight) = self.instance(rule, c)?;
+        self.holds_in(rule, &mut env).map(|holds| (holds, weight))
+    }
+
+    /// The environment and weight of `rule`'s instance at `c`: `None` outside
+    /// the rule's scope, at a cell that is no region's anchor for a `for each`
+    /// rule, or when a scaled weight is below 1.
+    fn instance(&self, rule: &Rule, c: Cell) -> Option<(Env, u64)> {
         if !rule.scope.contains(*self.fused.get(c)) {
             return None;
         }
         let mut env = Env::new(c, rule.vars.len());
+        if let Some(each) = &rule.each {
+            env.region = Some(std::sync::Arc::new(regions::at(self.fused, &each.regions, c)?));
+        }
+        let weight = match &rule.weight {
+            RuleWeight::Hard => 0,
+            RuleWeight::Soft(w) => *w,
+            RuleWeight::Scaled(e) => {
+                let w = self.int(rule, &mut env, e);
+                if w < 1 {
+                    return None;
+                }
+                u64::try_from(w).unwrap_or(u64::MAX)
+            }
+        };
+        Some((env, weight))
+    }
+
+    fn holds_in(&self, rule: &Rule, env: &mut Env) -> Option<bool> {
+        let c = env.here;
         let Some(b) = &rule.binder else {
-            return self.truth(rule, &mut env, &rule.guard).then(|| self.truth(rule, &mut env, &rule.body));
+            return self.truth(rule, env, &rule.guard).then(|| self.truth(rule, env, &rule.body));
         };
         let slot = b.var.0 as usize;
         let mut instance = false;
         for w in family_windows(self.program, self.fused, c, &b.family) {
             env.windows[slot] = Some(w);
-            let body = self.truth(rule, &mut env, &rule.body);
-            if (body || !instance) && self.truth(rule, &mut env, &rule.guard) {
+            let body = self.truth(rule, env, &rule.body);
+            if (body || !instance) && self.truth(rule, env, &rule.guard) {
                 if body {
                     return Some(true);
                 }
@@ -91,10 +124,7 @@ impl Reasoner<'_> {
 
     /// `None` when the rule has no instance at `c`.
     pub fn judge(&self, rule: &Rule, c: Cell) -> Option<Judgement> {
-        if !rule.scope.contains(*self.fused.get(c)) {
-            return None;
-        }
-        let mut env = Env::new(c, rule.vars.len());
+        let (mut env, _) = self.instance(rule, c)?;
         match &rule.binder {
             None => {
                 let mut guard = Notes::on();
@@ -140,12 +170,22 @@ impl Reasoner<'_> {
         }
     }
 
-    fn pos(&self, env: &Env, p: Pos) -> Cell {
-        match p {
-            Pos::Here => env.here,
-            Pos::Var(v) => env.cell(v),
-            Pos::First(v) => env.line_end(v, false),
-            Pos::Last(v) => env.line_end(v, true),
+    /// The cell at a position, `None` off the grid (where no state holds).
+    fn pos(&self, env: &Env, p: Pos) -> Option<Cell> {
+        env.at(self.fused, p)
+    }
+
+    /// The value of integer arithmetic, counts judged on their views.
+    fn int(&self, rule: &Rule, env: &mut Env, e: &IntExpr) -> i128 {
+        match e {
+            IntExpr::Const(c) => i128::from(*c),
+            IntExpr::Size(v) => size_of(self.program, self.fused, env, *v),
+            IntExpr::Count { var, over, cond } => i128::from(self.count(rule, env, *var, over, cond).0),
+            IntExpr::Neg(inner) => -self.int(rule, env, inner),
+            IntExpr::Binary { op, lhs, rhs } => {
+                let (a, b) = (self.int(rule, env, lhs), self.int(rule, env, rhs));
+                apply(*op, a, b)
+            }
         }
     }
 
@@ -165,8 +205,17 @@ impl Reasoner<'_> {
             Expr::Not(inner) => !self.truth(rule, env, inner),
             Expr::And(es) => es.iter().all(|e| self.truth(rule, env, e)),
             Expr::Or(es) => es.iter().any(|e| self.truth(rule, env, e)),
-            Expr::Is { view, at, states, .. } => states.contains(*self.view(*view).get(self.pos(env, *at))),
-            Expr::IsFused { at, of, .. } => self.assumed.get(self.pos(env, *at)) == self.fused.get(self.pos(env, *of)),
+            Expr::Is { view, at, states, .. } => {
+                self.pos(env, *at).is_some_and(|c| states.contains(*self.view(*view).get(c)))
+            }
+            Expr::IsFused { at, of, .. } => match (self.pos(env, *at), self.pos(env, *of)) {
+                (Some(a), Some(o)) => self.assumed.get(a) == self.fused.get(o),
+                _ => false,
+            },
+            Expr::Compare { lhs, cmp, rhs, .. } => {
+                let (a, b) = (self.int(rule, env, lhs), self.int(rule, env, rhs));
+                holds(a - b, *cmp)
+            }
             Expr::Count { var, over, cond, cmp, bound, .. } => {
                 self.decide(rule, env, (*var, over, cond), CountTest::Compare(*cmp, *bound))
             }
@@ -195,7 +244,7 @@ impl Reasoner<'_> {
                 any
             }
             Expr::Is { view, at, states, .. } => {
-                let c = self.pos(env, *at);
+                let Some(c) = self.pos(env, *at) else { return false };
                 let s = *self.view(*view).get(c);
                 let holds = states.contains(s);
                 if *at == Pos::Here {
@@ -204,11 +253,18 @@ impl Reasoner<'_> {
                 holds
             }
             Expr::IsFused { at, of, .. } => {
-                let (a, f) = (*self.assumed.get(self.pos(env, *at)), *self.fused.get(self.pos(env, *of)));
+                let (Some(at_cell), Some(of_cell)) = (self.pos(env, *at), self.pos(env, *of)) else { return false };
+                let (a, f) = (*self.assumed.get(at_cell), *self.fused.get(of_cell));
                 if *at == Pos::Here {
                     notes.push(|| format!("the cell is assumed {a} (fused {f})"));
                 }
                 a == f
+            }
+            Expr::Compare { lhs, cmp, rhs, .. } => {
+                let (a, b) = (self.int(rule, env, lhs), self.int(rule, env, rhs));
+                let holds = holds(a - b, *cmp);
+                notes.push(|| format!("{a} {cmp} {b} {}", if holds { "holds" } else { "fails" }));
+                holds
             }
             Expr::Count { .. } | Expr::All { .. } | Expr::Any { .. } if notes.0.is_none() => self.truth(rule, env, e),
             Expr::Count { var, over, cond, cmp, bound, .. } => {
@@ -469,6 +525,9 @@ fn pattern_text(program: &Program, rule: &Rule, p: &Pattern) -> String {
         Pattern::Group(v, g) => {
             format!("cells of `{}.{}`", rule.vars[v.0 as usize].name, group_name(program, rule, *v, *g))
         }
+        Pattern::Around(p, _) => format!("{} around a cell", pattern_text(program, rule, p)),
+        Pattern::Region(v) => format!("cells of region `{}`", rule.vars[v.0 as usize].name),
+        Pattern::Border(v) => format!("cells around region `{}`", rule.vars[v.0 as usize].name),
         Pattern::Except(a, b) if **b == Pattern::Here => format!("{} besides the cell", pattern_text(program, rule, a)),
         Pattern::Except(a, b) => {
             format!("{} outside {}", pattern_text(program, rule, a), pattern_text(program, rule, b))

@@ -17,7 +17,7 @@ use super::eval::Evaluator;
 use super::formula::FormulaSizes;
 use super::line_counts::table_bytes;
 use super::patterns::{family_windows as windows_at, Env};
-use crate::ir::{Cmp, Expr, Family, Pattern, Program, Rule, VarId, View};
+use crate::ir::{Cmp, Connectivity, Expr, Family, IntExpr, Pattern, Program, Rule, VarId, View};
 use crate::map::{CategoricalMap, State};
 use rayon::prelude::*;
 
@@ -66,7 +66,7 @@ pub fn quick_estimate(program: &Program, map: &CategoricalMap) -> SizeEstimate {
         let n: u64 =
             State::ALL.into_iter().filter(|s| rule.scope.contains(*s)).map(|s| per_state[s.mask() as usize]).sum();
         instances = instances.saturating_add(n);
-        let body = body_cost(program, rule);
+        let body = body_cost(program, rule, largest_region(rule));
         let cost = match &rule.binder {
             None => body,
             Some(b) => Cost::connective(body, family_windows(program, &b.family)),
@@ -129,14 +129,31 @@ pub fn estimate_within(program: &Program, map: &CategoricalMap, limit: u64) -> (
     }
     let vars = CellVars::new(map);
     let eval = Evaluator::new(program, map, &vars);
-    let bodies: Vec<Option<Cost>> = program.rules.iter().map(|r| body_cost(program, r)).collect();
+    let bodies: Vec<Option<Cost>> = program.rules.iter().map(|r| body_cost(program, r, largest_region(r))).collect();
+    // Region rules: one instance per region, its body bounded with the region's own sizes.
+    for rule in &program.rules {
+        let Some(each) = &rule.each else { continue };
+        for region in super::regions::find(map, &each.regions).regions {
+            let sizes = (region.cells.len() as u64, region.border.len() as u64);
+            let mut env = Env::new(region.anchor(), rule.vars.len());
+            env.region = Some(region);
+            if !eval.decide(&mut env, &rule.guard) {
+                continue;
+            }
+            instances = instances.saturating_add(1);
+            if uncertain > 0 {
+                let body = body_cost(program, rule, sizes).unwrap_or(Cost::ZERO);
+                total = total.plus(body).plus(Cost { nodes: 0, clauses: 1, literals: 1 });
+            }
+        }
+    }
     let row = |y: u32| -> (Cost, u64) {
         let mut total = Cost::ZERO;
         let mut instances = 0u64;
         for x in 0..map.width() {
             let c = crate::map::Cell::new(x, y);
             for (rule, body) in program.rules.iter().zip(&bodies) {
-                if !rule.scope.contains(*map.get(c)) {
+                if !rule.scope.contains(*map.get(c)) || rule.each.is_some() {
                     continue;
                 }
                 let mut env = Env::new(c, rule.vars.len());
@@ -218,9 +235,31 @@ fn line_tables_bound(program: &Program, map: &CategoricalMap) -> u64 {
                 visit(cond, sets);
             }
             Expr::All { cond, .. } | Expr::Any { cond, .. } | Expr::Some { cond, .. } => visit(cond, sets),
+            Expr::Compare { lhs, rhs, .. } => {
+                visit_int(lhs, sets);
+                visit_int(rhs, sets);
+            }
             Expr::Not(inner) => visit(inner, sets),
             Expr::And(es) | Expr::Or(es) => es.iter().for_each(|e| visit(e, sets)),
             Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } => {}
+        }
+    }
+    fn visit_int(e: &IntExpr, sets: &mut Vec<u8>) {
+        match e {
+            IntExpr::Const(_) | IntExpr::Size(_) => {}
+            IntExpr::Count { cond, .. } => {
+                if let Expr::Is { view: View::Fused, states, .. } = &**cond {
+                    if !sets.contains(&states.bits()) {
+                        sets.push(states.bits());
+                    }
+                }
+                visit(cond, sets);
+            }
+            IntExpr::Neg(inner) => visit_int(inner, sets),
+            IntExpr::Binary { lhs, rhs, .. } => {
+                visit_int(lhs, sets);
+                visit_int(rhs, sets);
+            }
         }
     }
     let mut sets = Vec::new();
@@ -300,17 +339,67 @@ impl Cost {
 /// The families bound to the window variables in scope.
 type Bound<'a> = Vec<(VarId, &'a Family)>;
 
-/// The cost of one window's (or the instance's) body.
-fn body_cost(program: &Program, rule: &Rule) -> Option<Cost> {
-    let mut bound: Bound = Vec::new();
+/// The cells and border cells of the largest region a rule may have
+/// (a region of n cells has at most 4n or 8n border cells).
+fn largest_region(rule: &Rule) -> (u64, u64) {
+    match &rule.each {
+        None => (0, 0),
+        Some(e) => {
+            let n = u64::from(e.regions.max);
+            let per_cell = if e.regions.connectivity == Connectivity::Moore { 8 } else { 4 };
+            (n, n.saturating_mul(per_cell))
+        }
+    }
+}
+
+/// The cost of one window's (or the instance's) body; `region`: the cells
+/// and border cells of the instance's region.
+fn body_cost(program: &Program, rule: &Rule, region: (u64, u64)) -> Option<Cost> {
+    let mut bound = Scope { windows: Vec::new(), region };
     if let Some(b) = &rule.binder {
-        bound.push((b.var, &b.family));
+        bound.windows.push((b.var, &b.family));
     }
     expr_cost(program, &mut bound, &rule.body)
 }
 
-fn expr_cost<'a>(program: &'a Program, bound: &mut Bound<'a>, e: &'a Expr) -> Option<Cost> {
+/// What the variables in scope stand for, as far as sizes go.
+struct Scope<'a> {
+    windows: Bound<'a>,
+    region: (u64, u64),
+}
+
+/// A linear comparison: the counts' cells, repeated by their multiples, in one counter.
+fn int_cost<'a>(program: &'a Program, bound: &mut Scope<'a>, e: &'a IntExpr, scale: u64, out: &mut (u64, Cost)) {
     match e {
+        IntExpr::Const(_) | IntExpr::Size(_) => {}
+        IntExpr::Count { over, cond, .. } => {
+            let n = pattern_cells(program, bound, over).saturating_mul(scale);
+            out.0 = out.0.saturating_add(n);
+            out.1 = out.1.plus(expr_cost(program, bound, cond).unwrap_or(Cost::ZERO).times(n));
+        }
+        IntExpr::Neg(inner) => int_cost(program, bound, inner, scale, out),
+        IntExpr::Binary { op, lhs, rhs } => match (op, &**lhs, &**rhs) {
+            (crate::ir::IntOp::Mul, IntExpr::Const(c), other) | (crate::ir::IntOp::Mul, other, IntExpr::Const(c)) => {
+                int_cost(program, bound, other, scale.saturating_mul(c.unsigned_abs()), out)
+            }
+            _ => {
+                int_cost(program, bound, lhs, scale, out);
+                int_cost(program, bound, rhs, scale, out);
+            }
+        },
+    }
+}
+
+fn expr_cost<'a>(program: &'a Program, bound: &mut Scope<'a>, e: &'a Expr) -> Option<Cost> {
+    match e {
+        Expr::Compare { lhs, cmp, rhs, .. } => {
+            let mut counted = (0, Cost::ZERO);
+            int_cost(program, bound, lhs, 1, &mut counted);
+            int_cost(program, bound, rhs, 1, &mut counted);
+            let thresholds = if matches!(cmp, Cmp::Eq | Cmp::Ne) { 2 } else { 1 };
+            let (n, children) = counted;
+            Cost::count(Some(Cost::ZERO), n, thresholds).map(|c| c.plus(children))
+        }
         Expr::Bool(_) => None,
         // Negation is pushed to the literals: at worst a mirrored copy of the child.
         Expr::Not(a) => expr_cost(program, bound, a).map(|c| c.times(2)),
@@ -333,18 +422,21 @@ fn expr_cost<'a>(program: &'a Program, bound: &mut Bound<'a>, e: &'a Expr) -> Op
             Cost::connective(expr_cost(program, bound, cond), n)
         }
         Expr::Some { var, over, cond, .. } => {
-            bound.push((*var, over));
+            bound.windows.push((*var, over));
             let child = expr_cost(program, bound, cond);
-            bound.pop();
+            bound.windows.pop();
             Cost::connective(child, family_windows(program, over))
         }
     }
 }
 
 /// At most how many cells a pattern has at one instance.
-fn pattern_cells(program: &Program, bound: &Bound, p: &Pattern) -> u64 {
-    let window_family = |v: &VarId| bound.iter().rev().find(|(w, _)| w == v).map(|(_, f)| *f);
+fn pattern_cells(program: &Program, bound: &Scope, p: &Pattern) -> u64 {
+    let window_family = |v: &VarId| bound.windows.iter().rev().find(|(w, _)| w == v).map(|(_, f)| *f);
     match p {
+        Pattern::Around(p, _) => pattern_cells(program, bound, p),
+        Pattern::Region(_) => bound.region.0,
+        Pattern::Border(_) => bound.region.1,
         Pattern::Here => 1,
         Pattern::Moore(r) => {
             let side = 2 * *r as u64 + 1;

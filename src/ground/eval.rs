@@ -8,7 +8,7 @@ use super::cells::CellVars;
 use super::formula::{Formulas, NodeId};
 use super::line_counts::LineCounts;
 use super::patterns::{family_windows, pattern_cells, Env, Window};
-use crate::ir::{Bound, Cmp, Expr, Pattern, Pos, Program, VarId, View};
+use crate::ir::{Bound, Cmp, Expr, IntExpr, IntOp, Pattern, Pos, Program, VarId, View};
 use crate::map::{CategoricalMap, Cell, StateSet};
 
 /// Grounds rule expressions at one cell into [`Formulas`], deciding every fused-map condition on the spot.
@@ -55,13 +55,14 @@ impl<'a> Evaluator<'a> {
         Some((hits, k))
     }
 
-    fn pos(&self, env: &Env, p: Pos) -> Cell {
-        match p {
-            Pos::Here => env.here,
-            Pos::Var(v) => env.cell(v),
-            Pos::First(v) => env.line_end(v, false),
-            Pos::Last(v) => env.line_end(v, true),
-        }
+    /// The cell at a position; `None` off the grid, where a cell has no state.
+    fn pos(&self, env: &Env, p: Pos) -> Option<Cell> {
+        env.at(self.map, p)
+    }
+
+    /// Whether the fused state at `p` is in `states` (false off the grid).
+    fn fused_in(&self, env: &Env, p: Pos, states: StateSet) -> bool {
+        self.pos(env, p).is_some_and(|c| states.contains(*self.map.get(c)))
     }
 
     /// The ground formula of `e` under `env`, constants folded; an `and`/`or`/`some` stops at its first absorbing child.
@@ -94,16 +95,19 @@ impl<'a> Evaluator<'a> {
                 }
                 f.or(children)
             }
-            Expr::Is { view, at, states, .. } => {
-                let c = self.pos(env, *at);
-                match view {
-                    View::Fused => f.constant(states.contains(*self.map.get(c))),
-                    View::Assumed => self.vars.is_in(f, self.map, c, *states),
-                }
-            }
-            Expr::IsFused { at, of, .. } => {
-                let target = StateSet::single(*self.map.get(self.pos(env, *of)));
-                self.vars.is_in(f, self.map, self.pos(env, *at), target)
+            Expr::Is { view, at, states, .. } => match (view, self.pos(env, *at)) {
+                (View::Fused, _) => f.constant(self.fused_in(env, *at, *states)),
+                (View::Assumed, Some(c)) => self.vars.is_in(f, self.map, c, *states),
+                (View::Assumed, None) => NodeId::FALSE,
+            },
+            Expr::IsFused { at, of, .. } => match (self.pos(env, *at), self.pos(env, *of)) {
+                (Some(at), Some(of)) => self.vars.is_in(f, self.map, at, StateSet::single(*self.map.get(of))),
+                _ => NodeId::FALSE,
+            },
+            Expr::Compare { lhs, cmp, rhs, .. } => {
+                let mut difference = self.linear(f, env, lhs);
+                difference.subtract(self.linear(f, env, rhs));
+                difference.compare(f, *cmp)
             }
             Expr::Count { var, over, cond, cmp, bound, .. } => {
                 let cells = pattern_cells(self.program, self.map, env, over);
@@ -147,8 +151,15 @@ impl<'a> Evaluator<'a> {
             Expr::Not(inner) => !self.decide(env, inner),
             Expr::And(es) => es.iter().all(|e| self.decide(env, e)),
             Expr::Or(es) => es.iter().any(|e| self.decide(env, e)),
-            Expr::Is { at, states, .. } => states.contains(*self.map.get(self.pos(env, *at))),
-            Expr::IsFused { at, of, .. } => self.map.get(self.pos(env, *at)) == self.map.get(self.pos(env, *of)),
+            Expr::Is { at, states, .. } => self.fused_in(env, *at, *states),
+            Expr::IsFused { at, of, .. } => match (self.pos(env, *at), self.pos(env, *of)) {
+                (Some(at), Some(of)) => self.map.get(at) == self.map.get(of),
+                _ => false,
+            },
+            Expr::Compare { lhs, cmp, rhs, .. } => {
+                let (a, b) = (self.value(env, lhs), self.value(env, rhs));
+                holds(a - b, *cmp)
+            }
             Expr::Count { var, over, cond, cmp, bound, .. } => {
                 if let Some((hits, k)) = self.line_count(env, *var, over, cond) {
                     return compare(hits, *cmp, *bound, k);
@@ -183,6 +194,66 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// The value of integer arithmetic whose counts read only the fused map.
+    pub fn value(&self, env: &mut Env, e: &IntExpr) -> i128 {
+        match e {
+            IntExpr::Const(c) => i128::from(*c),
+            IntExpr::Size(v) => size_of(self.program, self.map, env, *v),
+            IntExpr::Count { var, over, cond } => {
+                if let Some((hits, _)) = self.line_count(env, *var, over, cond) {
+                    return i128::from(hits);
+                }
+                let cells = pattern_cells(self.program, self.map, env, over);
+                i128::from(self.count_cells(env, *var, &cells, cond))
+            }
+            IntExpr::Neg(inner) => -self.value(env, inner),
+            IntExpr::Binary { op, lhs, rhs } => {
+                let (a, b) = (self.value(env, lhs), self.value(env, rhs));
+                apply(*op, a, b)
+            }
+        }
+    }
+
+    /// Integer arithmetic over counts as a linear form over ground formulas.
+    fn linear(&self, f: &mut Formulas, env: &mut Env, e: &IntExpr) -> Linear {
+        match e {
+            IntExpr::Count { var, over, cond } => {
+                let cells = pattern_cells(self.program, self.map, env, over);
+                let children = self.each_cell(f, env, *var, &cells, cond);
+                Linear { constant: 0, terms: children.into_iter().map(|c| (1, c)).collect() }
+            }
+            IntExpr::Neg(inner) => {
+                let mut l = self.linear(f, env, inner);
+                l.scale(-1);
+                l
+            }
+            IntExpr::Binary { op: IntOp::Add, lhs, rhs } => {
+                let mut l = self.linear(f, env, lhs);
+                l.add(self.linear(f, env, rhs));
+                l
+            }
+            IntExpr::Binary { op: IntOp::Sub, lhs, rhs } => {
+                let mut l = self.linear(f, env, lhs);
+                l.subtract(self.linear(f, env, rhs));
+                l
+            }
+            // The checker leaves a constant on one side of every product.
+            IntExpr::Binary { op: IntOp::Mul, lhs, rhs } => {
+                let (scale, other) = match (&**lhs, &**rhs) {
+                    (IntExpr::Const(c), other) | (other, IntExpr::Const(c)) => (i128::from(*c), other),
+                    _ => (self.value(env, lhs), &**rhs),
+                };
+                let mut l = self.linear(f, env, other);
+                l.scale(scale);
+                l
+            }
+            // Sizes, constants and divisions hold no assumed state.
+            IntExpr::Const(_) | IntExpr::Size(_) | IntExpr::Binary { op: IntOp::Div, .. } => {
+                Linear { constant: self.value(env, e), terms: Vec::new() }
+            }
+        }
+    }
+
     fn count_cells(&self, env: &mut Env, var: VarId, cells: &[Cell], cond: &Expr) -> u64 {
         let slot = var.0 as usize;
         let saved = env.cells[slot];
@@ -206,6 +277,127 @@ impl<'a> Evaluator<'a> {
             .collect();
         env.cells[var.0 as usize] = saved;
         children
+    }
+}
+
+/// The cells of the region or window bound to `v`.
+pub fn size_of(program: &Program, map: &CategoricalMap, env: &Env, v: VarId) -> i128 {
+    if let Some(r) = &env.region {
+        if env.windows[v.0 as usize].is_none() {
+            return r.cells.len() as i128;
+        }
+    }
+    pattern_cells(program, map, env, &Pattern::Window(v)).len() as i128
+}
+
+/// `a op b` in 128 bits; the checker's limits keep every value far inside
+/// them, and divisors are non-zero constants (a zero one gives 0, never a panic).
+pub fn apply(op: IntOp, a: i128, b: i128) -> i128 {
+    match op {
+        IntOp::Add => a.saturating_add(b),
+        IntOp::Sub => a.saturating_sub(b),
+        IntOp::Mul => a.saturating_mul(b),
+        IntOp::Div => a.checked_div(b).unwrap_or(0),
+    }
+}
+
+/// `value CMP 0`.
+pub fn holds(value: i128, cmp: Cmp) -> bool {
+    match cmp {
+        Cmp::Ge => value >= 0,
+        Cmp::Gt => value > 0,
+        Cmp::Le => value <= 0,
+        Cmp::Lt => value < 0,
+        Cmp::Eq => value == 0,
+        Cmp::Ne => value != 0,
+    }
+}
+
+/// `constant + Σ coefficient · child` over ground formulas (children 0 or 1).
+#[derive(Clone, Debug, Default)]
+pub struct Linear {
+    /// The part known at grounding.
+    pub constant: i128,
+    /// The formulas counted, each with its multiple.
+    pub terms: Vec<(i128, NodeId)>,
+}
+
+impl Linear {
+    fn scale(&mut self, k: i128) {
+        self.constant = self.constant.saturating_mul(k);
+        for (c, _) in &mut self.terms {
+            *c = c.saturating_mul(k);
+        }
+    }
+
+    fn add(&mut self, other: Linear) {
+        self.constant = self.constant.saturating_add(other.constant);
+        self.terms.extend(other.terms);
+    }
+
+    fn subtract(&mut self, mut other: Linear) {
+        other.scale(-1);
+        self.add(other);
+    }
+
+    /// `self ≥ k` as one cardinality node: a child with a negative multiple
+    /// −a becomes its negation taken a times (−a·x = a·¬x − a), multiples are
+    /// divided by their gcd, and each child is repeated its multiple times.
+    fn at_least(&self, f: &mut Formulas, k: i128) -> NodeId {
+        let mut threshold = k.saturating_sub(self.constant);
+        let mut weighted: Vec<(u64, NodeId)> = Vec::with_capacity(self.terms.len());
+        for &(c, node) in &self.terms {
+            match c.cmp(&0) {
+                std::cmp::Ordering::Equal => {}
+                std::cmp::Ordering::Greater => weighted.push((c as u64, node)),
+                std::cmp::Ordering::Less => {
+                    threshold = threshold.saturating_add(-c);
+                    let negated = f.not(node);
+                    weighted.push(((-c) as u64, negated));
+                }
+            }
+        }
+        let g = weighted.iter().fold(0u64, |g, &(c, _)| gcd(g, c)).max(1);
+        let total: i128 = weighted.iter().map(|&(c, _)| i128::from(c / g)).sum();
+        // ⌈threshold / g⌉ for the reduced multiples.
+        let threshold = threshold.div_euclid(i128::from(g)) + i128::from(threshold.rem_euclid(i128::from(g)) != 0);
+        if threshold <= 0 {
+            return NodeId::TRUE;
+        }
+        if threshold > total {
+            return NodeId::FALSE;
+        }
+        let children = weighted.into_iter().flat_map(|(c, node)| std::iter::repeat_n(node, (c / g) as usize));
+        f.at_least(threshold as i64, children)
+    }
+
+    /// `self CMP 0`.
+    fn compare(&self, f: &mut Formulas, cmp: Cmp) -> NodeId {
+        let mut negated = self.clone();
+        negated.scale(-1);
+        match cmp {
+            Cmp::Ge => self.at_least(f, 0),
+            Cmp::Gt => self.at_least(f, 1),
+            Cmp::Le => negated.at_least(f, 0),
+            Cmp::Lt => negated.at_least(f, 1),
+            Cmp::Eq | Cmp::Ne => {
+                let (lo, hi) = (self.at_least(f, 0), negated.at_least(f, 0));
+                let eq = f.and([lo, hi]);
+                if cmp == Cmp::Eq {
+                    eq
+                } else {
+                    f.not(eq)
+                }
+            }
+        }
+    }
+}
+
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
     }
 }
 

@@ -11,6 +11,7 @@ pub mod formula;
 pub mod limit;
 pub mod line_counts;
 pub mod patterns;
+pub mod regions;
 
 use crate::ir::{Program, Rule, RuleWeight};
 use crate::map::{CategoricalMap, Cell};
@@ -18,6 +19,9 @@ use cells::CellVars;
 use eval::Evaluator;
 use formula::{Formulas, NodeId};
 use patterns::{family_windows, Env};
+use regions::Region;
+use rustc_hash::FxHashMap;
+use std::sync::Arc;
 
 /// One instance of a rule at a cell: a soft (or hard) constraint.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,8 +41,12 @@ pub struct Grounding {
     pub formulas: Formulas,
     /// The uncertain cells and their two variables each (E, O).
     pub cells: CellVars,
-    /// Every instance, rule by rule in program order, cells in row order.
+    /// Every instance, cells in row order, at each cell the rules in program
+    /// order (a region's instance at its anchor, its first cell).
     pub instances: Vec<Instance>,
+    /// The weights of the instances of rules weighted per instance
+    /// ([`RuleWeight::Scaled`]), by index into `instances`.
+    pub scaled: FxHashMap<u32, u64>,
 }
 
 /// A ground program that cannot be solved.
@@ -176,6 +184,13 @@ pub fn ground_within(program: &Program, map: &CategoricalMap, budget: &Budget) -
     let eval = Evaluator::new(program, map, &cells);
     let mut violated: Vec<(u32, Cell)> = Vec::new();
     let mut weight_of_rule = vec![0u128; program.rules.len()];
+    let mut scaled = FxHashMap::default();
+    // The regions of each `for each` rule, with the next one to instantiate.
+    let mut regions: Vec<(Vec<Arc<Region>>, usize)> = program
+        .rules
+        .iter()
+        .map(|r| (r.each.as_ref().map(|e| regions::find(map, &e.regions).regions).unwrap_or_default(), 0))
+        .collect();
     let rows = map.height();
     // The job projected from what is built so far, against the memory limit.
     let fits = |formulas: &Formulas, instances: usize, rows_done: u32| -> Result<(), GroundError> {
@@ -196,14 +211,28 @@ pub fn ground_within(program: &Program, map: &CategoricalMap, budget: &Budget) -
         for x in 0..map.width() {
             let c = Cell::new(x, y);
             for (r, rule) in program.rules.iter().enumerate() {
-                if let Some(body) = instance_at(&eval, &mut formulas, rule, c) {
-                    match rule.weight {
-                        RuleWeight::Hard if body == NodeId::FALSE => violated.push((r as u32, c)),
-                        RuleWeight::Hard => {}
-                        RuleWeight::Soft(w) => weight_of_rule[r] += w as u128,
+                let region = if rule.each.is_some() {
+                    let (found, next) = &mut regions[r];
+                    match found.get(*next) {
+                        Some(region) if region.anchor() == c => {
+                            *next += 1;
+                            Some(region.clone())
+                        }
+                        _ => continue,
                     }
-                    instances.push(Instance { rule: r as u32, cell: c, body });
+                } else {
+                    None
+                };
+                let Some((body, weight)) = instance_of(&eval, &mut formulas, rule, c, region) else { continue };
+                match rule.weight {
+                    RuleWeight::Hard if body == NodeId::FALSE => violated.push((r as u32, c)),
+                    RuleWeight::Hard => {}
+                    _ => weight_of_rule[r] += u128::from(weight),
                 }
+                if matches!(rule.weight, RuleWeight::Scaled(_)) {
+                    scaled.insert(instances.len() as u32, weight);
+                }
+                instances.push(Instance { rule: r as u32, cell: c, body });
             }
         }
     }
@@ -219,24 +248,59 @@ pub fn ground_within(program: &Program, map: &CategoricalMap, budget: &Budget) -
             weight_of_rule.iter().enumerate().max_by_key(|(_, w)| **w).map(|(r, w)| (r, *w)).unwrap_or_default();
         return Err(GroundError::WeightOverflow { rule: program.rules[heaviest].name.clone(), rule_total, total });
     }
-    Ok(Grounding { formulas, cells, instances })
+    Ok(Grounding { formulas, cells, instances, scaled })
 }
 
-/// The body of `rule`'s instance at `c`, or `None` when the rule is not instantiated there.
-pub fn instance_at(eval: &Evaluator<'_>, f: &mut Formulas, rule: &Rule, c: Cell) -> Option<NodeId> {
+/// The body and weight (0 for a hard rule) of `rule`'s instance at `c`, or
+/// `None` when the rule has no instance there; `region` is the region of a
+/// `for each` rule anchored at `c`. An instance whose scaled weight is below
+/// 1 is dropped.
+pub fn instance_of(
+    eval: &Evaluator<'_>,
+    f: &mut Formulas,
+    rule: &Rule,
+    c: Cell,
+    region: Option<Arc<Region>>,
+) -> Option<(NodeId, u64)> {
     if !rule.scope.contains(*eval.map.get(c)) {
         return None;
     }
     let mut env = Env::new(c, rule.vars.len());
+    env.region = region;
+    let weight = match &rule.weight {
+        RuleWeight::Hard => 0,
+        RuleWeight::Soft(w) => *w,
+        RuleWeight::Scaled(e) => {
+            let w = eval.value(&mut env, e);
+            if w < 1 {
+                return None;
+            }
+            u64::try_from(w).unwrap_or(u64::MAX)
+        }
+    };
+    instance_body(eval, f, rule, &mut env).map(|body| (body, weight))
+}
+
+/// The body of `rule`'s instance at `c`, or `None` when the rule is not instantiated there
+/// (a `for each` rule never is: its instances belong to regions, see [`instance_of`]).
+pub fn instance_at(eval: &Evaluator<'_>, f: &mut Formulas, rule: &Rule, c: Cell) -> Option<NodeId> {
+    if rule.each.is_some() {
+        return None;
+    }
+    instance_of(eval, f, rule, c, None).map(|(body, _)| body)
+}
+
+fn instance_body(eval: &Evaluator<'_>, f: &mut Formulas, rule: &Rule, env: &mut Env) -> Option<NodeId> {
+    let c = env.here;
     match &rule.binder {
-        None => eval.decide(&mut env, &rule.guard).then(|| eval.expr(f, &mut env, &rule.body)),
+        None => eval.decide(env, &rule.guard).then(|| eval.expr(f, env, &rule.body)),
         Some(binder) => {
             let slot = binder.var.0 as usize;
             let mut bodies = Vec::new();
             for w in family_windows(eval.program, eval.map, c, &binder.family) {
                 env.windows[slot] = Some(w);
-                if eval.decide(&mut env, &rule.guard) {
-                    bodies.push(eval.expr(f, &mut env, &rule.body));
+                if eval.decide(env, &rule.guard) {
+                    bodies.push(eval.expr(f, env, &rule.body));
                 }
             }
             (!bodies.is_empty()).then(|| f.or(bodies))
@@ -245,6 +309,15 @@ pub fn instance_at(eval: &Evaluator<'_>, f: &mut Formulas, rule: &Rule, c: Cell)
 }
 
 impl Grounding {
+    /// The weight of instance `i`: `None` for a hard rule's.
+    pub fn weight(&self, program: &Program, i: usize) -> Option<u64> {
+        match program.rules[self.instances[i].rule as usize].weight {
+            RuleWeight::Hard => None,
+            RuleWeight::Soft(w) => Some(w),
+            RuleWeight::Scaled(_) => Some(self.scaled.get(&(i as u32)).copied().unwrap_or(0)),
+        }
+    }
+
     /// Instances per rule, in program order.
     pub fn counts_per_rule(&self, n_rules: usize) -> Vec<usize> {
         let mut counts = vec![0; n_rules];

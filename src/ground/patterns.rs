@@ -5,8 +5,10 @@
 //! 23-cell windows has 92 windows per cell, most of which are rejected by the
 //! guard after a count.
 
-use crate::ir::{Direction, Family, Pattern, Program, StencilId, Turn, VarId};
+use super::regions::Region;
+use crate::ir::{Anchor, Direction, Family, Pattern, Pos, Program, StencilId, Turn, VarId};
 use crate::map::{CategoricalMap, Cell};
+use std::sync::Arc;
 
 /// One window of a family, fully inside the grid.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,12 +83,32 @@ pub struct Env {
     pub cells: Vec<Option<Cell>>,
     /// Per rule variable (by [`VarId`]), the window it is bound to; `None` while unbound or for a cell variable.
     pub windows: Vec<Option<Window>>,
+    /// The region of a `for each` rule's instance.
+    pub region: Option<Arc<Region>>,
 }
 
 impl Env {
     /// The environment at `here` with all `n_vars` variables unbound.
     pub fn new(here: Cell, n_vars: usize) -> Env {
-        Env { here, cells: vec![None; n_vars], windows: vec![None; n_vars] }
+        Env { here, cells: vec![None; n_vars], windows: vec![None; n_vars], region: None }
+    }
+
+    /// The coordinates of a position, which may lie off the grid (a shifted cell).
+    pub fn coords(&self, p: Pos) -> (i64, i64) {
+        let (anchor, dx, dy) = p.split();
+        let c = match anchor {
+            Anchor::Here => self.here,
+            Anchor::Var(v) => self.cell(v),
+            Anchor::First(v) => self.line_end(v, false),
+            Anchor::Last(v) => self.line_end(v, true),
+        };
+        (c.x as i64 + i64::from(dx), c.y as i64 + i64::from(dy))
+    }
+
+    /// The cell at a position, `None` off the grid.
+    pub fn at(&self, map: &CategoricalMap, p: Pos) -> Option<Cell> {
+        let (x, y) = self.coords(p);
+        map.contains(x, y).then(|| Cell::new(x as u32, y as u32))
     }
 
     /// The cell bound to `var`; `here` when it is unbound.
@@ -107,28 +129,39 @@ impl Env {
     }
 }
 
-fn offset(map: &CategoricalMap, c: Cell, dx: i64, dy: i64) -> Option<Cell> {
-    let (x, y) = (c.x as i64 + dx, c.y as i64 + dy);
+fn offset(map: &CategoricalMap, (cx, cy): (i64, i64), dx: i64, dy: i64) -> Option<Cell> {
+    let (x, y) = (cx + dx, cy + dy);
     map.contains(x, y).then(|| Cell::new(x as u32, y as u32))
 }
 
 /// The in-grid cells of a pattern, distinct, in a fixed order.
 pub fn pattern_cells(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern) -> Vec<Cell> {
     let mut cells = Vec::new();
-    collect(program, map, env, p, &mut cells, true);
+    let centre = (env.here.x as i64, env.here.y as i64);
+    collect(program, map, env, centre, p, &mut cells, true);
     cells
 }
 
 /// The in-grid cells of a pattern, distinct, in no particular order (for counting).
 pub fn pattern_cells_unordered(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cells: &mut Vec<Cell>) {
     cells.clear();
-    collect(program, map, env, p, cells, false);
+    let centre = (env.here.x as i64, env.here.y as i64);
+    collect(program, map, env, centre, p, cells, false);
 }
 
-fn collect(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cells: &mut Vec<Cell>, sorted: bool) {
-    let here = env.here;
+/// Appends the in-grid cells of `p` centred on `here` (the instance's cell,
+/// or the cell of an enclosing `around`).
+fn collect(
+    program: &Program,
+    map: &CategoricalMap,
+    env: &Env,
+    here: (i64, i64),
+    p: &Pattern,
+    cells: &mut Vec<Cell>,
+    sorted: bool,
+) {
     match p {
-        Pattern::Here => cells.push(here),
+        Pattern::Here => cells.extend(offset(map, here, 0, 0)),
         Pattern::Moore(r) => {
             let r = *r as i64;
             for dy in -r..=r {
@@ -162,27 +195,40 @@ fn collect(program: &Program, map: &CategoricalMap, env: &Env, p: &Pattern, cell
                 w.cells_into(program, cells);
             }
         }
+        Pattern::Around(inner, at) => collect(program, map, env, env.coords(*at), inner, cells, sorted),
+        Pattern::Region(_) => {
+            if let Some(r) = &env.region {
+                cells.extend_from_slice(&r.cells);
+            }
+        }
+        Pattern::Border(_) => {
+            if let Some(r) = &env.region {
+                cells.extend_from_slice(&r.border);
+            }
+        }
         Pattern::Group(v, g) => {
             if let Some(Window::Placement { stencil, turn, x, y }) = &env.windows[v.0 as usize] {
                 let s = &program.stencils[stencil.0 as usize];
                 for &c in &s.groups[g.0 as usize].cells {
                     let (dx, dy) = turn.apply(c, s.width, s.height);
-                    cells.extend(offset(map, Cell::new(0, 0), x + dx as i64, y + dy as i64));
+                    cells.extend(offset(map, (0, 0), x + dx as i64, y + dy as i64));
                 }
             }
         }
         Pattern::Except(a, b) => {
             let start = cells.len();
-            collect(program, map, env, a, cells, sorted);
+            collect(program, map, env, here, a, cells, sorted);
             if !sorted && **b == Pattern::Here {
                 // The common `except here`, without a second list.
-                if let Some(i) = cells[start..].iter().position(|c| *c == here) {
-                    cells.swap_remove(start + i);
+                if let Some(centre) = offset(map, here, 0, 0) {
+                    if let Some(i) = cells[start..].iter().position(|c| *c == centre) {
+                        cells.swap_remove(start + i);
+                    }
                 }
                 return;
             }
             let mut minus = Vec::new();
-            collect(program, map, env, b, &mut minus, sorted);
+            collect(program, map, env, here, b, &mut minus, sorted);
             let mut i = start;
             while i < cells.len() {
                 if minus.contains(&cells[i]) {

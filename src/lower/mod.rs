@@ -14,7 +14,7 @@ pub mod names;
 use crate::ground::cells::CellVars;
 use crate::ground::formula::{Node, NodeId};
 use crate::ground::Grounding;
-use crate::ir::{Program, RuleWeight};
+use crate::ir::Program;
 use encode::card::{self, CardEncoding, Sink};
 use rustsat::instances::{BasicVarManager, Cnf, ManageVars};
 use rustsat::types::{Lit, Var};
@@ -39,14 +39,12 @@ pub fn lower(program: &Program, g: &Grounding, encoding: CardEncoding) -> Weight
     let mut soft: BTreeMap<Lit, u64> = BTreeMap::new();
     let mut offset = 0;
     let mut instance_lits = Vec::with_capacity(g.instances.len());
-    for inst in &g.instances {
-        let weight = program.rules[inst.rule as usize].weight;
+    for (i, inst) in g.instances.iter().enumerate() {
+        let weight = g.weight(program, i);
         let lit = match inst.body.constant() {
             Some(holds) => {
                 if !holds {
-                    if let RuleWeight::Soft(w) = weight {
-                        offset += w;
-                    }
+                    offset += weight.unwrap_or(0);
                 }
                 None
             }
@@ -55,8 +53,8 @@ pub fn lower(program: &Program, g: &Grounding, encoding: CardEncoding) -> Weight
         instance_lits.push(lit);
         if let Some(lit) = lit {
             match weight {
-                RuleWeight::Soft(w) => *soft.entry(lit).or_insert(0) += w,
-                RuleWeight::Hard => l.cnf.add_clause([lit].into_iter().collect()),
+                Some(w) => *soft.entry(lit).or_insert(0) += w,
+                None => l.cnf.add_clause([lit].into_iter().collect()),
             }
         }
     }

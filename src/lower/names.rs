@@ -5,7 +5,7 @@ use crate::cnf::{Definition, WeightedCnf};
 use crate::ground::cells::CellVars;
 use crate::ground::formula::{Formulas, Node, NodeId};
 use crate::ground::Grounding;
-use crate::ir::{Program, RuleWeight};
+use crate::ir::Program;
 use rustsat::types::{Lit, Var};
 use std::fmt::Write;
 
@@ -52,9 +52,9 @@ pub fn listing(program: &Program, g: &Grounding, cnf: &WeightedCnf) -> String {
     let _ = writeln!(out, "instances:");
     for (i, inst) in g.instances.iter().enumerate() {
         let rule = &program.rules[inst.rule as usize];
-        let weight = match rule.weight {
-            RuleWeight::Soft(w) => format!("weight {w}"),
-            RuleWeight::Hard => "hard".to_owned(),
+        let weight = match g.weight(program, i) {
+            Some(w) => format!("weight {w}"),
+            None => "hard".to_owned(),
         };
         let lit = match cnf.instance_lits[i] {
             Some(l) => lit_name(g, cnf, l),
@@ -91,9 +91,9 @@ pub fn cell_listing(program: &Program, g: &Grounding, cnf: &WeightedCnf, cell: c
     for (i, inst) in g.instances.iter().enumerate().filter(|(_, i)| i.cell == cell) {
         any = true;
         let rule = &program.rules[inst.rule as usize];
-        let weight = match rule.weight {
-            RuleWeight::Soft(w) => format!("soft, weight {w}"),
-            RuleWeight::Hard => "hard".to_owned(),
+        let weight = match g.weight(program, i) {
+            Some(w) => format!("soft, weight {w}"),
+            None => "hard".to_owned(),
         };
         let _ = writeln!(out, "rule {} at ({},{}), {weight}", rule.name, cell.x, cell.y);
         let _ = writeln!(out, "  formula: {}", formula_text(g, cnf, &g.formulas, inst.body));

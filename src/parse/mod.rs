@@ -197,12 +197,7 @@ fn build_weight(pair: Pair<'_, Rule>) -> Result<Spanned<Weight>, ParseError> {
         Rule::hard => Ok(Spanned::new(Weight::Hard, span)),
         Rule::weighted => {
             let mut c = Children::of(pair);
-            let value = c.next()?;
-            let operand = match value.as_rule() {
-                Rule::integer => Operand::Literal(build_integer(value)?),
-                Rule::name => Operand::Name(build_name(value)),
-                other => return Err(internal(other, span_of(&value))),
-            };
+            let operand = operand_of(build_arith(c.expect(Rule::sum)?)?);
             c.end()?;
             Ok(Spanned::new(Weight::Soft(operand), span))
         }
@@ -211,9 +206,15 @@ fn build_weight(pair: Pair<'_, Rule>) -> Result<Spanned<Weight>, ParseError> {
 }
 
 fn build_states(pair: Pair<'_, Rule>) -> Result<States, ParseError> {
-    let span = span_of(&pair);
     let mut c = Children::of(pair);
-    let inner = c.next()?;
+    let states = build_states_of(c.next()?)?;
+    c.end()?;
+    Ok(states)
+}
+
+/// A `state_word` or a `state_set`.
+fn build_states_of(inner: Pair<'_, Rule>) -> Result<States, ParseError> {
+    let span = span_of(&inner);
     let kind = match inner.as_rule() {
         Rule::state_word => StatesKind::Word(build_name(inner)),
         Rule::state_set => {
@@ -226,17 +227,26 @@ fn build_states(pair: Pair<'_, Rule>) -> Result<States, ParseError> {
         }
         other => return Err(internal(other, span_of(&inner))),
     };
-    c.end()?;
     Ok(Spanned::new(kind, span))
 }
 
 fn build_binder(pair: Pair<'_, Rule>) -> Result<Binder, ParseError> {
     let span = span_of(&pair);
     let mut c = Children::of(pair);
+    let each = c.optional(Rule::each_kw).is_some();
     let var = build_name(c.expect(Rule::name)?);
     let domain = build_domain(c.expect(Rule::domain)?)?;
     c.end()?;
-    Ok(Binder { var, domain, span })
+    Ok(Binder { each, var, domain, span })
+}
+
+/// A lone number or name stays a literal or a name; anything else is arithmetic.
+fn operand_of(e: IntExpr) -> Operand {
+    match e.node {
+        IntExprKind::Int(n) => Operand::Literal(Spanned::new(LiteralKind::Int(n), e.span)),
+        IntExprKind::Name(name) => Operand::Name(name),
+        _ => Operand::Expr(e),
+    }
 }
 
 fn build_expr(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
@@ -281,7 +291,7 @@ fn build_unary(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
         }
         Rule::expr => build_expr(pair),
         Rule::boolean => build_boolean(pair),
-        Rule::count => build_count(pair),
+        Rule::comparison => build_comparison(pair),
         Rule::quantified => build_quantified(pair),
         Rule::test => build_test(pair),
         other => Err(internal(other, span)),
@@ -298,16 +308,29 @@ fn build_boolean(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
     Ok(Spanned::new(ExprKind::Bool(value), span))
 }
 
-fn build_count(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+fn build_comparison(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let lhs = build_arith(c.expect(Rule::sum)?)?;
+    let cmp = build_cmp(c.expect(Rule::cmp)?)?;
+    let right = c.next()?;
+    let rhs = match right.as_rule() {
+        Rule::bound_ratio => CompareRhs::Ratio(build_literal(right)?),
+        Rule::sum => CompareRhs::Sum(build_arith(right)?),
+        other => return Err(internal(other, span_of(&right))),
+    };
+    c.end()?;
+    Ok(Spanned::new(ExprKind::Compare { lhs: Box::new(lhs), cmp, rhs: Box::new(rhs) }, span))
+}
+
+fn build_count(pair: Pair<'_, Rule>) -> Result<IntExpr, ParseError> {
     let span = span_of(&pair);
     let mut c = Children::of(pair);
     let var = build_name(c.expect(Rule::name)?);
     let domain = build_domain(c.expect(Rule::domain)?)?;
     let cond = build_expr(c.expect(Rule::expr)?)?;
-    let cmp = build_cmp(c.expect(Rule::cmp)?)?;
-    let bound = build_bound(c.expect(Rule::bound)?)?;
     c.end()?;
-    Ok(Spanned::new(ExprKind::Count { var, domain, cond: Box::new(cond), cmp, bound }, span))
+    Ok(Spanned::new(IntExprKind::Count { var, domain: Box::new(domain), cond: Box::new(cond) }, span))
 }
 
 fn build_cmp(pair: Pair<'_, Rule>) -> Result<Spanned<CmpOp>, ParseError> {
@@ -322,25 +345,6 @@ fn build_cmp(pair: Pair<'_, Rule>) -> Result<Spanned<CmpOp>, ParseError> {
         _ => return Err(internal(Rule::cmp, span)),
     };
     Ok(Spanned::new(op, span))
-}
-
-fn build_bound(pair: Pair<'_, Rule>) -> Result<Operand, ParseError> {
-    let mut c = Children::of(pair);
-    let inner = c.next()?;
-    let operand = match inner.as_rule() {
-        Rule::bound_ratio => Operand::Literal(build_literal(inner)?),
-        Rule::arith => {
-            let e = build_arith(inner)?;
-            match e.node {
-                IntExprKind::Int(n) => Operand::Literal(Spanned::new(LiteralKind::Int(n), e.span)),
-                IntExprKind::Name(name) => Operand::Name(name),
-                _ => Operand::Expr(e),
-            }
-        }
-        other => return Err(internal(other, span_of(&inner))),
-    };
-    c.end()?;
-    Ok(operand)
 }
 
 fn build_quantified(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
@@ -388,12 +392,30 @@ fn build_view(pair: Pair<'_, Rule>) -> Result<View, ParseError> {
         Rule::kw_cell => ViewKind::Cell,
         other => return Err(internal(other, span_of(&kind_pair))),
     };
-    let at = build_position(c.next()?)?;
+    let at = build_position(c.expect(Rule::position)?)?;
     c.end()?;
     Ok(View { kind, at, span })
 }
 
+/// `P` or `P + (dx, dy) + ...`.
 fn build_position(pair: Pair<'_, Rule>) -> Result<Position, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let base = build_base_position(c.next()?)?;
+    let mut offsets = Vec::new();
+    while c.optional(Rule::plus).is_some() {
+        let dx = build_offset(c.expect(Rule::offset)?)?;
+        let dy = build_offset(c.expect(Rule::offset)?)?;
+        offsets.push((dx, dy));
+    }
+    c.end()?;
+    if offsets.is_empty() {
+        return Ok(base);
+    }
+    Ok(Spanned::new(PositionKind::Shifted { base: Box::new(base), offsets }, span))
+}
+
+fn build_base_position(pair: Pair<'_, Rule>) -> Result<Position, ParseError> {
     let span = span_of(&pair);
     match pair.as_rule() {
         Rule::here => Ok(Spanned::new(PositionKind::Here, span)),
@@ -448,8 +470,17 @@ fn build_shape(pair: Pair<'_, Rule>) -> Result<Domain, ParseError> {
         args.push(build_arg(arg)?);
     }
     let shift = c.optional(Rule::shift).map(build_shift).transpose()?;
+    let around = match c.optional(Rule::around) {
+        Some(p) => {
+            let mut a = Children::of(p);
+            let at = build_position(a.expect(Rule::position)?)?;
+            a.end()?;
+            Some(Box::new(at))
+        }
+        None => None,
+    };
     c.end()?;
-    Ok(Spanned::new(DomainKind::Shape { name, args, shift }, span))
+    Ok(Spanned::new(DomainKind::Shape { name, args, shift, around }, span))
 }
 
 fn build_arg(pair: Pair<'_, Rule>) -> Result<Arg, ParseError> {
@@ -472,6 +503,16 @@ fn build_arg(pair: Pair<'_, Rule>) -> Result<Arg, ParseError> {
                 _ => ArgKind::Expr(e),
             }
         }
+        Rule::arg_max => {
+            let mut m = Children::of(inner);
+            let e = build_arith(m.expect(Rule::arith)?)?;
+            m.end()?;
+            ArgKind::Max(e)
+        }
+        Rule::state_set => {
+            let states = build_states_of(inner)?;
+            ArgKind::States(states)
+        }
         other => return Err(internal(other, span_of(&inner))),
     };
     c.end()?;
@@ -484,7 +525,7 @@ fn build_arith(pair: Pair<'_, Rule>) -> Result<IntExpr, ParseError> {
     let span = span_of(&pair);
     let mut c = Children::of(pair);
     match rule {
-        Rule::arith | Rule::arith_term => {
+        Rule::arith | Rule::arith_term | Rule::sum | Rule::sum_term => {
             let mut acc = build_arith(c.next()?)?;
             while c.has_more() {
                 let op_pair = c.next()?;
@@ -501,12 +542,19 @@ fn build_arith(pair: Pair<'_, Rule>) -> Result<IntExpr, ParseError> {
             }
             Ok(acc)
         }
-        Rule::arith_factor => {
+        Rule::arith_factor | Rule::sum_factor => {
             let first = c.next()?;
             let e = match first.as_rule() {
                 Rule::neg_op => Spanned::new(IntExprKind::Neg(Box::new(build_arith(c.next()?)?)), span),
+                Rule::count => build_count(first)?,
+                Rule::size => {
+                    let mut s = Children::of(first);
+                    let name = build_name(s.expect(Rule::name)?);
+                    s.end()?;
+                    Spanned::new(IntExprKind::Size(name), span)
+                }
                 // Parentheses are tokens: the child is the inner `arith`, the span the whole factor.
-                Rule::arith => {
+                Rule::arith | Rule::sum => {
                     let inner = build_arith(first)?;
                     Spanned::new(inner.node, span)
                 }
@@ -586,11 +634,6 @@ fn build_literal(pair: Pair<'_, Rule>) -> Result<Literal, ParseError> {
     };
     c.end()?;
     Ok(Spanned::new(kind, span))
-}
-
-fn build_integer(pair: Pair<'_, Rule>) -> Result<Literal, ParseError> {
-    let span = span_of(&pair);
-    Ok(Spanned::new(LiteralKind::Int(parse_u64(pair.as_str(), span)?), span))
 }
 
 fn too_large(text: &str, span: Span) -> ParseError {

@@ -36,6 +36,9 @@ pub(super) fn is_token(rule: Rule) -> bool {
             | Rule::kw_here
             | Rule::kw_except
             | Rule::kw_on
+            | Rule::size_kw
+            | Rule::around_kw
+            | Rule::max_kw
             | Rule::colon
             | Rule::comma
             | Rule::equals
@@ -76,6 +79,14 @@ fn describe(rule: Rule) -> &'static str {
         Rule::kw_here => "`here`",
         Rule::kw_except => "`except`",
         Rule::kw_on => "`on`",
+        Rule::each_kw => "`each`",
+        Rule::size_kw | Rule::size => "`size(r)`",
+        Rule::around_kw | Rule::around => "`around`",
+        Rule::max_kw | Rule::arg_max => "`max N`",
+        Rule::plus => "`+`",
+        Rule::position => "a cell (`here`, a variable, `first(w)`, `here + (dx, dy)`)",
+        Rule::comparison => "a comparison",
+        Rule::sum | Rule::sum_term | Rule::sum_factor => "an integer expression",
         Rule::colon => "`:`",
         Rule::comma => "`,`",
         Rule::equals => "`=`",
@@ -91,7 +102,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::integer | Rule::signed | Rule::arith_int => "an integer",
         Rule::arith | Rule::arith_term | Rule::arith_factor => "an integer expression",
         Rule::add_op | Rule::mul_op | Rule::neg_op => "an operator (`+`, `-`, `*`, `/`)",
-        Rule::literal | Rule::percent | Rule::fraction | Rule::decimal | Rule::bound | Rule::bound_ratio => "a number",
+        Rule::literal | Rule::percent | Rule::fraction | Rule::decimal | Rule::bound_ratio => "a number",
         Rule::EOI => "end of file",
         Rule::param | Rule::stencil | Rule::rule_decl | Rule::file => "a declaration",
         Rule::expr

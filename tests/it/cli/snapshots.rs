@@ -66,6 +66,7 @@ fn the_derivation_commands() {
             ],
         ),
         ("show_cell", &["show", "--rules", "rules/office.rules", "examples/office.map", "--cell", "120,90"]),
+        ("show_map", &["show", "--rules", "tests/lang/ok/regions.rules", "examples/office.map"]),
     ]);
 }
 

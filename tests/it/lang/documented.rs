@@ -113,6 +113,19 @@ fn each_documented_snippet_reports_its_code() {
             rule("param w_wall: weight = 10", "", "cell(here) is empty").replace("weight 1", "weight w_wall"),
             &[("w_wall", "0")],
         ),
+        (
+            "not_linear",
+            rule("", "", "count(n in moore(1): cell(n) is empty) * count(n in moore(1): cell(n) is occupied) >= 1"),
+            &[],
+        ),
+        ("not_linear", rule("", "", "count(n in moore(1): cell(n) is empty) / 2 >= 1"), &[]),
+        ("misplaced", rule("", "at unknown\n  for each r in regions(unknown, moore, max 4)", "true"), &[]),
+        ("misplaced", rule("", "", "all(n in lines(3) around here: true)"), &[]),
+        (
+            "misplaced",
+            "rule r weight count(n in moore(1): fused(n) is empty) {\n  then cell(here) is empty\n}\n".to_owned(),
+            &[],
+        ),
         ("unused_parameter", rule("param unused: int = 3", "", "cell(here) is empty"), &[]),
         ("never_fires", rule("", "when count(n in moore(1): fused(n) is empty) >= 9", "cell(here) is empty"), &[]),
         (

@@ -66,6 +66,22 @@ fn unspan(e: &Expr) -> Expr {
         Expr::Some { var, over, cond, .. } => {
             Expr::Some { var: *var, over: over.clone(), cond: Box::new(unspan(cond)), span: z }
         }
+        Expr::Compare { lhs, cmp, rhs, .. } => {
+            Expr::Compare { lhs: unspan_int(lhs), cmp: *cmp, rhs: unspan_int(rhs), span: z }
+        }
+    }
+}
+
+fn unspan_int(e: &IntExpr) -> IntExpr {
+    match e {
+        IntExpr::Count { var, over, cond } => {
+            IntExpr::Count { var: *var, over: over.clone(), cond: Box::new(unspan(cond)) }
+        }
+        IntExpr::Neg(inner) => IntExpr::Neg(Box::new(unspan_int(inner))),
+        IntExpr::Binary { op, lhs, rhs } => {
+            IntExpr::Binary { op: *op, lhs: Box::new(unspan_int(lhs)), rhs: Box::new(unspan_int(rhs)) }
+        }
+        other => other.clone(),
     }
 }
 

@@ -62,3 +62,20 @@ fn furniture_rules_on_the_chairs_example() {
         );
     }
 }
+
+#[test]
+fn comparisons_and_regions() {
+    let source = "rule more_free weight 2 {\n  then count(n in vonneumann(1): cell(n) is empty) > \
+                  count(n in vonneumann(1): cell(n) is occupied)\n}\n\
+                  rule twice weight 3 {\n  then 2 * count(n in here: cell(n) is occupied) - \
+                  count(n in vonneumann(1): cell(n) is empty) >= 1\n}\n\
+                  rule pocket weight 4 * size(r) {\n  for each r in regions(unknown, vonneumann, max 3)\n  \
+                  when all(n in border(r): fused(n) is empty)\n  then all(n in r: cell(n) is empty)\n}\n";
+    // The pocket's border has a wall on the first map, none on the second.
+    for (rule, map) in
+        [("more_free", ".?..\n.?#.\n....\n"), ("twice", ".?..\n.?#.\n....\n"), ("pocket", ".?..\n.?..\n....\n")]
+    {
+        let p = only_rule(source, rule, &[]);
+        insta::assert_snapshot!(format!("language_{rule}"), cnf_listing(&p, map, CardEncoding::SeqCounter));
+    }
+}

@@ -4,3 +4,4 @@ mod brute_force;
 mod differential;
 mod example8;
 mod families;
+mod language;

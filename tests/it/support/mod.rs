@@ -48,12 +48,10 @@ pub fn brute_force_ir(program: &gridlore::ir::Program, map: &CategoricalMap) -> 
         let mut feasible = true;
         for c in map.positions() {
             for rule in &program.rules {
-                if let Some(j) = reasoner.judge(rule, c) {
-                    if !j.satisfied {
-                        match rule.weight {
-                            RuleWeight::Soft(w) => cost += w,
-                            RuleWeight::Hard => feasible = false,
-                        }
+                if let Some((false, w)) = reasoner.holds_weighted(rule, c) {
+                    match rule.weight {
+                        RuleWeight::Hard => feasible = false,
+                        _ => cost += w,
                     }
                 }
             }

@@ -155,6 +155,7 @@ pub fn office_program(p: &OfficeParams) -> Program {
             weight: RuleWeight::Soft(p.w_default),
             scope: StateSet::UNCERTAIN,
             binder: None,
+            each: None,
             guard: Expr::Bool(true),
             body: Expr::IsFused { at: Pos::Here, of: Pos::Here, span: s },
             vars: vec![],
@@ -165,6 +166,7 @@ pub fn office_program(p: &OfficeParams) -> Program {
             weight: RuleWeight::Soft(p.w_empty),
             scope: StateSet::UNCERTAIN,
             binder: None,
+            each: None,
             guard: Expr::Count {
                 var: VarId(0),
                 over: Pattern::Moore(1),
@@ -196,6 +198,7 @@ pub fn office_program(p: &OfficeParams) -> Program {
                 family: Family::Lines { len: p.wall_len, dirs: Direction::ALL.to_vec() },
                 span: s,
             }),
+            each: None,
             guard: Expr::Count {
                 var: VarId(1),
                 over: Pattern::Except(Box::new(Pattern::Window(VarId(0))), Box::new(Pattern::Here)),
@@ -218,6 +221,7 @@ pub fn office_program(p: &OfficeParams) -> Program {
             weight: RuleWeight::Soft(p.w_unexplored),
             scope: StateSet::UNCERTAIN,
             binder: None,
+            each: None,
             guard: Expr::And(vec![
                 is(View::Fused, Pos::Here, State::Unknown),
                 Expr::All {
