@@ -24,6 +24,40 @@ pub enum Item {
     Stencil(Stencil),
     /// `rule NAME (weight W | hard) { ... }`, boxed.
     Rule(Box<Rule>),
+    /// `include "PATH"` or `include office`; the loader replaces it by the included declarations.
+    Include(Include),
+    /// `override param NAME = VALUE`.
+    Override(Override),
+}
+
+/// `include "PATH"` or `include NAME`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Include {
+    /// What is included.
+    pub target: IncludeTarget,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// What an `include` names.
+#[derive(Clone, Debug, PartialEq)]
+pub enum IncludeTarget {
+    /// A file, relative to the including file; the span covers the quoted text.
+    Path(Spanned<String>),
+    /// A built-in program: `office`, `furniture`, `roads` or `baseline`.
+    Builtin(Ident),
+}
+
+/// `override param NAME = VALUE`: a new default for a parameter declared
+/// (usually in an included file) before or after it; `--set` still wins.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    /// The parameter.
+    pub name: Ident,
+    /// Its new default.
+    pub value: Literal,
+    /// The whole declaration.
+    pub span: Span,
 }
 
 /// `param NAME: TYPE = VALUE`.

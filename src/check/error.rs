@@ -326,6 +326,24 @@ pub enum CheckError {
         help: String,
     },
 
+    /// `include "walls.rules"` when there is no such file (or it is not UTF-8 text).
+    #[error("cannot include `{path}`: {reason}")]
+    #[diagnostic(code(gridlore::check::include_failed))]
+    IncludeFailed {
+        /// The path as written.
+        path: String,
+        /// Why it could not be read.
+        reason: String,
+        /// The quoted path.
+        #[label("read from {resolved}")]
+        span: SourceSpan,
+        /// Where the path led, relative to the including file.
+        resolved: String,
+        /// The suggestion shown under the message.
+        #[help]
+        help: String,
+    },
+
     /// `--set wall_lenn=5`: the program has no such parameter.
     #[error("unknown parameter `{name}` in `--set`")]
     #[diagnostic(code(gridlore::check::unknown_override))]

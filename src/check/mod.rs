@@ -11,23 +11,27 @@ mod error;
 mod expr;
 mod limits;
 mod lint;
+mod modules;
 mod params;
 mod print;
 pub mod report;
 mod rules;
 mod scope;
+mod sources;
 mod stencils;
 mod types;
 
 pub use error::{CheckError, CheckWarning, Kind, OverrideProblem, ValueProblem};
 pub use limits::*;
+pub use modules::{Root, BUILTIN};
+pub use sources::{SourceFile, Sources};
 pub use types::Type;
 
 use crate::ast;
 use crate::diag::Spanned;
 use crate::ir;
-use crate::parse::{self, ParseError};
-use miette::{Diagnostic, NamedSource};
+use crate::parse::ParseError;
+use miette::Diagnostic;
 use std::collections::BTreeMap;
 use thiserror::Error;
 
@@ -38,6 +42,9 @@ pub struct Checked {
     pub program: ir::Program,
     /// The warnings, sorted by position.
     pub warnings: Vec<CheckWarning>,
+    /// The files the program was read from, which the spans of warnings and
+    /// of the IR index (empty from [`check`], which reads no file).
+    pub sources: Sources,
 }
 
 /// Checks a parsed program; `overrides` are `--set NAME=VALUE` pairs.
@@ -54,17 +61,17 @@ pub fn check(file: &ast::File, overrides: &[(String, String)]) -> Result<Checked
         return Err(errors);
     }
     warnings.sort_by_key(CheckWarning::offset);
-    Ok(Checked { program: ir::Program { params, stencils, rules }, warnings })
+    Ok(Checked { program: ir::Program { params, stencils, rules }, warnings, sources: Sources::default() })
 }
 
 /// Why a program could not be loaded: a syntax error, or every check error
 /// (without the source; [`load`] attaches it for rendering).
 #[derive(Clone, Debug, PartialEq, Error, Diagnostic)]
 pub enum Failure {
-    /// `rule r weight 1 { then }`: the text is not a program.
-    #[error(transparent)]
-    #[diagnostic(transparent)]
-    Parse(ParseError),
+    /// `rule r weight 1 { then }`: a file is not a program (the first syntax error of each such file).
+    #[error("{} syntax error(s) in the rule program", .0.len())]
+    #[diagnostic(code(gridlore::parse::failed))]
+    Parse(#[related] Vec<ParseError>),
     /// `rule r weight 1 { then cell(here) is emty }`: a well-formed program with errors, all of them, in source order.
     #[error("{} error(s) in the rule program", .0.len())]
     #[diagnostic(code(gridlore::check::failed))]
@@ -75,20 +82,39 @@ impl Failure {
     /// The diagnostics, in source order.
     pub fn diagnostics(&self) -> Vec<&dyn Diagnostic> {
         match self {
-            Failure::Parse(e) => vec![e as &dyn Diagnostic],
+            Failure::Parse(errors) => errors.iter().map(|e| e as &dyn Diagnostic).collect(),
             Failure::Check(errors) => errors.iter().map(|e| e as &dyn Diagnostic).collect(),
         }
     }
 }
 
-/// Parses and checks `source`, keeping the diagnostics as data.
+/// Parses and checks `source` and the files it includes (relative paths from
+/// the working directory), keeping the diagnostics as data.
 ///
 /// # Errors
-/// [`Failure::Parse`] with the first syntax error ([`parse::parse`]), or [`Failure::Check`] with every check error of a
-/// well-formed program ([`check`]).
+/// Those of [`analyse_roots`].
 pub fn analyse(source: &str, overrides: &[(String, String)]) -> Result<Checked, Failure> {
-    let file = parse::parse(source).map_err(Failure::Parse)?;
-    check(&file, overrides).map_err(Failure::Check)
+    analyse_roots(&[Root { name: "rules".into(), text: source.to_string(), path: None }], overrides).1
+}
+
+/// Reads the root files and their includes, then checks the whole program;
+/// the files come back either way, to locate the diagnostics.
+///
+/// # Errors
+/// [`Failure::Parse`] with every file's first syntax error, else [`Failure::Check`] with the includes that could not
+/// be read, else with every check error.
+pub fn analyse_roots(roots: &[Root], overrides: &[(String, String)]) -> (Sources, Result<Checked, Failure>) {
+    let loaded = modules::read(roots);
+    let result = if !loaded.parse_errors.is_empty() {
+        Err(Failure::Parse(loaded.parse_errors))
+    } else if !loaded.include_errors.is_empty() {
+        Err(Failure::Check(loaded.include_errors))
+    } else {
+        check(&loaded.file, overrides)
+            .map(|checked| Checked { sources: loaded.sources.clone(), ..checked })
+            .map_err(Failure::Check)
+    };
+    (loaded.sources, result)
 }
 
 /// Parses and checks `source` (named `name` in messages); on failure every
@@ -97,16 +123,22 @@ pub fn analyse(source: &str, overrides: &[(String, String)]) -> Result<Checked, 
 /// # Errors
 /// [`LoadFailure`]: the syntax error, or every check error.
 pub fn load(name: &str, source: &str, overrides: &[(String, String)]) -> Result<Checked, LoadFailure> {
-    analyse(source, overrides).map_err(|failure| {
+    load_roots(&[Root { name: name.to_string(), text: source.to_string(), path: None }], overrides)
+}
+
+/// [`load`] for a program of several root files (`--rules A --rules B`) and their includes.
+///
+/// # Errors
+/// [`LoadFailure`]: the syntax errors, the includes that could not be read, or every check error.
+pub fn load_roots(roots: &[Root], overrides: &[(String, String)]) -> Result<Checked, LoadFailure> {
+    let (sources, result) = analyse_roots(roots, overrides);
+    result.map_err(|failure| {
         let errors: Vec<Problem> = match failure {
-            Failure::Parse(e) => vec![Problem::Parse(e)],
+            Failure::Parse(errors) => errors.into_iter().map(Problem::Parse).collect(),
             Failure::Check(errors) => errors.into_iter().map(Problem::Check).collect(),
         };
-        LoadFailure {
-            summary: summary(name, errors.len()),
-            source_code: NamedSource::new(name, source.to_string()),
-            errors,
-        }
+        let names: Vec<&str> = roots.iter().map(|r| r.name.as_str()).collect();
+        LoadFailure { summary: summary(&names.join(" + "), errors.len()), source_code: sources, errors }
     })
 }
 
@@ -124,7 +156,7 @@ fn summary(name: &str, count: usize) -> String {
 pub struct LoadFailure {
     summary: String,
     #[source_code]
-    source_code: NamedSource<String>,
+    source_code: Sources,
     #[related]
     errors: Vec<Problem>,
 }
@@ -170,7 +202,19 @@ impl Checker {
             match item {
                 ast::Item::Param(p) => self.declare_param(p),
                 ast::Item::Stencil(s) => self.declare_stencil(s),
-                ast::Item::Rule(_) => {}
+                ast::Item::Include(i) => self.errors.push(CheckError::Misplaced {
+                    what: "`include` is resolved when the program is read from files".into(),
+                    span: i.span.into(),
+                    label: "not read".into(),
+                    help: "check the program with `check::load` or `check::load_roots`, which read included files"
+                        .into(),
+                }),
+                ast::Item::Rule(_) | ast::Item::Override(_) => {}
+            }
+        }
+        for item in &file.items {
+            if let ast::Item::Override(o) = item {
+                self.declare_override(o);
             }
         }
         self.apply_overrides(overrides);

@@ -85,6 +85,40 @@ impl Checker {
         }
     }
 
+    /// `override param NAME = VALUE`: a new default for a declared parameter
+    /// (a later `override` of the same name wins, and `--set` wins over both).
+    pub(super) fn declare_override(&mut self, o: &ast::Override) {
+        let index = match self.globals.get(&o.name.node) {
+            Some((Global::Param(i), _)) => *i,
+            Some((Global::Broken, _)) => return,
+            found => {
+                let names: Vec<&str> = self.params.iter().map(|p| p.name.as_str()).collect();
+                let help = match (found, suggest::closest(&o.name.node, names.iter().copied())) {
+                    (Some((Global::Stencil(_), _)), _) => format!("`{}` is a stencil, not a parameter", o.name.node),
+                    (_, Some(s)) => format!("did you mean `{s}`?"),
+                    _ => "`override param` changes the default of a parameter declared in this or an included file"
+                        .into(),
+                };
+                self.errors.push(CheckError::UnknownName {
+                    kind: "parameter",
+                    name: o.name.node.clone(),
+                    span: o.name.span.into(),
+                    help: Some(help),
+                });
+                return;
+            }
+        };
+        let Some(param) = self.params.get_mut(index) else { return };
+        let ty = value_type(param.value);
+        match value_of(ty, o.value.node) {
+            Ok(value) => param.value = value,
+            Err(problem) => {
+                let text = o.value.node.to_string();
+                self.errors.push(value_error(problem, ty, &text, o.value.span.into()));
+            }
+        }
+    }
+
     /// Applies `--set NAME=VALUE` overrides; a later one for the same name wins.
     pub(super) fn apply_overrides(&mut self, overrides: &[(String, String)]) {
         for (name, text) in overrides {

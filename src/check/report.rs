@@ -3,9 +3,11 @@
 use miette::{Diagnostic, Severity};
 use serde::Serialize;
 
-/// One diagnostic, located by 1-based line and column (in characters).
+/// One diagnostic, located by file, 1-based line and column (in characters).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Record {
+    /// The file the diagnostic points into (absent with `line`).
+    pub file: Option<String>,
     /// `"error"`, `"warning"` or `"advice"`.
     pub severity: &'static str,
     /// The error code, such as `gridlore::check::unknown_name`; empty if the diagnostic has none.
@@ -21,17 +23,15 @@ pub struct Record {
 }
 
 impl Record {
-    /// The record of `d`, located by its first label in `source`.
-    pub fn new(d: &dyn Diagnostic, source: &str) -> Record {
+    /// The record of `d`, located by its first label in the program's files.
+    pub fn new(d: &dyn Diagnostic, sources: &super::Sources) -> Record {
         let offset = d.labels().and_then(|mut labels| labels.next()).map(|l| l.offset());
-        let (line, column) = match offset {
-            Some(o) => {
-                let (l, c) = line_column(source, o);
-                (Some(l), Some(c))
-            }
-            None => (None, None),
+        let (file, line, column) = match offset.and_then(|o| sources.position(o)) {
+            Some((f, l, c)) => (Some(f.to_string()), Some(l), Some(c)),
+            None => (None, None, None),
         };
         Record {
+            file,
             severity: match d.severity() {
                 Some(Severity::Warning) => "warning",
                 Some(Severity::Advice) => "advice",

@@ -1,8 +1,8 @@
 //! `gridlore check [RULES] [--format human|json] [--set NAME=VALUE]...`:
 //! parse and check a rule program, reporting every error and warning.
 
-use super::outputs::{errln, outln};
-use super::program::{failed, ProgramArgs};
+use super::outputs::outln;
+use super::program::{failed, names, warn, ProgramArgs};
 use gridlore::check::{self, report::Record};
 
 #[derive(clap::Args, Debug)]
@@ -30,17 +30,16 @@ struct JsonReport<'a> {
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let source = args.program.read()?;
+    let roots = args.program.roots()?;
+    let name = names(&roots);
     let overrides = &args.program.overrides;
     if args.format == Format::Human {
-        let checked = check::load(&source.name, &source.text, overrides)?;
-        for w in checked.warnings.iter().cloned() {
-            errln!("{:?}", source.report(w));
-        }
+        let checked = check::load_roots(&roots, overrides)?;
+        warn(&checked);
         let p = &checked.program;
         outln!(
             "{}: {} rules, {} parameters, {} stencils, {} warnings",
-            source.name,
+            name,
             p.rules.len(),
             p.params.len(),
             p.stencils.len(),
@@ -48,25 +47,24 @@ pub fn run(args: Args) -> miette::Result<()> {
         )?;
         return Ok(());
     }
-    let outcome = check::analyse(&source.text, overrides);
+    let (sources, outcome) = check::analyse_roots(&roots, overrides);
     let (diagnostics, errors, warnings) = match &outcome {
         Ok(checked) => {
-            let records: Vec<Record> = checked.warnings.iter().map(|w| Record::new(w, &source.text)).collect();
+            let records: Vec<Record> = checked.warnings.iter().map(|w| Record::new(w, &sources)).collect();
             let n = records.len();
             (records, 0, n)
         }
         Err(failure) => {
-            let records: Vec<Record> =
-                failure.diagnostics().into_iter().map(|d| Record::new(d, &source.text)).collect();
+            let records: Vec<Record> = failure.diagnostics().into_iter().map(|d| Record::new(d, &sources)).collect();
             let n = records.len();
             (records, n, 0)
         }
     };
-    let doc = JsonReport { file: &source.name, errors, warnings, diagnostics };
+    let doc = JsonReport { file: &name, errors, warnings, diagnostics };
     let text = serde_json::to_string_pretty(&doc).map_err(|e| miette::miette!("cannot write the JSON report: {e}"))?;
     outln!("{text}")?;
     if errors > 0 {
-        return Err(failed(&source.name, errors));
+        return Err(failed(&name, errors));
     }
     Ok(())
 }

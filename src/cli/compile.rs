@@ -40,9 +40,7 @@ pub struct Args {
 pub fn run(args: Args) -> miette::Result<()> {
     let program = args.rules.load()?;
     let mut inputs: Vec<&Path> = vec![&args.map];
-    if let Some(r) = &args.rules.rules {
-        inputs.push(r);
-    }
+    inputs.extend(args.rules.paths());
     let mut outputs: Vec<&Path> = vec![&args.output];
     outputs.extend(args.names.as_deref());
     ensure_outputs(&outputs, &inputs)?;

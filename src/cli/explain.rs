@@ -45,7 +45,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         Some(prefix) => {
             let paths = prefixed(prefix, &["json", "png"])?;
             let mut inputs: Vec<&Path> = vec![&args.map];
-            inputs.extend(args.rules.rules.as_deref());
+            inputs.extend(args.rules.paths());
             ensure_outputs(&[&paths[0], &paths[1]], &inputs)?;
             Some(paths)
         }

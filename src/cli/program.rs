@@ -5,67 +5,84 @@
 use super::outputs::errln;
 use gridlore::check;
 use gridlore::ir::Program;
-use miette::{miette, NamedSource, Report};
+use miette::{miette, Report};
 use std::path::{Path, PathBuf};
 
-/// For `check` and `show`: the rules file as the positional argument.
+/// For `check` and `show`: the rules files as positional arguments.
 #[derive(clap::Args, Debug)]
 pub struct ProgramArgs {
-    /// The `.rules` file; without it, the built-in office rules (`gridlore rules` prints them).
-    pub rules: Option<PathBuf>,
+    /// The `.rules` files, read in order as one program; without any, the
+    /// built-in office rules (`gridlore rules` prints them).
+    pub rules: Vec<PathBuf>,
     /// Override a parameter, e.g. `--set wall_len=7` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
     pub overrides: Vec<(String, String)>,
 }
 
-/// For commands that take a map: `--rules FILE`.
+/// For commands that take a map: `--rules FILE`, repeatable.
 #[derive(clap::Args, Clone, Debug)]
 pub struct RulesArgs {
-    /// Rule program (`.rules`); the built-in office rules of the paper when absent.
+    /// Rule program (`.rules`); repeat it to read several files as one program
+    /// (`--rules rules/office.rules --rules my.rules`); the built-in office
+    /// rules of the paper when absent.
     #[arg(long, value_name = "FILE")]
-    pub rules: Option<PathBuf>,
+    pub rules: Vec<PathBuf>,
     /// Override a parameter of the program, e.g. `--set wall_len=23` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
     pub overrides: Vec<(String, String)>,
 }
 
-/// A rule program's text and the name it goes by in messages.
-pub struct Source {
-    pub name: String,
-    pub text: String,
+/// The root files of a program: each rules file (UTF-8, a byte order mark
+/// dropped, like every text file gridlore reads), or the built-in program.
+pub fn roots(paths: &[PathBuf]) -> miette::Result<Vec<check::Root>> {
+    if paths.is_empty() {
+        return Ok(vec![check::Root {
+            name: gridlore::OFFICE_RULES_NAME.into(),
+            text: gridlore::OFFICE_RULES.to_string(),
+            path: None,
+        }]);
+    }
+    paths
+        .iter()
+        .map(|p| {
+            Ok(check::Root {
+                name: p.display().to_string(),
+                text: gridlore::format::read_text(p)?,
+                path: Some(p.clone()),
+            })
+        })
+        .collect()
 }
 
-/// Reads a rules file (UTF-8, a byte order mark dropped, like every text
-/// file gridlore reads), or the built-in program.
-fn read_source(path: Option<&Path>) -> miette::Result<Source> {
-    match path {
-        None => Ok(Source { name: gridlore::OFFICE_RULES_NAME.into(), text: gridlore::OFFICE_RULES.to_string() }),
-        Some(path) => Ok(Source { name: path.display().to_string(), text: gridlore::format::read_text(path)? }),
-    }
+/// The names of the root files joined, for one-line summaries.
+pub fn names(roots: &[check::Root]) -> String {
+    roots.iter().map(|r| r.name.as_str()).collect::<Vec<_>>().join(" + ")
 }
 
 impl ProgramArgs {
-    pub fn read(&self) -> miette::Result<Source> {
-        read_source(self.rules.as_deref())
+    pub fn roots(&self) -> miette::Result<Vec<check::Root>> {
+        roots(&self.rules)
     }
 }
 
 impl RulesArgs {
     /// Loads and checks the program; warnings go to stderr.
     pub fn load(&self) -> miette::Result<Program> {
-        let source = read_source(self.rules.as_deref())?;
-        let checked = check::load(&source.name, &source.text, &self.overrides)?;
-        for w in checked.warnings {
-            errln!("{:?}", source.report(w));
-        }
+        let checked = check::load_roots(&roots(&self.rules)?, &self.overrides)?;
+        warn(&checked);
         Ok(checked.program)
+    }
+
+    /// The rules files given, which outputs must not overwrite.
+    pub fn paths(&self) -> impl Iterator<Item = &Path> {
+        self.rules.iter().map(PathBuf::as_path)
     }
 }
 
-impl Source {
-    /// A report of `diagnostic` with this source attached.
-    pub fn report(&self, diagnostic: impl miette::Diagnostic + Send + Sync + 'static) -> Report {
-        Report::new(diagnostic).with_source_code(NamedSource::new(&self.name, self.text.clone()))
+/// Prints the warnings of a checked program to stderr, with their files.
+pub fn warn(checked: &check::Checked) {
+    for w in checked.warnings.iter().cloned() {
+        errln!("{:?}", Report::new(w).with_source_code(checked.sources.clone()));
     }
 }
 

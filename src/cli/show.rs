@@ -8,7 +8,7 @@
 //! and for region rules the components too large to be regions.
 
 use super::explain::parse_cell;
-use super::outputs::{errln, out};
+use super::outputs::out;
 use super::program::{ProgramArgs, RulesArgs};
 use gridlore::check;
 use gridlore::derive::{check_size, compile_within};
@@ -25,9 +25,9 @@ pub struct Args {
     /// The `.rules` file to print (built-in office rules when absent), or a map
     /// (any other extension): its instances per rule, or with `--cell` at one cell.
     file: Option<PathBuf>,
-    /// With a map: the rule program (built-in office rules when absent).
+    /// With a map: the rule program, repeatable (built-in office rules when absent).
     #[arg(long, value_name = "FILE")]
-    rules: Option<PathBuf>,
+    rules: Vec<PathBuf>,
     /// Show the ground instances at this cell of the map, `X,Y`, with their clauses.
     #[arg(long, value_name = "X,Y", value_parser = parse_cell)]
     cell: Option<(u32, u32)>,
@@ -76,18 +76,15 @@ pub fn run(args: Args) -> miette::Result<()> {
         out!("{}", instances_report(&program, &map, &g))?;
         return Ok(());
     }
-    if args.rules.is_some() {
+    if !args.rules.is_empty() {
         return Err(miette!(
             help = "gridlore show RULES prints a program; gridlore show --rules RULES MAP reports it over a map",
             "`--rules` needs a map"
         ));
     }
-    let program = ProgramArgs { rules: args.file, overrides: args.overrides };
-    let source = program.read()?;
-    let checked = check::load(&source.name, &source.text, &program.overrides)?;
-    for w in checked.warnings.iter().cloned() {
-        errln!("{:?}", source.report(w));
-    }
+    let program = ProgramArgs { rules: args.file.into_iter().collect(), overrides: args.overrides };
+    let checked = check::load_roots(&program.roots()?, &program.overrides)?;
+    super::program::warn(&checked);
     out!("{}", checked.program)?;
     Ok(())
 }

@@ -108,9 +108,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let program = args.rules.load()?;
     if let Some(out) = &args.output {
         let mut inputs: Vec<&Path> = vec![&args.map];
-        if let Some(r) = &args.rules.rules {
-            inputs.push(r);
-        }
+        inputs.extend(args.rules.paths());
         ensure_not_input(out, &inputs)?;
         format::Format::of(out)?;
     }

@@ -68,6 +68,19 @@ pub enum ParseError {
 }
 
 impl ParseError {
+    /// The error with its span moved `by` bytes later.
+    pub fn shifted(self, by: usize) -> ParseError {
+        let shift = |s: SourceSpan| SourceSpan::new((s.offset() + by).into(), s.len());
+        match self {
+            ParseError::Syntax { expected, found, span, help } => {
+                ParseError::Syntax { expected, found, span: shift(span), help }
+            }
+            ParseError::NumberTooLarge { text, span } => ParseError::NumberTooLarge { text, span: shift(span) },
+            ParseError::TooDeep { what, limit, span } => ParseError::TooDeep { what, limit, span: shift(span) },
+            ParseError::Internal { rule, span } => ParseError::Internal { rule, span: shift(span) },
+        }
+    }
+
     /// The byte offset the error points at.
     pub fn offset(&self) -> usize {
         match self {

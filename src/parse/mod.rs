@@ -23,10 +23,33 @@ use syntax::{Grammar, Rule};
 /// first text that breaks the grammar; [`ParseError::NumberTooLarge`] for a number beyond 64 bits;
 /// [`ParseError::Internal`] (a bug).
 pub fn parse(source: &str) -> Result<File, ParseError> {
-    depth::check(source)?;
-    let mut pairs = Grammar::parse(Rule::file, source).map_err(|e| syntax::syntax_error(&e, source))?;
-    let file = pairs.next().ok_or(ParseError::Internal { rule: "file".into(), span: (0, 0).into() })?;
-    build_file(file)
+    parse_at(source, 0)
+}
+
+thread_local! {
+    /// Where the file being parsed starts in the text of its whole program
+    /// (several files laid end to end, see `check::Sources`). A thread-local
+    /// rather than a parameter of every builder: only [`span_of`] reads it.
+    static BASE: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// [`parse`] for a file that starts at byte `base` of its program's text:
+/// every span in the tree and in the error is shifted by `base`.
+///
+/// # Errors
+/// Those of [`parse`].
+pub fn parse_at(source: &str, base: usize) -> Result<File, ParseError> {
+    let saved = BASE.with(|b| b.replace(base));
+    // Errors made outside `span_of` (depth, pest's own) carry file offsets: shifted here.
+    let result = (|| {
+        depth::check(source).map_err(|e| e.shifted(base))?;
+        let mut pairs =
+            Grammar::parse(Rule::file, source).map_err(|e| syntax::syntax_error(&e, source).shifted(base))?;
+        let file = pairs.next().ok_or(ParseError::Internal { rule: "file".into(), span: (base, 0).into() })?;
+        build_file(file)
+    })();
+    BASE.with(|b| b.set(saved));
+    result
 }
 
 /// Parses a parameter value as written after `=` or in `--set NAME=VALUE`.
@@ -44,9 +67,12 @@ pub fn parse_literal(text: &str) -> Result<Literal, ParseError> {
 /// The span of a pair without the blanks and comments pest lets trail after
 /// a rule that ends in a repetition, so labels underline only the construct.
 fn span_of(pair: &Pair<'_, Rule>) -> Span {
-    let start = pair.as_span().start();
+    let start = pair.as_span().start() + BASE.with(std::cell::Cell::get);
     let text = pair.as_str();
-    if matches!(pair.as_rule(), Rule::row_text | Rule::stencil_row | Rule::stencil | Rule::file) {
+    if matches!(
+        pair.as_rule(),
+        Rule::row_text | Rule::stencil_row | Rule::stencil | Rule::file | Rule::include_path | Rule::path_text
+    ) {
         return Span::new(start, start + text.len());
     }
     let mut kept = text.trim_end();
@@ -133,11 +159,41 @@ fn build_file(pair: Pair<'_, Rule>) -> Result<File, ParseError> {
             Rule::param => items.push(Item::Param(build_param(child)?)),
             Rule::stencil => items.push(Item::Stencil(build_stencil(child)?)),
             Rule::rule_decl => items.push(Item::Rule(Box::new(build_rule(child)?))),
+            Rule::include => items.push(Item::Include(build_include(child)?)),
+            Rule::override_decl => items.push(Item::Override(build_override(child)?)),
             Rule::EOI => {}
             other => return Err(internal(other, span_of(&child))),
         }
     }
     Ok(File { items })
+}
+
+fn build_include(pair: Pair<'_, Rule>) -> Result<Include, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let inner = c.next()?;
+    let target = match inner.as_rule() {
+        Rule::name => IncludeTarget::Builtin(build_name(inner)),
+        Rule::include_path => {
+            let mut p = Children::of(inner);
+            let text = p.expect(Rule::path_text)?;
+            let path = Spanned::new(text.as_str().to_string(), span_of(&text));
+            p.end()?;
+            IncludeTarget::Path(path)
+        }
+        other => return Err(internal(other, span_of(&inner))),
+    };
+    c.end()?;
+    Ok(Include { target, span })
+}
+
+fn build_override(pair: Pair<'_, Rule>) -> Result<Override, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let name = build_name(c.expect(Rule::name)?);
+    let value = build_literal(c.expect(Rule::literal)?)?;
+    c.end()?;
+    Ok(Override { name, value, span })
 }
 
 fn build_name(pair: Pair<'_, Rule>) -> Ident {

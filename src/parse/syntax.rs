@@ -39,6 +39,8 @@ pub(super) fn is_token(rule: Rule) -> bool {
             | Rule::size_kw
             | Rule::around_kw
             | Rule::max_kw
+            | Rule::include_kw
+            | Rule::override_kw
             | Rule::colon
             | Rule::comma
             | Rule::equals
@@ -84,6 +86,9 @@ fn describe(rule: Rule) -> &'static str {
         Rule::around_kw | Rule::around => "`around`",
         Rule::max_kw | Rule::arg_max => "`max N`",
         Rule::plus => "`+`",
+        Rule::include_kw | Rule::include => "`include`",
+        Rule::override_kw | Rule::override_decl => "`override param`",
+        Rule::include_path | Rule::path_text => "a quoted path",
         Rule::position => "a cell (`here`, a variable, `first(w)`, `here + (dx, dy)`)",
         Rule::comparison => "a comparison",
         Rule::sum | Rule::sum_term | Rule::sum_factor => "an integer expression",

@@ -2,5 +2,6 @@
 
 mod documented;
 mod fixtures;
+mod modules;
 mod never_panics;
 mod programs;
