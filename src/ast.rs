@@ -408,6 +408,8 @@ pub enum ArgKind {
     },
     /// `max N`: the size limit of `regions(...)`.
     Max(IntExpr),
+    /// `A..B`: the lengths of `lines(...)` from A to B.
+    Range(IntExpr, IntExpr),
     /// `{unknown, conflict}`: the states of `regions(...)`.
     States(States),
 }

@@ -501,8 +501,11 @@ pub enum Family {
     /// `lines(len, dirs)`: every run of `len` consecutive cells along one of
     /// the directions that contains the cell.
     Lines {
-        /// Window length in cells (1..=1000).
+        /// Window length in cells (1..=1000); with `longest`, the shortest length.
         len: u32,
+        /// `lines(3..10)`: windows of every length from `len` to this one
+        /// (equal to `len` for one length).
+        longest: u32,
         /// The directions, sorted as in [`Direction::ALL`] and without repeats; all four if none is written.
         dirs: Vec<Direction>,
     },

@@ -395,9 +395,32 @@ impl Checker {
                 ) {
                     return None;
                 }
-                let len = self.size(&args[0], "the length of `lines`", 1, MAX_LINE);
+                let (len, longest) = match &args[0].node {
+                    ArgKind::Range(from, to) => {
+                        let lo = self.range_end(from, "the shortest length of `lines`");
+                        let hi = self.range_end(to, "the longest length of `lines`");
+                        match (lo, hi) {
+                            (Some(lo), Some(hi)) if lo > hi => {
+                                self.errors.push(CheckError::SizeOutOfRange {
+                                    what: "the longest length of `lines`".into(),
+                                    value: i128::from(hi),
+                                    min: i64::from(lo),
+                                    max: i64::from(MAX_LINE),
+                                    span: args[0].span.into(),
+                                    help: "a range runs from the shorter length to the longer: `lines(3..10)`".into(),
+                                });
+                                (None, None)
+                            }
+                            (lo, hi) => (lo, hi),
+                        }
+                    }
+                    _ => {
+                        let len = self.size(&args[0], "the length of `lines`", 1, MAX_LINE);
+                        (len, len)
+                    }
+                };
                 let dirs = if args.len() == 1 { Some(Direction::ALL.to_vec()) } else { self.directions(&args[1..]) };
-                Some(Dom::Family(Family::Lines { len: len?, dirs: dirs? }))
+                Some(Dom::Family(Family::Lines { len: len?, longest: longest?, dirs: dirs? }))
             }
             "placements" => {
                 if !arity(
@@ -415,7 +438,7 @@ impl Checker {
                 let (stencil_name, group) = match &args[0].node {
                     ArgKind::Name(n) => (n, None),
                     ArgKind::On { stencil, group } => (stencil, Some(group)),
-                    ArgKind::Int(_) | ArgKind::Expr(_) | ArgKind::Max(_) | ArgKind::States(_) => {
+                    ArgKind::Int(_) | ArgKind::Expr(_) | ArgKind::Max(_) | ArgKind::States(_) | ArgKind::Range(..) => {
                         self.errors.push(CheckError::TypeMismatch {
                             expected: Type::Stencil.into(),
                             found: Type::Int.into(),
@@ -483,6 +506,12 @@ impl Checker {
                 None
             }
         }
+    }
+
+    /// One end of a range of line lengths, within `1..=MAX_LINE`.
+    fn range_end(&mut self, e: &ast::IntExpr, what: &str) -> Option<u32> {
+        let arg = crate::diag::Spanned::new(ArgKind::Expr(e.clone()), e.span);
+        self.size(&arg, what, 1, MAX_LINE)
     }
 
     /// An integer argument within `min..=max`.

@@ -520,6 +520,8 @@ pub enum Kind {
     Regions,
     /// `vonneumann` or `moore`, the connectivity of regions.
     Connectivity,
+    /// `3..10`, a range of line lengths.
+    Range,
 }
 
 impl From<Type> for Kind {
@@ -544,6 +546,7 @@ impl fmt::Display for Kind {
             Kind::FusedState => f.write_str("a fused state"),
             Kind::Regions => f.write_str("`regions(...)`"),
             Kind::Connectivity => f.write_str("`vonneumann` or `moore`"),
+            Kind::Range => f.write_str("a range"),
         }
     }
 }

@@ -296,10 +296,13 @@ impl Checker {
                 }
                 Some(v.unsigned_abs())
             }
-            ast::ArgKind::On { .. } | ast::ArgKind::Max(_) | ast::ArgKind::States(_) => {
+            ast::ArgKind::On { .. } | ast::ArgKind::Max(_) | ast::ArgKind::States(_) | ast::ArgKind::Range(..) => {
                 let (found, help) = match &value.node {
                     ast::ArgKind::On { .. } => (Kind::StencilGroup, "`S on L` is an argument of `placements` only"),
                     ast::ArgKind::Max(_) => (Kind::Regions, "`max N` is an argument of `regions` only"),
+                    ast::ArgKind::Range(..) => {
+                        (Kind::Range, "a range of lengths is the first argument of `lines` only")
+                    }
                     _ => (Type::States.into(), "a state set is an argument of `regions` only"),
                 };
                 self.errors.push(CheckError::TypeMismatch {

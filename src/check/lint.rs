@@ -94,7 +94,7 @@ impl Checker {
 
     fn window_size(&self, f: &Family) -> u64 {
         match f {
-            Family::Lines { len, .. } => u64::from(*len),
+            Family::Lines { longest, .. } => u64::from(*longest),
             Family::Rects { w, h, .. } => u64::from(*w) * u64::from(*h),
             Family::Placements { stencil, .. } => self
                 .stencils

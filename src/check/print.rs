@@ -250,8 +250,12 @@ impl<'a> Printer<'a> {
 
     fn family(&self, f: &mut Formatter<'_>, family: &Family) -> fmt::Result {
         match family {
-            Family::Lines { len, dirs } => {
-                write!(f, "lines({len}")?;
+            Family::Lines { len, longest, dirs } => {
+                if longest > len {
+                    write!(f, "lines({len}..{longest}")?;
+                } else {
+                    write!(f, "lines({len}")?;
+                }
                 for d in dirs {
                     write!(f, ", {d}")?;
                 }

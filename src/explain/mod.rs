@@ -87,7 +87,7 @@ pub fn reach(program: &Program) -> u32 {
     }
     fn family(program: &Program, f: &Family) -> u32 {
         match f {
-            Family::Lines { len, .. } => len.saturating_sub(1),
+            Family::Lines { longest, .. } => longest.saturating_sub(1),
             Family::Rects { w, h, .. } => w.max(h).saturating_sub(1),
             Family::Placements { stencil, .. } => {
                 let s = &program.stencils[stencil.0 as usize];

@@ -591,9 +591,10 @@ fn fraction_percent(r: crate::ir::Ratio) -> String {
 
 fn family_text(program: &Program, f: &Family) -> String {
     match f {
-        Family::Lines { len, dirs } => {
+        Family::Lines { len, longest, dirs } => {
             let names: Vec<&str> = dirs.iter().map(|d| d.name()).collect();
-            format!("lines of {len} ({})", names.join(", "))
+            let lengths = if longest > len { format!("{len} to {longest}") } else { len.to_string() };
+            format!("lines of {lengths} ({})", names.join(", "))
         }
         Family::Rects { w, h, rotations: false } => format!("{w}×{h} rectangles"),
         Family::Rects { w, h, rotations: true } => format!("{w}×{h} and {h}×{w} rectangles"),

@@ -460,7 +460,7 @@ fn pattern_cells(program: &Program, bound: &Scope, p: &Pattern) -> u64 {
 /// Cells in one window of a family.
 fn window_cells(program: &Program, f: &Family) -> u64 {
     match f {
-        Family::Lines { len, .. } => *len as u64,
+        Family::Lines { longest, .. } => *longest as u64,
         Family::Rects { w, h, .. } => *w as u64 * *h as u64,
         Family::Placements { stencil, .. } => {
             program.stencils.get(stencil.0 as usize).map_or(0, |s| s.groups.iter().map(|g| g.cells.len() as u64).sum())
@@ -471,7 +471,7 @@ fn window_cells(program: &Program, f: &Family) -> u64 {
 /// At most how many windows of a family pass through one cell.
 fn family_windows(program: &Program, f: &Family) -> u64 {
     match f {
-        Family::Lines { len, dirs } => *len as u64 * dirs.len() as u64,
+        Family::Lines { len, longest, dirs } => (*len..=*longest).map(u64::from).sum::<u64>() * dirs.len() as u64,
         Family::Rects { w, h, rotations } => *w as u64 * *h as u64 * if *rotations { 2 } else { 1 },
         Family::Placements { stencil, on, turns, .. } => {
             let Some(s) = program.stencils.get(stencil.0 as usize) else { return 0 };

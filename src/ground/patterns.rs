@@ -249,17 +249,19 @@ pub fn family_windows(program: &Program, map: &CategoricalMap, here: Cell, famil
     let (hx, hy) = (here.x as i64, here.y as i64);
     let mut windows = Vec::new();
     match family {
-        Family::Lines { len, dirs } => {
-            let n = *len as i64;
+        Family::Lines { len, longest, dirs } => {
             for d in Direction::ALL.into_iter().filter(|d| dirs.contains(d)) {
                 let (sx, sy) = d.step();
                 let (sx, sy) = (sx as i64, sy as i64);
-                // Start offsets from the farthest back to the cell itself.
-                for k in (0..n).rev() {
-                    let (x, y) = (hx - k * sx, hy - k * sy);
-                    let (ex, ey) = (x + (n - 1) * sx, y + (n - 1) * sy);
-                    if map.contains(x, y) && map.contains(ex, ey) {
-                        windows.push(Window::Line { x, y, sx, sy, len: *len });
+                // Shorter lengths first; start offsets from the farthest back to the cell itself.
+                for length in *len..=(*longest).max(*len) {
+                    let n = i64::from(length);
+                    for k in (0..n).rev() {
+                        let (x, y) = (hx - k * sx, hy - k * sy);
+                        let (ex, ey) = (x + (n - 1) * sx, y + (n - 1) * sy);
+                        if map.contains(x, y) && map.contains(ex, ey) {
+                            windows.push(Window::Line { x, y, sx, sy, len: length });
+                        }
                     }
                 }
             }

@@ -569,6 +569,14 @@ fn build_arg(pair: Pair<'_, Rule>) -> Result<Arg, ParseError> {
             let states = build_states_of(inner)?;
             ArgKind::States(states)
         }
+        Rule::arg_range => {
+            let mut r = Children::of(inner);
+            let from = build_arith(r.expect(Rule::arith)?)?;
+            r.expect(Rule::range_op)?;
+            let to = build_arith(r.expect(Rule::arith)?)?;
+            r.end()?;
+            ArgKind::Range(from, to)
+        }
         other => return Err(internal(other, span_of(&inner))),
     };
     c.end()?;

@@ -86,6 +86,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::around_kw | Rule::around => "`around`",
         Rule::max_kw | Rule::arg_max => "`max N`",
         Rule::plus => "`+`",
+        Rule::arg_range | Rule::range_op => "a range `A..B`",
         Rule::include_kw | Rule::include => "`include`",
         Rule::override_kw | Rule::override_decl => "`override param`",
         Rule::include_path | Rule::path_text => "a quoted path",

@@ -159,7 +159,7 @@ fn office_rules_are_the_papers_rules() {
     assert_eq!(r.weight, RuleWeight::Soft(10));
     let binder = r.binder.as_ref().expect("wall binder");
     assert_eq!(binder.var, v0);
-    assert_eq!(binder.family, Family::Lines { len: 5, dirs: Direction::ALL.to_vec() });
+    assert_eq!(binder.family, Family::Lines { len: 5, longest: 5, dirs: Direction::ALL.to_vec() });
     assert_eq!(
         unspan(&r.guard),
         Expr::Count {

@@ -161,3 +161,31 @@ fn line_window_ends() {
     assert_eq!(instances(&rule("vertical", "occupied", "empty"), &["#", "?", "."]).0, 0);
     assert!(rule("vertical", "empty", "occupied").to_string().contains("fused(first(w)) is empty"));
 }
+
+#[test]
+fn a_range_of_line_lengths_is_every_length_on_random_maps() {
+    let ranged = program(&format!(
+        "{DEFAULT}rule span weight 3 {{\n  for some w in lines(2..3, horizontal, vertical)\n  \
+         when fused(first(w)) is occupied and fused(last(w)) is occupied\n  then all(n in w: cell(n) is occupied)\n}}\n"
+    ));
+    let each = |family: &str| {
+        format!(
+            "some(w in {family}: fused(first(w)) is occupied and fused(last(w)) is occupied and all(n in w: cell(n) is occupied))"
+        )
+    };
+    let guard =
+        |family: &str| format!("some(w in {family}: fused(first(w)) is occupied and fused(last(w)) is occupied)");
+    let spelled = program(&format!(
+        "{DEFAULT}rule span weight 3 {{\n  when {} or {}\n  then {} or {}\n}}\n",
+        guard("lines(2, horizontal, vertical)"),
+        guard("lines(3, horizontal, vertical)"),
+        each("lines(2, horizontal, vertical)"),
+        each("lines(3, horizontal, vertical)")
+    ));
+    agree_on_random_maps(&ranged, &spelled, 16);
+    // The windows: both lengths, in both directions, shorter first.
+    let map = map_from_rows(&["#?#", "...", "..."]);
+    let d = derive(&ranged, &map, &DeriveOptions::default()).expect("derive");
+    assert_eq!(d.per_rule[1].instances, 1);
+    assert_eq!(*d.derived.get(gridlore::map::Cell::new(1, 2)), State::Occupied);
+}

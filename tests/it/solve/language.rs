@@ -206,3 +206,30 @@ fn the_baseline_rules_are_the_baseline_filter() {
     }
     assert!(compared > 3000 && kept_unknown > 10, "{compared} cells compared, {kept_unknown} kept unknown");
 }
+
+#[test]
+fn the_rooms_rules_fill_walls_and_clear_grazed_floor() {
+    let p = program(include_str!("../../../rules/rooms.rules"));
+    // A wall seen from above and below (its inside unknown), a conflict cell amid free
+    // floor, and an unknown pocket in a room.
+    let map = map_from_rows(&[
+        "..........",
+        "#########.",
+        "#???????#.",
+        "#########.",
+        "..........",
+        "...!......",
+        "......?...",
+        "..........",
+    ]);
+    let d = derive(&p, &map, &DeriveOptions::default()).expect("derive");
+    assert!(d.optimal);
+    for x in 1..8 {
+        assert_eq!(*d.derived.get(Cell::new(x, 5)), State::Occupied, "wall inside at ({x},5)");
+    }
+    assert_eq!(*d.derived.get(Cell::new(3, 2)), State::Empty, "grazed floor");
+    assert_eq!(*d.derived.get(Cell::new(6, 1)), State::Empty, "pocket");
+    let fired = |name: &str| d.per_rule.iter().find(|r| r.rule == name).map_or(0, |r| r.instances);
+    // One instance per unknown cell of the wall; the two lone uncertain cells are pockets.
+    assert_eq!((fired("wall_inside"), fired("pocket"), fired("free_majority")), (7, 2, 1));
+}

@@ -195,7 +195,7 @@ pub fn office_program(p: &OfficeParams) -> Program {
             scope: StateSet::UNCERTAIN,
             binder: Some(Binder {
                 var: VarId(0),
-                family: Family::Lines { len: p.wall_len, dirs: Direction::ALL.to_vec() },
+                family: Family::Lines { len: p.wall_len, longest: p.wall_len, dirs: Direction::ALL.to_vec() },
                 span: s,
             }),
             each: None,
