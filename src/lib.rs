@@ -33,6 +33,7 @@ pub mod deadline;
 pub mod derive;
 pub mod diag;
 pub mod eval;
+pub mod expect;
 pub mod explain;
 pub mod format;
 pub mod generate;

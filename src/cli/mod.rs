@@ -32,6 +32,7 @@ mod show;
 mod signals;
 mod simulate;
 mod solve;
+mod test;
 
 #[derive(Parser)]
 #[command(
@@ -61,6 +62,8 @@ enum Command {
     Check(check::Args),
     /// Print a checked rule program as the grounder sees it.
     Show(show::Args),
+    /// Run a rule file's tests: derive maps and check their `; expect` lines.
+    Test(test::Args),
     /// Fuse mass maps with the conjunctive rule: `fuse A.npy B.npy -o F.npy`.
     Fuse(fuse::Args),
     /// Convert any map between formats (.map, .png, .yaml, .npy); a mass map is categorized (largest mass wins).
@@ -109,6 +112,7 @@ pub fn main() -> ExitCode {
         Command::Rules(args) => rules::run(args),
         Command::Check(args) => check::run(args),
         Command::Show(args) => show::run(args),
+        Command::Test(args) => test::run(args),
         Command::Fuse(args) => fuse::run(args),
         Command::Convert(args) => convert::run(args),
         Command::Render(args) => render::run(args),

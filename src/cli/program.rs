@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 /// For `check` and `show`: the rules files as positional arguments.
 #[derive(clap::Args, Debug)]
 pub struct ProgramArgs {
-    /// The `.rules` files, read in order as one program; without any, the
-    /// built-in office rules (`gridlore rules` prints them).
+    /// The `.rules` files, read in order as one program (`-`: standard input);
+    /// without any, the built-in office rules (`gridlore rules` prints them).
     pub rules: Vec<PathBuf>,
     /// Override a parameter, e.g. `--set wall_len=7` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
@@ -45,6 +45,12 @@ pub fn roots(paths: &[PathBuf]) -> miette::Result<Vec<check::Root>> {
     paths
         .iter()
         .map(|p| {
+            if p.as_os_str() == "-" {
+                // Standard input (an editor piping its buffer); includes start from the working directory.
+                let text = std::io::read_to_string(std::io::stdin())
+                    .map_err(|e| miette!("cannot read the rules from standard input: {e}"))?;
+                return Ok(check::Root { name: "<stdin>".into(), text, path: None });
+            }
             Ok(check::Root {
                 name: p.display().to_string(),
                 text: gridlore::format::read_text(p)?,

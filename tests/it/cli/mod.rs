@@ -4,6 +4,7 @@ mod check;
 mod frames;
 mod maps;
 mod outputs;
+mod rule_tests;
 mod simulate;
 mod snapshots;
 mod solve;
