@@ -15,7 +15,15 @@ fn every_shipped_rule_file_with_tests_passes_them() {
         assert!(out.contains(" passed, 0 failed") && !out.contains("FAIL"), "{out}");
         tested += 1;
     }
-    assert!(tested >= 3, "{tested} rule files tested");
+    assert!(tested >= 5, "{tested} rule files tested");
+    // Every shipped rule file has its tests.
+    for entry in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/rules")).expect("rules") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "rules") {
+            let stem = path.file_stem().expect("stem").to_string_lossy().into_owned();
+            assert!(path.with_file_name("tests").join(&stem).is_dir(), "rules/tests/{stem}/ is missing");
+        }
+    }
 }
 
 #[test]
@@ -39,4 +47,27 @@ fn an_unreadable_expectation_is_an_error_at_its_place() {
     assert_eq!(o.status.code(), Some(1));
     let text = flat_text(&o);
     assert!(text.contains("bad.map:2:16") && text.contains("`ocupied`isnotastate"), "{text}");
+}
+
+#[test]
+fn check_reads_standard_input() {
+    use std::io::Write as _;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_gridlore"))
+        .args(["check", "-"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run gridlore");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(b"include office\nrule extra weight 1 {\n  then cell(here) is emty\n}\n")
+        .expect("write");
+    let o = child.wait_with_output().expect("wait");
+    assert_eq!(o.status.code(), Some(1));
+    let text = flat_text(&o);
+    assert!(text.contains("<stdin>:3:") && text.contains("didyoumean`empty`?"), "{text}");
 }
