@@ -68,7 +68,7 @@ pub fn check(file: &ast::File, overrides: &[(String, String)]) -> Result<Checked
 /// (without the source; [`load`] attaches it for rendering).
 #[derive(Clone, Debug, PartialEq, Error, Diagnostic)]
 pub enum Failure {
-    /// `rule r weight 1 { then }`: a file is not a program (the first syntax error of each such file).
+    /// `rule r weight 1 { then }`: a file is not a program (its syntax errors, parsing resumed at each next declaration).
     #[error("{} syntax error(s) in the rule program", .0.len())]
     #[diagnostic(code(gridlore::parse::failed))]
     Parse(#[related] Vec<ParseError>),
@@ -101,7 +101,7 @@ pub fn analyse(source: &str, overrides: &[(String, String)]) -> Result<Checked, 
 /// the files come back either way, to locate the diagnostics.
 ///
 /// # Errors
-/// [`Failure::Parse`] with every file's first syntax error, else [`Failure::Check`] with the includes that could not
+/// [`Failure::Parse`] with the syntax errors of every file, else [`Failure::Check`] with the includes that could not
 /// be read, else with every check error.
 pub fn analyse_roots(roots: &[Root], overrides: &[(String, String)]) -> (Sources, Result<Checked, Failure>) {
     let loaded = modules::read(roots);

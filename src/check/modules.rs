@@ -84,8 +84,8 @@ impl Loader {
         let base = self.sources.push(name, text, path);
         let file = match parse::parse_at(text, base) {
             Ok(file) => file,
-            Err(e) => {
-                self.parse_errors.push(e);
+            Err(_) => {
+                self.parse_errors.extend(parse::syntax_errors(text, base));
                 return;
             }
         };

@@ -281,15 +281,6 @@ pub fn instance_of(
     instance_body(eval, f, rule, &mut env).map(|body| (body, weight))
 }
 
-/// The body of `rule`'s instance at `c`, or `None` when the rule is not instantiated there
-/// (a `for each` rule never is: its instances belong to regions, see [`instance_of`]).
-pub fn instance_at(eval: &Evaluator<'_>, f: &mut Formulas, rule: &Rule, c: Cell) -> Option<NodeId> {
-    if rule.each.is_some() {
-        return None;
-    }
-    instance_of(eval, f, rule, c, None).map(|(body, _)| body)
-}
-
 fn instance_body(eval: &Evaluator<'_>, f: &mut Formulas, rule: &Rule, env: &mut Env) -> Option<NodeId> {
     let c = env.here;
     match &rule.binder {

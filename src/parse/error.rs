@@ -1,4 +1,4 @@
-//! Errors of the parse stage. Parsing stops at the first syntax error.
+//! Errors of the parse stage. `parse` stops at the first syntax error; `syntax_errors` resumes at each next declaration.
 
 use miette::{Diagnostic, SourceSpan};
 use thiserror::Error;

@@ -33,6 +33,46 @@ thread_local! {
     static BASE: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
+/// Every syntax error of a file that starts at byte `base` of its program's
+/// text: after an error, parsing starts again at the next line that begins
+/// a declaration (`param`, `stencil`, `rule`, `include`, `override`), so one
+/// mistake does not hide the next. Empty when the file parses.
+pub fn syntax_errors(source: &str, base: usize) -> Vec<ParseError> {
+    let mut errors = Vec::new();
+    let mut start = 0;
+    while let Err(e) = parse_at(&source[start..], base + start) {
+        let at = e.offset().saturating_sub(base);
+        errors.push(e);
+        // Too deep nesting and internal errors are not local: stop at the first.
+        if errors.last().is_some_and(|e| matches!(e, ParseError::TooDeep { .. } | ParseError::Internal { .. })) {
+            break;
+        }
+        match next_declaration(source, at.max(start) + 1) {
+            Some(next) => start = next,
+            None => break,
+        }
+    }
+    errors
+}
+
+/// The offset of the first line at or after `from` that starts with a declaration keyword.
+fn next_declaration(source: &str, from: usize) -> Option<usize> {
+    const STARTS: [&str; 5] = ["param", "stencil", "rule", "include", "override"];
+    let mut offset = 0;
+    for line in source.split_inclusive('\n') {
+        let line_start = offset;
+        offset += line.len();
+        if line_start < from {
+            continue;
+        }
+        let word: String = line.chars().take_while(|c| c.is_ascii_alphabetic()).collect();
+        if STARTS.contains(&word.as_str()) {
+            return Some(line_start);
+        }
+    }
+    None
+}
+
 /// [`parse`] for a file that starts at byte `base` of its program's text:
 /// every span in the tree and in the error is shifted by `base`.
 ///

@@ -71,9 +71,10 @@ fn comparisons_and_regions() {
                   count(n in vonneumann(1): cell(n) is empty) >= 1\n}\n\
                   rule pocket weight 4 * size(r) {\n  for each r in regions(unknown, vonneumann, max 3)\n  \
                   when all(n in border(r): fused(n) is empty)\n  then all(n in r: cell(n) is empty)\n}\n";
-    // The pocket's border has a wall on the first map, none on the second.
+    // The pocket's border has a wall on the first map, none on the last; on the second the
+    // multiple of the middle cell meets two uncertain neighbours.
     for (rule, map) in
-        [("more_free", ".?..\n.?#.\n....\n"), ("twice", ".?..\n.?#.\n....\n"), ("pocket", ".?..\n.?..\n....\n")]
+        [("more_free", ".?..\n.?#.\n....\n"), ("twice", ".#.\n???\n.#.\n"), ("pocket", ".?..\n.?..\n....\n")]
     {
         let p = only_rule(source, rule, &[]);
         insta::assert_snapshot!(format!("language_{rule}"), cnf_listing(&p, map, CardEncoding::SeqCounter));
