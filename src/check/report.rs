@@ -18,6 +18,12 @@ pub struct Record {
     pub line: Option<usize>,
     /// 1-based, in characters; absent exactly when `line` is.
     pub column: Option<usize>,
+    /// Where the first label ends (the position after its last character), 1-based.
+    pub end_line: Option<usize>,
+    /// 1-based, in characters; absent exactly when `end_line` is.
+    pub end_column: Option<usize>,
+    /// The other labels: a name's first declaration, the binding of a variable used outside it.
+    pub related: Vec<Place>,
     /// The suggestion shown under the message, if any.
     pub help: Option<String>,
 }
@@ -25,13 +31,16 @@ pub struct Record {
 impl Record {
     /// The record of `d`, located by its first label in the program's files.
     pub fn new(d: &dyn Diagnostic, sources: &super::Sources) -> Record {
-        let offset = d.labels().and_then(|mut labels| labels.next()).map(|l| l.offset());
-        let (file, line, column) = match offset.and_then(|o| sources.position(o)) {
-            Some((f, l, c)) => (Some(f.to_string()), Some(l), Some(c)),
-            None => (None, None, None),
-        };
+        let labels: Vec<miette::LabeledSpan> = d.labels().map(Iterator::collect).unwrap_or_default();
+        let first = labels.first().and_then(|l| Place::of(l, sources));
+        let related = labels.iter().skip(1).filter_map(|l| Place::of(l, sources)).collect();
         Record {
-            file,
+            file: first.as_ref().map(|p| p.file.clone()),
+            line: first.as_ref().map(|p| p.line),
+            column: first.as_ref().map(|p| p.column),
+            end_line: first.as_ref().map(|p| p.end_line),
+            end_column: first.as_ref().map(|p| p.end_column),
+            related,
             severity: match d.severity() {
                 Some(Severity::Warning) => "warning",
                 Some(Severity::Advice) => "advice",
@@ -39,10 +48,33 @@ impl Record {
             },
             code: d.code().map(|c| c.to_string()).unwrap_or_default(),
             message: d.to_string(),
-            line,
-            column,
             help: d.help().map(|h| h.to_string()),
         }
+    }
+}
+
+/// A labelled stretch of a file: start and end, 1-based, end after the last character.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Place {
+    /// The file.
+    pub file: String,
+    /// Start line.
+    pub line: usize,
+    /// Start column, in characters.
+    pub column: usize,
+    /// End line.
+    pub end_line: usize,
+    /// End column, in characters (exclusive).
+    pub end_column: usize,
+    /// The label's text, such as `first here`.
+    pub label: Option<String>,
+}
+
+impl Place {
+    fn of(l: &miette::LabeledSpan, sources: &super::Sources) -> Option<Place> {
+        let (file, line, column) = sources.position(l.offset())?;
+        let (_, end_line, end_column) = sources.position(l.offset() + l.len())?;
+        Some(Place { file: file.to_string(), line, column, end_line, end_column, label: l.label().map(str::to_string) })
     }
 }
 

@@ -66,6 +66,15 @@ fn a_name_declared_in_two_files_shows_both() {
     let text = format!("{:?}", miette::Report::new(failure));
     assert!(text.contains("duplicate parameter `wall_len`"), "{text}");
     assert!(text.contains("mine.rules:2:7") && text.contains("office.rules (built in):11:7"), "{text}");
+    // The JSON report has both places, each with its file, start and end.
+    let o = gridlore(&["check", "--format", "json", mine.to_str().expect("utf-8")]);
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let d = &doc["diagnostics"][0];
+    assert_eq!((d["line"].as_u64(), d["column"].as_u64(), d["end_column"].as_u64()), (Some(2), Some(7), Some(15)));
+    assert!(d["file"].as_str().is_some_and(|f| f.ends_with("mine.rules")), "{d}");
+    let first = &d["related"][0];
+    assert_eq!(first["file"], "office.rules (built in)");
+    assert_eq!((first["line"].as_u64(), first["end_column"].as_u64()), (Some(11), Some(15)));
 }
 
 #[test]
