@@ -620,6 +620,22 @@ pub struct Turn {
     pub quarter: u8,
 }
 
+impl RuleWeight {
+    /// The weight of one instance, 0 for a hard rule; `value` computes a
+    /// scaled weight at the instance. `None` when a scaled weight is below 1:
+    /// then the instance is dropped.
+    pub fn of_instance(&self, value: impl FnOnce(&IntExpr) -> i128) -> Option<u64> {
+        match self {
+            RuleWeight::Hard => Some(0),
+            RuleWeight::Soft(w) => Some(*w),
+            RuleWeight::Scaled(e) => {
+                let w = value(e);
+                (w >= 1).then(|| u64::try_from(w).unwrap_or(u64::MAX))
+            }
+        }
+    }
+}
+
 impl Turn {
     /// The stencil as drawn.
     pub const IDENTITY: Turn = Turn { mirror: false, quarter: 0 };

@@ -190,15 +190,7 @@ impl<'a> Printer<'a> {
             Pos::Var(v) => self.var(v).to_owned(),
             Pos::First(v) => format!("first({})", self.var(v)),
             Pos::Last(v) => format!("last({})", self.var(v)),
-            Pos::Shifted { base, dx, dy } => {
-                let base = match base {
-                    Anchor::Here => Pos::Here,
-                    Anchor::Var(v) => Pos::Var(v),
-                    Anchor::First(v) => Pos::First(v),
-                    Anchor::Last(v) => Pos::Last(v),
-                };
-                format!("{} + ({dx}, {dy})", self.pos(base))
-            }
+            Pos::Shifted { base, dx, dy } => format!("{} + ({dx}, {dy})", self.pos(Pos::shifted(base, 0, 0))),
         }
     }
 

@@ -51,28 +51,14 @@ pub fn run(args: Args) -> miette::Result<()> {
         if x >= map.width() || y >= map.height() {
             return Err(miette!("cell ({x},{y}) is outside the {} × {} map", map.width(), map.height()));
         }
-        let memory = Some(args.memory.limit());
-        check_size(&map, memory).map_err(|e| miette::Report::new(*e))?;
-        let (g, cnf) = compile_within(
-            &program,
-            &map,
-            args.encoding,
-            &Budget { deadline: gridlore::solve::Deadline::NONE, memory },
-        )?;
+        let (g, cnf) = compile_map(&program, &map, args.encoding, &args.memory)?;
         out!("{}", cell_listing(&program, &g, &cnf, Cell::new(x, y)))?;
         return Ok(());
     }
     if let Some(map_path) = args.file.as_ref().filter(|f| f.extension().is_none_or(|e| e != "rules")) {
         let program = RulesArgs { rules: args.rules, overrides: args.overrides }.load()?;
         let map = format::read_categorical(map_path)?;
-        let memory = Some(args.memory.limit());
-        check_size(&map, memory).map_err(|e| miette::Report::new(*e))?;
-        let (g, _) = compile_within(
-            &program,
-            &map,
-            args.encoding,
-            &Budget { deadline: gridlore::solve::Deadline::NONE, memory },
-        )?;
+        let (g, _) = compile_map(&program, &map, args.encoding, &args.memory)?;
         out!("{}", instances_report(&program, &map, &g))?;
         return Ok(());
     }
@@ -87,6 +73,18 @@ pub fn run(args: Args) -> miette::Result<()> {
     super::program::warn(&checked);
     out!("{}", checked.program)?;
     Ok(())
+}
+
+/// Grounds and lowers `program` over `map` within the memory limit, without a deadline.
+fn compile_map(
+    program: &gridlore::ir::Program,
+    map: &gridlore::map::CategoricalMap,
+    encoding: CardEncoding,
+    memory: &super::memory::MemoryArgs,
+) -> miette::Result<(gridlore::ground::Grounding, gridlore::cnf::WeightedCnf)> {
+    let memory = Some(memory.limit());
+    check_size(map, memory).map_err(|e| miette::Report::new(*e))?;
+    Ok(compile_within(program, map, encoding, &Budget { deadline: gridlore::solve::Deadline::NONE, memory })?)
 }
 
 /// Instances per rule over a map; for a region rule, how many components were

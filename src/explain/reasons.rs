@@ -7,7 +7,7 @@
 use crate::ground::eval::{apply, compare, holds, size_of};
 use crate::ground::patterns::{family_windows, pattern_cells, pattern_cells_unordered, Env, Window};
 use crate::ground::regions;
-use crate::ir::{Bound, Cmp, Expr, Family, IntExpr, Pattern, Pos, Program, Rule, RuleWeight, VarId, View};
+use crate::ir::{Bound, Cmp, Expr, Family, IntExpr, Pattern, Pos, Program, Rule, VarId, View};
 use crate::map::{CategoricalMap, Cell};
 
 /// Judges rule instances straight from the checked program on a fused map Y and an assumed map a.
@@ -88,17 +88,7 @@ impl Reasoner<'_> {
         if let Some(each) = &rule.each {
             env.region = Some(std::sync::Arc::new(regions::at(self.fused, &each.regions, c)?));
         }
-        let weight = match &rule.weight {
-            RuleWeight::Hard => 0,
-            RuleWeight::Soft(w) => *w,
-            RuleWeight::Scaled(e) => {
-                let w = self.int(rule, &mut env, e);
-                if w < 1 {
-                    return None;
-                }
-                u64::try_from(w).unwrap_or(u64::MAX)
-            }
-        };
+        let weight = rule.weight.of_instance(|e| self.int(rule, &mut env, e))?;
         Some((env, weight))
     }
 

@@ -267,17 +267,7 @@ pub fn instance_of(
     }
     let mut env = Env::new(c, rule.vars.len());
     env.region = region;
-    let weight = match &rule.weight {
-        RuleWeight::Hard => 0,
-        RuleWeight::Soft(w) => *w,
-        RuleWeight::Scaled(e) => {
-            let w = eval.value(&mut env, e);
-            if w < 1 {
-                return None;
-            }
-            u64::try_from(w).unwrap_or(u64::MAX)
-        }
-    };
+    let weight = rule.weight.of_instance(|e| eval.value(&mut env, e))?;
     instance_body(eval, f, rule, &mut env).map(|body| (body, weight))
 }
 
