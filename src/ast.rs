@@ -189,8 +189,9 @@ pub struct Rule {
 pub enum Weight {
     /// `hard`: every instance must hold.
     Hard,
-    /// `weight W`: an integer literal or a parameter name; the checker requires it to be positive.
-    Soft(Operand),
+    /// `weight W [@ LEVEL]`: an integer literal, a parameter name or arithmetic, which the checker
+    /// requires to be positive; `LEVEL` (default 0) is the priority level.
+    Soft(Operand, Option<IntExpr>),
 }
 
 /// A state word (`empty`, `uncertain`, `any`, ...) or an explicit set.

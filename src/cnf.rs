@@ -22,6 +22,106 @@ pub struct WeightedCnf {
     pub definitions: BTreeMap<Var, Definition>,
     /// The literal of each instance's body (`None` when the body is constant).
     pub instance_lits: Vec<Option<Lit>>,
+    /// The priority levels folded into the weights of `soft` and `offset`.
+    pub levels: Levels,
+}
+
+/// The priority levels (`weight W @ LEVEL`) of a lexicographic objective,
+/// highest first. Each level's weights are multiplied by its `scale`, which
+/// is larger than the scaled weight of all lower levels together: so the
+/// one number `soft` and `offset` add up to orders solutions exactly as the
+/// levels one after the other, any MaxSAT solver reads it (WCNF), and
+/// [`Levels::split`] recovers each level's own weight from it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Levels(Vec<Level>);
+
+/// One priority level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Level {
+    /// The `@ LEVEL` written (0 when none is).
+    pub priority: i64,
+    /// What the level's weights are multiplied by: 1 for the lowest.
+    pub scale: u64,
+}
+
+impl Default for Levels {
+    /// One level, 0, with weights as written: every program without `@`.
+    fn default() -> Self {
+        Levels(vec![Level { priority: 0, scale: 1 }])
+    }
+}
+
+impl Levels {
+    /// The levels of the given `(priority, total weight)` pairs; `None` when the scaled total
+    /// exceeds `max`. Each scale is one more than the scaled total of the levels below it, times the
+    /// scale below it, the least that keeps the levels apart.
+    pub fn of(mut totals: Vec<(i64, u64)>, max: u64) -> Option<Levels> {
+        totals.sort_unstable();
+        totals.dedup_by(|b, a| {
+            let same = a.0 == b.0;
+            if same {
+                a.1 = a.1.saturating_add(b.1);
+            }
+            same
+        });
+        if totals.is_empty() {
+            return Some(Levels::default());
+        }
+        let mut levels = Vec::with_capacity(totals.len());
+        let (mut scale, mut scaled_total) = (1u128, 0u128);
+        for (i, (priority, total)) in totals.iter().enumerate() {
+            if i > 0 {
+                scale = scaled_total + 1;
+            }
+            scaled_total += scale * u128::from(*total);
+            if scaled_total > u128::from(max) {
+                return None;
+            }
+            levels.push(Level { priority: *priority, scale: u64::try_from(scale).ok()? });
+        }
+        levels.reverse();
+        Some(Levels(levels))
+    }
+
+    /// The levels, highest first.
+    pub fn iter(&self) -> impl Iterator<Item = &Level> {
+        self.0.iter()
+    }
+
+    /// Number of levels (at least 1).
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// Always false: there is at least one level.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// The scale of the level `priority`; 1 for a level not listed.
+    pub fn scale_of(&self, priority: i64) -> u64 {
+        self.0.iter().find(|l| l.priority == priority).map_or(1, |l| l.scale)
+    }
+
+    /// The own weight of level `i` (0: the highest) in a scaled `weight`: `split(weight)[i]`.
+    pub fn own(&self, weight: u64, i: usize) -> u64 {
+        let rest = if i == 0 { weight } else { weight % self.0[i - 1].scale };
+        rest / self.0[i].scale
+    }
+
+    /// Each level's own weight in a scaled `weight` (an objective value or one
+    /// soft literal's merged weight), highest first.
+    pub fn split(&self, weight: u64) -> Vec<u64> {
+        let mut rest = weight;
+        self.0
+            .iter()
+            .map(|l| {
+                let own = rest / l.scale;
+                rest %= l.scale;
+                own
+            })
+            .collect()
+    }
 }
 
 /// What an auxiliary variable stands for.

@@ -1,7 +1,7 @@
 //! The whole job on one map: ground → lower → solve → derived map, with the
 //! figures a user asks for (weights kept and given up per rule, sizes, seconds).
 
-use crate::cnf::WeightedCnf;
+use crate::cnf::{Levels, WeightedCnf};
 use crate::explain::reasons::Reasoner;
 use crate::ground::cells::CellVars;
 use crate::ground::estimate::{human_bytes, map_bytes};
@@ -49,16 +49,32 @@ pub struct Derivation {
     pub derived: CategoricalMap,
     /// True when the falsified weight is proven minimal.
     pub optimal: bool,
-    /// Total weight of the soft instances whose body holds on `derived` (hard instances weigh 0).
+    /// Total weight of the soft instances whose body holds on `derived` (hard instances weigh 0),
+    /// each scaled by its priority level (SEMANTICS §3.5).
     pub satisfied_weight: u64,
-    /// Total weight of the soft instances whose body is false on `derived`, the offset included (SEMANTICS §3.4).
+    /// Total weight of the soft instances whose body is false on `derived`, the offset included (SEMANTICS §3.4),
+    /// each scaled by its priority level.
     pub falsified_weight: u64,
     /// Proven lower bound on the falsified weight.
     pub lower_bound: u64,
+    /// The falsified weight and lower bound per priority level, highest first, in the rules' own weights
+    /// (one level, 0, for a program without `@`).
+    pub levels: Vec<LevelOutcome>,
     /// One entry per rule, in the program's order.
     pub per_rule: Vec<RuleOutcome>,
     /// Problem sizes and seconds per stage.
     pub stats: Stats,
+}
+
+/// One priority level's share of the result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct LevelOutcome {
+    /// The level (`@ LEVEL`).
+    pub priority: i64,
+    /// Weight of the level's falsified instances, as written in its rules.
+    pub falsified_weight: u64,
+    /// Proven lower bound on it, given that every higher level is at its optimum.
+    pub lower_bound: u64,
 }
 
 /// One rule's share of the result.
@@ -165,7 +181,13 @@ pub struct Uncertified {
 /// The weight of the soft rule instances that do not hold on `derived`, each
 /// rule judged at every cell of the map straight from the checked program
 /// ([`Reasoner::holds`]), independently of grounding, lowering and solving.
-pub fn semantic_falsified_weight(program: &Program, fused: &CategoricalMap, derived: &CategoricalMap) -> u64 {
+/// Weights are scaled by their rules' priority `levels`.
+pub fn semantic_falsified_weight(
+    program: &Program,
+    fused: &CategoricalMap,
+    derived: &CategoricalMap,
+    levels: &Levels,
+) -> u64 {
     use rayon::prelude::*;
     let reasoner = Reasoner { program, fused, assumed: derived };
     (0..fused.height())
@@ -179,7 +201,7 @@ pub fn semantic_falsified_weight(program: &Program, fused: &CategoricalMap, deri
                         continue;
                     }
                     if let Some((false, w)) = reasoner.holds_weighted(rule, c) {
-                        sum += w;
+                        sum += w * levels.scale_of(rule.priority);
                     }
                 }
             }
@@ -317,13 +339,14 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
         let out = &mut per_rule[inst.rule as usize];
         out.instances += 1;
         let w = g.weight(program, i).unwrap_or(0);
+        let scaled = g.scaled_weight(program, i).unwrap_or(0);
         if g.formulas.eval(inst.body, &value) {
             out.satisfied += 1;
-            satisfied_weight += w;
+            satisfied_weight += scaled;
         } else {
             out.falsified += 1;
             out.falsified_weight += w;
-            falsified_weight += w;
+            falsified_weight += scaled;
         }
     }
     let stats = Stats {
@@ -343,7 +366,7 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
     let t4 = Instant::now();
     let judged = match options.certify {
         Certify::Formulas => falsified_weight,
-        Certify::Rules => semantic_falsified_weight(program, map, &derived),
+        Certify::Rules => semantic_falsified_weight(program, map, &derived, &g.levels),
     };
     let certify_seconds = t4.elapsed().as_secs_f64();
     let unsound = |problem: String| DeriveError::Uncertified(Box::new(Uncertified { problem }));
@@ -375,8 +398,20 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
     }
     let mut stats = stats;
     stats.seconds.certify = certify_seconds;
+    let levels = g
+        .levels
+        .iter()
+        .zip(g.levels.split(falsified_weight))
+        .zip(g.levels.split(sol.lower_bound))
+        .map(|((l, falsified_weight), lower_bound)| LevelOutcome {
+            priority: l.priority,
+            falsified_weight,
+            lower_bound,
+        })
+        .collect();
     let derivation = Derivation {
         derived,
+        levels,
         optimal: sol.lower_bound == falsified_weight,
         satisfied_weight,
         falsified_weight,

@@ -107,6 +107,9 @@ pub struct Rule {
     pub span: Span,
     /// What a falsified instance costs, or `Hard`.
     pub weight: RuleWeight,
+    /// `@ LEVEL` (default 0): the weights of a higher level outrank every
+    /// weight of the lower ones together (a lexicographic objective).
+    pub priority: i64,
     /// Fused states of the cells the rule is instantiated at (default: uncertain).
     pub scope: StateSet,
     /// `for some w in FAMILY`: the instance exists when the guard holds for some

@@ -13,7 +13,7 @@ mod limits;
 mod lint;
 mod modules;
 mod params;
-mod print;
+pub(crate) mod print;
 pub mod report;
 mod rules;
 mod scope;

@@ -135,6 +135,9 @@ impl Display for RuleDisplay<'_> {
             }
             w => write!(f, "{w}")?,
         }
+        if r.priority != 0 {
+            write!(f, " @ {}", r.priority)?;
+        }
         writeln!(f, " at {}", scope_name(r.scope))?;
         if let Some(b) = &r.binder {
             write!(f, "  for some {} in ", p.var(b.var))?;
@@ -422,7 +425,7 @@ fn states_text(states: crate::map::StateSet) -> String {
 }
 
 /// `uncertain`, `fixed` and `any` by name, other sets as listed.
-fn scope_name(scope: crate::map::StateSet) -> String {
+pub(crate) fn scope_name(scope: crate::map::StateSet) -> String {
     use crate::map::StateSet;
     match scope {
         StateSet::UNCERTAIN => "uncertain".into(),

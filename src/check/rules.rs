@@ -66,6 +66,10 @@ impl Checker {
             None => {}
         }
         let weight = self.rule_weight(&mut sc, &r.weight);
+        let priority = match &r.weight.node {
+            ast::Weight::Soft(_, Some(level)) => self.int_expr(level),
+            _ => Some(0),
+        };
         sc.in_guard = true;
         let guard = match &r.guard {
             Some(g) => self.expr(&mut sc, g),
@@ -76,13 +80,14 @@ impl Checker {
         if self.errors.len() != errors_before {
             return;
         }
-        let (Some(weight), Some(scope)) = (weight, scope) else {
+        let (Some(weight), Some(scope), Some(priority)) = (weight, scope, priority) else {
             return;
         };
         let rule = ir::Rule {
             name: r.name.node.clone(),
             span: r.span,
             weight,
+            priority,
             scope,
             binder,
             each,
@@ -97,7 +102,7 @@ impl Checker {
     fn rule_weight(&mut self, sc: &mut RuleScope, w: &crate::diag::Spanned<ast::Weight>) -> Option<RuleWeight> {
         let operand = match &w.node {
             ast::Weight::Hard => return Some(RuleWeight::Hard),
-            ast::Weight::Soft(operand) => operand,
+            ast::Weight::Soft(operand, _) => operand,
         };
         let not_positive =
             |text: String, help: String| CheckError::WeightNotPositive { text, span: operand.span().into(), help };

@@ -117,6 +117,15 @@ fn report_text(r: &CellReport) -> String {
         let _ = writeln!(out, "  forcing another state:");
         for c in &r.counterfactuals {
             match c.extra_cost {
+                Some(_) if !c.per_level.is_empty() => {
+                    let changes: Vec<String> = c.per_level.iter().map(|(p, d)| format!("@{p} {d:+}")).collect();
+                    let _ = writeln!(
+                        out,
+                        "      {:<9} changes the weight lost per level: {}",
+                        c.state.name(),
+                        changes.join(", ")
+                    );
+                }
                 Some(cost) => {
                     let _ = writeln!(out, "      {:<9} costs {cost} more weight", c.state.name());
                 }

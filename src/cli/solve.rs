@@ -5,7 +5,7 @@ use super::memory::MemoryArgs;
 use super::outputs::{ensure_not_input, print_warnings};
 use super::outputs::{errln, out, outln};
 use super::program::RulesArgs;
-use gridlore::derive::{derive, Certify, Derivation, DeriveOptions, RuleOutcome};
+use gridlore::derive::{derive, Certify, Derivation, DeriveOptions, LevelOutcome, RuleOutcome};
 use gridlore::format;
 use gridlore::lower::encode::card::CardEncoding;
 use gridlore::map::CategoricalMap;
@@ -160,6 +160,8 @@ struct Summary<'a> {
     components: usize,
     changed_cells: usize,
     seconds: Seconds,
+    /// Per priority level, highest first (one entry, level 0, without `@`).
+    levels: &'a [LevelOutcome],
     per_rule: &'a [RuleOutcome],
 }
 
@@ -191,6 +193,7 @@ pub fn summary_json(map: &CategoricalMap, d: &Derivation, write: f64) -> String 
         components: s.components,
         changed_cells: changed(map, d),
         seconds: Seconds { ground: s.seconds.ground, lower: s.seconds.lower, solve: s.seconds.solve, write },
+        levels: &d.levels,
         per_rule: &d.per_rule,
     };
     serde_json::to_string(&summary).unwrap_or_default()
@@ -205,8 +208,18 @@ pub fn summary_text(name: &str, map: &CategoricalMap, d: &Derivation, write: f64
     let _ = writeln!(out, "{name}: {} × {} cells, {uncertain} uncertain", map.width(), map.height());
     let verdict =
         if d.optimal { "optimal".to_owned() } else { format!("not proven optimal (lower bound {})", d.lower_bound) };
-    let _ =
-        writeln!(out, "falsified weight {} ({verdict}), satisfied weight {}", d.falsified_weight, d.satisfied_weight);
+    if let [_] = d.levels[..] {
+        let _ = writeln!(
+            out,
+            "falsified weight {} ({verdict}), satisfied weight {}",
+            d.falsified_weight, d.satisfied_weight
+        );
+    } else {
+        // A scaled total means nothing to a reader: each level in its rules' own weights.
+        let levels: Vec<String> = d.levels.iter().map(|l| format!("@{} {}", l.priority, l.falsified_weight)).collect();
+        let verdict = if d.optimal { "optimal".to_owned() } else { "not proven optimal".to_owned() };
+        let _ = writeln!(out, "falsified weight per priority level: {} ({verdict})", levels.join(", "));
+    }
     let _ = writeln!(out, "changed {} cells; uncertain cells left: {after}", changed(map, d));
     let _ = writeln!(
         out,

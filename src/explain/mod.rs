@@ -47,8 +47,12 @@ pub struct InstanceReport {
 pub struct Counterfactual {
     /// The state the cell is forced into (never its derived state).
     pub state: State,
-    /// Extra falsified weight over the optimum; `None` when the state is not allowed.
+    /// Extra falsified weight over the optimum (scaled by priority levels); `None` when the state is not allowed.
     pub extra_cost: Option<u64>,
+    /// With priority levels: the change of each level's own falsified weight, highest first, as
+    /// `(level, change)`; a lower level may gain (negative) what a higher one loses. Empty with one level.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub per_level: Vec<(i64, i64)>,
 }
 
 /// Which rule decided a changed cell.
@@ -196,7 +200,7 @@ pub fn counterfactuals(run: &Run, fused: &CategoricalMap, c: Cell) -> Vec<Counte
     comp.hard.pop();
     let local = |v: Var| comp.vars.binary_search(&v.idx32()).ok().map(|i| Var::new(i as u32));
     let deadline = Deadline::NONE;
-    let Ok(base) = solve_component(&comp, &deadline, sat::Backend::default()) else { return Vec::new() };
+    let Ok(base) = solve_component(&comp, &cnf.levels, &deadline, sat::Backend::default()) else { return Vec::new() };
     if base.lower_bound != base.cost {
         return Vec::new();
     }
@@ -214,13 +218,25 @@ pub fn counterfactuals(run: &Run, fused: &CategoricalMap, c: Cell) -> Vec<Counte
                         let l = local(v)?;
                         forced.hard.push(vec![if bit { l.pos_lit() } else { l.neg_lit() }]);
                     }
-                    let out = solve_component(&forced, &deadline, sat::Backend::default()).ok()?;
+                    let out = solve_component(&forced, &cnf.levels, &deadline, sat::Backend::default()).ok()?;
                     // Only a proven optimum gives a true difference.
                     (out.lower_bound == out.cost).then_some(())?;
-                    Some(out.cost.saturating_sub(base.cost))
+                    Some(out.cost)
                 })
                 .flatten();
-            Counterfactual { state: s, extra_cost }
+            let per_level = match extra_cost {
+                Some(forced) if cnf.levels.len() > 1 => {
+                    let (now, then) = (cnf.levels.split(base.cost), cnf.levels.split(forced));
+                    let change = now.iter().zip(then).map(|(a, b)| i64::try_from(b).unwrap_or(i64::MAX) - *a as i64);
+                    cnf.levels.iter().map(|l| l.priority).zip(change).collect()
+                }
+                _ => Vec::new(),
+            };
+            Counterfactual {
+                state: s,
+                extra_cost: extra_cost.map(|forced| forced.saturating_sub(base.cost)),
+                per_level,
+            }
         })
         .collect()
 }

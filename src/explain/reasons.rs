@@ -31,6 +31,39 @@ pub struct Judgement {
     pub body: Vec<String>,
 }
 
+/// Why a rule did or did not hold at a cell ([`Reasoner::why_not`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "verdict", content = "reasons", rename_all = "snake_case")]
+pub enum WhyNot {
+    /// The cell's fused state is outside the rule's `at` states.
+    OutOfScope(String),
+    /// A `for each` rule: no region of at most its size is anchored at the cell.
+    NoRegion(String),
+    /// The instance's scaled weight is below 1.
+    Dropped(String),
+    /// The guard fails (for every window of a family): its reasons on the fused map.
+    Guard(Vec<String>),
+    /// The rule has an instance here, judged on the assumed map.
+    Judged(Judgement),
+}
+
+/// Windows whose failed guard `why_not` lists, at most.
+const MAX_WINDOWS_SHOWN: usize = 12;
+
+/// Why no region of a `for each` rule is anchored at `c`.
+fn region_miss(fused: &CategoricalMap, r: &crate::ir::Regions, c: Cell) -> String {
+    let s = *fused.get(c);
+    if !r.states.contains(s) {
+        return format!("the cell is fused {s}, not one of the regions' states {}", r.states);
+    }
+    let found = regions::find(fused, r);
+    let at = found.regions.iter().find(|g| g.cells.contains(&c));
+    match at {
+        Some(g) => format!("the cell belongs to the region anchored at {} (its first cell in row order)", g.cells[0]),
+        None => format!("the cell's component has more than {} cells (max {})", r.max, r.max),
+    }
+}
+
 /// Reasons being collected, or not: the certificate check after every solve
 /// judges every instance and has no use for the text.
 pub struct Notes(Option<Vec<String>>);
@@ -110,6 +143,66 @@ impl Reasoner<'_> {
             }
         }
         instance.then_some(false)
+    }
+
+    /// Why the rule does or does not hold at `c`, in the order an instance is
+    /// made: the scope, the region (for `for each`), the weight, the guard of
+    /// each window, then the body (on the assumed map).
+    pub fn why_not(&self, rule: &Rule, c: Cell) -> WhyNot {
+        let fused = *self.fused.get(c);
+        if !rule.scope.contains(fused) {
+            return WhyNot::OutOfScope(format!(
+                "the cell is fused {fused}; the rule applies at {} cells",
+                crate::check::print::scope_name(rule.scope)
+            ));
+        }
+        if let Some(each) = &rule.each {
+            if regions::at(self.fused, &each.regions, c).is_none() {
+                return WhyNot::NoRegion(region_miss(self.fused, &each.regions, c));
+            }
+        }
+        let Some((mut env, _)) = self.instance(rule, c) else {
+            return WhyNot::Dropped("the weight computed for this instance is below 1: it is dropped".into());
+        };
+        match &rule.binder {
+            None => {
+                let mut guard = Notes::on();
+                if !self.eval(rule, &mut env, &rule.guard, &mut guard) {
+                    return WhyNot::Guard(guard.take());
+                }
+                self.judge(rule, c).map_or(WhyNot::Guard(Vec::new()), WhyNot::Judged)
+            }
+            Some(b) => {
+                let slot = b.var.0 as usize;
+                let windows = family_windows(self.program, self.fused, c, &b.family);
+                if windows.is_empty() {
+                    return WhyNot::Guard(vec![format!(
+                        "no window of {} through the cell fits in the map",
+                        family_text(self.program, &b.family)
+                    )]);
+                }
+                let mut failed = Vec::new();
+                for w in &windows {
+                    env.windows[slot] = Some(*w);
+                    let mut notes = Notes::on();
+                    if self.eval(rule, &mut env, &rule.guard, &mut notes) {
+                        return self.judge(rule, c).map_or(WhyNot::Guard(Vec::new()), WhyNot::Judged);
+                    }
+                    failed.push(format!("{}: {}", window_text(w), notes.take().join("; ")));
+                }
+                let name = &rule.vars[slot].name;
+                let mut lines = vec![format!(
+                    "none of the {} windows `{name}` in {} qualifies:",
+                    windows.len(),
+                    family_text(self.program, &b.family)
+                )];
+                lines.extend(failed.into_iter().take(MAX_WINDOWS_SHOWN));
+                if windows.len() > MAX_WINDOWS_SHOWN {
+                    lines.push(format!("... and {} more", windows.len() - MAX_WINDOWS_SHOWN));
+                }
+                WhyNot::Guard(lines)
+            }
+        }
     }
 
     /// `None` when the rule has no instance at `c`.

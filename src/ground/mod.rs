@@ -13,6 +13,7 @@ pub mod line_counts;
 pub mod patterns;
 pub mod regions;
 
+use crate::cnf::Levels;
 use crate::ir::{Program, Rule, RuleWeight};
 use crate::map::{CategoricalMap, Cell};
 use cells::CellVars;
@@ -47,6 +48,8 @@ pub struct Grounding {
     /// The weights of the instances of rules weighted per instance
     /// ([`RuleWeight::Scaled`]), by index into `instances`.
     pub scaled: FxHashMap<u32, u64>,
+    /// The priority levels of the soft rules, with the scale of each.
+    pub levels: Levels,
 }
 
 /// A ground program that cannot be solved.
@@ -86,6 +89,27 @@ pub enum GroundError {
         rule_total: u128,
         /// Every instance's weight summed.
         total: u128,
+    },
+    /// Weights on several priority levels that, each level scaled above all lower ones, add up
+    /// beyond 64 bits: three levels of rules with a million instances each.
+    #[error(
+        "the rules' weights do not fit in 64 bits once level @{priority} is scaled above the {} below it \
+         (rules {}): with priorities, each level's weights are multiplied by one more than the total \
+         weight of all lower levels",
+        if *levels > 2 { "levels" } else { "level" },
+        rules.iter().map(|r| format!("`{r}`")).collect::<Vec<_>>().join(", ")
+    )]
+    #[diagnostic(
+        code(gridlore::ground::priority_overflow),
+        help("use fewer priority levels, or smaller weights on the lower levels (only their ratios matter); a hard rule needs no level")
+    )]
+    PriorityOverflow {
+        /// The level whose scale broke the limit.
+        priority: i64,
+        /// Its rules.
+        rules: Vec<String>,
+        /// How many levels the program has.
+        levels: usize,
     },
     /// The deadline passed before every row was ground: `solve big.png --timeout 5`
     /// when grounding the map alone takes longer than five seconds.
@@ -242,13 +266,39 @@ pub fn ground_within(program: &Program, map: &CategoricalMap, budget: &Budget) -
         let cells = violated.iter().filter(|(r, _)| r == first).map(|(_, c)| *c).take(MAX_LISTED).collect();
         return Err(GroundError::HardRuleViolated { rule, cells, total: violated.len() });
     }
-    let total: u128 = weight_of_rule.iter().sum();
-    if total > u128::from(MAX_TOTAL_WEIGHT) {
-        let (heaviest, rule_total) =
-            weight_of_rule.iter().enumerate().max_by_key(|(_, w)| **w).map(|(r, w)| (r, *w)).unwrap_or_default();
-        return Err(GroundError::WeightOverflow { rule: program.rules[heaviest].name.clone(), rule_total, total });
+    let levels = levels_of(program, &weight_of_rule)?;
+    Ok(Grounding { formulas, cells, instances, scaled, levels })
+}
+
+/// The priority levels of the soft rules, from their instances' weights per
+/// rule; an error when the weights, scaled by their levels, add up beyond
+/// [`MAX_TOTAL_WEIGHT`].
+fn levels_of(program: &Program, weight_of_rule: &[u128]) -> Result<Levels, GroundError> {
+    let soft = || program.rules.iter().zip(weight_of_rule).filter(|(r, _)| r.weight != RuleWeight::Hard);
+    let totals = soft().map(|(r, w)| (r.priority, u64::try_from(*w).unwrap_or(u64::MAX))).collect();
+    if let Some(levels) = Levels::of(totals, MAX_TOTAL_WEIGHT) {
+        return Ok(levels);
     }
-    Ok(Grounding { formulas, cells, instances, scaled })
+    let total: u128 = weight_of_rule.iter().sum();
+    let (heaviest, rule_total) = soft().max_by_key(|(_, w)| **w).map(|(r, w)| (r.name.clone(), *w)).unwrap_or_default();
+    let mut priorities: Vec<i64> = soft().map(|(r, _)| r.priority).collect();
+    priorities.sort_unstable();
+    priorities.dedup();
+    if total > u128::from(MAX_TOTAL_WEIGHT) || priorities.len() < 2 {
+        return Err(GroundError::WeightOverflow { rule: heaviest, rule_total, total });
+    }
+    // The scales multiply: name the rules of the lowest level whose scale breaks the limit.
+    let total_at =
+        |p: i64| soft().filter(move |(r, _)| r.priority == p).map(|(_, w)| u64::try_from(*w).unwrap_or(u64::MAX));
+    let mut below = Vec::new();
+    for p in &priorities {
+        below.push((*p, total_at(*p).fold(0u64, u64::saturating_add)));
+        if Levels::of(below.clone(), MAX_TOTAL_WEIGHT).is_none() {
+            let rules = soft().filter(|(r, _)| r.priority == *p).map(|(r, _)| r.name.clone()).collect();
+            return Err(GroundError::PriorityOverflow { priority: *p, rules, levels: priorities.len() });
+        }
+    }
+    Err(GroundError::WeightOverflow { rule: heaviest, rule_total, total })
 }
 
 /// The body and weight (0 for a hard rule) of `rule`'s instance at `c`, or
@@ -290,7 +340,14 @@ fn instance_body(eval: &Evaluator<'_>, f: &mut Formulas, rule: &Rule, env: &mut 
 }
 
 impl Grounding {
-    /// The weight of instance `i`: `None` for a hard rule's.
+    /// The weight of instance `i` in the objective, its rule's weight times the
+    /// scale of the rule's priority level: `None` for a hard rule's.
+    pub fn scaled_weight(&self, program: &Program, i: usize) -> Option<u64> {
+        let rule = &program.rules[self.instances[i].rule as usize];
+        self.weight(program, i).map(|w| w * self.levels.scale_of(rule.priority))
+    }
+
+    /// The weight of instance `i` as written: `None` for a hard rule's.
     pub fn weight(&self, program: &Program, i: usize) -> Option<u64> {
         match program.rules[self.instances[i].rule as usize].weight {
             RuleWeight::Hard => None,

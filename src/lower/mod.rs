@@ -40,7 +40,7 @@ pub fn lower(program: &Program, g: &Grounding, encoding: CardEncoding) -> Weight
     let mut offset = 0;
     let mut instance_lits = Vec::with_capacity(g.instances.len());
     for (i, inst) in g.instances.iter().enumerate() {
-        let weight = g.weight(program, i);
+        let weight = g.scaled_weight(program, i);
         let lit = match inst.body.constant() {
             Some(holds) => {
                 if !holds {
@@ -65,6 +65,7 @@ pub fn lower(program: &Program, g: &Grounding, encoding: CardEncoding) -> Weight
         offset,
         definitions: l.definitions,
         instance_lits,
+        levels: g.levels.clone(),
     }
 }
 

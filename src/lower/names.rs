@@ -70,6 +70,10 @@ pub fn listing(program: &Program, g: &Grounding, cnf: &WeightedCnf) -> String {
         );
     }
     let _ = writeln!(out, "offset: {}", cnf.offset);
+    if cnf.levels.len() > 1 {
+        let levels: Vec<String> = cnf.levels.iter().map(|l| format!("@{} x {}", l.priority, l.scale)).collect();
+        let _ = writeln!(out, "levels (weights scaled): {}", levels.join(", "));
+    }
     let _ = writeln!(out, "soft:");
     for (l, w) in &cnf.soft {
         let _ = writeln!(out, "  {w}: {}", lit_name(g, cnf, *l));

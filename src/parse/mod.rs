@@ -294,8 +294,17 @@ fn build_weight(pair: Pair<'_, Rule>) -> Result<Spanned<Weight>, ParseError> {
         Rule::weighted => {
             let mut c = Children::of(pair);
             let operand = operand_of(build_arith(c.expect(Rule::sum)?)?);
+            let level = match c.optional(Rule::priority) {
+                Some(p) => {
+                    let mut p = Children::of(p);
+                    let level = build_arith(p.expect(Rule::arith)?)?;
+                    p.end()?;
+                    Some(level)
+                }
+                None => None,
+            };
             c.end()?;
-            Ok(Spanned::new(Weight::Soft(operand), span))
+            Ok(Spanned::new(Weight::Soft(operand, level), span))
         }
         other => Err(internal(other, span)),
     }

@@ -50,6 +50,7 @@ pub(super) fn is_token(rule: Rule) -> bool {
             | Rule::lparen
             | Rule::rparen
             | Rule::quote
+            | Rule::at_op
     )
 }
 
@@ -126,6 +127,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::states | Rule::state_set => "a state",
         Rule::stencil_row | Rule::row_text => "a stencil row",
         Rule::hard | Rule::weighted => "`weight` or `hard`",
+        Rule::priority | Rule::at_op => "a priority `@ LEVEL`",
         Rule::at_clause | Rule::for_clause | Rule::when_clause | Rule::then_clause => "a clause",
         Rule::arg | Rule::placement_on => "an argument",
         Rule::shift | Rule::offset => "an offset",

@@ -12,7 +12,7 @@ pub mod sat;
 
 pub use crate::deadline::Deadline;
 
-use crate::cnf::WeightedCnf;
+use crate::cnf::{Levels, WeightedCnf};
 use rayon::prelude::*;
 use std::time::Duration;
 
@@ -35,12 +35,14 @@ impl Default for SolveOptions {
     }
 }
 
-/// Solves one component: by enumeration when it is tiny, else by OLL.
+/// Solves one component: by enumeration when it is tiny (the scaled weights
+/// order solutions as the priority levels do), else by OLL level by level.
 ///
 /// # Errors
 /// [`oll::Infeasible`] when the component's hard clauses are unsatisfiable; a deadline that passes is no error.
 pub fn solve_component(
     c: &components::Component,
+    levels: &Levels,
     deadline: &Deadline,
     backend: sat::Backend,
 ) -> Result<oll::Outcome, oll::Infeasible> {
@@ -49,7 +51,7 @@ pub fn solve_component(
             .map(|(model, cost)| oll::Outcome { model: Some(model), cost, lower_bound: cost })
             .ok_or(oll::Infeasible)
     } else {
-        solve_by_oll(c, deadline, backend)
+        solve_by_oll(c, levels, deadline, backend)
     }
 }
 
@@ -59,10 +61,11 @@ pub fn solve_component(
 /// [`oll::Infeasible`] when the component's hard clauses are unsatisfiable; a deadline that passes is no error.
 pub fn solve_by_oll(
     c: &components::Component,
+    levels: &Levels,
     deadline: &Deadline,
     backend: sat::Backend,
 ) -> Result<oll::Outcome, oll::Infeasible> {
-    crate::with_backend!(backend, S => oll::solve::<S>(c, deadline))
+    crate::with_backend!(backend, S => oll::solve::<S>(c, levels, deadline))
 }
 
 /// The solution of a weighted CNF.
@@ -157,9 +160,9 @@ pub fn solve_until(
             .par_iter()
             .map(|c| {
                 if options.decompose {
-                    solve_component(c, &deadline, options.backend)
+                    solve_component(c, &cnf.levels, &deadline, options.backend)
                 } else {
-                    solve_by_oll(c, &deadline, options.backend)
+                    solve_by_oll(c, &cnf.levels, &deadline, options.backend)
                 }
             })
             .collect()

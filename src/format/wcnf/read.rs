@@ -137,7 +137,15 @@ pub fn read_wcnf(text: &str) -> Result<(WeightedCnf, u32), WcnfError> {
     }
     let soft: Vec<(Lit, u64)> = merged.into_iter().collect();
     soft.iter().try_fold(offset, |acc, (_, w)| acc.checked_add(*w)).ok_or_else(overflow)?;
-    let cnf = WeightedCnf { n_vars, hard, soft, offset, definitions: BTreeMap::new(), instance_lits: Vec::new() };
+    let cnf = WeightedCnf {
+        n_vars,
+        hard,
+        soft,
+        offset,
+        definitions: BTreeMap::new(),
+        instance_lits: Vec::new(),
+        levels: Default::default(),
+    };
     Ok((cnf, max_var))
 }
 

@@ -58,6 +58,11 @@ pub fn write_wcnf(
     writeln!(out, "c gridlore weighted CNF: {} rules, {} instances", program.rules.len(), g.instances.len())?;
     writeln!(out, "c e(x,y) / o(x,y): the assumed state of cell (x,y) may be empty / occupied (x right, y up)")?;
     writeln!(out, "c offset {}", cnf.offset)?;
+    if cnf.levels.len() > 1 {
+        // One objective for any MaxSAT solver: each level's weights times its scale.
+        let levels: Vec<String> = cnf.levels.iter().map(|l| format!("@{} x {}", l.priority, l.scale)).collect();
+        writeln!(out, "c priority levels (weights scaled): {}", levels.join(", "))?;
+    }
     for v in 0..cnf.n_vars {
         let v = rustsat::types::Var::new(v);
         match &mut names {

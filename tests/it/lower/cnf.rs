@@ -80,3 +80,15 @@ fn comparisons_and_regions() {
         insta::assert_snapshot!(format!("language_{rule}"), cnf_listing(&p, map, CardEncoding::SeqCounter));
     }
 }
+
+/// Two priority levels: the level-1 rule's weight is scaled by one more than the
+/// level-0 total (3 instances of weight 2: factor 7), in the soft literals and the offset.
+#[test]
+fn priority_levels() {
+    let source = "param top: int = 1\n\
+                  rule keep weight 2 {\n  then cell(here) is fused(here)\n}\n\
+                  rule wall weight 3 @ top {\n  \
+                  when count(n in vonneumann(1): fused(n) is occupied) >= 1\n  then cell(here) is occupied\n}\n";
+    let p = check::load("rules", source, &[]).expect("rules check").program;
+    insta::assert_snapshot!("language_priorities", cnf_listing(&p, ".?#\n.?.\n#?.\n", CardEncoding::SeqCounter));
+}

@@ -234,7 +234,9 @@ fn large_real_components_match_an_independent_solver() {
         for c in comps.iter().filter(|c| c.vars.len() >= 100) {
             let independent = wpm1::optimum(&as_wpm1(c));
             for backend in Backend::all() {
-                let Ok(out) = solve_by_oll(c, &Deadline::NONE, *backend) else { panic!("infeasible") };
+                let Ok(out) = solve_by_oll(c, &Default::default(), &Deadline::NONE, *backend) else {
+                    panic!("infeasible")
+                };
                 assert_eq!(
                     (out.cost, out.lower_bound),
                     (independent, independent),
@@ -296,7 +298,9 @@ fn thousand_square_map_per_component_benchmark() {
         let (mut ours_s, mut independent_s) = (0.0f64, 0.0f64);
         for c in &comps {
             let t = std::time::Instant::now();
-            let Ok(out) = solve_by_oll(c, &Deadline::NONE, Backend::Cadical) else { panic!("infeasible") };
+            let Ok(out) = solve_by_oll(c, &Default::default(), &Deadline::NONE, Backend::Cadical) else {
+                panic!("infeasible")
+            };
             ours_s += t.elapsed().as_secs_f64();
             assert_eq!(out.cost, out.lower_bound, "wall_len {wall_len}: a component not proven");
             ours_total += out.cost;

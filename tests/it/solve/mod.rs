@@ -5,3 +5,4 @@ mod differential;
 mod example8;
 mod families;
 mod language;
+mod priorities;

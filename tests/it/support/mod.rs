@@ -24,9 +24,28 @@ pub fn map_from_rows(rows: &[&str]) -> CategoricalMap {
 /// The least falsified weight of `program` over `map`, by enumerating every
 /// assignment of the uncertain cells that adds no conflict and judging each
 /// rule instance directly on the IR (`explain::reasons`), without formulas or CNF.
+/// Rules on priority levels (`@`) are weighed as if there were none.
 pub fn brute_force_ir(program: &gridlore::ir::Program, map: &CategoricalMap) -> u64 {
+    let flat = gridlore::ir::Program {
+        rules: program.rules.iter().map(|r| gridlore::ir::Rule { priority: 0, ..r.clone() }).collect(),
+        ..program.clone()
+    };
+    brute_force_levels(&flat, map)[0]
+}
+
+/// The lexicographically least falsified weight per priority level (highest
+/// level first), by enumeration as [`brute_force_ir`], comparing the
+/// per-level vectors directly (no scaled weights).
+pub fn brute_force_levels(program: &gridlore::ir::Program, map: &CategoricalMap) -> Vec<u64> {
     use gridlore::explain::reasons::Reasoner;
     use gridlore::ir::RuleWeight;
+    let mut priorities: Vec<i64> =
+        program.rules.iter().filter(|r| r.weight != RuleWeight::Hard).map(|r| r.priority).collect();
+    priorities.sort_unstable_by(|a, b| b.cmp(a));
+    priorities.dedup();
+    if priorities.is_empty() {
+        priorities.push(0);
+    }
     let uncertain: Vec<gridlore::map::Cell> = map.positions().filter(|c| map.get(*c).is_uncertain()).collect();
     let choices = |c: &gridlore::map::Cell| -> Vec<State> {
         if *map.get(*c) == State::Unknown {
@@ -38,31 +57,35 @@ pub fn brute_force_ir(program: &gridlore::ir::Program, map: &CategoricalMap) -> 
     let options: Vec<Vec<State>> = uncertain.iter().map(choices).collect();
     let mut idx = vec![0usize; uncertain.len()];
     let mut assumed = map.clone();
-    let mut best = u64::MAX;
+    let mut best: Option<Vec<u64>> = None;
     loop {
         for (i, c) in uncertain.iter().enumerate() {
             *assumed.get_mut(*c) = options[i][idx[i]];
         }
         let reasoner = Reasoner { program, fused: map, assumed: &assumed };
-        let mut cost = 0;
+        let mut cost = vec![0u64; priorities.len()];
         let mut feasible = true;
         for c in map.positions() {
             for rule in &program.rules {
                 if let Some((false, w)) = reasoner.holds_weighted(rule, c) {
                     match rule.weight {
                         RuleWeight::Hard => feasible = false,
-                        _ => cost += w,
+                        _ => {
+                            let level = priorities.iter().position(|p| *p == rule.priority).expect("level");
+                            cost[level] += w;
+                        }
                     }
                 }
             }
         }
-        if feasible {
-            best = best.min(cost);
+        // Vec's order is lexicographic: the highest level decides first.
+        if feasible && best.as_ref().is_none_or(|b| cost < *b) {
+            best = Some(cost);
         }
         let mut i = 0;
         loop {
             if i == idx.len() {
-                return best;
+                return best.unwrap_or_else(|| vec![u64::MAX; priorities.len()]);
             }
             idx[i] += 1;
             if idx[i] < options[i].len() {
