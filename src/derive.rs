@@ -278,9 +278,24 @@ pub fn compile_within(
     encoding: CardEncoding,
     budget: &Budget,
 ) -> Result<(Grounding, WeightedCnf), GroundError> {
-    let g = ground_within(program, map, budget)?;
+    let g = ground_within(program, map, budget).map_err(|e| with_reasons(program, map, e))?;
     let cnf = lower(program, &g, encoding);
     Ok((g, cnf))
+}
+
+/// A violated hard rule's instances with the reasons on the fused map: the
+/// body judged with every cell as fused (one assumed map among all, and
+/// none satisfies it), naming its window and the fixed cells against it.
+fn with_reasons(program: &Program, map: &CategoricalMap, e: GroundError) -> GroundError {
+    let GroundError::HardRuleViolated { mut violations, total } = e else { return e };
+    let reasoner = Reasoner { program, fused: map, assumed: map };
+    for v in &mut violations {
+        let Some(rule) = program.rules.iter().find(|r| r.name == v.rule) else { continue };
+        if let Some(j) = reasoner.judge(rule, v.cell) {
+            v.why = j.guard.into_iter().chain(j.body).collect();
+        }
+    }
+    GroundError::HardRuleViolated { violations, total }
 }
 
 /// Everything one run produced, for explanations and exports.
@@ -317,7 +332,7 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
     check_size(map, options.memory_limit)?;
     let t0 = Instant::now();
     let budget = Budget { deadline, memory: options.memory_limit };
-    let g = ground_within(program, map, &budget)?;
+    let g = ground_within(program, map, &budget).map_err(|e| with_reasons(program, map, e))?;
     let t1 = Instant::now();
     // Lowering is one pass over the nodes and is not cut; past the deadline
     // the solver keeps the fused states at once.

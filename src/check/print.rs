@@ -1,5 +1,6 @@
-//! A readable rendering of the checked IR, for `gridlore show`: the program
-//! as the grounder sees it, with parameters substituted and defaults spelt out.
+//! The checked IR printed as source, for `gridlore show`: the program as the
+//! grounder sees it, with parameters substituted and defaults spelt out, in
+//! the rule language itself, so that it checks back to the same IR.
 
 use crate::ir::*;
 use std::fmt::{self, Display, Formatter};
@@ -86,6 +87,9 @@ impl Display for Direction {
 }
 
 impl Display for Program {
+    /// The program as source that checks back to the same IR: parameters with
+    /// their final values, stencils redrawn, every rule with its defaults
+    /// spelt out and parameters substituted.
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         for p in &self.params {
             write!(f, "param {}: {} = {}", p.name, p.value.type_name(), p.value)?;
@@ -95,20 +99,35 @@ impl Display for Program {
             writeln!(f)?;
         }
         for s in &self.stencils {
-            writeln!(f, "stencil {} ({}×{})", s.name, s.width, s.height)?;
-            for g in &s.groups {
-                write!(f, "  group {}:", g.name)?;
-                for (dx, dy) in &g.cells {
-                    write!(f, " ({dx}, {dy})")?;
-                }
-                writeln!(f)?;
+            writeln!(f, "\nstencil {} {{", s.name)?;
+            for row in drawing(s) {
+                writeln!(f, "  \"{row}\"")?;
             }
+            writeln!(f, "}}")?;
         }
         for rule in &self.rules {
+            writeln!(f)?;
             write!(f, "{}", self.show_rule(rule))?;
         }
         Ok(())
     }
+}
+
+/// A stencil's rows, top row first: each cell its group's character, `.` outside every group.
+fn drawing(s: &Stencil) -> Vec<String> {
+    let mut rows = vec![vec!['.'; s.width as usize]; s.height as usize];
+    for g in &s.groups {
+        let c = g.name;
+        for (dx, dy) in &g.cells {
+            let row = s.height as i64 - 1 - i64::from(*dy);
+            if let (Ok(row), Ok(col)) = (usize::try_from(row), usize::try_from(*dx)) {
+                if let Some(cell) = rows.get_mut(row).and_then(|r| r.get_mut(col)) {
+                    *cell = c;
+                }
+            }
+        }
+    }
+    rows.into_iter().map(|r| r.into_iter().collect()).collect()
 }
 
 impl Program {
@@ -127,7 +146,7 @@ impl Display for RuleDisplay<'_> {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         let r = self.rule;
         let p = Printer::new(self.program, r);
-        write!(f, "rule {}: ", r.name)?;
+        write!(f, "rule {} ", r.name)?;
         match &r.weight {
             RuleWeight::Scaled(e) => {
                 f.write_str("weight ")?;
@@ -138,7 +157,11 @@ impl Display for RuleDisplay<'_> {
         if r.priority != 0 {
             write!(f, " @ {}", r.priority)?;
         }
-        writeln!(f, " at {}", scope_name(r.scope))?;
+        writeln!(f, " {{")?;
+        // A region rule takes its states from `regions(...)` and has no `at`.
+        if r.each.is_none() {
+            writeln!(f, "  at {}", scope_name(r.scope))?;
+        }
         if let Some(b) = &r.binder {
             write!(f, "  for some {} in ", p.var(b.var))?;
             p.family(f, &b.family)?;
@@ -154,11 +177,14 @@ impl Display for RuleDisplay<'_> {
                 connectivity.name()
             )?;
         }
-        f.write_str("  when ")?;
-        p.clause(f, &r.guard)?;
-        f.write_str("\n  then ")?;
+        if r.guard != Expr::Bool(true) {
+            f.write_str("  when ")?;
+            p.clause(f, &r.guard)?;
+            writeln!(f)?;
+        }
+        f.write_str("  then ")?;
         p.clause(f, &r.body)?;
-        writeln!(f)
+        writeln!(f, "\n}}")
     }
 }
 

@@ -5,6 +5,7 @@ use super::outputs::{out, outln};
 use super::program::RulesArgs;
 use super::solve::{with_spinner, SolverArgs};
 use gridlore::derive::run as run_pipeline;
+use gridlore::explain::reasons::{Reasoner, WhyNot};
 use gridlore::explain::{decisions, explain_cell, CellReport};
 use gridlore::format;
 use gridlore::format::output::{bytes_writer, write_together};
@@ -25,6 +26,10 @@ pub struct Args {
     /// Explain every changed cell: write `PREFIX.json` (the deciding rule per cell) and `PREFIX.png` (cells coloured by rule).
     #[arg(long, value_name = "PREFIX", conflicts_with = "cell")]
     all: Option<PathBuf>,
+    /// Say why RULE does not hold (or has no instance) at the cell: the scope, the region, the guard of
+    /// every window on the fused map, or the body on the derived map, with the counts each test needs.
+    #[arg(long, value_name = "RULE", requires = "cell")]
+    why_not: Option<String>,
     /// Print the explanation as JSON.
     #[arg(long)]
     json: bool,
@@ -88,6 +93,22 @@ pub fn run(args: Args) -> miette::Result<()> {
             "cell ({x},{y}) is outside the map"
         ));
     }
+    if let Some(name) = &args.why_not {
+        let Some(rule) = program.rules.iter().find(|r| &r.name == name) else {
+            let names: Vec<&str> = program.rules.iter().map(|r| r.name.as_str()).collect();
+            let hint = gridlore::diag::suggest::closest(name, names.iter().copied())
+                .map_or(String::new(), |s| format!("did you mean `{s}`? "));
+            return Err(miette!(help = format!("{hint}the rules are: {}", names.join(", ")), "no rule `{name}`"));
+        };
+        let reasoner = Reasoner { program: &program, fused: &map, assumed: &run.derivation.derived };
+        let verdict = reasoner.why_not(rule, Cell::new(x, y));
+        if args.json {
+            outln!("{}", serde_json::to_string_pretty(&verdict).into_diagnostic()?)?;
+        } else {
+            out!("{}", why_not_text(name, (x, y), &verdict))?;
+        }
+        return Ok(());
+    }
     let report = explain_cell(&program, &map, &run, Cell::new(x, y));
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&report).into_diagnostic()?)?;
@@ -95,6 +116,29 @@ pub fn run(args: Args) -> miette::Result<()> {
         out!("{}", report_text(&report))?;
     }
     Ok(())
+}
+
+fn why_not_text(rule: &str, (x, y): (u32, u32), v: &WhyNot) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let (head, lines): (String, Vec<&str>) = match v {
+        WhyNot::OutOfScope(why) => ("has no instance here".into(), vec![why]),
+        WhyNot::NoRegion(why) => ("has no instance here (no region anchored at the cell)".into(), vec![why]),
+        WhyNot::Dropped(why) => ("has no instance here".into(), vec![why]),
+        WhyNot::Guard(why) => {
+            ("has no instance here: its guard fails on the fused map".into(), why.iter().map(String::as_str).collect())
+        }
+        WhyNot::Judged(j) => {
+            let verdict = if j.satisfied { "holds on the derived map" } else { "is FALSIFIED on the derived map" };
+            let lines = j.guard.iter().map(|g| g.as_str()).chain(j.body.iter().map(String::as_str)).collect();
+            (format!("has an instance here and {verdict}"), lines)
+        }
+    };
+    let _ = writeln!(out, "rule {rule} at ({x},{y}) {head}");
+    for l in lines {
+        let _ = writeln!(out, "  {l}");
+    }
+    out
 }
 
 fn report_text(r: &CellReport) -> String {

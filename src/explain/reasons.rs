@@ -47,8 +47,22 @@ pub enum WhyNot {
     Judged(Judgement),
 }
 
+/// Fixed cells a failed count lists, at most.
+const MAX_CELLS_SHOWN: usize = 8;
+
+/// Whether a condition reads the assumed map (else fixed cells are no different from others).
+fn reads_assumed(e: &Expr) -> bool {
+    match e {
+        Expr::Is { view, .. } => *view == View::Assumed,
+        Expr::IsFused { .. } => true,
+        Expr::Not(inner) => reads_assumed(inner),
+        Expr::And(es) | Expr::Or(es) => es.iter().any(reads_assumed),
+        _ => false,
+    }
+}
+
 /// Windows whose failed guard `why_not` lists, at most.
-const MAX_WINDOWS_SHOWN: usize = 12;
+const MAX_WINDOWS_SHOWN: usize = 40;
 
 /// Why no region of a `for each` rule is anchored at `c`.
 fn region_miss(fused: &CategoricalMap, r: &crate::ir::Regions, c: Cell) -> String {
@@ -346,7 +360,21 @@ impl Reasoner<'_> {
             Expr::Compare { lhs, cmp, rhs, .. } => {
                 let (a, b) = (self.int(rule, env, lhs), self.int(rule, env, rhs));
                 let holds = holds(a - b, *cmp);
-                notes.push(|| format!("{a} {cmp} {b} {}", if holds { "holds" } else { "fails" }));
+                notes.push(|| {
+                    // How far the left side is from the nearest value that holds.
+                    let off = match cmp {
+                        _ if holds => None,
+                        Cmp::Ge => Some((b - a, "short")),
+                        Cmp::Gt => Some((b - a + 1, "short")),
+                        Cmp::Le => Some((a - b, "too many")),
+                        Cmp::Lt => Some((a - b + 1, "too many")),
+                        Cmp::Eq | Cmp::Ne => None,
+                    };
+                    match off {
+                        Some((n, what)) => format!("{a} {cmp} {b} fails: {n} {what}"),
+                        None => format!("{a} {cmp} {b} {}", if holds { "holds" } else { "fails" }),
+                    }
+                });
                 holds
             }
             Expr::Count { .. } | Expr::All { .. } | Expr::Any { .. } if notes.0.is_none() => self.truth(rule, env, e),
@@ -355,11 +383,18 @@ impl Reasoner<'_> {
                 let holds = compare(hits, *cmp, *bound, k);
                 notes.push(|| {
                     format!(
-                        "{hits} of {k} {} {} (needs {})",
+                        "{hits} of {k} {} {} (needs {}){}",
                         pattern_text(self.program, rule, over),
                         cond_text(cond, *var),
-                        needs_text(*cmp, *bound, k)
-                    )
+                        needs_text(*cmp, *bound, k),
+                        if holds { String::new() } else { shortfall(*cmp, *bound, k, hits) }
+                    ) + &if holds {
+                        String::new()
+                    } else {
+                        // Too few: the fixed cells that fail the condition are against it; too many: those that pass.
+                        let want = !matches!(cmp, Cmp::Le | Cmp::Lt);
+                        self.fixed_against(rule, env, (*var, over, cond), want)
+                    }
                 });
                 holds
             }
@@ -367,10 +402,11 @@ impl Reasoner<'_> {
                 let (hits, k) = self.count(rule, env, *var, over, cond);
                 notes.push(|| {
                     format!(
-                        "{hits} of {k} {} {} (needs all)",
+                        "{hits} of {k} {} {} (needs all){}",
                         pattern_text(self.program, rule, over),
-                        cond_text(cond, *var)
-                    )
+                        cond_text(cond, *var),
+                        if hits == k { String::new() } else { format!(": {} short", k - hits) }
+                    ) + &if hits == k { String::new() } else { self.fixed_against(rule, env, (*var, over, cond), true) }
                 });
                 hits == k
             }
@@ -492,6 +528,34 @@ impl Reasoner<'_> {
         }
         env.cells[slot] = saved;
         Some(result.unwrap_or_else(|| test.holds(hits, k)))
+    }
+
+    /// The cells of a count's pattern that are fixed in the fused map and whose
+    /// condition on the assumed map is not `want` (so no assumption can change
+    /// them), as `; fixed against it: (3,4) occupied, ...`; empty when the
+    /// condition does not read the assumed map or no such cell exists.
+    fn fixed_against(&self, rule: &Rule, env: &mut Env, (var, over, cond): Counted<'_>, want: bool) -> String {
+        if !reads_assumed(cond) {
+            return String::new();
+        }
+        let slot = var.0 as usize;
+        let saved = env.cells[slot];
+        let mut against = Vec::new();
+        for c in pattern_cells(self.program, self.fused, env, over) {
+            env.cells[slot] = Some(c);
+            let fused = *self.fused.get(c);
+            if fused.is_fixed() && self.truth(rule, env, cond) != want {
+                against.push(format!("{c} {fused}"));
+            }
+        }
+        env.cells[slot] = saved;
+        match against.len() {
+            0 => String::new(),
+            n if n > MAX_CELLS_SHOWN => {
+                format!("; fixed against it: {}, ... ({n} cells)", against[..MAX_CELLS_SHOWN].join(", "))
+            }
+            _ => format!("; fixed against it: {}", against.join(", ")),
+        }
     }
 
     fn count(&self, rule: &Rule, env: &mut Env, var: VarId, over: &Pattern, cond: &Expr) -> (u64, u64) {
@@ -636,6 +700,28 @@ fn cond_text(cond: &Expr, var: VarId) -> String {
     match cond {
         Expr::Is { view, at: Pos::Var(v), states, .. } if *v == var => format!("{} {states}", view_text(*view)),
         _ => "meeting the condition".into(),
+    }
+}
+
+/// By how much a failed count missed: `: 2 short` (too few) or `: 1 too many`.
+fn shortfall(cmp: Cmp, bound: Bound, k: u64, hits: u64) -> String {
+    let (floor, ceil) = match bound {
+        Bound::Count(b) => (b, b),
+        Bound::Fraction(r) => (r.floor_of(k), r.ceil_of(k)),
+    };
+    let (least, most) = match cmp {
+        Cmp::Ge => (ceil, u64::MAX),
+        Cmp::Gt => (floor + 1, u64::MAX),
+        Cmp::Le => (0, floor),
+        Cmp::Lt => (0, ceil.saturating_sub(1)),
+        Cmp::Eq | Cmp::Ne => return String::new(),
+    };
+    if hits < least {
+        format!(": {} short", least - hits)
+    } else if hits > most {
+        format!(": {} too many", hits - most)
+    } else {
+        String::new()
     }
 }
 

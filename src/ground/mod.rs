@@ -56,19 +56,14 @@ pub struct Grounding {
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum GroundError {
     /// A hard rule is false whatever the assumed states: `rule r { when true then false }`.
-    #[error(
-        "hard rule `{rule}` cannot hold at {}: the fused map already contradicts it",
-        cells_text(cells, *total)
-    )]
+    #[error("{}", violations_text(violations, *total))]
     #[diagnostic(
         code(gridlore::ground::hard_rule_violated),
         help("turn the rule into a soft rule with a weight, or narrow its guard")
     )]
     HardRuleViolated {
-        /// The first rule violated.
-        rule: String,
-        /// Its violated cells, the first [`MAX_LISTED`] of them.
-        cells: Vec<Cell>,
+        /// The violated instances of hard rules, the first [`MAX_LISTED`] in row order.
+        violations: Vec<Violation>,
         /// How many instances of hard rules are violated in all.
         total: usize,
     },
@@ -179,13 +174,38 @@ pub const ROWS_PER_CHECK: u32 = 16;
 /// Violated cells listed in an error, at most.
 pub const MAX_LISTED: usize = 20;
 
-fn cells_text(cells: &[Cell], total: usize) -> String {
-    let listed: Vec<String> = cells.iter().map(|c| c.to_string()).collect();
-    match total {
-        1 => format!("cell {}", listed.join(", ")),
-        n if n > listed.len() => format!("{n} cells, among them {}", listed.join(", ")),
-        n => format!("{n} cells: {}", listed.join(", ")),
+/// An instance of a hard rule that no assumed map satisfies.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Violation {
+    /// The rule's name.
+    pub rule: String,
+    /// The instance's cell.
+    pub cell: Cell,
+    /// Why, in the rule's own terms on the fused map (its window or placement and the fixed cells
+    /// against it); filled by [`crate::derive::compile_within`], empty from grounding alone.
+    pub why: Vec<String>,
+}
+
+fn violations_text(violations: &[Violation], total: usize) -> String {
+    let mut rules: Vec<&str> = violations.iter().map(|v| v.rule.as_str()).collect();
+    rules.dedup();
+    let names: Vec<String> = rules.iter().map(|r| format!("`{r}`")).collect();
+    let cells: Vec<String> = violations.iter().map(|v| v.cell.to_string()).collect();
+    let whom =
+        if names.len() == 1 { format!("hard rule {}", names[0]) } else { format!("hard rules {}", names.join(", ")) };
+    let at = match total {
+        1 => format!("cell {}", cells.join(", ")),
+        n if n > cells.len() => format!("{n} cells, among them {}", cells.join(", ")),
+        n => format!("{n} cells: {}", cells.join(", ")),
+    };
+    let mut text = format!("{whom} cannot hold at {at}: the fused map already contradicts it");
+    for v in violations.iter().filter(|v| !v.why.is_empty()) {
+        text.push_str(&format!("\n`{}` at {}:", v.rule, v.cell));
+        for line in &v.why {
+            text.push_str(&format!("\n  {line}"));
+        }
     }
+    text
 }
 
 /// Grounds every rule of `program` over `map`.
@@ -261,10 +281,13 @@ pub fn ground_within(program: &Program, map: &CategoricalMap, budget: &Budget) -
         }
     }
     fits(&formulas, instances.len(), rows)?;
-    if let Some((first, _)) = violated.first() {
-        let rule = program.rules[*first as usize].name.clone();
-        let cells = violated.iter().filter(|(r, _)| r == first).map(|(_, c)| *c).take(MAX_LISTED).collect();
-        return Err(GroundError::HardRuleViolated { rule, cells, total: violated.len() });
+    if !violated.is_empty() {
+        let violations = violated
+            .iter()
+            .take(MAX_LISTED)
+            .map(|(r, c)| Violation { rule: program.rules[*r as usize].name.clone(), cell: *c, why: Vec::new() })
+            .collect();
+        return Err(GroundError::HardRuleViolated { violations, total: violated.len() });
     }
     let levels = levels_of(program, &weight_of_rule)?;
     Ok(Grounding { formulas, cells, instances, scaled, levels })

@@ -76,7 +76,7 @@ fn show_prints_the_checked_program_with_overrides() {
     assert!(stdout.contains("for some w in lines(9, horizontal, vertical, diagonal, antidiagonal)"), "{stdout}");
     let (code, stdout, _) = gridlore(&["show", "rules/furniture.rules"]);
     assert_eq!(code, 0);
-    assert!(stdout.contains("stencil chair (3×3)"), "{stdout}");
+    assert!(stdout.contains("stencil chair {\n  \"LfL\"\n  \"fff\"\n  \"LfL\"\n}"), "{stdout}");
 }
 
 #[test]

@@ -236,3 +236,61 @@ fn numbers_at_the_edge_are_no_panic() {
         assert!(String::from_utf8_lossy(&o.stderr).contains("warning: --threads"), "--threads {threads}");
     }
 }
+
+#[test]
+fn explain_why_not_names_the_failed_test_and_by_how_much() {
+    let map = "examples/fig1/fig1d.map";
+    let why = |cell: &str, rule: &str| ok(&["explain", map, "--cell", cell, "--why-not", rule]);
+    // Outside the scope: a fixed cell.
+    let text = why("0,0", "wall");
+    assert!(
+        text.contains("has no instance here") && text.contains("fused empty; the rule applies at uncertain"),
+        "{text}"
+    );
+    // A guard that fails, with the shortfall.
+    let text = why("2,1", "unexplored");
+    assert!(text.contains("its guard fails on the fused map"), "{text}");
+    assert!(text.contains("0 of 8 neighbours fused unknown (needs all): 8 short"), "{text}");
+    // An instance falsified on the derived map: the body's count and the cell's state.
+    let text = why("2,1", "empty");
+    assert!(text.contains("is FALSIFIED on the derived map"), "{text}");
+    assert!(text.contains("the cell is assumed occupied (needs empty)"), "{text}");
+    // A family: every window's guard, each with its shortfall.
+    let text = why("2,1", "wall");
+    assert!(text.contains("holds on the derived map"), "{text}");
+    let empty = "examples/office.map";
+    let text = ok(&["explain", empty, "--cell", "5,5", "--why-not", "wall"]);
+    assert!(text.contains("none of the 20 windows `w` in lines of 5"), "{text}");
+    assert_eq!(text.matches("short").count(), 20, "{text}");
+    // JSON names the verdict.
+    let json = ok(&["explain", map, "--cell", "2,1", "--why-not", "unexplored", "--json"]);
+    let json: serde_json::Value = serde_json::from_str(&json).expect("json");
+    assert_eq!(json["verdict"], "guard");
+    // A misspelt rule: an error with a suggestion.
+    let o = gridlore(&["explain", map, "--cell", "2,1", "--why-not", "walls"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(support::cli::flat_text(&o).contains("didyoumean`wall`?"), "{}", support::cli::flat_text(&o));
+}
+
+#[test]
+fn a_violated_hard_rule_lists_its_instances_windows_and_fixed_cells() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let rules = dir.path().join("hard.rules");
+    std::fs::write(
+        &rules,
+        "rule wall_hard hard {\n  for some w in lines(5, horizontal)\n  \
+         when count(n in w except here: fused(n) is occupied) >= 50%\n  then all(n in w: cell(n) is occupied)\n}\n\
+         rule free_hard hard {\n  at conflict\n  then all(n in moore(2): cell(n) is empty)\n}\n",
+    )
+    .expect("rules");
+    let map = dir.path().join("h.map");
+    std::fs::write(&map, "#.#?##..\n........\n..!.#...\n").expect("map");
+    let o = gridlore(&["solve", map.to_str().expect("path"), "--rules", rules.to_str().expect("path")]);
+    assert_eq!(o.status.code(), Some(1));
+    let text = support::cli::flat_text(&o);
+    assert!(text.contains("hardrules`free_hard`,`wall_hard`cannotholdat2cells:(2,0),(3,2)"), "{text}");
+    assert!(text.contains("`wall_hard`at(3,2):"), "{text}");
+    assert!(text.contains("fixedagainstit:(1,2)empty"), "{text}");
+    assert!(text.contains("`free_hard`at(2,0):"), "{text}");
+    assert!(text.contains("fixedagainstit:(4,0)occupied,(0,2)occupied,(2,2)occupied,(4,2)occupied"), "{text}");
+}

@@ -6,7 +6,7 @@
 use gridlore::check::{self, Failure};
 use miette::{Diagnostic, GraphicalReportHandler, GraphicalTheme, NamedSource, Report};
 
-fn overrides(source: &str) -> Vec<(String, String)> {
+pub(super) fn overrides(source: &str) -> Vec<(String, String)> {
     source
         .lines()
         .filter_map(|l| l.strip_prefix("# set: "))

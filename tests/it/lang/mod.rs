@@ -5,3 +5,4 @@ mod fixtures;
 mod modules;
 mod never_panics;
 mod programs;
+mod show_round_trip;

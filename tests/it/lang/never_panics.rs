@@ -93,8 +93,8 @@ const VOCABULARY: &[&str] = &[
 fn exercise(source: &str, overrides: &[(String, String)]) {
     match check::analyse(source, overrides) {
         Ok(checked) => {
-            // The printer must cope with whatever the checker accepted.
-            let _ = checked.program.to_string();
+            // The printer must cope with whatever the checker accepted, and print it back.
+            super::show_round_trip::round_trips("fuzz", &checked.program);
             for w in checked.warnings {
                 render(Report::new(w).with_source_code(NamedSource::new("fuzz", source.to_string())));
             }
