@@ -251,6 +251,19 @@ pub enum ExprKind {
         /// The right side.
         rhs: Box<CompareRhs>,
     },
+    /// `mass(P, S) cmp RATIO` (also `belief`, `plausibility`): a fused cell's masses against a ratio.
+    Mass {
+        /// `mass`, `belief` or `plausibility`, with the word's span.
+        kind: Spanned<MassKind>,
+        /// The cell.
+        at: Position,
+        /// The state word (checked later).
+        state: Ident,
+        /// The comparison operator.
+        cmp: Spanned<CmpOp>,
+        /// A ratio literal or a `ratio` parameter's name.
+        bound: Operand,
+    },
     /// `all/any/some(var in domain: cond)`.
     Quantified {
         /// `all`, `any` or `some`, with the keyword's span.
@@ -262,6 +275,28 @@ pub enum ExprKind {
         /// The condition tested for each cell or window.
         cond: Box<Expr>,
     },
+}
+
+/// Which function of a cell's masses a mass test reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MassKind {
+    /// `mass(P, S)`: the mass on S itself.
+    Mass,
+    /// `belief(P, S)`: the mass committed to S.
+    Belief,
+    /// `plausibility(P, S)`: the mass that does not exclude S.
+    Plausibility,
+}
+
+impl MassKind {
+    /// The word as written.
+    pub const fn name(self) -> &'static str {
+        match self {
+            MassKind::Mass => "mass",
+            MassKind::Belief => "belief",
+            MassKind::Plausibility => "plausibility",
+        }
+    }
 }
 
 /// The right side of a comparison.

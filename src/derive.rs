@@ -5,13 +5,15 @@ use crate::cnf::{Levels, WeightedCnf};
 use crate::explain::reasons::Reasoner;
 use crate::ground::cells::CellVars;
 use crate::ground::estimate::{human_bytes, map_bytes};
-use crate::ground::{ground_within, Budget, GroundError, Grounding};
+use crate::ground::{ground_with_evidence, Budget, GroundError, Grounding};
 use crate::ir::{Program, RuleWeight};
 use crate::lower::encode::card::CardEncoding;
 use crate::lower::lower;
+use crate::map::evidence::Evidence;
 use crate::map::{CategoricalMap, State};
 use crate::solve::{solve_until, Deadline, SolveError, SolveOptions};
 use rustsat::types::Lit;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// How [`derive()`] and [`run`] work: solver settings, cardinality encoding, memory limit and result check.
@@ -26,6 +28,9 @@ pub struct DeriveOptions {
     pub memory_limit: Option<u64>,
     /// How the result is checked before it is reported.
     pub certify: Certify,
+    /// The fused masses that `mass(...)` tests read, when the map came as a mass map
+    /// (`None`: all of a cell's mass is on its fused state).
+    pub evidence: Option<Arc<Evidence>>,
 }
 
 /// The check every derivation passes before it is reported: the falsified
@@ -185,11 +190,12 @@ pub struct Uncertified {
 pub fn semantic_falsified_weight(
     program: &Program,
     fused: &CategoricalMap,
+    evidence: Option<&Evidence>,
     derived: &CategoricalMap,
     levels: &Levels,
 ) -> u64 {
     use rayon::prelude::*;
-    let reasoner = Reasoner { program, fused, assumed: derived };
+    let reasoner = Reasoner { program, fused, assumed: derived, evidence };
     (0..fused.height())
         .into_par_iter()
         .map(|y| {
@@ -238,7 +244,7 @@ pub struct TooLarge {
 }
 
 /// Refuses a map whose cells alone are above `limit` bytes. Everything else
-/// is accounted for while grounding ([`ground_within`]), from what is really
+/// is accounted for while grounding ([`crate::ground::ground_within`]), from what is really
 /// built: the upper bound of [`crate::ground::estimate::estimate`] is 2.7–5.7
 /// times the real peak on the shipped and simulated maps, and would refuse jobs that fit.
 ///
@@ -265,20 +271,22 @@ pub fn compile(
     map: &CategoricalMap,
     encoding: CardEncoding,
 ) -> Result<(Grounding, WeightedCnf), GroundError> {
-    compile_within(program, map, encoding, &Budget::default())
+    compile_within(program, map, None, encoding, &Budget::default())
 }
 
 /// [`compile`], stopped when `budget` runs out while grounding.
 ///
 /// # Errors
-/// Those of [`ground_within`].
+/// Those of [`crate::ground::ground_within`].
 pub fn compile_within(
     program: &Program,
     map: &CategoricalMap,
+    evidence: Option<&Evidence>,
     encoding: CardEncoding,
     budget: &Budget,
 ) -> Result<(Grounding, WeightedCnf), GroundError> {
-    let g = ground_within(program, map, budget).map_err(|e| with_reasons(program, map, e))?;
+    let g =
+        ground_with_evidence(program, map, evidence, budget).map_err(|e| with_reasons(program, map, evidence, e))?;
     let cnf = lower(program, &g, encoding);
     Ok((g, cnf))
 }
@@ -286,9 +294,9 @@ pub fn compile_within(
 /// A violated hard rule's instances with the reasons on the fused map: the
 /// body judged with every cell as fused (one assumed map among all, and
 /// none satisfies it), naming its window and the fixed cells against it.
-fn with_reasons(program: &Program, map: &CategoricalMap, e: GroundError) -> GroundError {
+fn with_reasons(program: &Program, map: &CategoricalMap, evidence: Option<&Evidence>, e: GroundError) -> GroundError {
     let GroundError::HardRuleViolated { mut violations, total } = e else { return e };
-    let reasoner = Reasoner { program, fused: map, assumed: map };
+    let reasoner = Reasoner { program, fused: map, assumed: map, evidence };
     for v in &mut violations {
         let Some(rule) = program.rules.iter().find(|r| r.name == v.rule) else { continue };
         if let Some(j) = reasoner.judge(rule, v.cell) {
@@ -308,6 +316,8 @@ pub struct Run {
     pub model: Vec<bool>,
     /// The derived map and its figures.
     pub derivation: Derivation,
+    /// The fused masses the rules read (see [`DeriveOptions::evidence`]).
+    pub evidence: Option<Arc<Evidence>>,
 }
 
 /// Derives the map: the assumed states of an optimal (or, after a timeout, the best found) assignment.
@@ -322,7 +332,7 @@ pub fn derive(program: &Program, map: &CategoricalMap, options: &DeriveOptions) 
 /// [`derive()`], keeping the grounding, the CNF and the model.
 ///
 /// # Errors
-/// [`DeriveError::TooLarge`] ([`check_size`]); [`DeriveError::Ground`] from [`ground_within`] (also timeout or memory
+/// [`DeriveError::TooLarge`] ([`check_size`]); [`DeriveError::Ground`] from [`crate::ground::ground_within`] (also timeout or memory
 /// limit); [`DeriveError::Solve`] (e.g. [`SolveError::Infeasible`]); [`DeriveError::Uncertified`] if the result fails
 /// its check; [`DeriveError::HardRuleUnmet`] when a timeout left fused states breaking a hard rule.
 pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> Result<Run, DeriveError> {
@@ -332,7 +342,9 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
     check_size(map, options.memory_limit)?;
     let t0 = Instant::now();
     let budget = Budget { deadline, memory: options.memory_limit };
-    let g = ground_within(program, map, &budget).map_err(|e| with_reasons(program, map, e))?;
+    let evidence = options.evidence.as_deref();
+    let g =
+        ground_with_evidence(program, map, evidence, &budget).map_err(|e| with_reasons(program, map, evidence, e))?;
     let t1 = Instant::now();
     // Lowering is one pass over the nodes and is not cut; past the deadline
     // the solver keeps the fused states at once.
@@ -381,7 +393,7 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
     let t4 = Instant::now();
     let judged = match options.certify {
         Certify::Formulas => falsified_weight,
-        Certify::Rules => semantic_falsified_weight(program, map, &derived, &g.levels),
+        Certify::Rules => semantic_falsified_weight(program, map, evidence, &derived, &g.levels),
     };
     let certify_seconds = t4.elapsed().as_secs_f64();
     let unsound = |problem: String| DeriveError::Uncertified(Box::new(Uncertified { problem }));
@@ -434,7 +446,7 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
         per_rule,
         stats,
     };
-    Ok(Run { grounding: g, cnf, model: sol.model, derivation })
+    Ok(Run { grounding: g, cnf, model: sol.model, derivation, evidence: options.evidence.clone() })
 }
 
 /// The assignment in which every uncertain cell keeps its fused state (auxiliary variables false).

@@ -315,6 +315,20 @@ pub enum Expr {
         /// The whole test.
         span: Span,
     },
+    /// `mass(P, S) cmp RATIO` (`belief`, `plausibility`): the fused masses at
+    /// P, quantised to 1/10000, against an exact ratio. A constant at grounding.
+    Mass {
+        /// The cell.
+        at: Pos,
+        /// What is read there.
+        of: crate::map::evidence::MassOf,
+        /// The comparison.
+        cmp: Cmp,
+        /// The ratio it is compared with.
+        bound: Ratio,
+        /// The whole test.
+        span: Span,
+    },
     /// `lhs CMP rhs` over integers: counts, sizes and constants, linear
     /// (every product has a constant side; only constants divide).
     Compare {

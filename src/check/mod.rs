@@ -11,6 +11,7 @@ mod error;
 mod expr;
 mod limits;
 mod lint;
+mod mass;
 mod modules;
 mod params;
 pub(crate) mod print;

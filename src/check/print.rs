@@ -393,6 +393,9 @@ impl<'a> Printer<'a> {
             Expr::Is { view, at, states, .. } => {
                 write!(f, "{}({}) is {states}", view_name(*view), self.pos(*at))
             }
+            Expr::Mass { at, of, cmp, bound, .. } => {
+                write!(f, "{}({}, {}) {cmp} {bound}", of.name(), self.pos(*at), of.state())
+            }
             Expr::IsFused { at, of, .. } => {
                 write!(f, "cell({}) is fused({})", self.pos(*at), self.pos(*of))
             }
@@ -471,7 +474,7 @@ fn view_name(view: View) -> &'static str {
 /// Records the family of every `some` variable in `e`.
 fn collect_families<'a>(e: &'a Expr, out: &mut Vec<Option<&'a Family>>) {
     match e {
-        Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } => {}
+        Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } | Expr::Mass { .. } => {}
         Expr::Not(inner) => collect_families(inner, out),
         Expr::And(parts) | Expr::Or(parts) => parts.iter().for_each(|p| collect_families(p, out)),
         Expr::Count { cond, .. } | Expr::All { cond, .. } | Expr::Any { cond, .. } => collect_families(cond, out),

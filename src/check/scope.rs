@@ -93,7 +93,7 @@ fn bound_scopes(rule: &ast::Rule) -> Vec<(String, Span)> {
 /// expression instead of the variable's name.
 fn collect(e: &ast::Expr, out: &mut Vec<(String, Span)>, whole: bool) {
     match &e.node {
-        ExprKind::Bool(_) | ExprKind::Is { .. } => {}
+        ExprKind::Bool(_) | ExprKind::Is { .. } | ExprKind::Mass { .. } => {}
         ExprKind::Not(inner) => collect(inner, out, whole),
         ExprKind::And(parts) | ExprKind::Or(parts) => {
             for p in parts {

@@ -44,11 +44,16 @@ pub fn run(args: Args) -> miette::Result<()> {
     let mut outputs: Vec<&Path> = vec![&args.output];
     outputs.extend(args.names.as_deref());
     ensure_outputs(&outputs, &inputs)?;
-    let map = format::read_categorical(&args.map)?;
+    let (map, evidence) = format::read_fused(&args.map)?;
     let memory = Some(args.memory.limit());
     check_size(&map, memory).map_err(|e| miette::Report::new(*e))?;
-    let (g, cnf) =
-        compile_within(&program, &map, args.encoding, &Budget { deadline: gridlore::solve::Deadline::NONE, memory })?;
+    let (g, cnf) = compile_within(
+        &program,
+        &map,
+        evidence.as_ref(),
+        args.encoding,
+        &Budget { deadline: gridlore::solve::Deadline::NONE, memory },
+    )?;
     let wrote = |path: &Path| format!("cannot write `{}`", path.display());
     match &args.names {
         Some(names_path) => {

@@ -56,8 +56,9 @@ pub fn run(args: Args) -> miette::Result<()> {
         }
         None => None,
     };
-    let map = format::read_categorical(&args.map)?;
-    let options = args.solver.options()?;
+    let (map, evidence) = format::read_fused(&args.map)?;
+    let mut options = args.solver.options()?;
+    options.evidence = evidence.map(std::sync::Arc::new);
     let run = with_spinner(&map, || run_pipeline(&program, &map, &options))?;
     if let Some(paths) = &all_paths {
         let (json_path, png_path) = (&paths[0], &paths[1]);
@@ -100,7 +101,12 @@ pub fn run(args: Args) -> miette::Result<()> {
                 .map_or(String::new(), |s| format!("did you mean `{s}`? "));
             return Err(miette!(help = format!("{hint}the rules are: {}", names.join(", ")), "no rule `{name}`"));
         };
-        let reasoner = Reasoner { program: &program, fused: &map, assumed: &run.derivation.derived };
+        let reasoner = Reasoner {
+            program: &program,
+            fused: &map,
+            assumed: &run.derivation.derived,
+            evidence: options.evidence.as_deref(),
+        };
         let verdict = reasoner.why_not(rule, Cell::new(x, y));
         if args.json {
             outln!("{}", serde_json::to_string_pretty(&verdict).into_diagnostic()?)?;

@@ -84,7 +84,7 @@ fn compile_map(
 ) -> miette::Result<(gridlore::ground::Grounding, gridlore::cnf::WeightedCnf)> {
     let memory = Some(memory.limit());
     check_size(map, memory).map_err(|e| miette::Report::new(*e))?;
-    Ok(compile_within(program, map, encoding, &Budget { deadline: gridlore::solve::Deadline::NONE, memory })?)
+    Ok(compile_within(program, map, None, encoding, &Budget { deadline: gridlore::solve::Deadline::NONE, memory })?)
 }
 
 /// Instances per rule over a map; for a region rule, how many components were

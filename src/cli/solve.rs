@@ -100,6 +100,7 @@ impl SolverArgs {
             encoding: self.encoding,
             memory_limit: Some(self.memory.limit()),
             certify: if self.certify_rules { Certify::Rules } else { Certify::Formulas },
+            evidence: None,
         })
     }
 }
@@ -113,9 +114,10 @@ pub fn run(args: Args) -> miette::Result<()> {
         format::Format::of(out)?;
     }
     args.frame.check()?;
-    let map = format::read_categorical(&args.map)?;
+    let (map, evidence) = format::read_fused(&args.map)?;
     let frame = args.frame.frame_for(format::read_frame(&args.map, map.width(), map.height())?)?;
-    let options = args.solver.options()?;
+    let mut options = args.solver.options()?;
+    options.evidence = evidence.map(std::sync::Arc::new);
     let d = with_spinner(&map, || derive(&program, &map, &options))?;
     let t = Instant::now();
     if let Some(out) = &args.output {

@@ -56,8 +56,9 @@ pub fn run(args: Args) -> miette::Result<()> {
                 path.display()
             ));
         }
-        let map = gridlore::format::read_categorical(path)?;
-        let d = derive(&program, &map, &DeriveOptions::default())?;
+        let (map, evidence) = gridlore::format::read_fused(path)?;
+        let options = DeriveOptions { evidence: evidence.map(std::sync::Arc::new), ..DeriveOptions::default() };
+        let d = derive(&program, &map, &options)?;
         if !d.optimal {
             return Err(miette!("{}: the solver stopped before the optimum", path.display()));
         }

@@ -110,7 +110,7 @@ pub fn reach(program: &Program) -> u32 {
     fn expr(program: &Program, e: &Expr) -> u32 {
         match e {
             Expr::Bool(_) => 0,
-            Expr::Is { at, .. } => shift(*at),
+            Expr::Is { at, .. } | Expr::Mass { at, .. } => shift(*at),
             Expr::IsFused { at, of, .. } => shift(*at).max(shift(*of)),
             Expr::Compare { lhs, rhs, .. } => int(program, lhs).max(int(program, rhs)),
             Expr::Not(e) => expr(program, e),
@@ -141,7 +141,7 @@ fn cell_vars(run: &Run, fused: &CategoricalMap, c: Cell) -> Option<(Var, Var)> {
 /// The full explanation of one cell.
 pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cell) -> CellReport {
     let derived = &run.derivation.derived;
-    let reasoner = Reasoner { program, fused, assumed: derived };
+    let reasoner = Reasoner { program, fused, assumed: derived, evidence: run.evidence.as_deref() };
     let r = reach(program) as i64;
     let vars = cell_vars(run, fused, c);
     let mut touching: Vec<(i64, usize)> = Vec::new();

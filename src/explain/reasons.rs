@@ -4,10 +4,11 @@
 //! This evaluator reads the IR without formulas or CNF, so it also serves as
 //! an independent check of grounding and lowering.
 
-use crate::ground::eval::{apply, compare, holds, size_of};
+use crate::ground::eval::{apply, compare, holds, mass_test, size_of};
 use crate::ground::patterns::{family_windows, pattern_cells, pattern_cells_unordered, Env, Window};
 use crate::ground::regions;
 use crate::ir::{Bound, Cmp, Expr, Family, IntExpr, Pattern, Pos, Program, Rule, VarId, View};
+use crate::map::evidence::{units_at, Evidence, UNITS};
 use crate::map::{CategoricalMap, Cell};
 
 /// Judges rule instances straight from the checked program on a fused map Y and an assumed map a.
@@ -18,6 +19,8 @@ pub struct Reasoner<'a> {
     pub fused: &'a CategoricalMap,
     /// The assumed map a, read by `cell(...)` in bodies; same size as `fused`.
     pub assumed: &'a CategoricalMap,
+    /// The fused masses read by `mass(...)`, if the map came with any (else all of a cell's mass is on its state).
+    pub evidence: Option<&'a Evidence>,
 }
 
 /// An instance of a rule at a cell, judged on the assumed map.
@@ -309,6 +312,9 @@ impl Reasoner<'_> {
                 (Some(a), Some(o)) => self.assumed.get(a) == self.fused.get(o),
                 _ => false,
             },
+            Expr::Mass { at, of, cmp, bound, .. } => {
+                self.pos(env, *at).is_some_and(|c| mass_test(self.evidence, self.fused, c, *of, *cmp, *bound))
+            }
             Expr::Compare { lhs, cmp, rhs, .. } => {
                 let (a, b) = (self.int(rule, env, lhs), self.int(rule, env, rhs));
                 holds(a - b, *cmp)
@@ -347,6 +353,17 @@ impl Reasoner<'_> {
                 if *at == Pos::Here {
                     notes.push(|| format!("the cell is {} {s} (needs {states})", view_text(*view)));
                 }
+                holds
+            }
+            Expr::Mass { at, of, cmp, bound, .. } => {
+                let Some(c) = self.pos(env, *at) else { return false };
+                let holds = mass_test(self.evidence, self.fused, c, *of, *cmp, *bound);
+                let units = units_at(self.evidence, self.fused, c, *of);
+                notes.push(|| {
+                    let value = f64::from(units) / f64::from(UNITS);
+                    let verdict = if holds { "holds" } else { "fails" };
+                    format!("{}({c}, {}) = {value} {cmp} {bound} {verdict}", of.name(), of.state())
+                });
                 holds
             }
             Expr::IsFused { at, of, .. } => {

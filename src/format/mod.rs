@@ -28,6 +28,7 @@ pub use error::{FormatError, NpyProblem, PgmProblem, TextError, TextProblem, Yam
 pub use text::{parse_text_map, to_text_map};
 
 use crate::format::output::write_atomically;
+use crate::map::evidence::Evidence;
 use crate::map::{CategoricalMap, MapFrame, Mass, MassMap};
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -126,6 +127,21 @@ pub fn read_map(path: &Path) -> Result<AnyMap, FormatError> {
 /// Those of [`read_map`].
 pub fn read_categorical(path: &Path) -> Result<CategoricalMap, FormatError> {
     read_map(path).map(AnyMap::into_categorical)
+}
+
+/// Reads a fused map for the rules: its states, and the masses `mass(...)` tests read
+/// when it is a mass map (`.npy`), quantised ([`Evidence`]); `None` for a categorical format.
+///
+/// # Errors
+/// Those of [`read_map`].
+pub fn read_fused(path: &Path) -> Result<(CategoricalMap, Option<Evidence>), FormatError> {
+    Ok(match read_map(path)? {
+        AnyMap::Categorical(m) => (m, None),
+        AnyMap::Mass(m) => {
+            let evidence = Evidence::of_masses(&m);
+            (AnyMap::Mass(m).into_categorical(), Some(evidence))
+        }
+    })
 }
 
 /// Reads a mass map; a categorical format gives categorical masses.

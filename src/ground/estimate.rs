@@ -241,7 +241,7 @@ fn line_tables_bound(program: &Program, map: &CategoricalMap) -> u64 {
             }
             Expr::Not(inner) => visit(inner, sets),
             Expr::And(es) | Expr::Or(es) => es.iter().for_each(|e| visit(e, sets)),
-            Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } => {}
+            Expr::Bool(_) | Expr::Is { .. } | Expr::IsFused { .. } | Expr::Mass { .. } => {}
         }
     }
     fn visit_int(e: &IntExpr, sets: &mut Vec<u8>) {
@@ -411,7 +411,7 @@ fn expr_cost<'a>(program: &'a Program, bound: &mut Scope<'a>, e: &'a Expr) -> Op
         }
         // A shared literal node (or state-set node), counted once per cell.
         Expr::Is { view: View::Assumed, .. } | Expr::IsFused { .. } => Some(Cost::ZERO),
-        Expr::Is { view: View::Fused, .. } => None,
+        Expr::Is { view: View::Fused, .. } | Expr::Mass { .. } => None,
         Expr::Count { over, cond, cmp, .. } => {
             let n = pattern_cells(program, bound, over);
             let thresholds = if matches!(cmp, Cmp::Eq | Cmp::Ne) { 2 } else { 1 };

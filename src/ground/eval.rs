@@ -8,7 +8,8 @@ use super::cells::CellVars;
 use super::formula::{Formulas, NodeId};
 use super::line_counts::LineCounts;
 use super::patterns::{family_windows, pattern_cells, Env, Window};
-use crate::ir::{Bound, Cmp, Expr, IntExpr, IntOp, Pattern, Pos, Program, VarId, View};
+use crate::ir::{Bound, Cmp, Expr, IntExpr, IntOp, Pattern, Pos, Program, Ratio, VarId, View};
+use crate::map::evidence::{units_at, Evidence, MassOf, UNITS};
 use crate::map::{CategoricalMap, Cell, StateSet};
 
 /// Grounds rule expressions at one cell into [`Formulas`], deciding every fused-map condition on the spot.
@@ -19,6 +20,8 @@ pub struct Evaluator<'a> {
     pub map: &'a CategoricalMap,
     /// The CNF variables of the uncertain cells of `map`.
     pub vars: &'a CellVars,
+    /// The fused masses, if the map came with any (else a cell's mass is all on its state).
+    pub evidence: Option<&'a Evidence>,
     /// Cumulative fused-state counts along lines, for constant-time counts over line windows.
     pub lines: LineCounts<'a>,
 }
@@ -26,7 +29,7 @@ pub struct Evaluator<'a> {
 impl<'a> Evaluator<'a> {
     /// An evaluator over `map`; the line-count tables are built lazily, on first use.
     pub fn new(program: &'a Program, map: &'a CategoricalMap, vars: &'a CellVars) -> Evaluator<'a> {
-        Evaluator { program, map, vars, lines: LineCounts::new(map) }
+        Evaluator { program, map, vars, evidence: None, lines: LineCounts::new(map) }
     }
 
     /// `count(var in w [except here]: fused(var) is S)` over a line window, in constant time.
@@ -58,6 +61,11 @@ impl<'a> Evaluator<'a> {
     /// The cell at a position; `None` off the grid, where a cell has no state.
     fn pos(&self, env: &Env, p: Pos) -> Option<Cell> {
         env.at(self.map, p)
+    }
+
+    /// Whether the fused masses at `p` pass the test (false off the grid).
+    fn mass_holds(&self, env: &Env, p: Pos, of: MassOf, cmp: Cmp, bound: Ratio) -> bool {
+        self.pos(env, p).is_some_and(|c| mass_test(self.evidence, self.map, c, of, cmp, bound))
     }
 
     /// Whether the fused state at `p` is in `states` (false off the grid).
@@ -100,6 +108,7 @@ impl<'a> Evaluator<'a> {
                 (View::Assumed, Some(c)) => self.vars.is_in(f, self.map, c, *states),
                 (View::Assumed, None) => NodeId::FALSE,
             },
+            Expr::Mass { at, of, cmp, bound, .. } => f.constant(self.mass_holds(env, *at, *of, *cmp, *bound)),
             Expr::IsFused { at, of, .. } => match (self.pos(env, *at), self.pos(env, *of)) {
                 (Some(at), Some(of)) => self.vars.is_in(f, self.map, at, StateSet::single(*self.map.get(of))),
                 _ => NodeId::FALSE,
@@ -152,6 +161,7 @@ impl<'a> Evaluator<'a> {
             Expr::And(es) => es.iter().all(|e| self.decide(env, e)),
             Expr::Or(es) => es.iter().any(|e| self.decide(env, e)),
             Expr::Is { at, states, .. } => self.fused_in(env, *at, *states),
+            Expr::Mass { at, of, cmp, bound, .. } => self.mass_holds(env, *at, *of, *cmp, *bound),
             Expr::IsFused { at, of, .. } => match (self.pos(env, *at), self.pos(env, *of)) {
                 (Some(at), Some(of)) => self.map.get(at) == self.map.get(of),
                 _ => false,
@@ -446,4 +456,18 @@ pub fn count_compare(f: &mut Formulas, children: Vec<NodeId>, cmp: Cmp, bound: B
             }
         }
     }
+}
+
+/// A mass test at a cell: the quantised mass (units of 1/10000) against an
+/// exact ratio, compared in integers as a count of 10000 "cells" would be.
+pub fn mass_test(
+    evidence: Option<&Evidence>,
+    fused: &CategoricalMap,
+    c: Cell,
+    of: MassOf,
+    cmp: Cmp,
+    bound: Ratio,
+) -> bool {
+    let units = units_at(evidence, fused, c, of);
+    compare(u64::from(units), cmp, Bound::Fraction(bound), u64::from(UNITS))
 }

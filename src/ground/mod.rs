@@ -15,6 +15,7 @@ pub mod regions;
 
 use crate::cnf::Levels;
 use crate::ir::{Program, Rule, RuleWeight};
+use crate::map::evidence::Evidence;
 use crate::map::{CategoricalMap, Cell};
 use cells::CellVars;
 use eval::Evaluator;
@@ -222,10 +223,25 @@ pub fn ground(program: &Program, map: &CategoricalMap) -> Result<Grounding, Grou
 /// # Errors
 /// Those of [`ground`], and [`GroundError::Timeout`] or [`GroundError::TooLarge`].
 pub fn ground_within(program: &Program, map: &CategoricalMap, budget: &Budget) -> Result<Grounding, GroundError> {
+    ground_with_evidence(program, map, None, budget)
+}
+
+/// [`ground_within`] with the fused masses that `mass(...)` tests read (`None`: all of a
+/// cell's mass is on its fused state).
+///
+/// # Errors
+/// Those of [`ground_within`].
+pub fn ground_with_evidence(
+    program: &Program,
+    map: &CategoricalMap,
+    evidence: Option<&Evidence>,
+    budget: &Budget,
+) -> Result<Grounding, GroundError> {
     let cells = CellVars::new(map);
     let mut formulas = Formulas::new();
     let mut instances = Vec::new();
-    let eval = Evaluator::new(program, map, &cells);
+    let mut eval = Evaluator::new(program, map, &cells);
+    eval.evidence = evidence;
     let mut violated: Vec<(u32, Cell)> = Vec::new();
     let mut weight_of_rule = vec![0u128; program.rules.len()];
     let mut scaled = FxHashMap::default();

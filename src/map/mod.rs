@@ -1,6 +1,7 @@
 //! The map model: cell states, mass functions and grids.
 
 pub mod categorize;
+pub mod evidence;
 pub mod frame;
 pub mod fuse;
 pub mod grid;

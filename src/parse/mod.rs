@@ -398,6 +398,7 @@ fn build_unary(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
         Rule::boolean => build_boolean(pair),
         Rule::comparison => build_comparison(pair),
         Rule::quantified => build_quantified(pair),
+        Rule::mass_test => build_mass_test(pair),
         Rule::test => build_test(pair),
         other => Err(internal(other, span)),
     }
@@ -426,6 +427,30 @@ fn build_comparison(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
     };
     c.end()?;
     Ok(Spanned::new(ExprKind::Compare { lhs: Box::new(lhs), cmp, rhs: Box::new(rhs) }, span))
+}
+
+fn build_mass_test(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let k = c.expect(Rule::mass_kind)?;
+    let kind = match k.as_str() {
+        "mass" => MassKind::Mass,
+        "belief" => MassKind::Belief,
+        "plausibility" => MassKind::Plausibility,
+        _ => return Err(internal(Rule::mass_kind, span_of(&k))),
+    };
+    let kind = Spanned::new(kind, span_of(&k));
+    let at = build_position(c.expect(Rule::position)?)?;
+    let state = build_name(c.expect(Rule::state_word)?);
+    let cmp = build_cmp(c.expect(Rule::cmp)?)?;
+    let right = c.next()?;
+    let bound = match right.as_rule() {
+        Rule::bound_ratio => Operand::Literal(build_literal(right)?),
+        Rule::name => Operand::Name(build_name(right)),
+        other => return Err(internal(other, span_of(&right))),
+    };
+    c.end()?;
+    Ok(Spanned::new(ExprKind::Mass { kind, at, state, cmp, bound }, span))
 }
 
 fn build_count(pair: Pair<'_, Rule>) -> Result<IntExpr, ParseError> {

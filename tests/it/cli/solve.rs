@@ -294,3 +294,35 @@ fn a_violated_hard_rule_lists_its_instances_windows_and_fixed_cells() {
     assert!(text.contains("`free_hard`at(2,0):"), "{text}");
     assert!(text.contains("fixedagainstit:(4,0)occupied,(0,2)occupied,(2,2)occupied,(4,2)occupied"), "{text}");
 }
+
+#[test]
+fn mass_rules_read_the_masses_of_a_npy_map() {
+    use gridlore::map::{Mass, MassMap};
+    let dir = tempfile::tempdir().expect("tempdir");
+    // Row 0 (bottom): a free cell, an unknown cell leaning empty, an unknown cell with no lean.
+    let masses = MassMap::from_cells(
+        3,
+        1,
+        vec![Mass::new(0.0, 1.0, 0.0, 0.0), Mass::new(0.0, 0.44, 0.05, 0.51), Mass::new(0.0, 0.1, 0.1, 0.8)],
+    )
+    .expect("shape");
+    let npy = dir.path().join("m.npy");
+    gridlore::format::write_mass(&npy, &masses, None).expect("write");
+    let rules = dir.path().join("lean.rules");
+    std::fs::write(
+        &rules,
+        "rule keep weight 1 {\n  then cell(here) is fused(here)\n}\n\
+         rule lean weight 3 {\n  at unknown\n  when mass(here, empty) >= 30% and belief(here, occupied) < 10%\n  \
+         then cell(here) is empty\n}\n",
+    )
+    .expect("rules");
+    let out = dir.path().join("d.map");
+    let (npy, rules) = (npy.to_str().expect("path"), rules.to_str().expect("path"));
+    ok(&["solve", npy, "--rules", rules, "-o", out.to_str().expect("path")]);
+    assert_eq!(std::fs::read_to_string(&out).expect("derived").trim(), "..?");
+    let why = ok(&["explain", npy, "--rules", rules, "--cell", "2,0", "--why-not", "lean"]);
+    assert!(why.contains("mass((2,0), empty) = 0.1 >= 30% fails"), "{why}");
+    let why = ok(&["explain", npy, "--rules", rules, "--cell", "1,0", "--why-not", "lean"]);
+    assert!(why.contains("mass((1,0), empty) = 0.44 >= 30% holds"), "{why}");
+    assert!(why.contains("belief((1,0), occupied) = 0.05 < 10% holds"), "{why}");
+}

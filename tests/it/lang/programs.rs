@@ -49,6 +49,7 @@ fn unspan(e: &Expr) -> Expr {
         Expr::Or(xs) => Expr::Or(xs.iter().map(unspan).collect()),
         Expr::Is { view, at, states, .. } => Expr::Is { view: *view, at: *at, states: *states, span: z },
         Expr::IsFused { at, of, .. } => Expr::IsFused { at: *at, of: *of, span: z },
+        Expr::Mass { at, of, cmp, bound, .. } => Expr::Mass { at: *at, of: *of, cmp: *cmp, bound: *bound, span: z },
         Expr::Count { var, over, cond, cmp, bound, .. } => Expr::Count {
             var: *var,
             over: over.clone(),

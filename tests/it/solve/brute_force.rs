@@ -73,7 +73,7 @@ fn explanations_agree_with_formulas() {
         let p = random_params(&mut rng);
         let program = office_program(&p);
         let r = gridlore::derive::run(&program, &map, &DeriveOptions::default()).expect("derive");
-        let reasoner = Reasoner { program: &program, fused: &map, assumed: &r.derivation.derived };
+        let reasoner = Reasoner { program: &program, fused: &map, assumed: &r.derivation.derived, evidence: None };
         let value = |l: rustsat::types::Lit| r.model[l.var().idx()] != l.is_neg();
         let mut judged = 0;
         for c in map.positions() {

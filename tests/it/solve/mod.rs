@@ -5,4 +5,5 @@ mod differential;
 mod example8;
 mod families;
 mod language;
+mod masses;
 mod priorities;

@@ -37,6 +37,15 @@ pub fn brute_force_ir(program: &gridlore::ir::Program, map: &CategoricalMap) -> 
 /// level first), by enumeration as [`brute_force_ir`], comparing the
 /// per-level vectors directly (no scaled weights).
 pub fn brute_force_levels(program: &gridlore::ir::Program, map: &CategoricalMap) -> Vec<u64> {
+    brute_force_with(program, map, None)
+}
+
+/// [`brute_force_levels`] with the fused masses that `mass(...)` tests read.
+pub fn brute_force_with(
+    program: &gridlore::ir::Program,
+    map: &CategoricalMap,
+    evidence: Option<&gridlore::map::evidence::Evidence>,
+) -> Vec<u64> {
     use gridlore::explain::reasons::Reasoner;
     use gridlore::ir::RuleWeight;
     let mut priorities: Vec<i64> =
@@ -62,7 +71,7 @@ pub fn brute_force_levels(program: &gridlore::ir::Program, map: &CategoricalMap)
         for (i, c) in uncertain.iter().enumerate() {
             *assumed.get_mut(*c) = options[i][idx[i]];
         }
-        let reasoner = Reasoner { program, fused: map, assumed: &assumed };
+        let reasoner = Reasoner { program, fused: map, assumed: &assumed, evidence };
         let mut cost = vec![0u64; priorities.len()];
         let mut feasible = true;
         for c in map.positions() {
