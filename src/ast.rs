@@ -251,18 +251,15 @@ pub enum ExprKind {
         /// The right side.
         rhs: Box<CompareRhs>,
     },
-    /// `mass(P, S) cmp RATIO` (also `belief`, `plausibility`): a fused cell's masses against a ratio.
+    /// `mass(P, S) cmp RATIO` (also `belief`, `plausibility`): a fused cell's masses against a
+    /// ratio or another mass.
     Mass {
-        /// `mass`, `belief` or `plausibility`, with the word's span.
-        kind: Spanned<MassKind>,
-        /// The cell.
-        at: Position,
-        /// The state word (checked later).
-        state: Ident,
+        /// The mass on the left.
+        lhs: MassRef,
         /// The comparison operator.
         cmp: Spanned<CmpOp>,
-        /// A ratio literal or a `ratio` parameter's name.
-        bound: Operand,
+        /// A ratio literal, a `ratio` parameter's name, or another mass.
+        rhs: MassRhs,
     },
     /// `all/any/some(var in domain: cond)`.
     Quantified {
@@ -275,6 +272,26 @@ pub enum ExprKind {
         /// The condition tested for each cell or window.
         cond: Box<Expr>,
     },
+}
+
+/// `mass(P, S)`, `belief(P, S)` or `plausibility(P, S)` as written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MassRef {
+    /// `mass`, `belief` or `plausibility`, with the word's span.
+    pub kind: Spanned<MassKind>,
+    /// The cell.
+    pub at: Position,
+    /// The state word (checked later).
+    pub state: Ident,
+}
+
+/// The right side of a mass test.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MassRhs {
+    /// A ratio literal or a `ratio` parameter's name.
+    Bound(Operand),
+    /// Another mass.
+    Mass(MassRef),
 }
 
 /// Which function of a cell's masses a mass test reads.

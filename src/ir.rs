@@ -97,6 +97,15 @@ pub enum RuleWeight {
     Scaled(IntExpr),
 }
 
+/// The right side of a mass test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MassBound {
+    /// An exact ratio: `mass(here, empty) >= 30%`.
+    Ratio(Ratio),
+    /// Another mass: `mass(here, empty) > mass(here, occupied)`.
+    Mass(Pos, crate::map::evidence::MassOf),
+}
+
 /// A checked rule: a template instantiated at every cell whose fused state is
 /// in `scope` and where the guard holds.
 #[derive(Clone, Debug, PartialEq)]
@@ -324,8 +333,8 @@ pub enum Expr {
         of: crate::map::evidence::MassOf,
         /// The comparison.
         cmp: Cmp,
-        /// The ratio it is compared with.
-        bound: Ratio,
+        /// What it is compared with: a ratio, or a mass at another (or the same) cell.
+        bound: MassBound,
         /// The whole test.
         span: Span,
     },

@@ -30,8 +30,8 @@ impl Checker {
             ExprKind::Compare { lhs, cmp, rhs } => {
                 self.compare(sc, e.span, lhs, cmp_of(cmp.node), rhs).unwrap_or(PLACEHOLDER)
             }
-            ExprKind::Mass { kind, at, state, cmp, bound } => {
-                self.mass_test(sc, e.span, (kind, at, state), cmp_of(cmp.node), bound).unwrap_or(PLACEHOLDER)
+            ExprKind::Mass { lhs, cmp, rhs } => {
+                self.mass_test(sc, e.span, lhs, cmp_of(cmp.node), rhs).unwrap_or(PLACEHOLDER)
             }
             ExprKind::Quantified { quantifier, var, domain, cond } => match quantifier.node {
                 Quantifier::Some => {

@@ -1,12 +1,13 @@
-//! Mass tests: `mass(P, S)`, `belief(P, S)`, `plausibility(P, S)` against a ratio.
+//! Mass tests: `mass(P, S)`, `belief(P, S)`, `plausibility(P, S)` against a
+//! ratio or another mass.
 
 use super::error::CheckError;
 use super::scope::RuleScope;
 use super::types::Type;
 use super::Checker;
-use crate::ast::{self, MassKind, Operand};
+use crate::ast::{self, MassKind, MassRef, MassRhs, Operand};
 use crate::diag::Span;
-use crate::ir::{Bound, Cmp, Expr};
+use crate::ir::{Bound, Cmp, Expr, MassBound, Pos};
 use crate::map::evidence::MassOf;
 use crate::map::{State, StateSet};
 
@@ -16,38 +17,59 @@ impl Checker {
         &mut self,
         sc: &mut RuleScope,
         span: Span,
-        (kind, at, state): (&crate::diag::Spanned<MassKind>, &ast::Position, &ast::Ident),
+        lhs: &MassRef,
         cmp: Cmp,
-        bound: &Operand,
+        rhs: &MassRhs,
     ) -> Option<Expr> {
-        let pos = self.position(sc, at);
-        let states = self.states(&crate::diag::Spanned::new(ast::StatesKind::Word(state.clone()), state.span));
-        let ratio = match self.bound(bound)? {
-            Bound::Fraction(r) => Some(r),
-            Bound::Count(_) => {
-                self.errors.push(CheckError::TypeMismatch {
-                    expected: Type::Ratio.into(),
-                    found: Type::Int.into(),
-                    span: bound_span(bound).into(),
-                    help: Some("masses are compared with ratios: `30%`, `3/10`, `0.3` or a `ratio` parameter".into()),
-                });
-                None
-            }
+        let left = self.mass_ref(sc, lhs);
+        let bound = match rhs {
+            MassRhs::Mass(other) => self.mass_ref(sc, other).map(|(q, of)| MassBound::Mass(q, of)),
+            MassRhs::Bound(bound) => match self.bound(bound) {
+                Some(Bound::Fraction(r)) => Some(MassBound::Ratio(r)),
+                Some(Bound::Count(_)) => {
+                    self.errors.push(CheckError::TypeMismatch {
+                        expected: Type::Ratio.into(),
+                        found: Type::Int.into(),
+                        span: bound_span(bound).into(),
+                        help: Some(
+                            "masses are compared with ratios (`30%`, `3/10`, `0.3`, a `ratio` parameter) or with \
+                             another mass"
+                                .into(),
+                        ),
+                    });
+                    None
+                }
+                None => None,
+            },
         };
+        let (at, of) = left?;
+        Some(Expr::Mass { at, of, cmp, bound: bound?, span })
+    }
+
+    /// The cell and what is read there.
+    fn mass_ref(&mut self, sc: &mut RuleScope, r: &MassRef) -> Option<(Pos, MassOf)> {
+        let pos = self.position(sc, &r.at);
+        let state = &r.state;
+        let states = self.states(&crate::diag::Spanned::new(ast::StatesKind::Word(state.clone()), state.span));
         let single = states.and_then(|set| match State::ALL.into_iter().find(|s| StateSet::single(*s) == set) {
             Some(s) => Some(s),
             None => {
-                self.errors.push(not_one_state(state, "a single state: `empty`, `occupied`, `unknown` or `conflict`"));
+                self.errors.push(CheckError::TypeMismatch {
+                    expected: Type::State.into(),
+                    found: Type::States.into(),
+                    span: state.span.into(),
+                    help: Some("a single state: `empty`, `occupied`, `unknown` or `conflict`".into()),
+                });
                 None
             }
         });
-        let of = match (kind.node, single?) {
+        let of = match (r.kind.node, single?) {
             (MassKind::Mass, s) => MassOf::Mass(s),
             (MassKind::Belief, s @ (State::Empty | State::Occupied)) => MassOf::Belief(s),
             (MassKind::Plausibility, s @ (State::Empty | State::Occupied)) => MassOf::Plausibility(s),
             (_, _) => {
                 self.errors.push(CheckError::Misplaced {
-                    what: format!("`{}` is of `empty` or `occupied`", kind.node.name()),
+                    what: format!("`{}` is of `empty` or `occupied`", r.kind.node.name()),
                     span: state.span.into(),
                     label: "neither empty nor occupied".into(),
                     help: "`mass(P, unknown)` and `mass(P, conflict)` read m(Θ) and m(∅)".into(),
@@ -55,16 +77,7 @@ impl Checker {
                 return None;
             }
         };
-        Some(Expr::Mass { at: pos?, of, cmp, bound: ratio?, span })
-    }
-}
-
-fn not_one_state(state: &ast::Ident, help: &str) -> CheckError {
-    CheckError::TypeMismatch {
-        expected: Type::State.into(),
-        found: Type::States.into(),
-        span: state.span.into(),
-        help: Some(help.into()),
+        Some((pos?, of))
     }
 }
 

@@ -394,7 +394,11 @@ impl<'a> Printer<'a> {
                 write!(f, "{}({}) is {states}", view_name(*view), self.pos(*at))
             }
             Expr::Mass { at, of, cmp, bound, .. } => {
-                write!(f, "{}({}, {}) {cmp} {bound}", of.name(), self.pos(*at), of.state())
+                write!(f, "{}({}, {}) {cmp} ", of.name(), self.pos(*at), of.state())?;
+                match bound {
+                    MassBound::Ratio(r) => write!(f, "{r}"),
+                    MassBound::Mass(q, other) => write!(f, "{}({}, {})", other.name(), self.pos(*q), other.state()),
+                }
             }
             Expr::IsFused { at, of, .. } => {
                 write!(f, "cell({}) is fused({})", self.pos(*at), self.pos(*of))

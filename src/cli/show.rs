@@ -47,18 +47,18 @@ pub fn run(args: Args) -> miette::Result<()> {
             .file
             .ok_or_else(|| miette!(help = "gridlore show --rules R MAP --cell X,Y", "`--cell` needs a map"))?;
         let program = RulesArgs { rules: args.rules, overrides: args.overrides }.load()?;
-        let map = format::read_categorical(&map_path)?;
+        let (map, evidence) = format::read_fused(&map_path)?;
         if x >= map.width() || y >= map.height() {
             return Err(miette!("cell ({x},{y}) is outside the {} × {} map", map.width(), map.height()));
         }
-        let (g, cnf) = compile_map(&program, &map, args.encoding, &args.memory)?;
+        let (g, cnf) = compile_map(&program, (&map, evidence.as_ref()), args.encoding, &args.memory)?;
         out!("{}", cell_listing(&program, &g, &cnf, Cell::new(x, y)))?;
         return Ok(());
     }
     if let Some(map_path) = args.file.as_ref().filter(|f| f.extension().is_none_or(|e| e != "rules")) {
         let program = RulesArgs { rules: args.rules, overrides: args.overrides }.load()?;
-        let map = format::read_categorical(map_path)?;
-        let (g, _) = compile_map(&program, &map, args.encoding, &args.memory)?;
+        let (map, evidence) = format::read_fused(map_path)?;
+        let (g, _) = compile_map(&program, (&map, evidence.as_ref()), args.encoding, &args.memory)?;
         out!("{}", instances_report(&program, &map, &g))?;
         return Ok(());
     }
@@ -75,16 +75,16 @@ pub fn run(args: Args) -> miette::Result<()> {
     Ok(())
 }
 
-/// Grounds and lowers `program` over `map` within the memory limit, without a deadline.
+/// Grounds and lowers `program` over `map` (with its masses, if any) within the memory limit, without a deadline.
 fn compile_map(
     program: &gridlore::ir::Program,
-    map: &gridlore::map::CategoricalMap,
+    (map, evidence): (&gridlore::map::CategoricalMap, Option<&gridlore::map::evidence::Evidence>),
     encoding: CardEncoding,
     memory: &super::memory::MemoryArgs,
 ) -> miette::Result<(gridlore::ground::Grounding, gridlore::cnf::WeightedCnf)> {
     let memory = Some(memory.limit());
     check_size(map, memory).map_err(|e| miette::Report::new(*e))?;
-    Ok(compile_within(program, map, None, encoding, &Budget { deadline: gridlore::solve::Deadline::NONE, memory })?)
+    Ok(compile_within(program, map, evidence, encoding, &Budget { deadline: gridlore::solve::Deadline::NONE, memory })?)
 }
 
 /// Instances per rule over a map; for a region rule, how many components were

@@ -110,7 +110,11 @@ pub fn reach(program: &Program) -> u32 {
     fn expr(program: &Program, e: &Expr) -> u32 {
         match e {
             Expr::Bool(_) => 0,
-            Expr::Is { at, .. } | Expr::Mass { at, .. } => shift(*at),
+            Expr::Is { at, .. } => shift(*at),
+            Expr::Mass { at, bound, .. } => match bound {
+                crate::ir::MassBound::Mass(q, _) => shift(*at).max(shift(*q)),
+                crate::ir::MassBound::Ratio(_) => shift(*at),
+            },
             Expr::IsFused { at, of, .. } => shift(*at).max(shift(*of)),
             Expr::Compare { lhs, rhs, .. } => int(program, lhs).max(int(program, rhs)),
             Expr::Not(e) => expr(program, e),

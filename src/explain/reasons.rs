@@ -7,8 +7,8 @@
 use crate::ground::eval::{apply, compare, holds, mass_test, size_of};
 use crate::ground::patterns::{family_windows, pattern_cells, pattern_cells_unordered, Env, Window};
 use crate::ground::regions;
-use crate::ir::{Bound, Cmp, Expr, Family, IntExpr, Pattern, Pos, Program, Rule, VarId, View};
-use crate::map::evidence::{units_at, Evidence, UNITS};
+use crate::ir::{Bound, Cmp, Expr, Family, IntExpr, MassBound, Pattern, Pos, Program, Rule, VarId, View};
+use crate::map::evidence::{units_at, Evidence, MassOf, UNITS};
 use crate::map::{CategoricalMap, Cell};
 
 /// Judges rule instances straight from the checked program on a fused map Y and an assumed map a.
@@ -312,9 +312,9 @@ impl Reasoner<'_> {
                 (Some(a), Some(o)) => self.assumed.get(a) == self.fused.get(o),
                 _ => false,
             },
-            Expr::Mass { at, of, cmp, bound, .. } => {
-                self.pos(env, *at).is_some_and(|c| mass_test(self.evidence, self.fused, c, *of, *cmp, *bound))
-            }
+            Expr::Mass { at, of, cmp, bound, .. } => self
+                .pos(env, *at)
+                .is_some_and(|c| mass_test(self.evidence, self.fused, (c, *of), *cmp, *bound, |q| self.pos(env, q))),
             Expr::Compare { lhs, cmp, rhs, .. } => {
                 let (a, b) = (self.int(rule, env, lhs), self.int(rule, env, rhs));
                 holds(a - b, *cmp)
@@ -357,12 +357,19 @@ impl Reasoner<'_> {
             }
             Expr::Mass { at, of, cmp, bound, .. } => {
                 let Some(c) = self.pos(env, *at) else { return false };
-                let holds = mass_test(self.evidence, self.fused, c, *of, *cmp, *bound);
-                let units = units_at(self.evidence, self.fused, c, *of);
+                let holds = mass_test(self.evidence, self.fused, (c, *of), *cmp, *bound, |q| self.pos(env, q));
+                let value =
+                    |c: Cell, of: MassOf| f64::from(units_at(self.evidence, self.fused, c, of)) / f64::from(UNITS);
+                let rhs = match *bound {
+                    MassBound::Ratio(r) => r.to_string(),
+                    MassBound::Mass(q, other) => match self.pos(env, q) {
+                        Some(d) => format!("{}({d}, {}) = {}", other.name(), other.state(), value(d, other)),
+                        None => format!("{}(off the grid)", other.name()),
+                    },
+                };
                 notes.push(|| {
-                    let value = f64::from(units) / f64::from(UNITS);
                     let verdict = if holds { "holds" } else { "fails" };
-                    format!("{}({c}, {}) = {value} {cmp} {bound} {verdict}", of.name(), of.state())
+                    format!("{}({c}, {}) = {} {cmp} {rhs} {verdict}", of.name(), of.state(), value(c, *of))
                 });
                 holds
             }

@@ -8,7 +8,7 @@ use super::cells::CellVars;
 use super::formula::{Formulas, NodeId};
 use super::line_counts::LineCounts;
 use super::patterns::{family_windows, pattern_cells, Env, Window};
-use crate::ir::{Bound, Cmp, Expr, IntExpr, IntOp, Pattern, Pos, Program, Ratio, VarId, View};
+use crate::ir::{Bound, Cmp, Expr, IntExpr, IntOp, MassBound, Pattern, Pos, Program, VarId, View};
 use crate::map::evidence::{units_at, Evidence, MassOf, UNITS};
 use crate::map::{CategoricalMap, Cell, StateSet};
 
@@ -64,8 +64,9 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Whether the fused masses at `p` pass the test (false off the grid).
-    fn mass_holds(&self, env: &Env, p: Pos, of: MassOf, cmp: Cmp, bound: Ratio) -> bool {
-        self.pos(env, p).is_some_and(|c| mass_test(self.evidence, self.map, c, of, cmp, bound))
+    fn mass_holds(&self, env: &Env, p: Pos, of: MassOf, cmp: Cmp, bound: MassBound) -> bool {
+        let rhs = |q: Pos| self.pos(env, q);
+        self.pos(env, p).is_some_and(|c| mass_test(self.evidence, self.map, (c, of), cmp, bound, rhs))
     }
 
     /// Whether the fused state at `p` is in `states` (false off the grid).
@@ -459,15 +460,22 @@ pub fn count_compare(f: &mut Formulas, children: Vec<NodeId>, cmp: Cmp, bound: B
 }
 
 /// A mass test at a cell: the quantised mass (units of 1/10000) against an
-/// exact ratio, compared in integers as a count of 10000 "cells" would be.
+/// exact ratio, compared in integers as a count of 10000 "cells" would be, or
+/// against another cell's quantised mass (`cell_of` places the other position;
+/// off the grid the test is false).
 pub fn mass_test(
     evidence: Option<&Evidence>,
     fused: &CategoricalMap,
-    c: Cell,
-    of: MassOf,
+    (c, of): (Cell, MassOf),
     cmp: Cmp,
-    bound: Ratio,
+    bound: MassBound,
+    cell_of: impl Fn(Pos) -> Option<Cell>,
 ) -> bool {
     let units = units_at(evidence, fused, c, of);
-    compare(u64::from(units), cmp, Bound::Fraction(bound), u64::from(UNITS))
+    match bound {
+        MassBound::Ratio(r) => compare(u64::from(units), cmp, Bound::Fraction(r), u64::from(UNITS)),
+        MassBound::Mass(q, other) => {
+            cell_of(q).is_some_and(|d| holds(i128::from(units) - i128::from(units_at(evidence, fused, d, other)), cmp))
+        }
+    }
 }

@@ -432,6 +432,21 @@ fn build_comparison(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
 fn build_mass_test(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
     let span = span_of(&pair);
     let mut c = Children::of(pair);
+    let lhs = build_mass_ref(c.expect(Rule::mass_ref)?)?;
+    let cmp = build_cmp(c.expect(Rule::cmp)?)?;
+    let right = c.next()?;
+    let rhs = match right.as_rule() {
+        Rule::bound_ratio => MassRhs::Bound(Operand::Literal(build_literal(right)?)),
+        Rule::name => MassRhs::Bound(Operand::Name(build_name(right))),
+        Rule::mass_ref => MassRhs::Mass(build_mass_ref(right)?),
+        other => return Err(internal(other, span_of(&right))),
+    };
+    c.end()?;
+    Ok(Spanned::new(ExprKind::Mass { lhs, cmp, rhs }, span))
+}
+
+fn build_mass_ref(pair: Pair<'_, Rule>) -> Result<MassRef, ParseError> {
+    let mut c = Children::of(pair);
     let k = c.expect(Rule::mass_kind)?;
     let kind = match k.as_str() {
         "mass" => MassKind::Mass,
@@ -442,15 +457,8 @@ fn build_mass_test(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
     let kind = Spanned::new(kind, span_of(&k));
     let at = build_position(c.expect(Rule::position)?)?;
     let state = build_name(c.expect(Rule::state_word)?);
-    let cmp = build_cmp(c.expect(Rule::cmp)?)?;
-    let right = c.next()?;
-    let bound = match right.as_rule() {
-        Rule::bound_ratio => Operand::Literal(build_literal(right)?),
-        Rule::name => Operand::Name(build_name(right)),
-        other => return Err(internal(other, span_of(&right))),
-    };
     c.end()?;
-    Ok(Spanned::new(ExprKind::Mass { kind, at, state, cmp, bound }, span))
+    Ok(MassRef { kind, at, state })
 }
 
 fn build_count(pair: Pair<'_, Rule>) -> Result<IntExpr, ParseError> {

@@ -128,7 +128,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::stencil_row | Rule::row_text => "a stencil row",
         Rule::hard | Rule::weighted => "`weight` or `hard`",
         Rule::priority | Rule::at_op => "a priority `@ LEVEL`",
-        Rule::mass_test | Rule::mass_kind => "an expression",
+        Rule::mass_test | Rule::mass_kind | Rule::mass_ref => "an expression",
         Rule::at_clause | Rule::for_clause | Rule::when_clause | Rule::then_clause => "a clause",
         Rule::arg | Rule::placement_on => "an argument",
         Rule::shift | Rule::offset => "an offset",

@@ -325,4 +325,9 @@ fn mass_rules_read_the_masses_of_a_npy_map() {
     let why = ok(&["explain", npy, "--rules", rules, "--cell", "1,0", "--why-not", "lean"]);
     assert!(why.contains("mass((1,0), empty) = 0.44 >= 30% holds"), "{why}");
     assert!(why.contains("belief((1,0), occupied) = 0.05 < 10% holds"), "{why}");
+    // `show` over the map reads the same masses: one instance of `lean`, at the leaning cell.
+    let shown = ok(&["show", "--rules", rules, npy]);
+    assert!(shown.contains("rule lean: 1 instances"), "{shown}");
+    let cell = ok(&["show", "--rules", rules, npy, "--cell", "1,0"]);
+    assert!(cell.contains("rule lean at (1,0)"), "{cell}");
 }

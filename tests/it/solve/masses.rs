@@ -28,6 +28,11 @@ rule lean_wall weight 4 {
   when plausibility(here, occupied) > 1/2 and mass(here + (1, 0), occupied) >= 0.4
   then cell(here) is occupied and cell(here + (1, 0)) is occupied
 }
+rule larger weight 2 {
+  at unknown
+  when mass(here, empty) > mass(here, occupied) and plausibility(here + (0, 1), occupied) >= belief(here, empty)
+  then cell(here) is empty
+}
 rule doubt weight 1 {
   at conflict
   when mass(here, conflict) <= 45%
@@ -49,7 +54,7 @@ fn random_mass(rng: &mut Rng) -> Mass {
 fn mass_guards_match_brute_force_on_random_mass_maps() {
     let p = program(MASS_RULES);
     let mut rng = Rng::new(16);
-    let mut fired = [0usize; 3];
+    let mut fired = [0usize; 4];
     for i in 0..250 {
         let (w, h) = (rng.range(2, 4) as u32, rng.range(2, 4) as u32);
         let n = (w * h) as usize;
@@ -76,7 +81,7 @@ fn mass_guards_match_brute_force_on_random_mass_maps() {
         let d = derive(&p, &fused, &options).expect("derive");
         assert!(d.optimal);
         assert_eq!(vec![d.falsified_weight], brute_force_with(&p, &fused, Some(&evidence)), "map {i}\n{masses:?}");
-        for (k, rule) in [1, 2, 3].into_iter().enumerate() {
+        for (k, rule) in [1, 2, 3, 4].into_iter().enumerate() {
             fired[k] += usize::from(d.per_rule[rule].instances > 0);
         }
     }
