@@ -156,7 +156,11 @@ fn report_text(r: &CellReport) -> String {
         let _ = writeln!(out, "  fixed by the fused map: rules never change it");
     }
     for i in &r.instances {
-        let weight = i.weight.map_or("hard".to_owned(), |w| format!("weight {w}"));
+        let weight = match (i.weight, i.priority) {
+            (None, _) => "hard".to_owned(),
+            (Some(w), 0) => format!("weight {w}"),
+            (Some(w), p) => format!("weight {w} @ {p}"),
+        };
         let verdict = if i.satisfied { "satisfied" } else { "FALSIFIED" };
         let _ = writeln!(out, "  {} at ({},{}), {weight}: {verdict}", i.rule, i.at.0, i.at.1);
         for reason in &i.reasons {

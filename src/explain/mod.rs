@@ -36,6 +36,9 @@ pub struct InstanceReport {
     pub at: (u32, u32),
     /// `None` for a hard rule.
     pub weight: Option<u64>,
+    /// The rule's priority level (`@ LEVEL`); left out of JSON when 0.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub priority: i64,
     /// Whether its body holds on the derived map.
     pub satisfied: bool,
     /// Why, in the rule's own terms: the guard's reasons (fused map), then the body's (assumed map).
@@ -173,6 +176,7 @@ pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cel
                 rule: rule.name.clone(),
                 at: (inst.cell.x, inst.cell.y),
                 weight: run.grounding.weight(program, i),
+                priority: rule.priority,
                 satisfied: j.satisfied,
                 reasons: j.guard.into_iter().chain(j.body).collect(),
             })
@@ -302,4 +306,8 @@ pub fn decisions(program: &Program, fused: &CategoricalMap, run: &Run) -> Vec<De
             rule: best[fused.index(c)].map(|(_, r)| program.rules[r as usize].name.clone()),
         })
         .collect()
+}
+
+fn is_zero(n: &i64) -> bool {
+    *n == 0
 }

@@ -331,3 +331,21 @@ fn mass_rules_read_the_masses_of_a_npy_map() {
     let cell = ok(&["show", "--rules", rules, npy, "--cell", "1,0"]);
     assert!(cell.contains("rule lean at (1,0)"), "{cell}");
 }
+
+#[test]
+fn explain_names_priority_levels() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let rules = dir.path().join("levels.rules");
+    std::fs::write(
+        &rules,
+        "rule free weight 1000 {\n  then cell(here) is empty\n}\nrule wall weight 1 @ 1 {\n  then cell(here) is occupied\n}\n",
+    )
+    .expect("rules");
+    let rules = rules.to_str().expect("path");
+    let text = ok(&["explain", "examples/fig1/fig1d.map", "--rules", rules, "--cell", "2,1"]);
+    assert!(text.contains("wall at (2,1), weight 1 @ 1: satisfied"), "{text}");
+    assert!(text.contains("free at (2,1), weight 1000: FALSIFIED"), "{text}");
+    assert!(text.contains("empty     changes the weight lost per level: @1 +1, @0 -1000"), "{text}");
+    let solved = ok(&["solve", "examples/fig1/fig1d.map", "--rules", rules]);
+    assert!(solved.contains("falsified weight per priority level: @1 0, @0 3000 (optimal)"), "{solved}");
+}
