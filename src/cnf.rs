@@ -52,10 +52,13 @@ impl Default for Levels {
 }
 
 impl Levels {
-    /// The levels of the given `(priority, total weight)` pairs; `None` when the scaled total
-    /// exceeds `max`. Each scale is one more than the scaled total of the levels below it, times the
-    /// scale below it, the least that keeps the levels apart.
-    pub fn of(mut totals: Vec<(i64, u64)>, max: u64) -> Option<Levels> {
+    /// The levels of the given `(priority, total weight)` pairs. Each level's scale is one more
+    /// than the scaled total of all lower levels (so it is the scale below times one more than the
+    /// total below), the least that keeps the levels apart.
+    ///
+    /// # Errors
+    /// The lowest priority at which the scaled total exceeds `max`.
+    pub fn of(mut totals: Vec<(i64, u64)>, max: u64) -> Result<Levels, i64> {
         totals.sort_unstable();
         totals.dedup_by(|b, a| {
             let same = a.0 == b.0;
@@ -65,7 +68,7 @@ impl Levels {
             same
         });
         if totals.is_empty() {
-            return Some(Levels::default());
+            return Ok(Levels::default());
         }
         let mut levels = Vec::with_capacity(totals.len());
         let (mut scale, mut scaled_total) = (1u128, 0u128);
@@ -74,13 +77,11 @@ impl Levels {
                 scale = scaled_total + 1;
             }
             scaled_total += scale * u128::from(*total);
-            if scaled_total > u128::from(max) {
-                return None;
-            }
-            levels.push(Level { priority: *priority, scale: u64::try_from(scale).ok()? });
+            let scale = u64::try_from(scale).ok().filter(|_| scaled_total <= u128::from(max)).ok_or(*priority)?;
+            levels.push(Level { priority: *priority, scale });
         }
         levels.reverse();
-        Some(Levels(levels))
+        Ok(Levels(levels))
     }
 
     /// The levels, highest first.
@@ -103,24 +104,17 @@ impl Levels {
         self.0.iter().find(|l| l.priority == priority).map_or(1, |l| l.scale)
     }
 
-    /// The own weight of level `i` (0: the highest) in a scaled `weight`: `split(weight)[i]`.
+    /// The own weight of level `i` (0: the highest) in a scaled `weight` (an
+    /// objective value or one soft literal's merged weight). Each scale divides
+    /// the one above it, so the part below level `i - 1` is the remainder by its scale.
     pub fn own(&self, weight: u64, i: usize) -> u64 {
         let rest = if i == 0 { weight } else { weight % self.0[i - 1].scale };
         rest / self.0[i].scale
     }
 
-    /// Each level's own weight in a scaled `weight` (an objective value or one
-    /// soft literal's merged weight), highest first.
+    /// Each level's own weight in a scaled `weight`, highest first.
     pub fn split(&self, weight: u64) -> Vec<u64> {
-        let mut rest = weight;
-        self.0
-            .iter()
-            .map(|l| {
-                let own = rest / l.scale;
-                rest %= l.scale;
-                own
-            })
-            .collect()
+        (0..self.0.len()).map(|i| self.own(weight, i)).collect()
     }
 }
 

@@ -315,29 +315,21 @@ pub fn ground_with_evidence(
 fn levels_of(program: &Program, weight_of_rule: &[u128]) -> Result<Levels, GroundError> {
     let soft = || program.rules.iter().zip(weight_of_rule).filter(|(r, _)| r.weight != RuleWeight::Hard);
     let totals = soft().map(|(r, w)| (r.priority, u64::try_from(*w).unwrap_or(u64::MAX))).collect();
-    if let Some(levels) = Levels::of(totals, MAX_TOTAL_WEIGHT) {
-        return Ok(levels);
-    }
+    let broken = match Levels::of(totals, MAX_TOTAL_WEIGHT) {
+        Ok(levels) => return Ok(levels),
+        Err(priority) => priority,
+    };
     let total: u128 = weight_of_rule.iter().sum();
-    let (heaviest, rule_total) = soft().max_by_key(|(_, w)| **w).map(|(r, w)| (r.name.clone(), *w)).unwrap_or_default();
     let mut priorities: Vec<i64> = soft().map(|(r, _)| r.priority).collect();
     priorities.sort_unstable();
     priorities.dedup();
     if total > u128::from(MAX_TOTAL_WEIGHT) || priorities.len() < 2 {
-        return Err(GroundError::WeightOverflow { rule: heaviest, rule_total, total });
+        let (rule, rule_total) = soft().max_by_key(|(_, w)| **w).map(|(r, w)| (r.name.clone(), *w)).unwrap_or_default();
+        return Err(GroundError::WeightOverflow { rule, rule_total, total });
     }
-    // The scales multiply: name the rules of the lowest level whose scale breaks the limit.
-    let total_at =
-        |p: i64| soft().filter(move |(r, _)| r.priority == p).map(|(_, w)| u64::try_from(*w).unwrap_or(u64::MAX));
-    let mut below = Vec::new();
-    for p in &priorities {
-        below.push((*p, total_at(*p).fold(0u64, u64::saturating_add)));
-        if Levels::of(below.clone(), MAX_TOTAL_WEIGHT).is_none() {
-            let rules = soft().filter(|(r, _)| r.priority == *p).map(|(r, _)| r.name.clone()).collect();
-            return Err(GroundError::PriorityOverflow { priority: *p, rules, levels: priorities.len() });
-        }
-    }
-    Err(GroundError::WeightOverflow { rule: heaviest, rule_total, total })
+    // The scales multiply: the weights fit, but not once `broken` is scaled above the levels below it.
+    let rules = soft().filter(|(r, _)| r.priority == broken).map(|(r, _)| r.name.clone()).collect();
+    Err(GroundError::PriorityOverflow { priority: broken, rules, levels: priorities.len() })
 }
 
 /// The body and weight (0 for a hard rule) of `rule`'s instance at `c`, or

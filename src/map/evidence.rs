@@ -48,20 +48,6 @@ impl Evidence {
         Evidence(m.map(quantise))
     }
 
-    /// The masses of a categorical map: all of a cell's mass on its state.
-    pub fn of_states(m: &CategoricalMap) -> Evidence {
-        Evidence(m.map(|s| {
-            let mut q = [0u16; 4];
-            q[s.mask() as usize] = UNITS as u16;
-            q
-        }))
-    }
-
-    /// Width and height.
-    pub fn size(&self) -> (u32, u32) {
-        (self.0.width(), self.0.height())
-    }
-
     /// What `of` reads at `c`, in units.
     pub fn get(&self, c: Cell, of: MassOf) -> u32 {
         let q = self.0.get(c);
@@ -116,7 +102,7 @@ mod tests {
     #[test]
     fn a_categorical_map_has_masses_zero_and_one() {
         let m = CategoricalMap::from_cells(2, 1, vec![State::Occupied, State::Unknown]).expect("shape");
-        let e = Evidence::of_states(&m);
+        let e = Evidence::of_masses(&m.map(|s| Mass::categorical(*s)));
         for c in [Cell::new(0, 0), Cell::new(1, 0)] {
             for of in
                 [MassOf::Mass(State::Occupied), MassOf::Plausibility(State::Occupied), MassOf::Mass(State::Unknown)]

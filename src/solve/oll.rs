@@ -153,7 +153,6 @@ impl<S: SatSolver> Oll<'_, S> {
         // core extraction): new totalizers, and weight for outputs "at most k+1".
         let mut pending = Pending::default();
         let mut threshold = next_threshold(&self.weights, u64::MAX);
-        let mut proven = false;
         while lb < ub {
             // The terminator only interrupts the SAT search; encoding and
             // bookkeeping between calls are checked here.
@@ -178,7 +177,6 @@ impl<S: SatSolver> Oll<'_, S> {
                     if lower == 0 {
                         // Every assumption with weight left holds. By the OLL invariant the
                         // model's cost is the lower bound; if not, the result stays unproven.
-                        proven = lb == ub;
                         break;
                     }
                     threshold = lower;
@@ -211,11 +209,11 @@ impl<S: SatSolver> Oll<'_, S> {
                 Answer::Interrupted => return Ok(LevelResult { lower_bound: lb, proven: false }),
             }
         }
-        if lb == ub {
-            // The bound met the model with work pending: its weight belongs to
-            // the level's remaining assumptions before they are fixed.
+        let proven = lb == ub;
+        if proven {
+            // The bound may meet the model with work pending: its weight belongs
+            // to the level's remaining assumptions before they are fixed.
             self.encode(&mut pending, &mut cards, &mut output_of);
-            proven = true;
         }
         Ok(LevelResult { lower_bound: lb, proven })
     }

@@ -176,7 +176,7 @@ fn random_components_match_enumeration_level_by_level() {
             .map(|_| (lit(&mut rng, n), rng.range(1, 4), rng.range(0, n_levels as u64 - 1) as i64))
             .collect();
         let totals = (0..n_levels as i64).map(|p| (p, raw.iter().filter(|s| s.2 == p).map(|s| s.1).sum())).collect();
-        let levels = Levels::of(totals, u64::MAX - 1).expect("small weights");
+        let Ok(levels) = Levels::of(totals, u64::MAX - 1) else { panic!("small weights overflow") };
         let mut soft: Vec<(Lit, u64)> = Vec::new();
         for (l, w, p) in &raw {
             let scaled = w * levels.scale_of(*p);
