@@ -188,8 +188,13 @@ pub struct Violation {
 }
 
 fn violations_text(violations: &[Violation], total: usize) -> String {
-    let mut rules: Vec<&str> = violations.iter().map(|v| v.rule.as_str()).collect();
-    rules.dedup();
+    // Each rule once, in the order of its first violation (violations are in row order, rules interleave).
+    let mut rules: Vec<&str> = Vec::new();
+    for v in violations {
+        if !rules.contains(&v.rule.as_str()) {
+            rules.push(v.rule.as_str());
+        }
+    }
     let names: Vec<String> = rules.iter().map(|r| format!("`{r}`")).collect();
     let cells: Vec<String> = violations.iter().map(|v| v.cell.to_string()).collect();
     let whom =
@@ -400,6 +405,13 @@ impl Grounding {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn interleaved_violations_name_each_rule_once() {
+        let v = |rule: &str, x| Violation { rule: rule.into(), cell: Cell::new(x, 0), why: Vec::new() };
+        let text = violations_text(&[v("a", 0), v("b", 1), v("a", 2)], 3);
+        assert!(text.starts_with("hard rules `a`, `b` cannot hold at 3 cells: (0,0), (1,0), (2,0)"), "{text}");
+    }
     use crate::deadline::Deadline;
     use crate::map::{Grid, State};
     use std::time::{Duration, Instant};
