@@ -514,6 +514,8 @@ pub enum IntExprKind {
     },
     /// `size(r)`: the cells of a region or window variable, only in comparisons and weights.
     Size(Ident),
+    /// `mass(P, S)`, `belief(P, S)`, `plausibility(P, S)`: a fused mass, only in weights.
+    Mass(Box<MassRef>),
     /// `-E`.
     Neg(Box<IntExpr>),
     /// `A op B`.

@@ -95,6 +95,13 @@ pub struct RuleOutcome {
     pub falsified: usize,
     /// `falsified` times the rule's weight; 0 for a hard rule.
     pub falsified_weight: u64,
+    /// Instances dropped because their scaled weight is below 1 (not in `instances`).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub dropped: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Sizes of one job and the seconds of its stages.
@@ -359,7 +366,15 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
     let mut per_rule: Vec<RuleOutcome> = program
         .rules
         .iter()
-        .map(|r| RuleOutcome { rule: r.name.clone(), instances: 0, satisfied: 0, falsified: 0, falsified_weight: 0 })
+        .zip(&g.dropped)
+        .map(|(r, &dropped)| RuleOutcome {
+            rule: r.name.clone(),
+            instances: 0,
+            satisfied: 0,
+            falsified: 0,
+            falsified_weight: 0,
+            dropped,
+        })
         .collect();
     let (mut satisfied_weight, mut falsified_weight) = (0, 0);
     for (i, inst) in g.instances.iter().enumerate() {

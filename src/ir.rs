@@ -409,6 +409,14 @@ pub enum IntExpr {
     Const(i64),
     /// `size(v)`: the cells of the region (or window) bound to `v`.
     Size(VarId),
+    /// `mass(P, S)` and its kin in a weight: the fused mass at `at` (`here`
+    /// or a cell shifted from it), in units of 1/[`UNITS`](crate::map::evidence::UNITS).
+    Mass {
+        /// The cell.
+        at: Pos,
+        /// What is read there.
+        of: crate::map::evidence::MassOf,
+    },
     /// `count(var in over: cond)`.
     Count {
         /// The cell variable, bound in `cond`.
@@ -647,16 +655,62 @@ pub struct Turn {
 }
 
 impl RuleWeight {
-    /// The weight of one instance, 0 for a hard rule; `value` computes a
-    /// scaled weight at the instance. `None` when a scaled weight is below 1:
-    /// then the instance is dropped.
-    pub fn of_instance(&self, value: impl FnOnce(&IntExpr) -> i128) -> Option<u64> {
+    /// The weight of one instance, 0 for a hard rule; `leaf` gives the value
+    /// at the instance of each size and mass (a mass in units of 1/`UNITS`).
+    /// `None` when a scaled weight is below 1: then the instance is dropped.
+    pub fn of_instance(&self, leaf: impl FnMut(&IntExpr) -> i128) -> Option<u64> {
         match self {
             RuleWeight::Hard => Some(0),
             RuleWeight::Soft(w) => Some(*w),
             RuleWeight::Scaled(e) => {
-                let w = value(e);
+                let w = e.weight_value(leaf);
                 (w >= 1).then(|| u64::try_from(w).unwrap_or(u64::MAX))
+            }
+        }
+    }
+}
+
+impl IntExpr {
+    /// The value of a per-instance weight. Without masses, integer arithmetic
+    /// (a division rounds toward zero). With masses, exact at the masses'
+    /// resolution 1/`UNITS` (a division rounds toward zero there) and then
+    /// rounded to the nearest integer, halves up: `10 * mass(here, occupied)`
+    /// at m = 0.45 is 5. `leaf` gives sizes, and masses in units.
+    pub fn weight_value(&self, mut leaf: impl FnMut(&IntExpr) -> i128) -> i128 {
+        let units = i128::from(crate::map::evidence::UNITS);
+        match self.in_units(&mut leaf) {
+            (v, true) => v.saturating_add(units / 2).div_euclid(units),
+            (v, false) => v,
+        }
+    }
+
+    /// The value, and whether it is in units of 1/`UNITS` (it mentions a mass).
+    fn in_units(&self, leaf: &mut impl FnMut(&IntExpr) -> i128) -> (i128, bool) {
+        use crate::ground::eval::apply;
+        let units = i128::from(crate::map::evidence::UNITS);
+        let lift = |(v, u): (i128, bool), to: bool| if to && !u { v.saturating_mul(units) } else { v };
+        match self {
+            IntExpr::Const(c) => (i128::from(*c), false),
+            IntExpr::Mass { .. } => (leaf(self), true),
+            IntExpr::Size(_) | IntExpr::Count { .. } => (leaf(self), false),
+            IntExpr::Neg(inner) => {
+                let (v, u) = inner.in_units(leaf);
+                (v.saturating_neg(), u)
+            }
+            IntExpr::Binary { op, lhs, rhs } => {
+                let (a, b) = (lhs.in_units(leaf), rhs.in_units(leaf));
+                match op {
+                    IntOp::Add | IntOp::Sub => {
+                        let u = a.1 || b.1;
+                        (apply(*op, lift(a, u), lift(b, u)), u)
+                    }
+                    // The checker multiplies a varying value by a constant only;
+                    // two masses would be in units squared.
+                    IntOp::Mul if a.1 && b.1 => (apply(*op, a.0, b.0) / units, true),
+                    IntOp::Mul => (apply(*op, a.0, b.0), a.1 || b.1),
+                    // Divisors are constants, never in units.
+                    IntOp::Div => (apply(*op, a.0, lift(b, false)), a.1),
+                }
             }
         }
     }

@@ -182,6 +182,7 @@ impl Checker {
                     }
                 }
             }
+            IntExprKind::Mass(r) => self.weight_mass(sc, r, e.span, place),
             IntExprKind::Neg(inner) => {
                 let (v, varies) = self.linear(sc, inner, place)?;
                 match v {
@@ -211,7 +212,7 @@ impl Checker {
                         self.errors.push(CheckError::NotLinear {
                             what: "two values that vary are multiplied".into(),
                             span: e.span.into(),
-                            help: "multiply a count or a size by a number or an `int` parameter only".into(),
+                            help: "multiply a count, a size or a mass by a number or an `int` parameter only".into(),
                         });
                         return None;
                     }
@@ -272,7 +273,7 @@ impl Checker {
 pub(super) fn mentions_instance(e: &ast::IntExpr) -> bool {
     match &e.node {
         IntExprKind::Int(_) | IntExprKind::Name(_) => false,
-        IntExprKind::Count { .. } | IntExprKind::Size(_) => true,
+        IntExprKind::Count { .. } | IntExprKind::Size(_) | IntExprKind::Mass(_) => true,
         IntExprKind::Neg(inner) => mentions_instance(inner),
         IntExprKind::Binary { lhs, rhs, .. } => mentions_instance(lhs) || mentions_instance(rhs),
     }
@@ -281,7 +282,7 @@ pub(super) fn mentions_instance(e: &ast::IntExpr) -> bool {
 /// The largest multiple of any count in `e` times `scale`, in magnitude.
 fn largest_coefficient(e: &IntExpr, scale: i128) -> i128 {
     match e {
-        IntExpr::Const(_) | IntExpr::Size(_) => 0,
+        IntExpr::Const(_) | IntExpr::Size(_) | IntExpr::Mass { .. } => 0,
         IntExpr::Count { .. } => scale.abs(),
         IntExpr::Neg(inner) => largest_coefficient(inner, scale),
         IntExpr::Binary { op: IntOp::Add | IntOp::Sub, lhs, rhs } => {

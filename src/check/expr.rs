@@ -348,12 +348,13 @@ impl Checker {
                 }
             },
             IntExprKind::Name(name) => self.int_param(name),
-            IntExprKind::Count { .. } | IntExprKind::Size(_) => {
+            IntExprKind::Count { .. } | IntExprKind::Size(_) | IntExprKind::Mass(_) => {
                 self.errors.push(CheckError::Misplaced {
-                    what: "a count or size is not known before grounding".into(),
+                    what: "a count, size or mass is not known before grounding".into(),
                     span: e.span.into(),
                     label: "varies from cell to cell".into(),
-                    help: "sizes, radii, offsets and count bounds are numbers and parameters; compare counts in                            `when` or `then`"
+                    help: "sizes, radii, offsets and count bounds are numbers and parameters; compare counts in \
+                           `when` or `then`"
                         .into(),
                 });
                 None

@@ -1,13 +1,14 @@
 //! Mass tests: `mass(P, S)`, `belief(P, S)`, `plausibility(P, S)` against a
 //! ratio or another mass.
 
+use super::compare::{Place, Varies};
 use super::error::CheckError;
 use super::scope::RuleScope;
 use super::types::Type;
 use super::Checker;
 use crate::ast::{self, MassKind, MassRef, MassRhs, Operand};
 use crate::diag::Span;
-use crate::ir::{Bound, Cmp, Expr, MassBound, Pos};
+use crate::ir::{Anchor, Bound, Cmp, Expr, IntExpr, MassBound, Pos};
 use crate::map::evidence::MassOf;
 use crate::map::{State, StateSet};
 
@@ -44,6 +45,38 @@ impl Checker {
         };
         let (at, of) = left?;
         Some(Expr::Mass { at, of, cmp, bound: bound?, span })
+    }
+
+    /// A mass in a weight: at `here` or a cell shifted from it, so that it has
+    /// one value per instance (never in a comparison: that is a mass test).
+    pub(super) fn weight_mass(
+        &mut self,
+        sc: &mut RuleScope,
+        r: &MassRef,
+        span: Span,
+        place: Place,
+    ) -> Option<(IntExpr, Varies)> {
+        if place != Place::Weight {
+            self.errors.push(CheckError::Misplaced {
+                what: "a mass is a number only in a weight".into(),
+                span: span.into(),
+                label: "a mass in arithmetic".into(),
+                help: "compare a mass with a ratio or another mass in a mass test: `mass(here, occupied) >= 30%`"
+                    .into(),
+            });
+            return None;
+        }
+        let (at, of) = self.mass_ref(sc, r)?;
+        if !matches!(at.split().0, Anchor::Here) {
+            self.errors.push(CheckError::Misplaced {
+                what: "a weight reads masses at `here` or a cell shifted from it".into(),
+                span: r.at.span.into(),
+                label: "varies within the instance".into(),
+                help: "write `here` or `here + (dx, dy)`: a weight has one value per instance".into(),
+            });
+            return None;
+        }
+        Some((IntExpr::Mass { at, of }, Varies::PerInstance))
     }
 
     /// The cell and what is read there.

@@ -238,6 +238,7 @@ impl<'a> Printer<'a> {
         match e {
             IntExpr::Const(c) => write!(f, "{c}")?,
             IntExpr::Size(v) => write!(f, "size({})", self.var(*v))?,
+            IntExpr::Mass { at, of } => write!(f, "{}({}, {})", of.name(), self.pos(*at), of.state())?,
             IntExpr::Count { var, over, cond } => {
                 write!(f, "count({} in ", self.var(*var))?;
                 self.pattern(f, over)?;
@@ -438,7 +439,7 @@ impl<'a> Printer<'a> {
 /// [`collect_families`] inside the counts of integer arithmetic.
 fn collect_int_families<'a>(e: &'a IntExpr, out: &mut Vec<Option<&'a Family>>) {
     match e {
-        IntExpr::Const(_) | IntExpr::Size(_) => {}
+        IntExpr::Const(_) | IntExpr::Size(_) | IntExpr::Mass { .. } => {}
         IntExpr::Count { cond, .. } => collect_families(cond, out),
         IntExpr::Neg(inner) => collect_int_families(inner, out),
         IntExpr::Binary { lhs, rhs, .. } => {

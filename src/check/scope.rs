@@ -116,7 +116,10 @@ fn collect(e: &ast::Expr, out: &mut Vec<(String, Span)>, whole: bool) {
 /// [`collect`] for the counts in integer arithmetic.
 fn collect_int(e: &ast::IntExpr, out: &mut Vec<(String, Span)>, whole: bool) {
     match &e.node {
-        ast::IntExprKind::Int(_) | ast::IntExprKind::Name(_) | ast::IntExprKind::Size(_) => {}
+        ast::IntExprKind::Int(_)
+        | ast::IntExprKind::Name(_)
+        | ast::IntExprKind::Size(_)
+        | ast::IntExprKind::Mass(_) => {}
         ast::IntExprKind::Count { var, cond, .. } => {
             out.push((var.node.clone(), if whole { e.span } else { var.span }));
             collect(cond, out, whole);

@@ -235,6 +235,9 @@ pub fn summary_text(name: &str, map: &CategoricalMap, d: &Derivation, write: f64
             r.rule, r.instances, r.satisfied, r.falsified, r.falsified_weight
         );
     }
+    for r in d.per_rule.iter().filter(|r| r.dropped > 0) {
+        let _ = writeln!(out, "{}: {} instances dropped, their weight rounds below 1", r.rule, r.dropped);
+    }
     let _ = writeln!(
         out,
         "{} instances, {} variables, {} hard clauses, {} soft literals, {} components",

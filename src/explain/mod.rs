@@ -105,6 +105,7 @@ pub fn reach(program: &Program) -> u32 {
     fn int(program: &Program, e: &IntExpr) -> u32 {
         match e {
             IntExpr::Const(_) | IntExpr::Size(_) => 0,
+            IntExpr::Mass { at, .. } => shift(*at),
             IntExpr::Count { over, cond, .. } => pattern(over) + expr(program, cond),
             IntExpr::Neg(inner) => int(program, inner),
             IntExpr::Binary { lhs, rhs, .. } => int(program, lhs).max(int(program, rhs)),

@@ -8,7 +8,7 @@ use crate::ground::eval::{apply, compare, holds, mass_test, size_of};
 use crate::ground::patterns::{family_windows, pattern_cells, pattern_cells_unordered, Env, Window};
 use crate::ground::regions;
 use crate::ir::{Bound, Cmp, Expr, Family, IntExpr, MassBound, Pattern, Pos, Program, Rule, VarId, View};
-use crate::map::evidence::{units_at, Evidence, MassOf, UNITS};
+use crate::map::evidence::{units_at, units_or_vacuous, Evidence, MassOf, UNITS};
 use crate::map::{CategoricalMap, Cell};
 
 /// Judges rule instances straight from the checked program on a fused map Y and an assumed map a.
@@ -280,6 +280,9 @@ impl Reasoner<'_> {
         match e {
             IntExpr::Const(c) => i128::from(*c),
             IntExpr::Size(v) => size_of(self.program, self.fused, env, *v),
+            IntExpr::Mass { at, of } => {
+                i128::from(units_or_vacuous(self.evidence, self.fused, self.pos(env, *at), *of))
+            }
             IntExpr::Count { var, over, cond } => i128::from(self.count(rule, env, *var, over, cond).0),
             IntExpr::Neg(inner) => -self.int(rule, env, inner),
             IntExpr::Binary { op, lhs, rhs } => {

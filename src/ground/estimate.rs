@@ -246,7 +246,7 @@ fn line_tables_bound(program: &Program, map: &CategoricalMap) -> u64 {
     }
     fn visit_int(e: &IntExpr, sets: &mut Vec<u8>) {
         match e {
-            IntExpr::Const(_) | IntExpr::Size(_) => {}
+            IntExpr::Const(_) | IntExpr::Size(_) | IntExpr::Mass { .. } => {}
             IntExpr::Count { cond, .. } => {
                 if let Expr::Is { view: View::Fused, states, .. } = &**cond {
                     if !sets.contains(&states.bits()) {
@@ -371,7 +371,7 @@ struct Scope<'a> {
 /// A linear comparison: the counts' cells, repeated by their multiples, in one counter.
 fn int_cost<'a>(program: &'a Program, bound: &mut Scope<'a>, e: &'a IntExpr, scale: u64, out: &mut (u64, Cost)) {
     match e {
-        IntExpr::Const(_) | IntExpr::Size(_) => {}
+        IntExpr::Const(_) | IntExpr::Size(_) | IntExpr::Mass { .. } => {}
         IntExpr::Count { over, cond, .. } => {
             let n = pattern_cells(program, bound, over).saturating_mul(scale);
             out.0 = out.0.saturating_add(n);

@@ -9,7 +9,7 @@ use super::formula::{Formulas, NodeId};
 use super::line_counts::LineCounts;
 use super::patterns::{family_windows, pattern_cells, Env, Window};
 use crate::ir::{Bound, Cmp, Expr, IntExpr, IntOp, MassBound, Pattern, Pos, Program, VarId, View};
-use crate::map::evidence::{units_at, Evidence, MassOf, UNITS};
+use crate::map::evidence::{units_at, units_or_vacuous, Evidence, MassOf, UNITS};
 use crate::map::{CategoricalMap, Cell, StateSet};
 
 /// Grounds rule expressions at one cell into [`Formulas`], deciding every fused-map condition on the spot.
@@ -210,6 +210,7 @@ impl<'a> Evaluator<'a> {
         match e {
             IntExpr::Const(c) => i128::from(*c),
             IntExpr::Size(v) => size_of(self.program, self.map, env, *v),
+            IntExpr::Mass { at, of } => i128::from(units_or_vacuous(self.evidence, self.map, self.pos(env, *at), *of)),
             IntExpr::Count { var, over, cond } => {
                 if let Some((hits, _)) = self.line_count(env, *var, over, cond) {
                     return i128::from(hits);
@@ -258,8 +259,8 @@ impl<'a> Evaluator<'a> {
                 l.scale(scale);
                 l
             }
-            // Sizes, constants and divisions hold no assumed state.
-            IntExpr::Const(_) | IntExpr::Size(_) | IntExpr::Binary { op: IntOp::Div, .. } => {
+            // Sizes, masses, constants and divisions hold no assumed state.
+            IntExpr::Const(_) | IntExpr::Size(_) | IntExpr::Mass { .. } | IntExpr::Binary { op: IntOp::Div, .. } => {
                 Linear { constant: self.value(env, e), terms: Vec::new() }
             }
         }

@@ -49,6 +49,8 @@ pub struct Grounding {
     /// The weights of the instances of rules weighted per instance
     /// ([`RuleWeight::Scaled`]), by index into `instances`.
     pub scaled: FxHashMap<u32, u64>,
+    /// Per rule, the instances dropped because their scaled weight is below 1.
+    pub dropped: Vec<usize>,
     /// The priority levels of the soft rules, with the scale of each.
     pub levels: Levels,
 }
@@ -250,6 +252,7 @@ pub fn ground_with_evidence(
     let mut violated: Vec<(u32, Cell)> = Vec::new();
     let mut weight_of_rule = vec![0u128; program.rules.len()];
     let mut scaled = FxHashMap::default();
+    let mut dropped = vec![0; program.rules.len()];
     // The regions of each `for each` rule, with the next one to instantiate.
     let mut regions: Vec<(Vec<Arc<Region>>, usize)> = program
         .rules
@@ -288,7 +291,14 @@ pub fn ground_with_evidence(
                 } else {
                     None
                 };
-                let Some((body, weight)) = instance_of(&eval, &mut formulas, rule, c, region) else { continue };
+                let (body, weight) = match instance_of(&eval, &mut formulas, rule, c, region) {
+                    AtCell::Instance(body, weight) => (body, weight),
+                    AtCell::Dropped => {
+                        dropped[r] += 1;
+                        continue;
+                    }
+                    AtCell::Nothing => continue,
+                };
                 match rule.weight {
                     RuleWeight::Hard if body == NodeId::FALSE => violated.push((r as u32, c)),
                     RuleWeight::Hard => {}
@@ -311,7 +321,7 @@ pub fn ground_with_evidence(
         return Err(GroundError::HardRuleViolated { violations, total: violated.len() });
     }
     let levels = levels_of(program, &weight_of_rule)?;
-    Ok(Grounding { formulas, cells, instances, scaled, levels })
+    Ok(Grounding { formulas, cells, instances, scaled, dropped, levels })
 }
 
 /// The priority levels of the soft rules, from their instances' weights per
@@ -337,24 +347,47 @@ fn levels_of(program: &Program, weight_of_rule: &[u128]) -> Result<Levels, Groun
     Err(GroundError::PriorityOverflow { priority: broken, rules, levels: priorities.len() })
 }
 
-/// The body and weight (0 for a hard rule) of `rule`'s instance at `c`, or
-/// `None` when the rule has no instance there; `region` is the region of a
-/// `for each` rule anchored at `c`. An instance whose scaled weight is below
-/// 1 is dropped.
+/// What a rule has at a cell.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AtCell {
+    /// No instance: the cell is outside the scope, or the guard fails.
+    Nothing,
+    /// An instance whose scaled weight is below 1 (`weight 10 * mass(here, occupied)`
+    /// at m = 0.04): dropped, and counted.
+    Dropped,
+    /// An instance: its body and weight (0 for a hard rule).
+    Instance(NodeId, u64),
+}
+
+/// What `rule` has at `c`; `region` is the region of a `for each` rule anchored at `c`.
 pub fn instance_of(
     eval: &Evaluator<'_>,
     f: &mut Formulas,
     rule: &Rule,
     c: Cell,
     region: Option<Arc<Region>>,
-) -> Option<(NodeId, u64)> {
+) -> AtCell {
     if !rule.scope.contains(*eval.map.get(c)) {
-        return None;
+        return AtCell::Nothing;
     }
     let mut env = Env::new(c, rule.vars.len());
     env.region = region;
-    let weight = rule.weight.of_instance(|e| eval.value(&mut env, e))?;
-    instance_body(eval, f, rule, &mut env).map(|body| (body, weight))
+    match rule.weight.of_instance(|e| eval.value(&mut env, e)) {
+        Some(weight) => instance_body(eval, f, rule, &mut env).map_or(AtCell::Nothing, |b| AtCell::Instance(b, weight)),
+        None if guard_holds(eval, rule, &mut env) => AtCell::Dropped,
+        None => AtCell::Nothing,
+    }
+}
+
+/// Whether the guard holds at the instance (for some window of a binder),
+/// without building the body.
+fn guard_holds(eval: &Evaluator<'_>, rule: &Rule, env: &mut Env) -> bool {
+    let Some(binder) = &rule.binder else { return eval.decide(env, &rule.guard) };
+    let slot = binder.var.0 as usize;
+    family_windows(eval.program, eval.map, env.here, &binder.family).into_iter().any(|w| {
+        env.windows[slot] = Some(w);
+        eval.decide(env, &rule.guard)
+    })
 }
 
 fn instance_body(eval: &Evaluator<'_>, f: &mut Formulas, rule: &Rule, env: &mut Env) -> Option<NodeId> {

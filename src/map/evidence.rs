@@ -75,6 +75,16 @@ pub fn units_at(evidence: Option<&Evidence>, fused: &CategoricalMap, c: Cell, of
     }
 }
 
+/// [`units_at`] at a position that may lie off the grid: a cell outside has
+/// no evidence, the vacuous mass function m(Θ) = 1.
+pub fn units_or_vacuous(evidence: Option<&Evidence>, fused: &CategoricalMap, c: Option<Cell>, of: MassOf) -> u32 {
+    match (c, of) {
+        (Some(c), of) => units_at(evidence, fused, c, of),
+        (None, MassOf::Mass(State::Unknown) | MassOf::Plausibility(_)) => UNITS,
+        (None, _) => 0,
+    }
+}
+
 fn quantise(mass: &Mass) -> [u16; 4] {
     let mut q = [0u16; 4];
     for (i, v) in mass.0.iter().enumerate() {

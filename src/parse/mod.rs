@@ -693,6 +693,7 @@ fn build_arith(pair: Pair<'_, Rule>) -> Result<IntExpr, ParseError> {
             let e = match first.as_rule() {
                 Rule::neg_op => Spanned::new(IntExprKind::Neg(Box::new(build_arith(c.next()?)?)), span),
                 Rule::count => build_count(first)?,
+                Rule::mass_ref => Spanned::new(IntExprKind::Mass(Box::new(build_mass_ref(first)?)), span),
                 Rule::size => {
                     let mut s = Children::of(first);
                     let name = build_name(s.expect(Rule::name)?);

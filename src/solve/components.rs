@@ -15,6 +15,19 @@ pub struct Component {
     pub soft: Vec<(Lit, u64)>,
 }
 
+/// The components as one (`--no-decompose`): variables in the order given.
+pub fn merge(parts: Vec<Component>) -> Component {
+    let mut all = Component::default();
+    for part in parts {
+        let offset = all.vars.len() as u32;
+        let shift = |l: Lit| Lit::new(l.var().idx32() + offset, l.is_neg());
+        all.hard.extend(part.hard.into_iter().map(|c| c.into_iter().map(shift).collect()));
+        all.soft.extend(part.soft.into_iter().map(|(l, w)| (shift(l), w)));
+        all.vars.extend(part.vars);
+    }
+    all
+}
+
 struct UnionFind {
     parent: Vec<u32>,
 }

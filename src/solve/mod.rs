@@ -110,6 +110,23 @@ pub enum SolveError {
     },
 }
 
+/// A component without soft literals (cells that no weighted instance
+/// mentions) when `fallback` satisfies its hard clauses: every model is
+/// optimal there, and the cells keep their fused states rather than take
+/// the first model the solver finds (an unknown cell no rule touches stays unknown).
+fn unweighted_fallback(c: &components::Component, fallback: &[bool]) -> Option<oll::Outcome> {
+    if !c.soft.is_empty() {
+        return None;
+    }
+    let model: Vec<bool> = c.vars.iter().map(|&v| fallback.get(v as usize).copied().unwrap_or(false)).collect();
+    let holds = |l: &rustsat::types::Lit| model[l.var().idx()] != l.is_neg();
+    c.hard.iter().all(|clause| clause.iter().any(holds)).then_some(oll::Outcome {
+        model: Some(model),
+        cost: 0,
+        lower_bound: 0,
+    })
+}
+
 /// Solves `cnf` to optimality, or until the timeout. `fallback` gives the
 /// value of every variable of a component the deadline cut off before its
 /// first model (it must satisfy the hard clauses that do not involve rules:
@@ -141,16 +158,15 @@ pub fn solve_until(
     }
     let deadline = *deadline;
     let hard = cnf.hard.iter().map(|c| &c[..]);
-    let comps = if options.decompose {
-        components::split(cnf.n_vars, hard, &cnf.soft)
-    } else {
-        let all = components::Component {
-            vars: (0..cnf.n_vars).collect(),
-            hard: cnf.hard.iter().map(|c| c.iter().copied().collect()).collect(),
-            soft: cnf.soft.clone(),
-        };
-        vec![all]
-    };
+    let mut comps = components::split(cnf.n_vars, hard, &cnf.soft);
+    if !options.decompose {
+        // One OLL problem for everything that carries weight; the parts without
+        // any keep their fused states as in a decomposed solve.
+        let (kept, weighted): (Vec<_>, Vec<_>) =
+            comps.into_iter().partition(|c| unweighted_fallback(c, fallback).is_some());
+        comps = kept;
+        comps.push(components::merge(weighted));
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
@@ -159,6 +175,9 @@ pub fn solve_until(
         comps
             .par_iter()
             .map(|c| {
+                if let Some(kept) = unweighted_fallback(c, fallback) {
+                    return Ok(kept);
+                }
                 if options.decompose {
                     solve_component(c, &cnf.levels, &deadline, options.backend)
                 } else {

@@ -92,3 +92,27 @@ fn priority_levels() {
     let p = check::load("rules", source, &[]).expect("rules check").program;
     insta::assert_snapshot!("language_priorities", cnf_listing(&p, ".?#\n.?.\n#?.\n", CardEncoding::SeqCounter));
 }
+
+/// Mass-scaled weights on a 3 × 1 mass map: 10 · m(o) rounded per instance
+/// (4.5 → 5, 0.4 → dropped), so the soft literals carry 5, 1 and the keep rule's 2.
+#[test]
+fn mass_scaled_weights() {
+    use gridlore::map::evidence::Evidence;
+    use gridlore::map::{Mass, MassMap};
+    let source = "rule keep weight 2 {\n  then cell(here) is fused(here)\n}\n\
+                  rule wall weight 10 * mass(here, occupied) {\n  at unknown\n  then cell(here) is occupied\n}\n";
+    let p = check::load("rules", source, &[]).expect("rules check").program;
+    let masses = MassMap::from_cells(
+        3,
+        1,
+        vec![Mass::new(0.0, 0.05, 0.45, 0.5), Mass::new(0.0, 0.2, 0.04, 0.76), Mass::new(0.0, 0.3, 0.1, 0.6)],
+    )
+    .expect("shape");
+    let map = masses.map(Mass::categorize);
+    let evidence = Evidence::of_masses(&masses);
+    let budget = gridlore::ground::Budget::default();
+    let (g, cnf) = gridlore::derive::compile_within(&p, &map, Some(&evidence), CardEncoding::SeqCounter, &budget)
+        .expect("compile");
+    assert_eq!(g.dropped, vec![0, 1]);
+    insta::assert_snapshot!("language_mass_weights", listing(&p, &g, &cnf));
+}

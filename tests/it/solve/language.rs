@@ -233,3 +233,25 @@ fn the_rooms_rules_fill_walls_and_clear_grazed_floor() {
     // One instance per unknown cell of the wall; the two lone uncertain cells are pockets.
     assert_eq!((fired("wall_inside"), fired("pocket"), fired("free_majority")), (7, 2, 1));
 }
+
+/// A cell that no weighted instance mentions keeps its fused state, with every
+/// solving path: any state is optimal there, and a derived map must not claim
+/// an unknown cell no rule touched is empty (the first model in counting order).
+#[test]
+fn cells_no_rule_mentions_keep_their_fused_state() {
+    let p = program(
+        "rule beside_wall weight 1 {\n  at uncertain\n  when fused(here + (1, 0)) is occupied\n  \
+         then cell(here) is empty\n}\n",
+    );
+    let map = map_from_rows(&["?.!#", "!?.."]);
+    for decompose in [true, false] {
+        let mut options = DeriveOptions::default();
+        options.solve.decompose = decompose;
+        let d = derive(&p, &map, &options).expect("derive");
+        assert_eq!(d.per_rule[0].instances, 1);
+        for (x, y, state) in [(0, 1, State::Unknown), (0, 0, State::Conflict), (1, 0, State::Unknown)] {
+            assert_eq!(*d.derived.get(Cell::new(x, y)), state, "({x},{y}), decompose {decompose}");
+        }
+        assert_eq!(*d.derived.get(Cell::new(2, 1)), State::Empty);
+    }
+}
