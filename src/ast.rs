@@ -28,6 +28,9 @@ pub enum Item {
     Include(Include),
     /// `override param NAME = VALUE`.
     Override(Override),
+    /// `revise STATE weight W`, as the rule `revise_STATE` that keeps the fused
+    /// state at cells fused as STATE (`at STATE then cell(here) is STATE`).
+    Revise(Box<Rule>),
 }
 
 /// `include "PATH"` or `include NAME`.

@@ -14,8 +14,23 @@ pub struct Program {
     pub params: Vec<Param>,
     /// Stencils in declaration order; indexed by [`StencilId`].
     pub stencils: Vec<Stencil>,
-    /// Rules in source order.
+    /// Rules in source order, the rule of each `revise` declaration among them.
     pub rules: Vec<Rule>,
+    /// The `revise` declarations: which fixed states are variables.
+    pub revisions: Vec<Revision>,
+}
+
+/// `revise STATE weight W`: the cells fused as `state` (empty or occupied)
+/// are variables, and the rule `rules[rule]` (`at STATE then cell(here) is
+/// STATE`, weight W) keeps them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Revision {
+    /// The fixed state revised.
+    pub state: crate::map::State,
+    /// Index of its keeping rule in [`Program::rules`].
+    pub rule: usize,
+    /// The whole declaration.
+    pub span: Span,
 }
 
 /// A parameter with its resolved value.
@@ -783,6 +798,18 @@ impl Program {
     /// The parameter called `name`, with its final value.
     pub fn param(&self, name: &str) -> Option<&Param> {
         self.params.iter().find(|p| p.name == name)
+    }
+
+    /// The fused states whose cells are variables: the uncertain ones and every revised state.
+    pub fn variable_states(&self) -> crate::map::StateSet {
+        self.revisions
+            .iter()
+            .fold(crate::map::StateSet::UNCERTAIN, |set, r| set.union(crate::map::StateSet::single(r.state)))
+    }
+
+    /// The `revise` declaration whose keeping rule is `rules[rule]`.
+    pub fn revision_of(&self, rule: usize) -> Option<&Revision> {
+        self.revisions.iter().find(|r| r.rule == rule)
     }
 
     /// The rule called `name`; rule names are unique.

@@ -431,6 +431,22 @@ pub enum CheckWarning {
         #[label("never true")]
         span: SourceSpan,
     },
+
+    /// A rule at fixed cells whose body asks them to change: `rule r weight 1 { at occupied then cell(here) is empty }`
+    /// without `revise occupied`.
+    #[error("rule `{rule}` can never hold at cells fused as {states}: its body asks them to change, and fixed cells keep their state")]
+    #[diagnostic(code(gridlore::check::fixed_cells_never_change), severity(Warning), help("{help}"))]
+    FixedNeverChange {
+        /// The rule's name.
+        rule: String,
+        /// The fixed states (`occupied`, `empty and occupied`).
+        states: String,
+        /// The suggestion: which `revise` declarations would let the rule hold.
+        help: String,
+        /// The rule.
+        #[label("false at every {states} cell")]
+        span: SourceSpan,
+    },
 }
 
 impl CheckWarning {

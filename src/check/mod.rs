@@ -16,6 +16,7 @@ mod modules;
 mod params;
 pub(crate) mod print;
 pub mod report;
+mod revise;
 mod rules;
 mod scope;
 mod sources;
@@ -56,13 +57,13 @@ pub struct Checked {
 pub fn check(file: &ast::File, overrides: &[(String, String)]) -> Result<Checked, Vec<CheckError>> {
     let mut checker = Checker::default();
     checker.run(file, overrides);
-    let Checker { params, stencils, rules, mut errors, mut warnings, .. } = checker;
+    let Checker { params, stencils, rules, revisions, mut errors, mut warnings, .. } = checker;
     if !errors.is_empty() {
         errors.sort_by_key(CheckError::offset);
         return Err(errors);
     }
     warnings.sort_by_key(CheckWarning::offset);
-    Ok(Checked { program: ir::Program { params, stencils, rules }, warnings, sources: Sources::default() })
+    Ok(Checked { program: ir::Program { params, stencils, rules, revisions }, warnings, sources: Sources::default() })
 }
 
 /// Why a program could not be loaded: a syntax error, or every check error
@@ -187,6 +188,7 @@ struct Checker {
     params: Vec<ir::Param>,
     stencils: Vec<ir::Stencil>,
     rules: Vec<ir::Rule>,
+    revisions: Vec<ir::Revision>,
     /// Parameters and stencils by name, with the span of the declaration's name.
     globals: BTreeMap<String, (Global, crate::diag::Span)>,
     rule_names: BTreeMap<String, crate::diag::Span>,
@@ -210,7 +212,7 @@ impl Checker {
                     help: "check the program with `check::load` or `check::load_roots`, which read included files"
                         .into(),
                 }),
-                ast::Item::Rule(_) | ast::Item::Override(_) => {}
+                ast::Item::Rule(_) | ast::Item::Override(_) | ast::Item::Revise(_) => {}
             }
         }
         for item in &file.items {
@@ -228,10 +230,13 @@ impl Checker {
             }
         }
         for item in &file.items {
-            if let ast::Item::Rule(r) = item {
-                self.check_rule(r);
+            match item {
+                ast::Item::Rule(r) => self.check_rule(r),
+                ast::Item::Revise(r) => self.check_revise(r),
+                _ => {}
             }
         }
+        self.lint_fixed_cells();
         for (param, used) in self.params.iter().zip(&self.used_params) {
             if !used {
                 self.warnings.push(CheckWarning::UnusedParameter { name: param.name.clone(), span: param.span.into() });

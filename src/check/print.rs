@@ -105,12 +105,34 @@ impl Display for Program {
             }
             writeln!(f, "}}")?;
         }
-        for rule in &self.rules {
+        for (i, rule) in self.rules.iter().enumerate() {
             writeln!(f)?;
-            write!(f, "{}", self.show_rule(rule))?;
+            match self.revision_of(i) {
+                Some(r) => {
+                    write!(f, "revise {} ", r.state)?;
+                    weight(f, &Printer::new(self, rule), rule)?;
+                    writeln!(f)?;
+                }
+                None => write!(f, "{}", self.show_rule(rule))?,
+            }
         }
         Ok(())
     }
+}
+
+/// `weight W [@ LEVEL]` or `hard`.
+fn weight(f: &mut Formatter<'_>, p: &Printer<'_>, r: &Rule) -> fmt::Result {
+    match &r.weight {
+        RuleWeight::Scaled(e) => {
+            f.write_str("weight ")?;
+            p.int(f, e, 0)?;
+        }
+        w => write!(f, "{w}")?,
+    }
+    if r.priority != 0 {
+        write!(f, " @ {}", r.priority)?;
+    }
+    Ok(())
 }
 
 /// A stencil's rows, top row first: each cell its group's character, `.` outside every group.
@@ -147,16 +169,7 @@ impl Display for RuleDisplay<'_> {
         let r = self.rule;
         let p = Printer::new(self.program, r);
         write!(f, "rule {} ", r.name)?;
-        match &r.weight {
-            RuleWeight::Scaled(e) => {
-                f.write_str("weight ")?;
-                p.int(f, e, 0)?;
-            }
-            w => write!(f, "{w}")?,
-        }
-        if r.priority != 0 {
-            write!(f, " @ {}", r.priority)?;
-        }
+        weight(f, &p, r)?;
         writeln!(f, " {{")?;
         // A region rule takes its states from `regions(...)` and has no `at`.
         if r.each.is_none() {

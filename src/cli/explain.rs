@@ -6,6 +6,7 @@ use super::program::RulesArgs;
 use super::solve::{with_spinner, SolverArgs};
 use gridlore::derive::run as run_pipeline;
 use gridlore::explain::reasons::{Reasoner, WhyNot};
+use gridlore::explain::strength::KeepCost;
 use gridlore::explain::{decisions, explain_cell, CellReport};
 use gridlore::format;
 use gridlore::format::output::{bytes_writer, write_together};
@@ -33,6 +34,9 @@ pub struct Args {
     /// Print the explanation as JSON.
     #[arg(long)]
     json: bool,
+    /// The keep cost at which a changed cell's state gets mass 3/4 (as `solve --mass-scale`).
+    #[arg(long, value_name = "K", default_value_t = gridlore::explain::strength::DEFAULT_MASS_SCALE)]
+    mass_scale: u64,
     #[command(flatten)]
     solver: SolverArgs,
 }
@@ -115,7 +119,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         }
         return Ok(());
     }
-    let report = explain_cell(&program, &map, &run, Cell::new(x, y));
+    let report = explain_cell(&program, &map, &run, Cell::new(x, y), args.mass_scale);
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&report).into_diagnostic()?)?;
     } else {
@@ -152,7 +156,13 @@ fn report_text(r: &CellReport) -> String {
     let mut out = String::new();
     let (x, y) = r.cell;
     let _ = writeln!(out, "cell ({x},{y}): fused {}, derived {}", r.fused, r.derived);
-    if r.fused.is_fixed() {
+    if r.revised {
+        let _ = writeln!(
+            out,
+            "  revisable (`revise {}`): rules may change it, at the weight of its `revise_{}` instance",
+            r.fused, r.fused
+        );
+    } else if r.fused.is_fixed() {
         let _ = writeln!(out, "  fixed by the fused map: rules never change it");
     }
     for i in &r.instances {
@@ -166,6 +176,18 @@ fn report_text(r: &CellReport) -> String {
         for reason in &i.reasons {
             let _ = writeln!(out, "      {reason}");
         }
+    }
+    if let Some(m) = &r.derived_masses {
+        let names = ["∅", "e", "o", "Θ"];
+        let masses: Vec<String> =
+            m.masses.iter().zip(names).filter(|(v, _)| **v > 0.0).map(|(v, n)| format!("m({n}) {v:.3}")).collect();
+        let why = match m.keep_cost {
+            KeepCost::Hard => format!("going back to {} alone would break a hard rule", r.fused),
+            KeepCost::Weight(w) => {
+                format!("going back to {} alone would lose {w} weight (mass scale {})", r.fused, m.scale)
+            }
+        };
+        let _ = writeln!(out, "  derived masses: {}: {why}", masses.join(", "));
     }
     if !r.counterfactuals.is_empty() {
         let _ = writeln!(out, "  forcing another state:");

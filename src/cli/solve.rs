@@ -5,10 +5,12 @@ use super::memory::MemoryArgs;
 use super::outputs::{ensure_not_input, print_warnings};
 use super::outputs::{errln, out, outln};
 use super::program::RulesArgs;
-use gridlore::derive::{derive, Certify, Derivation, DeriveOptions, LevelOutcome, RuleOutcome};
+use gridlore::derive::{self, Certify, Derivation, DeriveOptions, LevelOutcome, RuleOutcome};
+use gridlore::explain::strength;
 use gridlore::format;
 use gridlore::lower::encode::card::CardEncoding;
-use gridlore::map::CategoricalMap;
+use gridlore::map::evidence::Evidence;
+use gridlore::map::{CategoricalMap, Mass};
 use gridlore::solve::sat::Backend;
 use gridlore::solve::SolveOptions;
 use std::path::{Path, PathBuf};
@@ -20,9 +22,14 @@ pub struct Args {
     pub rules: RulesArgs,
     /// The fused map (any map format; a mass map is categorized first).
     pub map: PathBuf,
-    /// Write the derived map here (format by extension: .map, .png, .yaml, .npy).
+    /// Write the derived map here (format by extension: .map, .png, .yaml, .npy). A `.npy`
+    /// gets masses: unchanged cells keep their fused masses, changed cells masses from how
+    /// much weight going back would lose (SEMANTICS §3.10).
     #[arg(short, long, value_name = "DERIVED")]
     pub output: Option<PathBuf>,
+    /// In a derived `.npy`, the keep cost at which a changed cell's state gets mass 3/4.
+    #[arg(long, value_name = "K", default_value_t = gridlore::explain::strength::DEFAULT_MASS_SCALE)]
+    pub mass_scale: u64,
     #[command(flatten)]
     pub frame: FrameArgs,
     #[command(flatten)]
@@ -114,20 +121,30 @@ pub fn run(args: Args) -> miette::Result<()> {
         format::Format::of(out)?;
     }
     args.frame.check()?;
-    let (map, evidence) = format::read_fused(&args.map)?;
+    let (map, masses) = match format::read_map(&args.map)? {
+        format::AnyMap::Categorical(m) => (m, None),
+        format::AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(m)),
+    };
     let frame = args.frame.frame_for(format::read_frame(&args.map, map.width(), map.height())?)?;
     let mut options = args.solver.options()?;
-    options.evidence = evidence.map(std::sync::Arc::new);
-    let d = with_spinner(&map, || derive(&program, &map, &options))?;
+    options.evidence = masses.as_ref().map(|m| std::sync::Arc::new(Evidence::of_masses(m)));
+    let run = with_spinner(&map, || derive::run(&program, &map, &options))?;
+    let d = &run.derivation;
     let t = Instant::now();
-    if let Some(out) = &args.output {
-        print_warnings(&format::write_categorical(out, &d.derived, frame.as_ref())?);
+    match &args.output {
+        Some(out) if format::Format::of(out)? == format::Format::Npy => {
+            let fused = masses.unwrap_or_else(|| map.map(|s| Mass::categorical(*s)));
+            let derived = strength::derived_masses(&program, &fused, &map, &run, args.mass_scale);
+            format::write_mass(out, &derived, frame.as_ref())?;
+        }
+        Some(out) => print_warnings(&format::write_categorical(out, &d.derived, frame.as_ref())?),
+        None => {}
     }
     let write = t.elapsed().as_secs_f64();
     if args.json {
-        outln!("{}", summary_json(&map, &d, write))?;
+        outln!("{}", summary_json(&map, d, write))?;
     } else {
-        out!("{}", summary_text(&args.map.display().to_string(), &map, &d, write))?;
+        out!("{}", summary_text(&args.map.display().to_string(), &map, d, write))?;
         if let Some(out) = &args.output {
             outln!("wrote {}", out.display())?;
         }

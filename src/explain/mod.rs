@@ -3,6 +3,7 @@
 //! decided each changed cell.
 
 pub mod reasons;
+pub mod strength;
 
 use crate::derive::Run;
 use crate::ground::cells::CellVars;
@@ -25,6 +26,23 @@ pub struct CellReport {
     pub instances: Vec<InstanceReport>,
     /// The cost of forcing each other state; empty for a fixed cell or when the optimum is not proven.
     pub counterfactuals: Vec<Counterfactual>,
+    /// A fixed cell that a `revise` declaration makes a variable.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub revised: bool,
+    /// For a changed cell: what going back would cost, and the masses a derived `.npy` gives it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub derived_masses: Option<DerivedMasses>,
+}
+
+/// A changed cell's masses in a derived mass map ([`strength::derived_mass`]).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct DerivedMasses {
+    /// The weight the derived map loses if this cell alone goes back to its fused state.
+    pub keep_cost: strength::KeepCost,
+    /// The mass scale K used.
+    pub scale: u64,
+    /// m(∅), m(e), m(o), m(Θ).
+    pub masses: [f64; 4],
 }
 
 /// One rule instance that reads the explained cell, judged on the derived map.
@@ -147,7 +165,8 @@ fn cell_vars(run: &Run, fused: &CategoricalMap, c: Cell) -> Option<(Var, Var)> {
 }
 
 /// The full explanation of one cell.
-pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cell) -> CellReport {
+/// `mass_scale` is the K of the derived masses (see [`strength`]).
+pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cell, mass_scale: u64) -> CellReport {
     let derived = &run.derivation.derived;
     let reasoner = Reasoner { program, fused, assumed: derived, evidence: run.evidence.as_deref() };
     let r = reach(program) as i64;
@@ -189,6 +208,12 @@ pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cel
         derived: *derived.get(c),
         instances,
         counterfactuals: counterfactuals(run, fused, c),
+        revised: fused.get(c).is_fixed() && vars.is_some(),
+        derived_masses: strength::keep_costs(program, fused, run)[fused.index(c)].map(|keep_cost| DerivedMasses {
+            keep_cost,
+            scale: mass_scale,
+            masses: strength::derived_mass(*derived.get(c), keep_cost, mass_scale).0,
+        }),
     }
 }
 
@@ -263,33 +288,13 @@ pub fn decisions(program: &Program, fused: &CategoricalMap, run: &Run) -> Vec<De
         if !g.formulas.eval(inst.body, &value) {
             continue;
         }
-        let mut seen = Vec::new();
-        for l in g.formulas.support(inst.body) {
-            if l.var().idx32() >= g.cells.n_vars() {
-                continue;
-            }
-            let (d, _) = CellVars::decode(l.var());
-            if seen.contains(&d) {
-                continue;
-            }
-            seen.push(d);
+        for d in strength::cells_read(g, inst.body) {
             let cell = g.cells.uncertain()[d as usize];
             let keep = *fused.get(cell);
             if *derived.get(cell) == keep {
                 continue;
             }
-            let (ev, ov) = (CellVars::empty_var(d), CellVars::occupied_var(d));
-            let flipped = |l: Lit| {
-                let v = if l.var() == ev {
-                    keep.mask() & 1 == 1
-                } else if l.var() == ov {
-                    keep.mask() & 2 == 2
-                } else {
-                    model[l.var().idx()]
-                };
-                v != l.is_neg()
-            };
-            if !g.formulas.eval(inst.body, &flipped) {
+            if !strength::holds_with(g, model, inst.body, d, keep) {
                 let slot = &mut best[fused.index(cell)];
                 if slot.is_none_or(|(bw, br)| w > bw || (w == bw && inst.rule < br)) {
                     *slot = Some((w, inst.rule));

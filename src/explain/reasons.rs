@@ -568,10 +568,12 @@ impl Reasoner<'_> {
         let slot = var.0 as usize;
         let saved = env.cells[slot];
         let mut against = Vec::new();
+        // Revised cells (`revise occupied`) are variables, not fixed.
+        let variable = self.program.variable_states();
         for c in pattern_cells(self.program, self.fused, env, over) {
             env.cells[slot] = Some(c);
             let fused = *self.fused.get(c);
-            if fused.is_fixed() && self.truth(rule, env, cond) != want {
+            if !variable.contains(fused) && self.truth(rule, env, cond) != want {
                 against.push(format!("{c} {fused}"));
             }
         }

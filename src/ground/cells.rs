@@ -1,11 +1,12 @@
-//! The symbolic map: two Boolean variables per uncertain cell.
+//! The symbolic map: two Boolean variables per uncertain (or revised) cell.
 //!
 //! An uncertain cell's assumed state is a subset of Θ = {e, o} as a 2-bit
 //! mask (SEMANTICS §1): variable `E` = "empty possible" (bit 0), `O` =
 //! "occupied possible" (bit 1), so ∅ = ¬E¬O, e = E¬O, o = ¬EO, Θ = EO. The hard
 //! constraint "no new conflicts" is the clause (E ∨ O) at every cell whose
 //! fused state is Θ; with it, "is empty" at such a cell is the single literal
-//! ¬O and "is occupied" is ¬E.
+//! ¬O and "is occupied" is ¬E. A revised fixed cell (`revise empty|occupied`)
+//! is a variable too, under the same clause: it may become any state but ∅.
 
 use super::formula::{Formulas, NodeId};
 use crate::map::{CategoricalMap, Cell, State, StateSet};
@@ -14,42 +15,44 @@ use rustsat::types::{Lit, Var};
 /// Which cells are variables, and their CNF variables.
 #[derive(Clone, Debug)]
 pub struct CellVars {
-    /// Per grid cell (linear index): its dense index among the uncertain cells, or `FIXED`.
+    /// Per grid cell (linear index): its dense index among the variable cells, or `FIXED`.
     dense: Vec<u32>,
-    /// The uncertain cells in grid order (bottom row first).
+    /// The variable cells in grid order (bottom row first).
     uncertain: Vec<Cell>,
-    /// Whether each uncertain cell was fused as Θ (else ∅).
-    unknown: Vec<bool>,
+    /// Whether each variable cell may not become ∅ (fused as Θ, or revised).
+    no_conflict: Vec<bool>,
 }
 
 const FIXED: u32 = u32::MAX;
 
 impl CellVars {
-    /// Numbers the uncertain (Θ or ∅) cells of `map` in grid order, y = 0 first; fixed cells get no variables.
-    pub fn new(map: &CategoricalMap) -> CellVars {
+    /// Numbers the cells of `map` whose fused state is in `variable` (the
+    /// uncertain ones, and the revised fixed states) in grid order, y = 0
+    /// first; the other cells get no variables.
+    pub fn new(map: &CategoricalMap, variable: StateSet) -> CellVars {
         let mut dense = Vec::with_capacity(map.len());
         let mut uncertain = Vec::new();
-        let mut unknown = Vec::new();
+        let mut no_conflict = Vec::new();
         for (i, s) in map.cells().iter().enumerate() {
-            if s.is_uncertain() {
+            if s.is_uncertain() || variable.contains(*s) {
                 dense.push(uncertain.len() as u32);
                 uncertain.push(map.cell_at(i));
-                unknown.push(*s == State::Unknown);
+                no_conflict.push(*s != State::Conflict);
             } else {
                 dense.push(FIXED);
             }
         }
-        CellVars { dense, uncertain, unknown }
+        CellVars { dense, uncertain, no_conflict }
     }
 
-    /// The uncertain cells, in the order of their variables.
+    /// The variable cells (uncertain, or revised), in the order of their variables.
     pub fn uncertain(&self) -> &[Cell] {
         &self.uncertain
     }
 
-    /// Whether the `dense`-th uncertain cell was fused as Θ (so it may not become ∅).
-    pub fn is_fused_unknown(&self, dense: u32) -> bool {
-        self.unknown[dense as usize]
+    /// Whether the `dense`-th variable cell may not become ∅: it was fused as Θ, or it is revised.
+    pub fn excludes_conflict(&self, dense: u32) -> bool {
+        self.no_conflict[dense as usize]
     }
 
     /// Number of CNF variables used by cells (two per uncertain cell).
@@ -84,8 +87,8 @@ impl CellVars {
         match self.dense_index(map, c) {
             None => f.constant(states.contains(fused)),
             Some(d) => {
-                // A cell fused as Θ can never be assumed ∅: that point of the truth table is a don't-care.
-                let possible = if fused == State::Unknown {
+                // A cell fused as Θ (or revised) can never be assumed ∅: that point of the truth table is a don't-care.
+                let possible = if fused != State::Conflict {
                     StateSet::single(State::Conflict).complement()
                 } else {
                     StateSet::ALL
@@ -171,7 +174,7 @@ mod tests {
     fn state_formulas_match_masks() {
         for fused in [State::Unknown, State::Conflict] {
             let map = Grid::filled(1, 1, fused);
-            let vars = CellVars::new(&map);
+            let vars = CellVars::new(&map, StateSet::UNCERTAIN);
             for bits in 0u8..16 {
                 let states = StateSet::from_bits(bits);
                 let mut f = Formulas::new();
@@ -194,7 +197,7 @@ mod tests {
     #[test]
     fn empty_and_occupied_are_single_literals_at_unknown_cells() {
         let map = Grid::filled(1, 1, State::Unknown);
-        let vars = CellVars::new(&map);
+        let vars = CellVars::new(&map, StateSet::UNCERTAIN);
         let mut f = Formulas::new();
         let e = vars.is_in(&mut f, &map, Cell::new(0, 0), StateSet::single(State::Empty));
         assert!(matches!(f.node(e), super::super::formula::Node::Lit(_)));

@@ -116,7 +116,8 @@ const ROWS_PER_STEP: u32 = 64;
 /// estimate and `true`. Refusing a job far over the limit takes a fraction of
 /// the full count, since the rows are summed in order.
 pub fn estimate_within(program: &Program, map: &CategoricalMap, limit: u64) -> (SizeEstimate, bool) {
-    let uncertain = map.cells().iter().filter(|s| s.is_uncertain()).count() as u64;
+    let variable = program.variable_states();
+    let uncertain = map.cells().iter().filter(|s| variable.contains(**s)).count() as u64;
     let mut instances = 0u64;
     let mut total = CELL_NODES.times(uncertain);
     // The "no new conflicts" clauses, two literals each.
@@ -127,7 +128,7 @@ pub fn estimate_within(program: &Program, map: &CategoricalMap, limit: u64) -> (
     if cells_only.bytes > limit {
         return (cells_only, false);
     }
-    let vars = CellVars::new(map);
+    let vars = CellVars::new(map, variable);
     let eval = Evaluator::new(program, map, &vars);
     let bodies: Vec<Option<Cost>> = program.rules.iter().map(|r| body_cost(program, r, largest_region(r))).collect();
     // Region rules: one instance per region, its body bounded with the region's own sizes.
@@ -487,7 +488,7 @@ fn family_windows(program: &Program, f: &Family) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::Grid;
+    use crate::map::{Grid, StateSet};
 
     fn program(source: &str) -> Program {
         crate::check::analyse(source, &[]).expect("valid program").program
@@ -554,7 +555,7 @@ mod tests {
         assert_eq!(line_tables_bound(&one, &map), 4 * table);
         assert_eq!(line_tables_bound(&two, &map), 8 * table);
         // The fine estimate counts the tables its guards built: lines(3) runs in all four directions.
-        let vars = CellVars::new(&map);
+        let vars = CellVars::new(&map, StateSet::UNCERTAIN);
         let eval = Evaluator::new(&two, &map, &vars);
         let fine = estimate(&two, &map).bytes;
         let mut env = Env::new(crate::map::Cell::new(4, 3), two.rules[0].vars.len());

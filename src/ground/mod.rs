@@ -244,7 +244,7 @@ pub fn ground_with_evidence(
     evidence: Option<&Evidence>,
     budget: &Budget,
 ) -> Result<Grounding, GroundError> {
-    let cells = CellVars::new(map);
+    let cells = CellVars::new(map, program.variable_states());
     let mut formulas = Formulas::new();
     let mut instances = Vec::new();
     let mut eval = Evaluator::new(program, map, &cells);

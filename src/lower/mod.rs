@@ -33,7 +33,7 @@ pub fn lower(program: &Program, g: &Grounding, encoding: CardEncoding) -> Weight
         definitions: BTreeMap::new(),
     };
     // No new conflicts: a cell fused as Θ is never assumed ∅.
-    for d in (0..g.cells.uncertain().len() as u32).filter(|d| g.cells.is_fused_unknown(*d)) {
+    for d in (0..g.cells.uncertain().len() as u32).filter(|d| g.cells.excludes_conflict(*d)) {
         l.cnf.add_clause([CellVars::empty_var(d).pos_lit(), CellVars::occupied_var(d).pos_lit()].into_iter().collect());
     }
     let mut soft: BTreeMap<Lit, u64> = BTreeMap::new();

@@ -57,7 +57,7 @@ pub fn syntax_errors(source: &str, base: usize) -> Vec<ParseError> {
 
 /// The offset of the first line at or after `from` that starts with a declaration keyword.
 fn next_declaration(source: &str, from: usize) -> Option<usize> {
-    const STARTS: [&str; 5] = ["param", "stencil", "rule", "include", "override"];
+    const STARTS: [&str; 6] = ["param", "stencil", "rule", "include", "override", "revise"];
     let mut offset = 0;
     for line in source.split_inclusive('\n') {
         let line_start = offset;
@@ -199,6 +199,7 @@ fn build_file(pair: Pair<'_, Rule>) -> Result<File, ParseError> {
             Rule::param => items.push(Item::Param(build_param(child)?)),
             Rule::stencil => items.push(Item::Stencil(build_stencil(child)?)),
             Rule::rule_decl => items.push(Item::Rule(Box::new(build_rule(child)?))),
+            Rule::revise_decl => items.push(Item::Revise(Box::new(build_revise(child)?))),
             Rule::include => items.push(Item::Include(build_include(child)?)),
             Rule::override_decl => items.push(Item::Override(build_override(child)?)),
             Rule::EOI => {}
@@ -282,6 +283,23 @@ fn build_rule(pair: Pair<'_, Rule>) -> Result<Rule_, ParseError> {
     let body = build_expr(Children::of(c.expect(Rule::then_clause)?).expect(Rule::expr)?)?;
     c.end()?;
     Ok(Rule_ { name, weight, at, binder, guard, body, span })
+}
+
+/// `revise STATE weight W` as the rule it stands for: `rule revise_STATE
+/// weight W { at STATE then cell(here) is STATE }`, every part spanning the
+/// state word (the checker marks its cells revisable).
+fn build_revise(pair: Pair<'_, Rule>) -> Result<Rule_, ParseError> {
+    use crate::ast::{Expr as AstExpr, ExprKind, IsRhs, PositionKind, StatesKind, View, ViewKind};
+    let span = span_of(&pair);
+    let mut c = Children::of(pair);
+    let state = build_name(c.expect(Rule::state_word)?);
+    let weight = build_weight(c.next()?)?;
+    c.end()?;
+    let at = Spanned::new(StatesKind::Word(state.clone()), state.span);
+    let view = View { kind: ViewKind::Cell, at: Spanned::new(PositionKind::Here, state.span), span: state.span };
+    let body: AstExpr = Spanned::new(ExprKind::Is { view, negated: false, rhs: IsRhs::States(at.clone()) }, state.span);
+    let name = Spanned::new(format!("revise_{}", state.node), state.span);
+    Ok(Rule_ { name, weight, at: Some(at), binder: None, guard: None, body, span })
 }
 
 /// The AST's rule node (named apart from pest's `Rule` enum).

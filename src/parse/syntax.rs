@@ -40,6 +40,7 @@ pub(super) fn is_token(rule: Rule) -> bool {
             | Rule::around_kw
             | Rule::max_kw
             | Rule::include_kw
+            | Rule::revise_kw
             | Rule::override_kw
             | Rule::colon
             | Rule::comma
@@ -89,6 +90,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::plus => "`+`",
         Rule::arg_range | Rule::range_op => "a range `A..B`",
         Rule::include_kw | Rule::include => "`include`",
+        Rule::revise_kw | Rule::revise_decl => "`revise`",
         Rule::override_kw | Rule::override_decl => "`override param`",
         Rule::include_path | Rule::path_text => "a quoted path",
         Rule::position => "a cell (`here`, a variable, `first(w)`, `here + (dx, dy)`)",

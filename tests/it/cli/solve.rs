@@ -349,3 +349,61 @@ fn explain_names_priority_levels() {
     let solved = ok(&["solve", "examples/fig1/fig1d.map", "--rules", rules]);
     assert!(solved.contains("falsified weight per priority level: @1 0, @0 3000 (optimal)"), "{solved}");
 }
+
+/// `solve -o derived.npy` writes masses: unchanged cells keep their fused
+/// masses bit for bit, the changed cell gets m(e) = (1 + r)/2 with r = Δ/(Δ + K)
+/// (Δ = 3 − 1 here: `lean` is lost, `keep` won back), the derived `.npy`
+/// categorizes to the derived states, and it fuses again with a new map.
+#[test]
+fn a_derived_npy_carries_masses_and_fuses_again() {
+    use gridlore::map::{Mass, MassMap};
+    let dir = tempfile::tempdir().expect("tempdir");
+    let fused = vec![Mass::new(0.0, 1.0, 0.0, 0.0), Mass::new(0.0, 0.44, 0.05, 0.51), Mass::new(0.1, 0.1, 0.1, 0.7)];
+    let masses = MassMap::from_cells(3, 1, fused.clone()).expect("shape");
+    let npy = dir.path().join("m.npy");
+    gridlore::format::write_mass(&npy, &masses, None).expect("write");
+    let rules = dir.path().join("lean.rules");
+    std::fs::write(
+        &rules,
+        "rule keep weight 1 {\n  then cell(here) is fused(here)\n}\n\
+         rule lean weight 3 {\n  at unknown\n  when mass(here, empty) >= 30%\n  then cell(here) is empty\n}\n",
+    )
+    .expect("rules");
+    let path = |p: &std::path::Path| p.to_str().expect("path").to_owned();
+    let (derived_npy, derived_map) = (dir.path().join("d.npy"), dir.path().join("d.map"));
+    for (out, scale) in [(&derived_npy, "4"), (&derived_map, "4")] {
+        ok(&["solve", &path(&npy), "--rules", &path(&rules), "-o", &path(out), "--mass-scale", scale]);
+    }
+    let derived = gridlore::format::read_mass(&derived_npy).expect("derived masses");
+    let cells = derived.cells();
+    assert_eq!((cells[0], cells[2]), (fused[0], fused[2]), "unchanged cells keep their masses");
+    let r = 2.0 / (2.0 + 4.0);
+    assert_eq!(cells[1], Mass::new(0.0, (1.0 + r) / 2.0, 0.0, (1.0 - r) / 2.0));
+    let categorized = dir.path().join("c.map");
+    ok(&["convert", &path(&derived_npy), "-o", &path(&categorized)]);
+    assert_eq!(std::fs::read_to_string(&categorized).expect("c"), std::fs::read_to_string(&derived_map).expect("d"));
+    let explained = ok(&["explain", &path(&npy), "--rules", &path(&rules), "--cell", "1,0", "--mass-scale", "4"]);
+    assert!(
+        explained.contains("derived masses: m(e) 0.667, m(Θ) 0.333: going back to unknown alone would lose 2 weight"),
+        "{explained}"
+    );
+    // Later evidence of a wall at the derived free cell: the conjunctive rule weighs both.
+    let later = MassMap::from_cells(
+        3,
+        1,
+        vec![Mass::new(0.0, 0.0, 0.0, 1.0), Mass::new(0.0, 0.0, 0.9, 0.1), Mass::new(0.0, 0.0, 0.0, 1.0)],
+    )
+    .expect("shape");
+    let later_npy = dir.path().join("later.npy");
+    gridlore::format::write_mass(&later_npy, &later, None).expect("write");
+    let refused = dir.path().join("f.npy");
+    ok(&["fuse", &path(&derived_npy), &path(&later_npy), "-o", &path(&refused)]);
+    let f = gridlore::format::read_mass(&refused).expect("fused again");
+    let m = f.cells()[1].0;
+    // m(∅) = m₁(e)·m₂(o); m(e) = m₁(e)·m₂(Θ); m(o) = m₁(Θ)·m₂(o); m(Θ) = m₁(Θ)·m₂(Θ).
+    let (e, t) = ((1.0 + r) / 2.0, (1.0 - r) / 2.0);
+    for (got, want) in m.iter().zip([e * 0.9, e * 0.1, t * 0.9, t * 0.1]) {
+        assert!((got - want).abs() < 1e-12, "{m:?}");
+    }
+    assert_eq!(f.cells()[0], fused[0]);
+}

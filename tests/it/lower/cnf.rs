@@ -116,3 +116,14 @@ fn mass_scaled_weights() {
     assert_eq!(g.dropped, vec![0, 1]);
     insta::assert_snapshot!("language_mass_weights", listing(&p, &g, &cnf));
 }
+
+/// `revise occupied weight 2`: the occupied cells get variables and the no-new-conflict clause,
+/// and a soft literal keeps each; the speck rule may clear the lone wall at (1,1).
+#[test]
+fn revised_occupied_cells() {
+    let source = "revise occupied weight 2\n\
+                  rule speck weight 3 {\n  at occupied\n  \
+                  when count(n in vonneumann(1): fused(n) is empty) >= 4\n  then cell(here) is empty\n}\n";
+    let p = check::load("rules", source, &[]).expect("rules check").program;
+    insta::assert_snapshot!("language_revise", cnf_listing(&p, "...\n.#.\n..#\n", CardEncoding::SeqCounter));
+}

@@ -37,7 +37,7 @@ fn explanation_of_cell_1_3() {
     let map = map_from_rows(&FIG_1D);
     let program = office_program(&OfficeParams::default());
     let r = run(&program, &map, &DeriveOptions::default()).expect("derive");
-    let report = explain_cell(&program, &map, &r, Cell::new(1, 3));
+    let report = explain_cell(&program, &map, &r, Cell::new(1, 3), gridlore::explain::strength::DEFAULT_MASS_SCALE);
     assert_eq!(report.fused, State::Unknown);
     assert_eq!(report.derived, State::Empty);
     let empty = report.instances.iter().find(|i| i.rule == "empty" && i.at == (1, 3)).expect("empty instance");
@@ -73,7 +73,7 @@ fn counterfactuals_of_a_conflict_cell_whose_variables_lie_apart() {
     let r = run(&program, &map, &DeriveOptions::default()).expect("derive");
     assert_eq!(*r.derivation.derived.get(Cell::new(1, 1)), State::Unknown);
     assert_eq!(r.derivation.falsified_weight, 0);
-    let report = explain_cell(&program, &map, &r, Cell::new(1, 1));
+    let report = explain_cell(&program, &map, &r, Cell::new(1, 1), gridlore::explain::strength::DEFAULT_MASS_SCALE);
     let cost = |s: State| report.counterfactuals.iter().find(|c| c.state == s).and_then(|c| c.extra_cost);
     assert_eq!(cost(State::Empty), Some(2), "empty falsifies rule o");
     assert_eq!(cost(State::Occupied), Some(3), "occupied falsifies rule e");

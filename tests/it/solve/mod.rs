@@ -7,3 +7,4 @@ mod families;
 mod language;
 mod masses;
 mod priorities;
+mod revise;

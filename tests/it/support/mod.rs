@@ -55,12 +55,15 @@ pub fn brute_force_with(
     if priorities.is_empty() {
         priorities.push(0);
     }
-    let uncertain: Vec<gridlore::map::Cell> = map.positions().filter(|c| map.get(*c).is_uncertain()).collect();
+    // The cells that may change: uncertain ones and those of a revised state (`revise occupied`).
+    let revised: Vec<State> = program.revisions.iter().map(|r| r.state).collect();
+    let uncertain: Vec<gridlore::map::Cell> =
+        map.positions().filter(|c| map.get(*c).is_uncertain() || revised.contains(map.get(*c))).collect();
     let choices = |c: &gridlore::map::Cell| -> Vec<State> {
-        if *map.get(*c) == State::Unknown {
-            vec![State::Empty, State::Occupied, State::Unknown]
-        } else {
+        if *map.get(*c) == State::Conflict {
             State::ALL.to_vec()
+        } else {
+            vec![State::Empty, State::Occupied, State::Unknown]
         }
     };
     let options: Vec<Vec<State>> = uncertain.iter().map(choices).collect();

@@ -239,5 +239,5 @@ pub fn office_program(p: &OfficeParams) -> Program {
             vars: vec![var("n", VarKind::Cell)],
         },
     ];
-    Program { params: vec![], stencils: vec![], rules }
+    Program { params: vec![], stencils: vec![], rules, revisions: vec![] }
 }
