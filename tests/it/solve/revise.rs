@@ -169,3 +169,50 @@ fn keep_costs_match_the_rules_judged_with_the_cell_put_back() {
     }
     assert!(weighed > 20 && hard > 5, "weighed {weighed}, hard {hard}");
 }
+
+fn office_evidence() -> gridlore::ir::Program {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rules/office-evidence.rules");
+    let text = std::fs::read_to_string(&path).expect("rules");
+    let root = gridlore::check::Root { name: "office-evidence.rules".into(), text, path: Some(path) };
+    gridlore::check::load_roots(&[root], &[]).expect("checks").program
+}
+
+/// `rules/office-evidence.rules` on a 9 × 5 mass map: an unknown cell a beam
+/// crossed (m(e) = 0.3) becomes empty, a weak lone wall cell (m(o) = 0.4) is
+/// cleared, a strong one (m(o) = 0.9) stays; on a categorical map it derives
+/// the optimum of `office` and clears no wall.
+#[test]
+fn the_evidence_program_reads_leans_and_revises_weak_walls() {
+    let p = office_evidence();
+    let free = Mass::categorical(State::Empty);
+    let mut cells = vec![free; 9 * 5];
+    let at = |x: usize, y: usize| y * 9 + x;
+    cells[at(2, 2)] = Mass::new(0.0, 0.3, 0.0, 0.7);
+    cells[at(4, 2)] = Mass::new(0.0, 0.25, 0.4, 0.35);
+    cells[at(6, 2)] = Mass::new(0.0, 0.05, 0.9, 0.05);
+    let masses = MassMap::from_cells(9, 5, cells).expect("shape");
+    let map = masses.map(Mass::categorize);
+    let options = DeriveOptions {
+        evidence: Some(Arc::new(Evidence::of_masses(&masses))),
+        certify: Certify::Rules,
+        ..DeriveOptions::default()
+    };
+    let d = derive(&p, &map, &options).expect("derive");
+    let state = |x, y| *d.derived.get(gridlore::map::Cell::new(x, y));
+    assert_eq!((state(2, 2), state(4, 2), state(6, 2)), (State::Empty, State::Empty, State::Occupied));
+    let named = |n: &str| d.per_rule.iter().find(|r| r.rule == n).expect("rule");
+    assert_eq!((named("lean_empty").satisfied, named("speck").instances, named("speck").satisfied), (1, 2, 1));
+
+    let office = check::load("office", gridlore::OFFICE_RULES, &[]).expect("office").program;
+    let example = gridlore::format::read_categorical(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/office.map"
+    )))
+    .expect("example");
+    let a = derive(&office, &example, &DeriveOptions::default()).expect("office");
+    let b = derive(&p, &example, &DeriveOptions::default()).expect("evidence");
+    // The same optimum, and no wall is cleared (the derived maps may differ between tied optima).
+    assert_eq!(a.falsified_weight, b.falsified_weight);
+    let cleared = example.cells().iter().zip(b.derived.cells()).filter(|(y, d)| y.is_fixed() && y != d).count();
+    assert_eq!(cleared, 0);
+}
