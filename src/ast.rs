@@ -72,7 +72,9 @@ pub struct Param {
     pub ty: Ident,
     /// The default value after `=`; a `--set NAME=VALUE` override replaces it in the checker.
     pub value: Literal,
-    /// The whole declaration, from `param` to the value.
+    /// `in LOW..HIGH`: the values the parameter may take, and the span of the whole range.
+    pub range: Option<(Literal, Literal, Span)>,
+    /// The whole declaration, from `param` to the value (or range).
     pub span: Span,
 }
 

@@ -44,6 +44,23 @@ pub struct Param {
     pub span: Span,
     /// True when the value came from `--set` instead of the default.
     pub overridden: bool,
+    /// `in LOW..HIGH`: the values the parameter may take, both ends included (what
+    /// `gridlore fit` searches); `None`: any value of its type.
+    pub range: Option<(Value, Value)>,
+}
+
+impl Value {
+    /// `self <= other` for values of one type (`None` across types).
+    pub fn at_most(self, other: Value) -> Option<bool> {
+        match (self, other) {
+            (Value::Int(a), Value::Int(b)) => Some(a <= b),
+            (Value::Weight(a), Value::Weight(b)) => Some(a <= b),
+            (Value::Ratio(a), Value::Ratio(b)) => {
+                Some(u128::from(a.num) * u128::from(b.den) <= u128::from(b.num) * u128::from(a.den))
+            }
+            _ => None,
+        }
+    }
 }
 
 /// A parameter value; the variant is the parameter's type.

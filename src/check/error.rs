@@ -69,6 +69,35 @@ pub enum CheckError {
         help: Option<String>,
     },
 
+    /// `param wall_len: int = 2 in 3..40`: a value outside the parameter's range, or a range whose low end is above its high end.
+    #[error("`{text}` is outside the range {range}")]
+    #[diagnostic(
+        code(gridlore::check::outside_range),
+        help(
+            "a parameter's value lies in its declared range (both ends included): change the value or widen the range"
+        )
+    )]
+    OutsideRange {
+        /// The value as written.
+        text: String,
+        /// The range, as `3..40`.
+        range: String,
+        /// Where the value is written.
+        #[label("outside {range}")]
+        span: SourceSpan,
+    },
+
+    /// `param wall_ratio: ratio = 70% in 95%..50%`.
+    #[error("the range `{range}` is empty: its low end is above its high end")]
+    #[diagnostic(code(gridlore::check::empty_range), help("write the smaller value first: `LOW..HIGH`"))]
+    EmptyRange {
+        /// The range as written.
+        range: String,
+        /// Where the range is written.
+        #[label("empty")]
+        span: SourceSpan,
+    },
+
     /// `param wall_ratio: ratio = 120%`.
     #[error("`{text}` is above 100%")]
     #[diagnostic(
@@ -474,6 +503,11 @@ pub enum ValueProblem {
     NotPositive,
     /// `--set wall_len=99999999999999999999`.
     TooLarge,
+    /// `--set wall_len=2` for `param wall_len: int = 5 in 3..40`.
+    OutsideRange {
+        /// The declared range, as `3..40`.
+        range: String,
+    },
 }
 
 impl fmt::Display for ValueProblem {
@@ -484,6 +518,7 @@ impl fmt::Display for ValueProblem {
             ValueProblem::ZeroDenominator => f.write_str("the fraction divides by zero"),
             ValueProblem::NotPositive => f.write_str("a weight must be at least 1"),
             ValueProblem::TooLarge => f.write_str("the number is too large"),
+            ValueProblem::OutsideRange { range } => write!(f, "the value is outside the declared range {range}"),
         }
     }
 }

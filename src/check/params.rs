@@ -71,11 +71,22 @@ impl Checker {
                 return;
             }
         };
+        let range = match &p.range {
+            Some(range) => match self.range(ty, range) {
+                Some(r) => Some(r),
+                None => {
+                    self.globals.insert(p.name.node.clone(), (Global::Broken, p.name.span));
+                    return;
+                }
+            },
+            None => None,
+        };
         let text = p.value.node.to_string();
-        match value_of(ty, p.value.node) {
+        match value_of(ty, p.value.node).and_then(|v| within(range, v).map(|()| v)) {
             Ok(value) => {
                 let index = self.params.len();
-                self.params.push(Param { name: p.name.node.clone(), value, span: p.span, overridden: false });
+                let name = p.name.node.clone();
+                self.params.push(Param { name, value, span: p.span, overridden: false, range });
                 self.globals.insert(p.name.node.clone(), (Global::Param(index), p.name.span));
             }
             Err(problem) => {
@@ -83,6 +94,28 @@ impl Checker {
                 self.globals.insert(p.name.node.clone(), (Global::Broken, p.name.span));
             }
         }
+    }
+
+    /// `in LOW..HIGH` of a parameter of type `ty`: both ends of that type, LOW ≤ HIGH.
+    fn range(
+        &mut self,
+        ty: Type,
+        (low, high, span): &(ast::Literal, ast::Literal, crate::diag::Span),
+    ) -> Option<(Value, Value)> {
+        let mut end = |lit: &ast::Literal| match value_of(ty, lit.node) {
+            Ok(v) => Some(v),
+            Err(problem) => {
+                self.errors.push(value_error(problem, ty, &lit.node.to_string(), lit.span.into()));
+                None
+            }
+        };
+        let (lo, hi) = (end(low), end(high));
+        let (lo, hi) = (lo?, hi?);
+        if lo.at_most(hi) != Some(true) {
+            self.errors.push(CheckError::EmptyRange { range: format!("{lo}..{hi}"), span: (*span).into() });
+            return None;
+        }
+        Some((lo, hi))
     }
 
     /// `override param NAME = VALUE`: a new default for a declared parameter
@@ -110,7 +143,7 @@ impl Checker {
         };
         let Some(param) = self.params.get_mut(index) else { return };
         let ty = value_type(param.value);
-        match value_of(ty, o.value.node) {
+        match value_of(ty, o.value.node).and_then(|v| within(param.range, v).map(|()| v)) {
             Ok(value) => param.value = value,
             Err(problem) => {
                 let text = o.value.node.to_string();
@@ -141,7 +174,9 @@ impl Checker {
             };
             let ty = value_type(param.value);
             let result = match parse_literal(text.trim()) {
-                Ok(lit) => value_of(ty, lit.node).map_err(OverrideProblem::Value),
+                Ok(lit) => value_of(ty, lit.node)
+                    .and_then(|v| within(param.range, v).map(|()| v))
+                    .map_err(OverrideProblem::Value),
                 Err(_) => Err(OverrideProblem::NotANumber(text.clone())),
             };
             match result {
@@ -149,13 +184,21 @@ impl Checker {
                     param.value = value;
                     param.overridden = true;
                 }
-                Err(problem) => self.errors.push(CheckError::OverrideValue {
-                    name: name.clone(),
-                    value: text.clone(),
-                    problem,
-                    span: param.span.into(),
-                    help: format!("`{name}` is {ty}: write {}", type_hint(ty)),
-                }),
+                Err(problem) => {
+                    let help = match (&problem, param.range) {
+                        (OverrideProblem::Value(ValueProblem::OutsideRange { .. }), Some((lo, hi))) => {
+                            format!("`{name}` takes values from {lo} to {hi}; widen the range in its declaration to go beyond")
+                        }
+                        _ => format!("`{name}` is {ty}: write {}", type_hint(ty)),
+                    };
+                    self.errors.push(CheckError::OverrideValue {
+                        name: name.clone(),
+                        value: text.clone(),
+                        problem,
+                        span: param.span.into(),
+                        help,
+                    });
+                }
             }
         }
     }
@@ -178,6 +221,7 @@ pub(super) fn value_error(problem: ValueProblem, ty: Type, text: &str, span: mie
             span,
             help: "weights are positive integers; to switch a rule off, remove it".into(),
         },
+        ValueProblem::OutsideRange { range } => CheckError::OutsideRange { text, range, span },
         ValueProblem::TooLarge => CheckError::SizeOutOfRange {
             what: "the number".into(),
             value: i128::from(i64::MAX) + 1,
@@ -186,6 +230,16 @@ pub(super) fn value_error(problem: ValueProblem, ty: Type, text: &str, span: mie
             span,
             help: "use a smaller number".into(),
         },
+    }
+}
+
+/// Whether `v` lies in `range` (no range: every value does).
+fn within(range: Option<(Value, Value)>, v: Value) -> Result<(), ValueProblem> {
+    match range {
+        Some((lo, hi)) if lo.at_most(v) != Some(true) || v.at_most(hi) != Some(true) => {
+            Err(ValueProblem::OutsideRange { range: format!("{lo}..{hi}") })
+        }
+        _ => Ok(()),
     }
 }
 

@@ -93,6 +93,9 @@ impl Display for Program {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         for p in &self.params {
             write!(f, "param {}: {} = {}", p.name, p.value.type_name(), p.value)?;
+            if let Some((lo, hi)) = p.range {
+                write!(f, " in {lo}..{hi}")?;
+            }
             if p.overridden {
                 f.write_str("  # set on the command line")?;
             }

@@ -247,8 +247,20 @@ fn build_param(pair: Pair<'_, Rule>) -> Result<Param, ParseError> {
     let name = build_name(c.expect(Rule::name)?);
     let ty = build_name(c.expect(Rule::type_name)?);
     let value = build_literal(c.expect(Rule::literal)?)?;
+    let range = match c.optional(Rule::param_range) {
+        Some(r) => {
+            let range_span = span_of(&r);
+            let mut r = Children::of(r);
+            let low = build_literal(r.expect(Rule::literal)?)?;
+            r.expect(Rule::range_op)?;
+            let high = build_literal(r.expect(Rule::literal)?)?;
+            r.end()?;
+            Some((low, high, range_span))
+        }
+        None => None,
+    };
     c.end()?;
-    Ok(Param { name, ty, value, span })
+    Ok(Param { name, ty, value, range, span })
 }
 
 fn build_stencil(pair: Pair<'_, Rule>) -> Result<Stencil, ParseError> {

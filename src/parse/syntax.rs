@@ -91,6 +91,7 @@ fn describe(rule: Rule) -> &'static str {
         Rule::arg_range | Rule::range_op => "a range `A..B`",
         Rule::include_kw | Rule::include => "`include`",
         Rule::revise_kw | Rule::revise_decl => "`revise`",
+        Rule::param_range => "a range `in LOW..HIGH`",
         Rule::override_kw | Rule::override_decl => "`override param`",
         Rule::include_path | Rule::path_text => "a quoted path",
         Rule::position => "a cell (`here`, a variable, `first(w)`, `here + (dx, dy)`)",

@@ -133,6 +133,26 @@ fn each_documented_snippet_reports_its_code() {
             rule("", "", "count(n in moore(1) except here: cell(n) is empty) > 100% and cell(here) is empty"),
             &[],
         ),
+        (
+            "outside_range",
+            rule("param wall_len: int = 2 in 3..40", "for some w in lines(wall_len)", "cell(here) is empty"),
+            &[],
+        ),
+        (
+            "empty_range",
+            rule(
+                "param wall_ratio: ratio = 70% in 95%..50%",
+                "when count(n in moore(1): fused(n) is empty) >= wall_ratio",
+                "cell(here) is empty",
+            ),
+            &[],
+        ),
+        (
+            "override_value",
+            rule("param wall_len: int = 5 in 3..40", "for some w in lines(wall_len)", "cell(here) is empty"),
+            &[("wall_len", "2")],
+        ),
+        ("fixed_cells_never_change", rule("", "at occupied", "cell(here) is empty"), &[]),
     ];
     for (code, source, overrides) in cases {
         let found = codes(&source, overrides);
