@@ -172,7 +172,8 @@ fn decode_with<const N: usize>(
     };
     for (x, (cell, b)) in row.iter_mut().zip(data.chunks_exact(4 * N)).enumerate() {
         let mut m = Mass([at(b, 0), at(b, 1), at(b, 2), at(b, 3)]);
-        if float32 {
+        // float64 arrays often hold float32 values (`a.astype(np.float64)`): they miss 1 alike.
+        if float32 || m.0.iter().all(|v| f64::from(*v as f32) == *v) {
             m = renormalised_f32(m);
         }
         m.validate().map_err(|e| (x, e))?;
@@ -185,8 +186,8 @@ fn decode_with<const N: usize>(
 /// 24-bit mantissas miss 1 by up to a few 1e-8, far above `SUM_TOLERANCE`.
 const F32_SUM_TOLERANCE: f64 = 1e-6;
 
-/// float32 masses that sum to one within float32 precision are scaled to sum
-/// to one in f64; anything else is left for `Mass::validate` to reject.
+/// Masses that sum to one within float32 precision are scaled to sum to one
+/// in f64; anything else is left for `Mass::validate` to reject.
 fn renormalised_f32(m: Mass) -> Mass {
     let sum: f64 = m.0.iter().sum();
     if m.0.iter().all(|v| *v >= 0.0) && (sum - 1.0).abs() <= F32_SUM_TOLERANCE {

@@ -327,6 +327,22 @@ fn float32_masses_summing_to_one_in_float32_are_accepted() {
     assert!((m.cells()[0].0[3] - 0.4).abs() < 1e-7);
 }
 
+/// The same float32-rounded masses in a float64 file (what `a.astype(np.float64)` writes)
+/// are accepted and rescaled; float64 values that are no float32 numbers are validated as they are.
+#[test]
+fn float64_masses_holding_float32_values_are_accepted() {
+    let d = dir();
+    let rounded: Vec<f64> = [0.1f32, 0.2, 0.3, 0.4].iter().map(|v| f64::from(*v)).collect();
+    assert!((rounded.iter().sum::<f64>() - 1.0).abs() > 1e-9, "the float32 roundings miss 1");
+    let v: Vec<u8> = rounded.iter().flat_map(|v| v.to_le_bytes()).collect();
+    let p = write(d.path(), "f.npy", &npy_bytes(&dict("<f8", "(1, 1, 4)"), &v));
+    let m = read_mass(&p).expect("float32 values in float64");
+    assert!((m.cells()[0].0.iter().sum::<f64>() - 1.0).abs() <= 1e-12);
+    let off: Vec<u8> = [0.1f64, 0.2, 0.3, 0.4000005].iter().flat_map(|v| v.to_le_bytes()).collect();
+    let p = write(d.path(), "g.npy", &npy_bytes(&dict("<f8", "(1, 1, 4)"), &off));
+    assert!(read_mass(&p).is_err(), "float64 values that are no float32 numbers are not rescaled");
+}
+
 fn npy_problem(bytes: &[u8]) -> NpyProblem {
     let d = dir();
     let p = write(d.path(), "bad.npy", bytes);
