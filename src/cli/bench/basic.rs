@@ -12,7 +12,7 @@ pub struct Args {
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
     seeds: u32,
     /// Folder for the table, JSON, maps, picture sheets and the plot.
-    #[arg(long)]
+    #[arg(short = 'o', long = "output", alias = "out", value_name = "DIR")]
     out: Option<PathBuf>,
     /// Rule parameter override for BK, `name=value` (repeatable); applied after the
     /// bench's default `wall_len` = half the grid width, rounded up (8 on 15 × 15).

@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long)]
     plan: Option<PathBuf>,
     /// Folder for the table, JSON summary, maps and the picture sheet.
-    #[arg(long)]
+    #[arg(short = 'o', long = "output", alias = "out", value_name = "DIR")]
     out: Option<PathBuf>,
     /// Extra rule parameter override for every configuration, `name=value` (repeatable).
     #[arg(long = "set", value_name = "K=V", value_parser = super::parse_override)]

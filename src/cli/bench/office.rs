@@ -16,7 +16,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Folder for the table, JSON summary, maps and the picture sheet.
-    #[arg(long)]
+    #[arg(short = 'o', long = "output", alias = "out", value_name = "DIR")]
     out: Option<PathBuf>,
     /// Extra rule parameter override for every configuration, `name=value` (repeatable).
     #[arg(long = "set", value_name = "K=V", value_parser = super::parse_override)]

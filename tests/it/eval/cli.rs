@@ -73,7 +73,7 @@ fn baseline_writes_the_filtered_map_and_protects_its_input() {
 fn bench_basic_prints_the_table_and_writes_the_output_folder() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out_dir = dir.path().join("out");
-    let out = gridlore(&["bench", "basic", "--seeds", "1", "--out", &out_dir.to_string_lossy()]);
+    let out = gridlore(&["bench", "basic", "--seeds", "1", "-o", &out_dir.to_string_lossy()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8_lossy(&out.stdout);
     let (table, means) = stdout.split_once("Means over the structures").expect("a means table under the table");
