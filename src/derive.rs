@@ -100,8 +100,9 @@ pub struct RuleOutcome {
     pub dropped: usize,
 }
 
-fn is_zero(n: &usize) -> bool {
-    *n == 0
+/// For `skip_serializing_if`: a number that is 0 (its type's default).
+pub(crate) fn is_zero<T: Default + PartialEq>(n: &T) -> bool {
+    *n == T::default()
 }
 
 /// Sizes of one job and the seconds of its stages.

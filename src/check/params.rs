@@ -82,7 +82,7 @@ impl Checker {
             None => None,
         };
         let text = p.value.node.to_string();
-        match value_of(ty, p.value.node).and_then(|v| within(range, v).map(|()| v)) {
+        match value_within(ty, p.value.node, range) {
             Ok(value) => {
                 let index = self.params.len();
                 let name = p.name.node.clone();
@@ -143,7 +143,7 @@ impl Checker {
         };
         let Some(param) = self.params.get_mut(index) else { return };
         let ty = value_type(param.value);
-        match value_of(ty, o.value.node).and_then(|v| within(param.range, v).map(|()| v)) {
+        match value_within(ty, o.value.node, param.range) {
             Ok(value) => param.value = value,
             Err(problem) => {
                 let text = o.value.node.to_string();
@@ -174,9 +174,7 @@ impl Checker {
             };
             let ty = value_type(param.value);
             let result = match parse_literal(text.trim()) {
-                Ok(lit) => value_of(ty, lit.node)
-                    .and_then(|v| within(param.range, v).map(|()| v))
-                    .map_err(OverrideProblem::Value),
+                Ok(lit) => value_within(ty, lit.node, param.range).map_err(OverrideProblem::Value),
                 Err(_) => Err(OverrideProblem::NotANumber(text.clone())),
             };
             match result {
@@ -233,13 +231,14 @@ pub(super) fn value_error(problem: ValueProblem, ty: Type, text: &str, span: mie
     }
 }
 
-/// Whether `v` lies in `range` (no range: every value does).
-fn within(range: Option<(Value, Value)>, v: Value) -> Result<(), ValueProblem> {
+/// [`value_of`], and the value must lie in `range` (no range: every value does).
+fn value_within(ty: Type, lit: LiteralKind, range: Option<(Value, Value)>) -> Result<Value, ValueProblem> {
+    let v = value_of(ty, lit)?;
     match range {
         Some((lo, hi)) if lo.at_most(v) != Some(true) || v.at_most(hi) != Some(true) => {
             Err(ValueProblem::OutsideRange { range: format!("{lo}..{hi}") })
         }
-        _ => Ok(()),
+        _ => Ok(v),
     }
 }
 

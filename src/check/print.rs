@@ -229,6 +229,11 @@ impl<'a> Printer<'a> {
         self.rule.vars.get(v.0 as usize).map_or("?", |i| i.name.as_str())
     }
 
+    /// `mass(P, S)`, `belief(P, S)` or `plausibility(P, S)`.
+    fn mass(&self, at: Pos, of: crate::map::evidence::MassOf) -> String {
+        format!("{}({}, {})", of.name(), self.pos(at), of.state())
+    }
+
     fn pos(&self, p: Pos) -> String {
         match p {
             Pos::Here => "here".to_owned(),
@@ -254,7 +259,7 @@ impl<'a> Printer<'a> {
         match e {
             IntExpr::Const(c) => write!(f, "{c}")?,
             IntExpr::Size(v) => write!(f, "size({})", self.var(*v))?,
-            IntExpr::Mass { at, of } => write!(f, "{}({}, {})", of.name(), self.pos(*at), of.state())?,
+            IntExpr::Mass { at, of } => f.write_str(&self.mass(*at, *of))?,
             IntExpr::Count { var, over, cond } => {
                 write!(f, "count({} in ", self.var(*var))?;
                 self.pattern(f, over)?;
@@ -411,10 +416,10 @@ impl<'a> Printer<'a> {
                 write!(f, "{}({}) is {states}", view_name(*view), self.pos(*at))
             }
             Expr::Mass { at, of, cmp, bound, .. } => {
-                write!(f, "{}({}, {}) {cmp} ", of.name(), self.pos(*at), of.state())?;
+                write!(f, "{} {cmp} ", self.mass(*at, *of))?;
                 match bound {
                     MassBound::Ratio(r) => write!(f, "{r}"),
-                    MassBound::Mass(q, other) => write!(f, "{}({}, {})", other.name(), self.pos(*q), other.state()),
+                    MassBound::Mass(q, other) => f.write_str(&self.mass(*q, *other)),
                 }
             }
             Expr::IsFused { at, of, .. } => {

@@ -81,22 +81,18 @@ fn at_own_cell(e: &Expr, s: State) -> Option<bool> {
         Expr::Is { at: Pos::Here, states, view: View::Fused | View::Assumed, .. } => Some(states.contains(s)),
         Expr::IsFused { at: Pos::Here, of: Pos::Here, .. } => Some(true),
         Expr::Not(inner) => at_own_cell(inner, s).map(|b| !b),
-        Expr::And(es) => {
-            let parts: Vec<Option<bool>> = es.iter().map(|e| at_own_cell(e, s)).collect();
-            if parts.contains(&Some(false)) {
-                Some(false)
-            } else {
-                parts.iter().all(|p| *p == Some(true)).then_some(true)
-            }
-        }
-        Expr::Or(es) => {
-            let parts: Vec<Option<bool>> = es.iter().map(|e| at_own_cell(e, s)).collect();
-            if parts.contains(&Some(true)) {
-                Some(true)
-            } else {
-                parts.iter().all(|p| *p == Some(false)).then_some(false)
-            }
-        }
+        Expr::And(es) => kleene(es, s, false),
+        Expr::Or(es) => kleene(es, s, true),
         _ => None,
+    }
+}
+
+/// Three-valued `and` (`absorbing` false) or `or` (`absorbing` true) of the parts' [`at_own_cell`].
+fn kleene(es: &[Expr], s: State, absorbing: bool) -> Option<bool> {
+    let parts: Vec<Option<bool>> = es.iter().map(|e| at_own_cell(e, s)).collect();
+    if parts.contains(&Some(absorbing)) {
+        Some(absorbing)
+    } else {
+        parts.iter().all(|p| *p == Some(!absorbing)).then_some(!absorbing)
     }
 }

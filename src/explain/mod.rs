@@ -55,7 +55,7 @@ pub struct InstanceReport {
     /// `None` for a hard rule.
     pub weight: Option<u64>,
     /// The rule's priority level (`@ LEVEL`); left out of JSON when 0.
-    #[serde(skip_serializing_if = "is_zero")]
+    #[serde(skip_serializing_if = "crate::derive::is_zero")]
     pub priority: i64,
     /// Whether its body holds on the derived map.
     pub satisfied: bool,
@@ -186,6 +186,8 @@ pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cel
         }
     }
     touching.sort_by_key(|(d, i)| (*d, run.grounding.instances[*i].rule, *i));
+    // Every instance whose body reads the cell is among them.
+    let read_by: Vec<usize> = touching.iter().map(|(_, i)| *i).collect();
     let instances = touching
         .into_iter()
         .filter_map(|(_, i)| {
@@ -209,10 +211,12 @@ pub fn explain_cell(program: &Program, fused: &CategoricalMap, run: &Run, c: Cel
         instances,
         counterfactuals: counterfactuals(run, fused, c),
         revised: fused.get(c).is_fixed() && vars.is_some(),
-        derived_masses: strength::keep_costs(program, fused, run)[fused.index(c)].map(|keep_cost| DerivedMasses {
-            keep_cost,
-            scale: mass_scale,
-            masses: strength::derived_mass(*derived.get(c), keep_cost, mass_scale).0,
+        derived_masses: strength::keep_cost(program, fused, run, c, read_by.iter().copied()).map(|keep_cost| {
+            DerivedMasses {
+                keep_cost,
+                scale: mass_scale,
+                masses: strength::derived_mass(*derived.get(c), keep_cost, mass_scale).0,
+            }
         }),
     }
 }
@@ -312,8 +316,4 @@ pub fn decisions(program: &Program, fused: &CategoricalMap, run: &Run) -> Vec<De
             rule: best[fused.index(c)].map(|(_, r)| program.rules[r as usize].name.clone()),
         })
         .collect()
-}
-
-fn is_zero(n: &i64) -> bool {
-    *n == 0
 }

@@ -14,7 +14,7 @@ use crate::ground::cells::CellVars;
 use crate::ground::formula::NodeId;
 use crate::ground::Grounding;
 use crate::ir::Program;
-use crate::map::{CategoricalMap, Mass, MassMap, State};
+use crate::map::{CategoricalMap, Cell, Mass, MassMap, State};
 use rustsat::types::Lit;
 
 /// The default mass scale K: a keep cost of K gives the derived state mass 3/4.
@@ -32,50 +32,89 @@ pub enum KeepCost {
 /// The keep cost of every cell the derivation changed, by linear cell index
 /// (`None` for unchanged cells).
 pub fn keep_costs(program: &Program, fused: &CategoricalMap, run: &Run) -> Vec<Option<KeepCost>> {
-    let derived = &run.derivation.derived;
+    let g = &run.grounding;
+    // Per changed cell, by dense index: weight lost minus weight won by going back, and whether a hard instance breaks.
+    let mut delta: Vec<Option<(i128, bool)>> =
+        g.cells.uncertain().iter().map(|c| changed(fused, run, *c).then_some((0, false))).collect();
+    tally(program, fused, run, 0..g.instances.len(), |d, change| {
+        if let Some(slot) = &mut delta[d as usize] {
+            add(slot, change);
+        }
+    });
+    let mut costs = vec![None; fused.len()];
+    for (c, d) in g.cells.uncertain().iter().zip(delta) {
+        costs[fused.index(*c)] = d.map(finish);
+    }
+    costs
+}
+
+/// The keep cost of `c` alone (`None` when the derivation left it unchanged),
+/// from `instances`, which must include every instance whose body reads `c`.
+pub fn keep_cost(
+    program: &Program,
+    fused: &CategoricalMap,
+    run: &Run,
+    c: Cell,
+    instances: impl IntoIterator<Item = usize>,
+) -> Option<KeepCost> {
+    let g = &run.grounding;
+    let dense = g.cells.dense_index(fused, c).filter(|_| changed(fused, run, c))?;
+    let mut slot = (0, false);
+    tally(program, fused, run, instances, |d, change| {
+        if d == dense {
+            add(&mut slot, change);
+        }
+    });
+    Some(finish(slot))
+}
+
+/// Whether the derivation changed `c`.
+fn changed(fused: &CategoricalMap, run: &Run, c: Cell) -> bool {
+    run.derivation.derived.get(c) != fused.get(c)
+}
+
+/// For every changed cell `d` each of `instances` reads: `on(d, (weight, holds, holds with d put back))`.
+fn tally(
+    program: &Program,
+    fused: &CategoricalMap,
+    run: &Run,
+    instances: impl IntoIterator<Item = usize>,
+    mut on: impl FnMut(u32, (Option<u64>, bool, bool)),
+) {
     let g = &run.grounding;
     let model = &run.model;
     let value = |l: Lit| model[l.var().idx()] != l.is_neg();
-    let changed = |d: u32| {
-        let c = g.cells.uncertain()[d as usize];
-        (*derived.get(c) != *fused.get(c)).then_some(c)
-    };
-    // Per changed cell: weight lost minus weight won by going back, and whether a hard instance breaks.
-    let mut delta: Vec<Option<(i128, bool)>> = vec![None; fused.len()];
-    for c in g.cells.uncertain() {
-        if derived.get(*c) != fused.get(*c) {
-            delta[fused.index(*c)] = Some((0, false));
-        }
-    }
-    for (i, inst) in g.instances.iter().enumerate() {
+    for i in instances {
+        let inst = &g.instances[i];
         if inst.body.constant().is_some() {
             continue;
         }
         let weight = g.scaled_weight(program, i);
         let holds = g.formulas.eval(inst.body, &value);
         for d in cells_read(g, inst.body) {
-            let Some(cell) = changed(d) else { continue };
-            let holds_back = holds_with(g, model, inst.body, d, *fused.get(cell));
-            let Some((lost, hard)) = &mut delta[fused.index(cell)] else { continue };
-            match weight {
-                None => *hard |= holds && !holds_back,
-                Some(w) => *lost += i128::from(w) * (i128::from(holds) - i128::from(holds_back)),
+            let cell = g.cells.uncertain()[d as usize];
+            if changed(fused, run, cell) {
+                on(d, (weight, holds, holds_with(g, model, inst.body, d, *fused.get(cell))));
             }
         }
     }
-    delta
-        .into_iter()
-        .map(|d| {
-            d.map(|(lost, hard)| {
-                if hard {
-                    KeepCost::Hard
-                } else {
-                    // Not below 0: at a timeout the model may be improvable by going back.
-                    KeepCost::Weight(u64::try_from(lost.max(0)).unwrap_or(u64::MAX))
-                }
-            })
-        })
-        .collect()
+}
+
+/// Adds one instance's change to a cell's (weight lost, hard rule broken).
+fn add((lost, hard): &mut (i128, bool), (weight, holds, holds_back): (Option<u64>, bool, bool)) {
+    match weight {
+        None => *hard |= holds && !holds_back,
+        Some(w) => *lost += i128::from(w) * (i128::from(holds) - i128::from(holds_back)),
+    }
+}
+
+fn finish((lost, hard): (i128, bool)) -> KeepCost {
+    if hard {
+        KeepCost::Hard
+    } else {
+        // Not below 0: at a timeout the model may be improvable by going back.
+        KeepCost::Weight(u64::try_from(lost.max(0)).unwrap_or(u64::MAX))
+    }
 }
 
 /// The dense indices of the variable cells a body reads, each once.
