@@ -59,6 +59,8 @@ pub struct Override {
     pub name: Ident,
     /// Its new default.
     pub value: Literal,
+    /// `in LOW..HIGH`: a new range replacing the declared one, with its span.
+    pub range: Option<(Literal, Literal, Span)>,
     /// The whole declaration.
     pub span: Span,
 }

@@ -64,7 +64,7 @@ impl Value {
 }
 
 /// A parameter value; the variant is the parameter's type.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Value {
     /// `int`: an integer ≥ 0, never negative despite the `i64`.
     Int(i64),

@@ -35,6 +35,7 @@ pub mod diag;
 pub mod eval;
 pub mod expect;
 pub mod explain;
+pub mod fit;
 pub mod format;
 pub mod generate;
 pub mod ground;
@@ -56,6 +57,13 @@ pub const OFFICE_RULES: &str = include_str!("../rules/office.rules");
 
 /// The name [`OFFICE_RULES`] carries in diagnostics.
 pub const OFFICE_RULES_NAME: &str = "office.rules (built in)";
+
+/// The paper's rules with the ranges a fit searches (`include office` and
+/// `override param ... in LOW..HIGH`): what `gridlore fit` fits without `--rules`.
+pub const OFFICE_FIT_RULES: &str = include_str!("../rules/office-fit.rules");
+
+/// The name [`OFFICE_FIT_RULES`] carries in diagnostics.
+pub const OFFICE_FIT_RULES_NAME: &str = "office-fit.rules (built in)";
 
 /// Any error of the library, each with its diagnostic (code, message, help
 /// and, for rules, the source span) passed through unchanged.

@@ -12,11 +12,13 @@
 //! | Tables 3 and 4: a simulated office and the Intel map, configurations C1..C5 | [`real`] |
 //! | solver scaling on generated maps, against an external MaxSAT solver | [`solve`] |
 //! | mass map load, fuse, categorize and write throughput | [`io`] |
+//! | `gridlore fit` judged on maps it never saw (leave one out) | [`fit`] |
 //! | the repository's default data files | [`data`] |
 
 pub mod artifacts;
 pub mod basic;
 pub mod data;
+pub mod fit;
 pub mod io;
 pub mod isolated;
 pub mod markdown;

@@ -118,8 +118,8 @@ impl Checker {
         Some((lo, hi))
     }
 
-    /// `override param NAME = VALUE`: a new default for a declared parameter
-    /// (a later `override` of the same name wins, and `--set` wins over both).
+    /// `override param NAME = VALUE [in LOW..HIGH]`: a new default (and range) for a
+    /// declared parameter (a later `override` of the same name wins, and `--set` wins over both).
     pub(super) fn declare_override(&mut self, o: &ast::Override) {
         let index = match self.globals.get(&o.name.node) {
             Some((Global::Param(i), _)) => *i,
@@ -141,9 +141,17 @@ impl Checker {
                 return;
             }
         };
-        let Some(param) = self.params.get_mut(index) else { return };
-        let ty = value_type(param.value);
-        match value_within(ty, o.value.node, param.range) {
+        let Some(ty) = self.params.get(index).map(|p| value_type(p.value)) else { return };
+        let range = match &o.range {
+            Some(r) => match self.range(ty, r) {
+                Some(r) => Some(r),
+                None => return,
+            },
+            None => self.params[index].range,
+        };
+        let param = &mut self.params[index];
+        param.range = range;
+        match value_within(ty, o.value.node, range) {
             Ok(value) => param.value = value,
             Err(problem) => {
                 let text = o.value.node.to_string();

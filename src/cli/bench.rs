@@ -11,6 +11,7 @@ use std::path::Path;
 
 mod basic;
 mod derive_run;
+mod fit;
 mod intel;
 mod io;
 mod office;
@@ -37,6 +38,9 @@ enum What {
     /// The Intel Research Lab map with a ground truth estimated from its floor
     /// plan: the baseline and C1..C5 (wall window 4 %..1 % of the width), as the paper's Table 4.
     Intel(intel::Args),
+    /// `gridlore fit` on maps it never saw: each simulated floor plan left out in turn (fit on the others,
+    /// score it with the defaults, the fitted values and the baseline), then the Intel map.
+    Fit(fit::Args),
     /// Solver scaling: generated office maps of 100² to 569 × 567 cells (38 % uncertain, like the Intel map),
     /// time and peak memory per stage, decomposition on and off, optionally against an external MaxSAT solver.
     Solve(solve::Args),
@@ -54,6 +58,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         What::Basic(a) => basic::run(a),
         What::Office(a) => office::run(a),
         What::Intel(a) => intel::run(a),
+        What::Fit(a) => fit::run(a),
         What::Solve(a) => solve::run(a),
         What::SolveRun(a) => solve_run::run(a),
         What::DeriveRun(a) => derive_run::run(a),

@@ -15,6 +15,7 @@ mod convert;
 mod demo;
 mod eval;
 mod explain;
+mod fit;
 mod frame_args;
 mod fuse;
 mod info;
@@ -77,6 +78,9 @@ enum Command {
     Eval(eval::Args),
     /// The paper's baseline filter: each uncertain cell takes its neighbours' majority state.
     Baseline(baseline::Args),
+    /// Learn the ranged parameters of a rule program from maps with ground truth (exact derivations);
+    /// without --rules, the office rules with the ranges of rules/office-fit.rules.
+    Fit(fit::Args),
     /// Run a benchmark.
     Bench(bench::Args),
     /// Build the evidential map of a CARMEN laser log with known poses.
@@ -119,6 +123,7 @@ pub fn main() -> ExitCode {
         Command::Info(args) => info::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Baseline(args) => baseline::run(args),
+        Command::Fit(args) => fit::run(args),
         Command::Bench(args) => bench::run(args),
         Command::MapLog(args) => map_log::run(args),
         Command::Simulate(args) => simulate::run(args),

@@ -233,8 +233,9 @@ fn build_override(pair: Pair<'_, Rule>) -> Result<Override, ParseError> {
     let mut c = Children::of(pair);
     let name = build_name(c.expect(Rule::name)?);
     let value = build_literal(c.expect(Rule::literal)?)?;
+    let range = c.optional(Rule::param_range).map(build_range).transpose()?;
     c.end()?;
-    Ok(Override { name, value, span })
+    Ok(Override { name, value, range, span })
 }
 
 fn build_name(pair: Pair<'_, Rule>) -> Ident {
@@ -247,20 +248,20 @@ fn build_param(pair: Pair<'_, Rule>) -> Result<Param, ParseError> {
     let name = build_name(c.expect(Rule::name)?);
     let ty = build_name(c.expect(Rule::type_name)?);
     let value = build_literal(c.expect(Rule::literal)?)?;
-    let range = match c.optional(Rule::param_range) {
-        Some(r) => {
-            let range_span = span_of(&r);
-            let mut r = Children::of(r);
-            let low = build_literal(r.expect(Rule::literal)?)?;
-            r.expect(Rule::range_op)?;
-            let high = build_literal(r.expect(Rule::literal)?)?;
-            r.end()?;
-            Some((low, high, range_span))
-        }
-        None => None,
-    };
+    let range = c.optional(Rule::param_range).map(build_range).transpose()?;
     c.end()?;
     Ok(Param { name, ty, value, range, span })
+}
+
+/// `in LOW..HIGH`: both ends and the span of the whole range.
+fn build_range(pair: Pair<'_, Rule>) -> Result<(Literal, Literal, Span), ParseError> {
+    let range_span = span_of(&pair);
+    let mut r = Children::of(pair);
+    let low = build_literal(r.expect(Rule::literal)?)?;
+    r.expect(Rule::range_op)?;
+    let high = build_literal(r.expect(Rule::literal)?)?;
+    r.end()?;
+    Ok((low, high, range_span))
 }
 
 fn build_stencil(pair: Pair<'_, Rule>) -> Result<Stencil, ParseError> {

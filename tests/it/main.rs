@@ -9,6 +9,7 @@ mod support;
 mod bench;
 mod cli;
 mod eval;
+mod fit;
 mod format;
 mod lang;
 mod lower;

@@ -67,5 +67,5 @@ pub fn intel_map(
             100.0 * aligned.agreement
         ),
     ];
-    Ok(RealMap { input, truth: aligned.truth, notes })
+    Ok(RealMap { input, masses: mass, truth: aligned.truth, notes })
 }

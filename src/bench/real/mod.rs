@@ -30,6 +30,8 @@ use std::path::{Path, PathBuf};
 pub struct RealMap {
     /// The fused map, categorized: the methods' input.
     pub input: CategoricalMap,
+    /// The fused masses `input` was categorized from (what `mass(...)` tests read).
+    pub masses: crate::map::MassMap,
     /// The ground truth in the same cells: walls o, free e, outside Θ.
     pub truth: CategoricalMap,
     /// Lines printed under the table: the map's provenance, size and fractions, and the paper's.

@@ -53,5 +53,5 @@ pub fn office_map(plan_path: &Path, seed: u64, progress: &(dyn Fn(usize) + Sync)
         "Paper (Table 3, Evidential FastSLAM, 188×259 cells): 5% occupied, 90% empty, 1% unknown, 4% conflicting."
             .to_owned(),
     ];
-    Ok(RealMap { input, truth: ex.truth, notes })
+    Ok(RealMap { input, masses: ex.input, truth: ex.truth, notes })
 }

@@ -1,0 +1,230 @@
+//! `gridlore fit`: learn the ranged parameters of a rule program from maps with ground truth.
+
+use super::outputs::{ensure_not_input, errln, outln};
+use super::program::{roots, RulesArgs};
+use super::solve::{timeout_of, SolverArgs};
+use gridlore::fit::{self, write, Example, FitOptions, Objective, Progress};
+use gridlore::format::{self, output::write_atomically};
+use gridlore::map::evidence::Evidence;
+use miette::{miette, IntoDiagnostic};
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    rules: RulesArgs,
+    /// A training map and its ground truth, `MAP:TRUTH` (MAP any map format, a mass map's masses
+    /// kept for the rules; TRUTH a categorical map); repeatable, the maps' cells are pooled.
+    #[arg(long, value_name = "MAP:TRUTH", required = true)]
+    train: Vec<String>,
+    /// A map scored before and after but never used to choose values, `MAP:TRUTH`; repeatable.
+    #[arg(long, value_name = "MAP:TRUTH")]
+    validate: Vec<String>,
+    #[command(flatten)]
+    search: FitArgs,
+    /// Write the fitted rules here: the rules file with the fitted values and a comment block (`-`: standard output).
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The root of the program to fit: the one `--rules` file, or the built-in
+/// office rules with their fitting ranges (`rules/office-fit.rules`).
+pub fn fit_roots(rules: &RulesArgs) -> miette::Result<Vec<gridlore::check::Root>> {
+    match rules.rules.len() {
+        0 => Ok(vec![gridlore::check::Root {
+            name: gridlore::OFFICE_FIT_RULES_NAME.into(),
+            text: gridlore::OFFICE_FIT_RULES.into(),
+            path: None,
+        }]),
+        1 => roots(&rules.rules),
+        n => Err(miette!(
+            help = "put the other files in `include \"FILE\"` lines of one file and fit that one",
+            "`fit` writes one rules file: give one `--rules` file, not {n}"
+        )),
+    }
+}
+
+/// How the search runs: shared by `fit` and `bench fit`.
+#[derive(clap::Args)]
+pub struct FitArgs {
+    /// The figure to maximise on the training maps.
+    #[arg(long, value_enum, default_value_t = Objective::Acc)]
+    pub objective: Objective,
+    /// Refuse values that lower the training CorD more than this many points below the start's.
+    #[arg(long, value_name = "POINTS", default_value_t = 1.0)]
+    max_cord_loss: f64,
+    /// Stop searching after this many seconds and keep the best values found.
+    #[arg(long, value_name = "S")]
+    budget: Option<f64>,
+    /// Stop after this many rounds (a round scores every one-parameter step from the current values).
+    #[arg(long, value_name = "N")]
+    rounds: Option<usize>,
+    /// After the search from the defaults, search again from this many seeded random starts.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    restarts: usize,
+    /// Seed of the random starts.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Fit only these parameters (comma-separated or repeated); default: every parameter with a range.
+    #[arg(long, value_name = "NAME", value_delimiter = ',')]
+    only: Vec<String>,
+    #[command(flatten)]
+    solver: SolverArgs,
+}
+
+impl FitArgs {
+    pub fn options(&self) -> miette::Result<FitOptions> {
+        let budget = timeout_of("--budget", self.budget)?;
+        if self.max_cord_loss.is_nan() || self.max_cord_loss < 0.0 {
+            return Err(miette!(
+                help = "give a number of points ≥ 0",
+                "invalid --max-cord-loss `{}`",
+                self.max_cord_loss
+            ));
+        }
+        let mut derive = self.solver.options()?;
+        let threads = derive.solve.threads;
+        derive.solve.threads = 1;
+        Ok(FitOptions {
+            objective: self.objective,
+            max_cord_loss: self.max_cord_loss,
+            budget,
+            max_rounds: self.rounds,
+            restarts: self.restarts,
+            seed: self.seed,
+            only: self.only.clone(),
+            threads,
+            derive,
+        })
+    }
+}
+
+pub fn run(args: Args) -> miette::Result<()> {
+    let roots = fit_roots(&args.rules)?;
+    let paths: Vec<&Path> = args.rules.paths().collect();
+    let train = examples(&args.train)?;
+    let validate = examples(&args.validate)?;
+    let mut inputs: Vec<&Path> = paths.clone();
+    let pairs: Vec<(PathBuf, PathBuf)> =
+        args.train.iter().chain(&args.validate).map(|s| split_pair(s)).collect::<miette::Result<_>>()?;
+    for (m, t) in &pairs {
+        inputs.push(m);
+        inputs.push(t);
+    }
+    ensure_not_input(&args.output, &inputs)?;
+    let options = args.search.options()?;
+    let bar = super::progress::bar(0, "{spinner} fit {msg} · {pos} derivations {elapsed}");
+    let done = AtomicU64::new(0);
+    let label = options.objective.label();
+    let progress = |p: Progress| match p {
+        Progress::Round { round, level, derivations, best } => {
+            bar.set_message(format!(
+                "round {round}, step level {level}, {derivations} derivations queued, best {label} {}",
+                best.map_or_else(|| "–".into(), |b| format!("{:.2} %", b * 100.0))
+            ));
+        }
+        Progress::Derived => {
+            done.fetch_add(1, Ordering::Relaxed);
+            bar.inc(1);
+        }
+    };
+    let result = fit::fit(&roots, &args.rules.overrides, &train, &validate, &options, &progress);
+    bar.finish_and_clear();
+    let result = result?;
+    let root = roots.first().ok_or_else(|| miette!("no rules"))?;
+    let mut values: Vec<(String, gridlore::ir::Value)> = Vec::new();
+    // The user's own `--set`s are part of what was fitted against: they go into the file too.
+    let program = gridlore::check::load_roots(&roots, &args.rules.overrides)?.program;
+    for p in program.params.iter().filter(|p| p.overridden) {
+        values.push((p.name.clone(), p.value));
+    }
+    for k in &result.knobs {
+        values.retain(|(n, _)| n != &k.name);
+        values.push((k.name.clone(), k.fitted));
+    }
+    let text = write::fitted_source(root, &args.output, &values, &write::header(&result))?;
+    write_atomically(&args.output, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| miette!("cannot write `{}`: {e}", args.output.display()))?;
+    let to_stdout = args.output.as_os_str() == "-";
+    if args.json {
+        let text = serde_json::to_string(&result).into_diagnostic()?;
+        if to_stdout {
+            errln!("{text}");
+        } else {
+            outln!("{text}")?;
+        }
+        return Ok(());
+    }
+    let (before, after) = result.train_pooled();
+    let mut lines = vec![format!(
+        "fit: {} rounds, {} settings scored, {} derivations, {:.1} s, {}",
+        result.rounds,
+        result.candidates,
+        done.load(Ordering::Relaxed),
+        result.seconds,
+        result.stop.name()
+    )];
+    lines.push(format!("train: {}", write::change(options.objective, &before, &after)));
+    if !result.validate.is_empty() {
+        let (b, a) = result.validate_pooled();
+        lines.push(format!("validate: {}", write::change(options.objective, &b, &a)));
+    }
+    for k in &result.knobs {
+        lines.push(format!("{}: {} → {}", k.name, k.start, k.fitted));
+    }
+    if !to_stdout {
+        lines.push(format!("wrote {}", args.output.display()));
+    }
+    for line in lines {
+        // With the rules on standard output the summary goes to standard error.
+        if to_stdout {
+            errln!("{line}");
+        } else {
+            outln!("{line}")?;
+        }
+    }
+    Ok(())
+}
+
+/// `MAP:TRUTH` as two paths: split at the colon where both sides are files
+/// (paths may hold colons), else at the last one.
+fn split_pair(text: &str) -> miette::Result<(PathBuf, PathBuf)> {
+    let splits: Vec<usize> = text.match_indices(':').map(|(i, _)| i).collect();
+    let pair = |i: usize| (PathBuf::from(&text[..i]), PathBuf::from(&text[i + 1..]));
+    if let Some(&i) = splits.iter().find(|&&i| {
+        let (m, t) = pair(i);
+        m.is_file() && t.is_file()
+    }) {
+        return Ok(pair(i));
+    }
+    match splits.last() {
+        Some(&i) if i > 0 && i + 1 < text.len() => Ok(pair(i)),
+        _ => Err(miette!(
+            help =
+                "write the map and its ground truth with a colon between them: `--train office.npy:office_truth.map`",
+            "`{text}` is not `MAP:TRUTH`"
+        )),
+    }
+}
+
+/// The maps of `MAP:TRUTH` pairs, a mass map categorized with its masses kept.
+fn examples(pairs: &[String]) -> miette::Result<Vec<Example>> {
+    pairs
+        .iter()
+        .map(|text| {
+            let (map, truth) = split_pair(text)?;
+            let (input, evidence) = match format::read_map(&map)? {
+                format::AnyMap::Categorical(m) => (m, None),
+                format::AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(Arc::new(Evidence::of_masses(&m)))),
+            };
+            let truth = format::read_categorical(&truth)?;
+            Ok(Example { name: map.display().to_string(), input, evidence, truth })
+        })
+        .collect()
+}

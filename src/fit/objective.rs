@@ -1,0 +1,100 @@
+//! What a fit maximises, computed from the cell counts of all training maps
+//! pooled (every evaluated cell counts once, SEMANTICS §5).
+
+use crate::eval::metrics::Counts;
+
+/// The figure a fit maximises over the training maps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// ACC: the share of decided cells decided right.
+    #[default]
+    Acc,
+    /// CorD: the share of uncertain cells decided right.
+    Cord,
+    /// CorD − WroD: cells decided right minus cells decided wrong, per uncertain cell.
+    Net,
+    /// F1 of the occupied cells: 2·TP / (2·TP + FP + FN).
+    F1,
+    /// The mean of TPR and TNR.
+    Balanced,
+}
+
+impl Objective {
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::Acc => "acc",
+            Objective::Cord => "cord",
+            Objective::Net => "net",
+            Objective::F1 => "f1",
+            Objective::Balanced => "balanced",
+        }
+    }
+
+    /// The figure's name in reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            Objective::Acc => "ACC",
+            Objective::Cord => "CorD",
+            Objective::Net => "CorD − WroD",
+            Objective::F1 => "F1(o)",
+            Objective::Balanced => "(TPR + TNR)/2",
+        }
+    }
+
+    /// The figure on `c`, in [−1, 1]; `None` when it is undefined (no cell decided, say).
+    pub fn score(self, c: &Counts) -> Option<f64> {
+        let ratio = |num: f64, den: usize| (den > 0).then(|| num / den as f64);
+        match self {
+            Objective::Acc => ratio(c.correct as f64, c.correct + c.wrong),
+            Objective::Cord => ratio(c.correct as f64, c.uncertain),
+            Objective::Net => ratio(c.correct as f64 - c.wrong as f64, c.uncertain),
+            Objective::F1 => ratio(2.0 * c.tp as f64, 2 * c.tp + c.fp + c.fn_),
+            Objective::Balanced => {
+                let tpr = ratio(c.tp as f64, c.tp + c.fn_)?;
+                let tnr = ratio(c.tn as f64, c.tn + c.fp)?;
+                Some((tpr + tnr) / 2.0)
+            }
+        }
+    }
+}
+
+/// The counts of several maps added up.
+pub fn pooled<'a>(counts: impl IntoIterator<Item = &'a Counts>) -> Counts {
+    let mut sum = Counts::default();
+    for c in counts {
+        sum.uncertain += c.uncertain;
+        sum.correct += c.correct;
+        sum.wrong += c.wrong;
+        sum.tp += c.tp;
+        sum.fp += c.fp;
+        sum.tn += c.tn;
+        sum.fn_ += c.fn_;
+    }
+    sum
+}
+
+/// CorD of `c` in [0, 1] (0 when no cell is evaluated).
+pub fn cord(c: &Counts) -> f64 {
+    Objective::Cord.score(c).unwrap_or(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scores_follow_the_definitions() {
+        let c = Counts { uncertain: 100, correct: 60, wrong: 20, tp: 10, fp: 5, tn: 50, fn_: 15 };
+        assert_eq!(Objective::Acc.score(&c), Some(0.75));
+        assert_eq!(Objective::Cord.score(&c), Some(0.6));
+        assert_eq!(Objective::Net.score(&c), Some(0.4));
+        assert_eq!(Objective::F1.score(&c), Some(20.0 / 40.0));
+        assert_eq!(Objective::Balanced.score(&c), Some((10.0 / 25.0 + 50.0 / 55.0) / 2.0));
+        assert_eq!(Objective::Acc.score(&Counts { uncertain: 5, ..Counts::default() }), None);
+        let p = pooled([&c, &c]);
+        assert_eq!((p.uncertain, p.correct, p.fn_), (200, 120, 30));
+    }
+}

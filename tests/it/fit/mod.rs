@@ -1,0 +1,4 @@
+//! `gridlore fit`: learning parameter values from maps with ground truth.
+
+mod cli;
+mod recovery;
