@@ -309,7 +309,10 @@ pub enum PgmProblem {
 /// What is wrong with a ROS map_server YAML file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum YamlProblem {
-    /// A line without `key: value`: `just words`, or `: 5`.
+    /// Not YAML, as the parser reports it: an unclosed `[`, a tab in the indentation, a key given twice.
+    #[error("not valid YAML: {0}")]
+    Syntax(String),
+    /// A document that is no mapping of keys to values: `just words`, or a list.
     #[error("expected `key: value`")]
     NotKeyValue,
     /// A key given twice: `resolution:` on two lines.

@@ -228,6 +228,26 @@ fn ros_sixteen_bit_binary_pgm() {
 }
 
 #[test]
+fn ros_yaml_in_every_yaml_style_gives_the_same_map() {
+    // Flow style (map_server's own files), PyYAML's `yaml.dump` (sorted keys, block lists)
+    // and one flow mapping: the same map, frame included.
+    let d = dir();
+    write(d.path(), "a.pgm", b"P2\n3 2\n255\n0 254 205\n89 90 206\n");
+    let flow = write(d.path(), "flow.yaml", ros_yaml("a.pgm", "negate: 0\n").as_bytes());
+    let block = "free_thresh: 0.196\nimage: a.pgm\nnegate: 0\noccupied_thresh: 0.65\norigin:\n- -1.0\n- -2.5\n- 0.0\nresolution: 0.05\n";
+    let block = write(d.path(), "block.yaml", block.as_bytes());
+    let mapping = "{image: a.pgm, resolution: 0.05, origin: [-1.0, -2.5, 0.0], negate: 0, occupied_thresh: 0.65, free_thresh: 0.196}\n";
+    let mapping = write(d.path(), "mapping.yaml", mapping.as_bytes());
+    let want = read_categorical(&flow).expect("flow style");
+    let frame = gridlore::format::read_frame(&flow, want.width(), want.height()).expect("frame");
+    for y in [&block, &mapping] {
+        assert_eq!(read_categorical(y).expect("valid"), want, "{}", y.display());
+        assert_eq!(gridlore::format::read_frame(y, want.width(), want.height()).expect("frame"), frame);
+    }
+    assert!(frame.is_some());
+}
+
+#[test]
 fn ros_yaml_problems_name_the_line() {
     let d = dir();
     write(d.path(), "a.pgm", b"P2 1 1 255 0\n");
