@@ -3,7 +3,7 @@
 use super::outputs::{ensure_not_input, errln, outln};
 use super::program::{roots, RulesArgs};
 use super::solve::{timeout_of, SolverArgs};
-use gridlore::fit::{self, write, Example, FitOptions, Objective, Progress};
+use gridlore::fit::{self, write, CordGuard, Example, FitOptions, Objective, Progress};
 use gridlore::format::{self, output::write_atomically};
 use gridlore::map::evidence::Evidence;
 use miette::{miette, IntoDiagnostic};
@@ -59,6 +59,9 @@ pub struct FitArgs {
     /// Refuse values that lower the training CorD more than this many points below the start's.
     #[arg(long, value_name = "POINTS", default_value_t = 1.0)]
     max_cord_loss: f64,
+    /// Apply --max-cord-loss to each training map, or to their pooled cells.
+    #[arg(long, value_enum, default_value_t = CordGuard::EachMap)]
+    cord_guard: CordGuard,
     /// Stop searching after this many seconds and keep the best values found.
     #[arg(long, value_name = "S")]
     budget: Option<f64>,
@@ -94,6 +97,7 @@ impl FitArgs {
         Ok(FitOptions {
             objective: self.objective,
             max_cord_loss: self.max_cord_loss,
+            cord_guard: self.cord_guard,
             budget,
             max_rounds: self.rounds,
             restarts: self.restarts,

@@ -47,9 +47,11 @@ pub struct Example {
 pub struct FitOptions {
     /// The figure maximised on the pooled training maps.
     pub objective: Objective,
-    /// A candidate may lower the pooled training CorD at most this many percentage
-    /// points below that of the starting values (ACC alone would reward deciding nothing).
+    /// A candidate may lower the training CorD at most this many percentage points
+    /// below that of the starting values (ACC alone would reward deciding nothing).
     pub max_cord_loss: f64,
+    /// Whether that bound holds for the pooled training maps or for each of them.
+    pub cord_guard: CordGuard,
     /// Wall-clock time for the search; `None`: until it converges.
     pub budget: Option<Duration>,
     /// At most this many rounds (steps tried from one point), over all restarts.
@@ -71,6 +73,7 @@ impl Default for FitOptions {
         FitOptions {
             objective: Objective::Acc,
             max_cord_loss: 1.0,
+            cord_guard: CordGuard::EachMap,
             budget: None,
             max_rounds: None,
             restarts: 0,
@@ -82,6 +85,18 @@ impl Default for FitOptions {
     }
 }
 
+/// Where [`FitOptions::max_cord_loss`] applies.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "snake_case")]
+pub enum CordGuard {
+    /// Every training map keeps its CorD within the bound: a gain on one map does not pay for a loss on another.
+    #[default]
+    EachMap,
+    /// The pooled CorD of the training maps stays within the bound.
+    Pooled,
+}
+
 /// What a fit found.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Fit {
@@ -89,6 +104,8 @@ pub struct Fit {
     pub objective: Objective,
     /// The CorD guard, in percentage points ([`FitOptions::max_cord_loss`]).
     pub max_cord_loss: f64,
+    /// Where the guard applies.
+    pub cord_guard: CordGuard,
     /// Every parameter searched, in declaration order.
     pub knobs: Vec<KnobResult>,
     /// The training maps scored with the starting and the fitted values.
@@ -286,6 +303,7 @@ pub fn fit(
     Ok(Fit {
         objective: options.objective,
         max_cord_loss: options.max_cord_loss,
+        cord_guard: options.cord_guard,
         knobs: results,
         train: outcome.train,
         validate: outcome.validate,

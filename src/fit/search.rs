@@ -4,7 +4,7 @@
 
 use super::objective::{cord, pooled};
 use super::space::{Knob, LEVELS};
-use super::{Example, FitError, FitOptions, MapResult, Progress, Stop};
+use super::{CordGuard, Example, FitError, FitOptions, MapResult, Progress, Stop};
 use crate::check::{self, Root};
 use crate::derive::{self, DeriveError, DeriveOptions};
 use crate::eval::metrics::{self, Counts};
@@ -79,7 +79,8 @@ impl<'a> Search<'a> {
             return Err(FitError::NothingToScore);
         }
         self.remember(start.clone(), Scored::Counts(base.clone()));
-        let floor = cord(&pooled(&base)) - self.options.max_cord_loss / 100.0 - 1e-12;
+        let floor = Floor::of(&base, self.options);
+        let floor = &floor;
         let mut rounds = 0;
         let mut best = start.clone();
         let mut stop = self.climb(&mut best, floor, train, deadline, &mut rounds);
@@ -114,7 +115,7 @@ impl<'a> Search<'a> {
     fn climb(
         &mut self,
         point: &mut Vec<Value>,
-        floor: f64,
+        floor: &Floor,
         train: &[Example],
         deadline: Option<Instant>,
         rounds: &mut usize,
@@ -170,10 +171,10 @@ impl<'a> Search<'a> {
 
     /// The objective of a scored setting on the pooled training maps; `None`
     /// when it failed, is undefined, or loses more CorD than allowed.
-    fn score(&self, point: &[Value], floor: f64) -> Option<f64> {
+    fn score(&self, point: &[Value], floor: &Floor) -> Option<f64> {
         let counts = self.counts(point)?;
         let total = pooled(&counts);
-        if cord(&total) < floor {
+        if !floor.admits(&counts) {
             return None;
         }
         self.options.objective.score(&total)
@@ -290,6 +291,32 @@ impl<'a> Search<'a> {
     }
 }
 
+/// The lowest CorD an admissible setting may have: pooled, or on each map.
+struct Floor {
+    guard: CordGuard,
+    pooled: f64,
+    each: Vec<f64>,
+}
+
+impl Floor {
+    fn of(base: &[Counts], options: &FitOptions) -> Floor {
+        // A hair below, so that the start itself is always admitted despite rounding.
+        let below = |c: f64| c - options.max_cord_loss / 100.0 - 1e-12;
+        Floor {
+            guard: options.cord_guard,
+            pooled: below(cord(&pooled(base))),
+            each: base.iter().map(|c| below(cord(c))).collect(),
+        }
+    }
+
+    fn admits(&self, counts: &[Counts]) -> bool {
+        match self.guard {
+            CordGuard::Pooled => cord(&pooled(counts)) >= self.pooled,
+            CordGuard::EachMap => counts.iter().zip(&self.each).all(|(c, floor)| cord(c) >= *floor),
+        }
+    }
+}
+
 /// `f` of every job, in order, on `threads` workers (0: one per core), each
 /// job alone on its worker. Not a rayon `par_iter`: a derivation's own
 /// parallel loops would let its thread steal further derivations while it
@@ -371,4 +398,29 @@ fn results(maps: &[Example], before: &[Counts], after: &[Counts]) -> Vec<MapResu
         .zip(before.iter().zip(after))
         .map(|(e, (b, a))| MapResult { name: e.name.clone(), before: *b, after: *a })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn counts(uncertain: usize, correct: usize) -> Counts {
+        Counts { uncertain, correct, ..Counts::default() }
+    }
+
+    #[test]
+    fn the_guard_on_each_map_refuses_what_the_pooled_guard_lets_pass() {
+        // Map a loses 3 points of CorD, map b gains 3: pooled, nothing is lost.
+        let base = [counts(100, 30), counts(100, 30)];
+        let moved = [counts(100, 27), counts(100, 33)];
+        let floor = |guard| Floor::of(&base, &FitOptions { cord_guard: guard, ..FitOptions::default() });
+        assert!(floor(CordGuard::Pooled).admits(&moved));
+        assert!(!floor(CordGuard::EachMap).admits(&moved));
+        // Within one point on each map is admitted by both; the start always is.
+        let close = [counts(100, 29), counts(100, 31)];
+        for guard in [CordGuard::Pooled, CordGuard::EachMap] {
+            assert!(floor(guard).admits(&close));
+            assert!(floor(guard).admits(&base));
+        }
+    }
 }

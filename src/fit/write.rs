@@ -174,7 +174,14 @@ pub fn header(fit: &Fit) -> Vec<String> {
     let mut lines = vec![BEGIN.to_string()];
     let guard = match o {
         Objective::Cord => String::new(),
-        _ => format!(", with CorD at most {} below the start's", plural(fit.max_cord_loss, "point")),
+        _ => format!(
+            ", with CorD at most {} below the start's {}",
+            plural(fit.max_cord_loss, "point"),
+            match fit.cord_guard {
+                super::CordGuard::EachMap => "on each map",
+                super::CordGuard::Pooled => "pooled",
+            }
+        ),
     };
     lines.push(format!("# Objective: {}{guard}; the training maps' cells pooled.", o.label()));
     let stop = match fit.stop {
