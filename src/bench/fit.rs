@@ -105,6 +105,7 @@ pub fn report(folds: &[Fold]) -> String {
     t
 }
 
-fn percent(v: Option<f64>) -> String {
+/// A criterion in percent with one decimal, `–` where undefined.
+pub fn percent(v: Option<f64>) -> String {
     v.map_or_else(|| "–".into(), |v| format!("{:.1} %", 100.0 * v))
 }

@@ -112,16 +112,15 @@ impl FitArgs {
 pub fn run(args: Args) -> miette::Result<()> {
     let roots = fit_roots(&args.rules)?;
     let paths: Vec<&Path> = args.rules.paths().collect();
-    let train = examples(&args.train)?;
-    let validate = examples(&args.validate)?;
+    let split = |pairs: &[String]| pairs.iter().map(|s| split_pair(s)).collect::<miette::Result<Vec<_>>>();
+    let (train_pairs, validate_pairs) = (split(&args.train)?, split(&args.validate)?);
     let mut inputs: Vec<&Path> = paths.clone();
-    let pairs: Vec<(PathBuf, PathBuf)> =
-        args.train.iter().chain(&args.validate).map(|s| split_pair(s)).collect::<miette::Result<_>>()?;
-    for (m, t) in &pairs {
+    for (m, t) in train_pairs.iter().chain(&validate_pairs) {
         inputs.push(m);
         inputs.push(t);
     }
     ensure_not_input(&args.output, &inputs)?;
+    let (train, validate) = (examples(&train_pairs)?, examples(&validate_pairs)?);
     let options = args.search.options()?;
     let bar = super::progress::bar(0, "{spinner} fit {msg} · {pos} derivations {elapsed}");
     let done = AtomicU64::new(0);
@@ -142,16 +141,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     bar.finish_and_clear();
     let result = result?;
     let root = roots.first().ok_or_else(|| miette!("no rules"))?;
-    let mut values: Vec<(String, gridlore::ir::Value)> = Vec::new();
-    // The user's own `--set`s are part of what was fitted against: they go into the file too.
-    let program = gridlore::check::load_roots(&roots, &args.rules.overrides)?.program;
-    for p in program.params.iter().filter(|p| p.overridden) {
-        values.push((p.name.clone(), p.value));
-    }
-    for k in &result.knobs {
-        values.retain(|(n, _)| n != &k.name);
-        values.push((k.name.clone(), k.fitted));
-    }
+    let values = write::values_to_write(&roots, &args.rules.overrides, &result)?;
     let text = write::fitted_source(root, &args.output, &values, &write::header(&result))?;
     write_atomically(&args.output, |w| w.write_all(text.as_bytes()))
         .map_err(|e| miette!("cannot write `{}`: {e}", args.output.display()))?;
@@ -218,16 +208,15 @@ fn split_pair(text: &str) -> miette::Result<(PathBuf, PathBuf)> {
 }
 
 /// The maps of `MAP:TRUTH` pairs, a mass map categorized with its masses kept.
-fn examples(pairs: &[String]) -> miette::Result<Vec<Example>> {
+fn examples(pairs: &[(PathBuf, PathBuf)]) -> miette::Result<Vec<Example>> {
     pairs
         .iter()
-        .map(|text| {
-            let (map, truth) = split_pair(text)?;
-            let (input, evidence) = match format::read_map(&map)? {
+        .map(|(map, truth)| {
+            let (input, evidence) = match format::read_map(map)? {
                 format::AnyMap::Categorical(m) => (m, None),
                 format::AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(Arc::new(Evidence::of_masses(&m)))),
             };
-            let truth = format::read_categorical(&truth)?;
+            let truth = format::read_categorical(truth)?;
             Ok(Example { name: map.display().to_string(), input, evidence, truth })
         })
         .collect()

@@ -46,17 +46,14 @@ impl Objective {
 
     /// The figure on `c`, in [−1, 1]; `None` when it is undefined (no cell decided, say).
     pub fn score(self, c: &Counts) -> Option<f64> {
-        let ratio = |num: f64, den: usize| (den > 0).then(|| num / den as f64);
+        let m = c.metrics();
         match self {
-            Objective::Acc => ratio(c.correct as f64, c.correct + c.wrong),
-            Objective::Cord => ratio(c.correct as f64, c.uncertain),
-            Objective::Net => ratio(c.correct as f64 - c.wrong as f64, c.uncertain),
-            Objective::F1 => ratio(2.0 * c.tp as f64, 2 * c.tp + c.fp + c.fn_),
-            Objective::Balanced => {
-                let tpr = ratio(c.tp as f64, c.tp + c.fn_)?;
-                let tnr = ratio(c.tn as f64, c.tn + c.fp)?;
-                Some((tpr + tnr) / 2.0)
-            }
+            Objective::Acc => m.acc,
+            Objective::Cord => m.cor_d,
+            // One division of the difference of counts: exact where CorD − WroD would round twice.
+            Objective::Net => (c.uncertain > 0).then(|| (c.correct as f64 - c.wrong as f64) / c.uncertain as f64),
+            Objective::F1 => (c.tp + c.fp + c.fn_ > 0).then(|| 2.0 * c.tp as f64 / (2 * c.tp + c.fp + c.fn_) as f64),
+            Objective::Balanced => Some((m.tpr? + m.tnr?) / 2.0),
         }
     }
 }

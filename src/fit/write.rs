@@ -122,6 +122,24 @@ pub fn fitted_source(
     Ok(out)
 }
 
+/// The values a fitted file holds: the user's `--set`s (the fit was made
+/// against them), then every fitted value (which wins over a `--set` of the same name).
+///
+/// # Errors
+/// The program of `roots` with `overrides` does not check (it did when the fit started).
+pub fn values_to_write(
+    roots: &[Root],
+    overrides: &[(String, String)],
+    fit: &Fit,
+) -> Result<Vec<(String, Value)>, super::FitError> {
+    let program = check::load_roots(roots, overrides).map_err(Box::new)?.program;
+    let fitted = |name: &str| fit.knobs.iter().any(|k| k.name == name);
+    let mut values: Vec<(String, Value)> =
+        program.params.iter().filter(|p| p.overridden && !fitted(&p.name)).map(|p| (p.name.clone(), p.value)).collect();
+    values.extend(fit.knobs.iter().map(|k| (k.name.clone(), k.fitted)));
+    Ok(values)
+}
+
 /// `text` without a fit's comment block at its start.
 fn without_block(text: &str) -> &str {
     let Some(rest) = text.strip_prefix(BEGIN) else { return text };
@@ -240,8 +258,7 @@ pub fn change(o: Objective, before: &Counts, after: &Counts) -> String {
         .iter()
         .map(|f| format!("{} {} → {}", f.label(), percent(f.score(before)), percent(f.score(after))))
         .collect();
-    let wrod = |c: &Counts| (c.uncertain > 0).then(|| c.wrong as f64 / c.uncertain as f64);
-    parts.push(format!("WroD {} → {}", percent(wrod(before)), percent(wrod(after))));
+    parts.push(format!("WroD {} → {}", percent(before.metrics().wro_d), percent(after.metrics().wro_d)));
     parts.join(", ")
 }
 

@@ -8,7 +8,7 @@ use crate::cli::program::RulesArgs;
 use crate::cli::sensor_args::scan_progress;
 use gridlore::bench::artifacts::{create_dir, json, write};
 use gridlore::bench::data;
-use gridlore::bench::fit::{fold, report, Fold};
+use gridlore::bench::fit::{fold, percent, report, Fold};
 use gridlore::bench::real::{intel::intel_map, office::office_map, RealMap};
 use gridlore::fit::{write as fitted, Example, Progress};
 use gridlore::map::evidence::Evidence;
@@ -108,23 +108,19 @@ fn run_fold(
     errln!(
         "left out {}: ACC {} → {} ({:.0} s)",
         f.held_out,
-        pct(f.defaults.metrics().acc),
-        pct(f.fitted.metrics().acc),
+        percent(f.defaults.metrics().acc),
+        percent(f.fitted.metrics().acc),
         f.fit.seconds
     );
     let path = out.map_or_else(|| PathBuf::from("fitted.rules"), |d| d.join(format!("fitted-{}.rules", f.held_out)));
     let root = roots.first().ok_or_else(|| miette!("no rules"))?;
-    let values: Vec<_> = f.fit.knobs.iter().map(|k| (k.name.clone(), k.fitted)).collect();
+    let values = fitted::values_to_write(roots, overrides, &f.fit)?;
     let text = fitted::fitted_source(root, &path, &values, &fitted::header(&f.fit))?;
     if let Some(dir) = out {
         create_dir(dir)?;
         write(&path, text.as_bytes())?;
     }
     Ok(f)
-}
-
-fn pct(v: Option<f64>) -> String {
-    v.map_or_else(|| "–".into(), |v| format!("{:.1} %", 100.0 * v))
 }
 
 fn example(name: &str, map: RealMap) -> Example {
