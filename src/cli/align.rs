@@ -38,7 +38,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     ensure_outputs(&outputs, &[&args.plan, &args.map])?;
     format::Format::of(&args.output)?;
     let plan = load_plan(&args.plan, &PlanStyle::default())?;
-    let map = format::read_map(&args.map)?.into_categorical();
+    let map = super::mapfile::read_any(&args.map)?.into_categorical();
     let frame = format::read_frame(&args.map, map.width(), map.height())?;
     let options = AlignOptions { allow_mirror: !args.no_mirror, ..AlignOptions::default() };
     let found = align_plan(&plan, &map, &options).ok_or(NoWalls)?;

@@ -5,7 +5,6 @@ use super::outputs::ensure_outputs;
 use super::outputs::outln;
 use super::program::RulesArgs;
 use gridlore::derive::{check_size, compile_within};
-use gridlore::format;
 use gridlore::format::output::{write_atomically, write_together, Writer};
 use gridlore::format::wcnf::{write_wcnf, Names, WcnfFormat};
 use gridlore::ground::Budget;
@@ -44,7 +43,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let mut outputs: Vec<&Path> = vec![&args.output];
     outputs.extend(args.names.as_deref());
     ensure_outputs(&outputs, &inputs)?;
-    let (map, evidence) = format::read_fused(&args.map)?;
+    let (map, evidence) = super::mapfile::read_fused(&args.map)?;
     let memory = Some(args.memory.limit());
     check_size(&map, memory).map_err(|e| miette::Report::new(*e))?;
     let (g, cnf) = compile_within(

@@ -27,7 +27,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let map = if Format::of(&args.input)? == Format::Npy {
         categorize(&read_mass_shown(&args.input)?)
     } else {
-        format::read_categorical(&args.input)?
+        super::mapfile::read(&args.input)?
     };
     let frame = args.frame.frame_for(format::read_frame(&args.input, map.width(), map.height())?)?;
     mapfile::write(&args.output, &map, frame.as_ref(), &[&args.input])

@@ -8,7 +8,6 @@ use gridlore::derive::run as run_pipeline;
 use gridlore::explain::reasons::{Reasoner, WhyNot};
 use gridlore::explain::strength::KeepCost;
 use gridlore::explain::{decisions, explain_cell, CellReport};
-use gridlore::format;
 use gridlore::format::output::{bytes_writer, write_together};
 use gridlore::map::Cell;
 use gridlore::render::decisions::{decision_image, rule_colour};
@@ -60,7 +59,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         }
         None => None,
     };
-    let (map, evidence) = format::read_fused(&args.map)?;
+    let (map, evidence) = super::mapfile::read_fused(&args.map)?;
     let mut options = args.solver.options()?;
     options.evidence = evidence.map(std::sync::Arc::new);
     let run = with_spinner(&map, || run_pipeline(&program, &map, &options))?;

@@ -212,11 +212,11 @@ fn examples(pairs: &[(PathBuf, PathBuf)]) -> miette::Result<Vec<Example>> {
     pairs
         .iter()
         .map(|(map, truth)| {
-            let (input, evidence) = match format::read_map(map)? {
+            let (input, evidence) = match super::mapfile::read_any(map)? {
                 format::AnyMap::Categorical(m) => (m, None),
                 format::AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(Arc::new(Evidence::of_masses(&m)))),
             };
-            let truth = format::read_categorical(truth)?;
+            let truth = super::mapfile::read(truth)?;
             Ok(Example { name: map.display().to_string(), input, evidence, truth })
         })
         .collect()

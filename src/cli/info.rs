@@ -15,7 +15,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let map = format::read_map(&args.input)?;
+    let map = super::mapfile::read_any(&args.input)?;
     let kind = match map {
         AnyMap::Categorical(_) => "categorical map",
         AnyMap::Mass(_) => "mass map (fractions after categorical conversion)",

@@ -1,17 +1,38 @@
 //! Reading and writing maps with their frames for the commands, in any map format.
 
 use super::outputs::{ensure_not_input, print_warnings};
-use gridlore::format::{self, Format};
+use gridlore::format::{self, AnyMap, Format, FormatError, ReadOptions};
+use gridlore::map::evidence::Evidence;
 use gridlore::map::{categorize, CategoricalMap, MapFrame, MassMap};
 use std::path::Path;
+use std::sync::OnceLock;
 
+/// The global options' reading choices, set once before any command runs.
+static READ_OPTIONS: OnceLock<ReadOptions> = OnceLock::new();
+
+pub fn set_read_options(options: ReadOptions) {
+    // Set once by `main`; a second call (none today) keeps the first.
+    let _ = READ_OPTIONS.set(options);
+}
+
+/// Every map a command reads is read with the global options (`--ambiguous`).
+pub fn read_any(path: &Path) -> Result<AnyMap, FormatError> {
+    format::read_map_with(path, READ_OPTIONS.get_or_init(ReadOptions::default))
+}
+
+/// A categorical map; a mass map is categorized.
 pub fn read(path: &Path) -> miette::Result<CategoricalMap> {
-    Ok(format::read_categorical(path)?)
+    Ok(read_any(path)?.into_categorical())
+}
+
+/// A map as the rules read it: states, and the masses of a mass map ([`format::fused`]).
+pub fn read_fused(path: &Path) -> Result<(CategoricalMap, Option<Evidence>), FormatError> {
+    Ok(format::fused(read_any(path)?))
 }
 
 /// A categorical map and its frame, if its format keeps one.
 pub fn read_with_frame(path: &Path) -> miette::Result<(CategoricalMap, Option<MapFrame>)> {
-    let map = format::read_categorical(path)?;
+    let map = read(path)?;
     let frame = format::read_frame(path, map.width(), map.height())?;
     Ok((map, frame))
 }

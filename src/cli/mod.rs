@@ -45,6 +45,17 @@ struct Cli {
     /// Without a command: solve the shipped example map with the paper's rules.
     #[command(subcommand)]
     command: Option<Command>,
+    /// What a ROS map's cells observed between free_thresh and occupied_thresh become (not
+    /// map_saver's unknown grey): conflict, for the rules to settle, or unknown as map_server's
+    /// trinary mode has it
+    #[arg(long, global = true, value_enum, default_value_t = AmbiguousArg::Conflict, value_name = "STATE")]
+    ambiguous: AmbiguousArg,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum AmbiguousArg {
+    Conflict,
+    Unknown,
 }
 
 #[derive(Subcommand)]
@@ -105,6 +116,11 @@ pub fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => return parse_failure(e),
     };
+    let ambiguous = match cli.ambiguous {
+        AmbiguousArg::Conflict => gridlore::format::ros::Ambiguous::Conflict,
+        AmbiguousArg::Unknown => gridlore::format::ros::Ambiguous::Unknown,
+    };
+    mapfile::set_read_options(gridlore::format::ReadOptions { ambiguous });
     let Some(command) = cli.command else {
         return finish(demo::run());
     };

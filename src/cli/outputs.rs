@@ -117,7 +117,7 @@ pub fn progress(message: String) -> ProgressBar {
 /// Reads a mass map (any format), with a progress bar for large `.npy` files.
 pub fn read_mass_shown(path: &Path) -> Result<MassMap, FormatError> {
     if Format::of(path)? != Format::Npy {
-        return format::read_mass(path);
+        return super::mapfile::read_any(path).map(format::AnyMap::into_mass);
     }
     let bar = progress(format!("reading {}", path.display()));
     let map = format::npy::read_with_progress(path, &mut |done, total| {

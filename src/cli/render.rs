@@ -1,7 +1,7 @@
 //! `gridlore render`: a PNG picture of a categorical or mass map.
 
 use super::outputs::ensure_not_input;
-use gridlore::format::{self, picture, AnyMap};
+use gridlore::format::{picture, AnyMap};
 use gridlore::render::{categorical_image, mass_image};
 use miette::Diagnostic;
 use std::path::PathBuf;
@@ -41,7 +41,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         return Err(NotPng(args.output).into());
     }
     ensure_not_input(&args.output, &[&args.input])?;
-    let map = format::read_map(&args.input)?;
+    let map = super::mapfile::read_any(&args.input)?;
     let pixels = map.width() as u64 * map.height() as u64 * (args.scale as u64).pow(2);
     if pixels > MAX_PIXELS || (map.width() as u64 * args.scale as u64) > u32::MAX as u64 {
         return Err(TooLarge { width: map.width(), height: map.height(), scale: args.scale }.into());

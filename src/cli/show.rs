@@ -12,7 +12,6 @@ use super::outputs::out;
 use super::program::{ProgramArgs, RulesArgs};
 use gridlore::check;
 use gridlore::derive::{check_size, compile_within};
-use gridlore::format;
 use gridlore::ground::Budget;
 use gridlore::lower::encode::card::CardEncoding;
 use gridlore::lower::names::cell_listing;
@@ -47,7 +46,7 @@ pub fn run(args: Args) -> miette::Result<()> {
             .file
             .ok_or_else(|| miette!(help = "gridlore show --rules R MAP --cell X,Y", "`--cell` needs a map"))?;
         let program = RulesArgs { rules: args.rules, overrides: args.overrides }.load()?;
-        let (map, evidence) = format::read_fused(&map_path)?;
+        let (map, evidence) = super::mapfile::read_fused(&map_path)?;
         if x >= map.width() || y >= map.height() {
             return Err(miette!("cell ({x},{y}) is outside the {} × {} map", map.width(), map.height()));
         }
@@ -57,7 +56,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     }
     if let Some(map_path) = args.file.as_ref().filter(|f| f.extension().is_none_or(|e| e != "rules")) {
         let program = RulesArgs { rules: args.rules, overrides: args.overrides }.load()?;
-        let (map, evidence) = format::read_fused(map_path)?;
+        let (map, evidence) = super::mapfile::read_fused(map_path)?;
         let (g, _) = compile_map(&program, (&map, evidence.as_ref()), args.encoding, &args.memory)?;
         out!("{}", instances_report(&program, &map, &g))?;
         return Ok(());

@@ -121,7 +121,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         format::Format::of(out)?;
     }
     args.frame.check()?;
-    let (map, masses) = match format::read_map(&args.map)? {
+    let (map, masses) = match super::mapfile::read_any(&args.map)? {
         format::AnyMap::Categorical(m) => (m, None),
         format::AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(m)),
     };

@@ -56,7 +56,7 @@ pub fn run(args: Args) -> miette::Result<()> {
                 path.display()
             ));
         }
-        let (map, evidence) = gridlore::format::read_fused(path)?;
+        let (map, evidence) = super::mapfile::read_fused(path)?;
         let options = DeriveOptions { evidence: evidence.map(std::sync::Arc::new), ..DeriveOptions::default() };
         let d = derive(&program, &map, &options)?;
         if !d.optimal {

@@ -331,8 +331,8 @@ pub enum YamlProblem {
     /// A required key is absent: no `resolution:` line.
     #[error("required key `{0}` is missing")]
     MissingKey(&'static str),
-    /// A `mode` other than `trinary` and `scale`: `mode: raw`.
-    #[error("mode `{0}` is not supported (use `trinary` or `scale`)")]
+    /// A `mode` other than `trinary`, `scale` and `raw`: `mode: graded`.
+    #[error("mode `{0}` is not a map_server mode (use `trinary`, `scale` or `raw`)")]
     UnsupportedMode(String),
     /// Thresholds out of order: `free_thresh: 0.7` with `occupied_thresh: 0.65`.
     #[error("thresholds must satisfy 0 ≤ free_thresh ({free}) ≤ occupied_thresh ({occupied}) ≤ 1")]

@@ -107,21 +107,36 @@ impl Format {
     }
 }
 
+/// How maps are read where a format leaves a choice.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ReadOptions {
+    /// What a ROS map's observed cells between the thresholds become (SEMANTICS §2.5).
+    pub ambiguous: ros::Ambiguous,
+}
+
+/// Reads a map of any format (by extension), with the default [`ReadOptions`].
+///
+/// # Errors
+/// Those of [`read_map_with`].
+pub fn read_map(path: &Path) -> Result<AnyMap, FormatError> {
+    read_map_with(path, &ReadOptions::default())
+}
+
 /// Reads a map of any format (by extension).
 ///
 /// # Errors
 /// [`FormatError::UnknownExtension`] for an unknown extension, else the errors of the format's reader: [`text::read`],
 /// [`picture::read`], [`ros::read`] or [`npy::read`] (missing file, malformed content, ...).
-pub fn read_map(path: &Path) -> Result<AnyMap, FormatError> {
+pub fn read_map_with(path: &Path, options: &ReadOptions) -> Result<AnyMap, FormatError> {
     match Format::of(path)? {
         Format::Text => text::read(path).map(AnyMap::Categorical),
         Format::Picture => picture::read(path).map(AnyMap::Categorical),
-        Format::Ros => ros::read(path).map(AnyMap::Categorical),
+        Format::Ros => ros::read(path, options.ambiguous),
         Format::Npy => npy::read(path).map(AnyMap::Mass),
     }
 }
 
-/// Reads a categorical map; a mass map (`.npy`) is categorized.
+/// Reads a categorical map; a mass map (`.npy`, a graded ROS map) is categorized.
 ///
 /// # Errors
 /// Those of [`read_map`].
@@ -129,19 +144,24 @@ pub fn read_categorical(path: &Path) -> Result<CategoricalMap, FormatError> {
     read_map(path).map(AnyMap::into_categorical)
 }
 
-/// Reads a fused map for the rules: its states, and the masses `mass(...)` tests read
-/// when it is a mass map (`.npy`), quantised ([`Evidence`]); `None` for a categorical format.
-///
-/// # Errors
-/// Those of [`read_map`].
-pub fn read_fused(path: &Path) -> Result<(CategoricalMap, Option<Evidence>), FormatError> {
-    Ok(match read_map(path)? {
+/// A map as the rules read it: its states, and when it is a mass map the
+/// masses `mass(...)` tests read, quantised ([`Evidence`]); `None` for a categorical map.
+pub fn fused(map: AnyMap) -> (CategoricalMap, Option<Evidence>) {
+    match map {
         AnyMap::Categorical(m) => (m, None),
         AnyMap::Mass(m) => {
             let evidence = Evidence::of_masses(&m);
             (AnyMap::Mass(m).into_categorical(), Some(evidence))
         }
-    })
+    }
+}
+
+/// Reads a fused map for the rules ([`fused`]).
+///
+/// # Errors
+/// Those of [`read_map`].
+pub fn read_fused(path: &Path) -> Result<(CategoricalMap, Option<Evidence>), FormatError> {
+    Ok(fused(read_map(path)?))
 }
 
 /// Reads a mass map; a categorical format gives categorical masses.

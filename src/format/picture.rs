@@ -52,12 +52,20 @@ pub fn write(path: &Path, map: &CategoricalMap) -> Result<(), FormatError> {
     write_png(path, &crate::render::categorical_image(map, 1))
 }
 
-/// Any PNG file as RGB pixels (a ROS map's image too).
+/// Any PNG file as 8-bit RGB pixels, an alpha channel dropped.
+///
+/// # Errors
+/// Those of [`read_png`].
+pub fn read_rgb(path: &Path) -> Result<RgbImage, FormatError> {
+    Ok(read_png(path)?.to_rgb8())
+}
+
+/// Any PNG file as decoded, in its own colour type and depth (a ROS map's image keeps its alpha).
 ///
 /// # Errors
 /// [`FormatError::NotFound`], [`FormatError::IsDirectory`] or [`FormatError::Read`] for the file; [`FormatError::Png`]
 /// when it does not decode as PNG; [`FormatError::TooLarge`] above [`MAX_PICTURE_CELLS`] pixels.
-pub fn read_rgb(path: &Path) -> Result<RgbImage, FormatError> {
+pub fn read_png(path: &Path) -> Result<image::DynamicImage, FormatError> {
     let bytes = super::read_bytes(path)?;
     let png = |error| FormatError::Png { path: path.to_path_buf(), error };
     // The image crate refuses by default to allocate more than 512 MB, which a
@@ -74,8 +82,7 @@ pub fn read_rgb(path: &Path) -> Result<RgbImage, FormatError> {
     let mut limits = image::Limits::default();
     limits.max_alloc = Some(u64::from(w) * u64::from(h) * 8 + (1 << 20));
     reader.limits(limits);
-    let img = reader.decode().map_err(png)?.to_rgb8();
-    Ok(img)
+    reader.decode().map_err(png)
 }
 
 /// Writes any RGB picture as PNG, atomically.

@@ -1,5 +1,5 @@
 image: pgm_truncated.pgm
-mode: raw
+mode: grey
 resolution: 0.05
 origin: [0.0, 0.0, 0.0]
 negate: 0

@@ -202,19 +202,19 @@ fn ros_yaml(image: &str, extra: &str) -> String {
 #[test]
 fn ros_trinary_thresholds_as_map_server() {
     let d = dir();
-    // p = (255 − v)/255: 0 → 1 (o), 254 → 0.004 (e), 205 → 0.196 (Θ: not below free),
-    // 89 → 0.651 (o), 90 → 0.647 (Θ), 206 → 0.192 (e).
+    // p = (255 − v)/255: 0 → 1 (o), 254 → 0.004 (e), 205 → 0.196 (Θ: map_saver's unknown grey),
+    // 89 → 0.651 (o), 90 → 0.647 (between the thresholds, observed: ∅), 206 → 0.192 (e).
     write(d.path(), "a.pgm", b"P2\n# by hand\n3 2\n255\n0 254 205\n89 90 206\n");
     let y = write(d.path(), "a.yaml", ros_yaml("a.pgm", "negate: 0\nmode: trinary\n").as_bytes());
     assert_eq!(
         read_categorical(&y).expect("valid"),
         // Bottom row first: the file's second row is y = 0.
-        categorical(3, 2, vec![2, 3, 1, 2, 1, 3])
+        categorical(3, 2, vec![2, 0, 1, 2, 1, 3])
     );
-    // negate: p = v/255, so white is occupied: 89 → 0.349 and 90 → 0.353 are Θ,
+    // negate: p = v/255, so white is occupied: 89 → 0.349 and 90 → 0.353 are ∅,
     // 206 → 0.808 and 254 → 0.996 and 205 → 0.804 are o, 0 → 0 is e.
     let n = write(d.path(), "n.yaml", ros_yaml("a.pgm", "negate: 1\n").as_bytes());
-    assert_eq!(read_categorical(&n).expect("valid"), categorical(3, 2, vec![3, 3, 2, 1, 2, 2]));
+    assert_eq!(read_categorical(&n).expect("valid"), categorical(3, 2, vec![0, 0, 2, 1, 2, 2]));
 }
 
 #[test]
@@ -258,7 +258,7 @@ fn ros_yaml_problems_name_the_line() {
             YamlProblem::BadValue { key: "resolution", value: "fine".into(), expected: "a number" },
         ),
         ("image: a.pgm\njust text\n", 2, YamlProblem::NotKeyValue),
-        (&ros_yaml("a.pgm", "negate: 0\nmode: raw\n"), 7, YamlProblem::UnsupportedMode("raw".into())),
+        (&ros_yaml("a.pgm", "negate: 0\nmode: graded\n"), 7, YamlProblem::UnsupportedMode("graded".into())),
     ];
     for (text, want_line, want) in cases {
         let y = write(d.path(), "bad.yaml", text.as_bytes());

@@ -1,3 +1,4 @@
 //! Map file formats: round trips, and every error with its file, line and column.
 
 mod codecs;
+mod ros_modes;

@@ -55,7 +55,7 @@ const CASES: &[(&str, i32, &[&str])] = &[
     ("info yaml_duplicate_key.yaml", 1, &["yaml_duplicate_key.yaml", "line 8", "negate"]),
     ("info yaml_not_utf8.yaml", 1, &["yaml_not_utf8.yaml", "line 1, column 8"]),
     ("info yaml_empty.yaml", 1, &["yaml_empty.yaml", "`image` is missing"]),
-    ("info yaml_bad_mode.yaml", 1, &["yaml_bad_mode.yaml", "line 2", "raw"]),
+    ("info yaml_bad_mode.yaml", 1, &["yaml_bad_mode.yaml", "line 2", "grey"]),
     ("solve pgm_truncated.yaml -o {OUT}/d.yaml", 1, &["pgm_truncated.pgm"]),
     // PNG pictures
     ("info png_empty.png", 1, &["png_empty.png", "PNG"]),

@@ -1,15 +1,20 @@
 //! ROS map_server maps: a YAML file naming a greyscale image plus thresholds.
 //!
-//! Reading follows map_server's `trinary` mode: with v the pixel value and
-//! maxval the image's maximum, p = (maxval − v)/maxval (p = v/maxval when
-//! `negate`), and p > occupied_thresh → o, p < free_thresh → e, else Θ.
-//! `scale` mode thresholds the same way; its in-between shades are Θ here,
-//! since a categorical map has no grades. Resolution and origin are the
+//! Pixels are read as map_server (nav2's `map_io`) reads them in the YAML's
+//! `mode` — `trinary`, `scale` or `raw`, alpha included ([`Interpretation::read`]) — and
+//! map_server's values become states: −1 Θ, 0 e, 100 o. A cell observed between
+//! the thresholds becomes ∅ by default ([`Ambiguous`]): a map with such cells
+//! is read as a mass map that keeps their grade. Resolution and origin are the
 //! map's [`MapFrame`], read by [`super::read_frame`] and written back.
+
+mod occupancy;
+
+pub use occupancy::{Ambiguous, Interpretation, MapMode, Pixel, Reading};
 
 use super::error::{FormatError, YamlProblem};
 use super::pgm::{self, Pgm};
 use super::yaml::{self, Entry};
+use super::AnyMap;
 use crate::format::output::{bytes_writer, write_together};
 use crate::map::{CategoricalMap, Grid, MapFrame, State};
 use std::path::{Path, PathBuf};
@@ -31,29 +36,36 @@ pub struct MapYaml {
     pub resolution: f64,
     /// `[x, y, yaw]` in metres and radians: the world pose of the outer corner of cell (0, 0).
     pub origin: [f64; 3],
-    /// A pixel whose occupancy p is above this is o (0 ≤ `free_thresh` ≤ this ≤ 1).
-    pub occupied_thresh: f64,
-    /// A pixel whose occupancy p is below this is e.
-    pub free_thresh: f64,
-    /// True: p = v/maxval instead of (maxval − v)/maxval, so white is occupied.
-    pub negate: bool,
+    /// `mode`, `occupied_thresh`, `free_thresh` and `negate`: how pixels read.
+    pub interpretation: Interpretation,
 }
 
-/// Reads the YAML at `path`, then its image, classified as map_server's `trinary` mode does;
-/// [`super::read_frame`] reads the frame.
+/// Reads the YAML at `path`, then its image, pixel by pixel as map_server reads
+/// it ([`Interpretation::read`]); observed cells between the thresholds take
+/// `ambiguous`'s state. A map without such cells is categorical; a map with them
+/// is a mass map keeping their grades ([`Reading::mass`]). [`super::read_frame`]
+/// reads the frame.
 ///
 /// # Errors
 /// Those of [`super::read_text`] and [`parse_yaml`] for the YAML; [`FormatError::Ros`] with
 /// [`YamlProblem::UnsupportedImage`] for an image neither `.pgm` nor `.png`; the errors of [`pgm::read`] or
-/// [`super::picture::read_rgb`] naming the image; [`FormatError::EmptyMap`] for an image without pixels.
-pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
+/// [`super::picture::read_png`] naming the image; [`FormatError::EmptyMap`] for an image without pixels.
+pub fn read(path: &Path, ambiguous: Ambiguous) -> Result<AnyMap, FormatError> {
     let text = super::read_text(path)?;
     let meta = parse_yaml(&text, path)?;
     let image = read_image(&meta.image, path)?;
     if image.width == 0 || image.height == 0 {
         return Err(FormatError::EmptyMap { path: meta.image });
     }
-    Ok(classify(&image, &meta))
+    let readings = image.readings(&meta.interpretation);
+    let (w, h) = (image.width, image.height);
+    let empty = || FormatError::EmptyMap { path: meta.image.clone() };
+    Ok(if readings.iter().any(|r| matches!(r, Reading::Graded(_))) {
+        AnyMap::Mass(Grid::from_cells(w, h, readings.iter().map(|r| r.mass(ambiguous)).collect()).ok_or_else(empty)?)
+    } else {
+        let cells = readings.iter().map(|r| r.state(ambiguous)).collect();
+        AnyMap::Categorical(Grid::from_cells(w, h, cells).ok_or_else(empty)?)
+    })
 }
 
 /// The image file written beside a map YAML: same name, `.pgm`.
@@ -106,36 +118,54 @@ pub fn write(path: &Path, map: &CategoricalMap, frame: Option<&MapFrame>) -> Res
     Ok(warnings)
 }
 
-fn classify(image: &Pgm, meta: &MapYaml) -> CategoricalMap {
-    let max = image.maxval as f64;
-    let (w, h) = (image.width, image.height);
-    let mut cells = Vec::with_capacity(w as usize * h as usize);
-    for y in 0..h {
-        let py = h - 1 - y;
-        for px in 0..w {
-            let v = image.get(px, py) as f64;
-            let p = if meta.negate { v / max } else { (max - v) / max };
-            cells.push(if p > meta.occupied_thresh {
-                State::Occupied
-            } else if p < meta.free_thresh {
-                State::Empty
-            } else {
-                State::Unknown
-            });
-        }
-    }
-    Grid::from_cells(w, h, cells).unwrap_or_else(|| Grid::filled(w, h, State::Unknown))
+/// A map image's pixels: grey (PGM) or colour with or without alpha (PNG),
+/// rows top-down as in the file.
+struct Image {
+    width: u32,
+    height: u32,
+    /// The value of white and of opaque.
+    maxval: f64,
+    /// Samples per pixel: 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA.
+    channels: usize,
+    samples: Vec<u16>,
 }
 
-fn read_image(image: &Path, yaml: &Path) -> Result<Pgm, FormatError> {
+impl Image {
+    fn from_pgm(pgm: Pgm) -> Image {
+        Image { width: pgm.width, height: pgm.height, maxval: f64::from(pgm.maxval), channels: 1, samples: pgm.pixels }
+    }
+
+    /// Every cell's reading, bottom row first (the grid's order).
+    fn readings(&self, how: &Interpretation) -> Vec<Reading> {
+        let (w, h, n) = (self.width as usize, self.height as usize, self.channels);
+        let colours = if n >= 3 { 3 } else { 1 };
+        let mut cells = Vec::with_capacity(w * h);
+        for row in self.samples.chunks_exact(w * n).rev() {
+            for p in row.chunks_exact(n) {
+                // map_server averages in floating point, not in integers.
+                let colour = p[..colours].iter().map(|&v| f64::from(v)).sum::<f64>() / colours as f64 / self.maxval;
+                let alpha = (n % 2 == 0).then(|| f64::from(p[n - 1]) / self.maxval);
+                cells.push(how.read(Pixel { colour, alpha }));
+            }
+        }
+        cells
+    }
+}
+
+fn read_image(image: &Path, yaml: &Path) -> Result<Image, FormatError> {
     let ext = image.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("pgm") => pgm::read(image),
+        Some("pgm") => pgm::read(image).map(Image::from_pgm),
         Some("png") => {
-            let rgb = super::picture::read_rgb(image)?;
-            // map_server averages the colour channels.
-            let pixels = rgb.pixels().map(|p| (p[0] as u16 + p[1] as u16 + p[2] as u16) / 3).collect();
-            Ok(Pgm { width: rgb.width(), height: rgb.height(), maxval: 255, pixels })
+            let png = super::picture::read_png(image)?;
+            let (width, height) = (png.width(), png.height());
+            let (channels, samples) = match (png.color().has_color(), png.color().has_alpha()) {
+                (false, false) => (1, png.into_luma16().into_raw()),
+                (false, true) => (2, png.into_luma_alpha16().into_raw()),
+                (true, false) => (3, png.into_rgb16().into_raw()),
+                (true, true) => (4, png.into_rgba16().into_raw()),
+            };
+            Ok(Image { width, height, maxval: 65535.0, channels, samples })
         }
         _ => Err(FormatError::Ros {
             path: yaml.to_path_buf(),
@@ -148,7 +178,7 @@ fn read_image(image: &Path, yaml: &Path) -> Result<Pgm, FormatError> {
 ///
 /// # Errors
 /// [`FormatError::Yaml`] naming the line: not `key: value`, a duplicate key, a bad value (e.g. `resolution: fine`) or a
-/// mode other than `trinary` and `scale`; [`FormatError::Ros`] for a missing required key ([`YamlProblem::MissingKey`])
+/// mode other than `trinary`, `scale` and `raw`; [`FormatError::Ros`] for a missing required key ([`YamlProblem::MissingKey`])
 /// or thresholds out of order ([`YamlProblem::BadThresholds`]).
 pub fn parse_yaml(text: &str, path: &Path) -> Result<MapYaml, FormatError> {
     let at = |line: usize, problem: YamlProblem| FormatError::Yaml { path: path.to_path_buf(), line, problem };
@@ -196,10 +226,10 @@ pub fn parse_yaml(text: &str, path: &Path) -> Result<MapYaml, FormatError> {
     }
     let negate_entry = find("negate")?;
     let negate = yaml::parse_bool(&negate_entry.value).ok_or_else(|| bad(negate_entry, "negate", "0 or 1"))?;
-    if let Some(mode) = entries.iter().find(|e| e.key == "mode") {
-        if !matches!(mode.value.as_str(), "trinary" | "scale") {
-            return Err(at(mode.line, YamlProblem::UnsupportedMode(mode.value.clone())));
-        }
-    }
-    Ok(MapYaml { image: image_path, resolution, origin, occupied_thresh, free_thresh, negate })
+    let mode = match entries.iter().find(|e| e.key == "mode") {
+        None => MapMode::Trinary,
+        Some(e) => MapMode::parse(&e.value).ok_or_else(|| at(e.line, YamlProblem::UnsupportedMode(e.value.clone())))?,
+    };
+    let interpretation = Interpretation { mode, occupied_thresh, free_thresh, negate };
+    Ok(MapYaml { image: image_path, resolution, origin, interpretation })
 }
