@@ -6,6 +6,7 @@ use gridlore::map::MassMap;
 use indicatif::ProgressBar;
 use miette::Diagnostic;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// `print!` to standard output that returns an error instead of panicking
 /// when the output fails (a full disk, `/dev/full`): use with `?`.
@@ -28,6 +29,9 @@ macro_rules! errln {
 }
 
 pub(crate) use {errln, out, outln};
+
+/// Whether an output file of this command is standard output (see [`ensure_not_input`]).
+static STDOUT_IS_OUTPUT: AtomicBool = AtomicBool::new(false);
 
 /// An output path that cannot be written, found before any work.
 #[derive(Debug, thiserror::Error, Diagnostic)]
@@ -95,10 +99,15 @@ pub fn prefixed(prefix: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, Outp
 
 /// Fails when any file that writing `output` creates is one of the files `inputs` read,
 /// or cannot be written at all (checked before any work is done).
+/// Marks standard output as taken by an output file (`-o -`, `-o map:-`): from then on
+/// [`print_stdout`] sends the command's report to standard error, so the stream stays clean.
 pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), OutputProblem> {
     let read: Vec<PathBuf> = inputs.iter().flat_map(|i| format::input_files(i)).collect();
     let read: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     for file in format::output_files(output) {
+        if file.as_os_str() == "-" {
+            STDOUT_IS_OUTPUT.store(true, Ordering::Relaxed);
+        }
         if is_same_file(&file, &read) {
             return Err(OutputProblem::IsInput { path: file });
         }
@@ -138,8 +147,14 @@ pub fn print_warnings(warnings: &[String]) {
 /// Writes `text` to standard output. A closed pipe ends the process quietly
 /// (as `head` expects); any other failure, such as a full disk, is an error
 /// instead of a panic.
+///
+/// Once an output file goes to standard output ([`ensure_not_input`]), the text goes to standard error.
 pub fn print_stdout(text: &str) -> miette::Result<()> {
     use std::io::Write;
+    if STDOUT_IS_OUTPUT.load(Ordering::Relaxed) {
+        errln!("{}", text.strip_suffix('\n').unwrap_or(text));
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Ok(()) => Ok(()),

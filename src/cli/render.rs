@@ -20,7 +20,7 @@ pub struct Args {
 
 #[derive(Debug, thiserror::Error, Diagnostic)]
 #[error("`{}`: pictures are written as PNG", .0.display())]
-#[diagnostic(code(gridlore::cli::render_not_png), help("name the output `….png`"))]
+#[diagnostic(code(gridlore::cli::render_not_png), help("name the output `….png`, or `png:-` for standard output"))]
 struct NotPng(PathBuf);
 
 #[derive(Debug, thiserror::Error, Diagnostic)]
@@ -36,7 +36,7 @@ struct TooLarge {
 const MAX_PIXELS: u64 = 1 << 30;
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let is_png = args.output.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let is_png = gridlore::format::Format::of(&args.output).ok() == Some(gridlore::format::Format::Picture);
     if !is_png {
         return Err(NotPng(args.output).into());
     }
@@ -50,6 +50,6 @@ pub fn run(args: Args) -> miette::Result<()> {
         AnyMap::Categorical(m) => categorical_image(m, args.scale),
         AnyMap::Mass(m) => mass_image(m, args.scale),
     };
-    picture::write_png(&args.output, &img)?;
+    picture::write_png(gridlore::format::destination(&args.output), &img)?;
     Ok(())
 }

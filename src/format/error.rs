@@ -49,12 +49,20 @@ pub enum FormatError {
     #[error("`{}` has no known map format", path.display())]
     #[diagnostic(
         code(gridlore::format::unknown_extension),
-        help("use .map (text), .png (picture), .yaml (ROS map_server) or .npy (mass map)")
+        help("use .map (text), .png (picture), .yaml (ROS map_server) or .npy (mass map); for standard output `map:-`, `png:-` or `npy:-`")
     )]
     UnknownExtension {
         /// The file.
         path: PathBuf,
     },
+
+    /// A ROS map asked for on standard output (`-o yaml:-`): it is two files, a YAML and an image.
+    #[error("a ROS map is two files (a YAML and its image) and cannot go to standard output")]
+    #[diagnostic(
+        code(gridlore::format::ros_to_stream),
+        help("write it to a file (`-o map.yaml`), or stream another format: `map:-`, `png:-` or `npy:-`")
+    )]
+    RosToStream,
 
     /// A bad character or a ragged row in a text map: `#.x.`, or a row `..` under `...`.
     #[error(transparent)]

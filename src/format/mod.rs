@@ -95,7 +95,19 @@ impl Format {
     /// # Errors
     /// [`FormatError::UnknownExtension`] when the extension is missing or none of `.map`, `.png`, `.yaml`, `.yml`,
     /// `.npy`.
+    ///
+    /// An output may also be `FORMAT:-`, standard output in that format, as ImageMagick spells it:
+    /// `map:-`, `png:-` or `npy:-` ([`destination`]); `yaml:-` is [`FormatError::RosToStream`].
     pub fn of(path: &Path) -> Result<Format, FormatError> {
+        if let Some(word) = stream_format(path) {
+            return match word.to_ascii_lowercase().as_str() {
+                "map" => Ok(Format::Text),
+                "png" => Ok(Format::Picture),
+                "npy" => Ok(Format::Npy),
+                "yaml" | "yml" => Err(FormatError::RosToStream),
+                _ => Err(FormatError::UnknownExtension { path: path.to_path_buf() }),
+            };
+        }
         let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("map") => Ok(Format::Text),
@@ -104,6 +116,20 @@ impl Format {
             Some("npy") => Ok(Format::Npy),
             _ => Err(FormatError::UnknownExtension { path: path.to_path_buf() }),
         }
+    }
+}
+
+/// The `FORMAT` of an output path `FORMAT:-`.
+fn stream_format(path: &Path) -> Option<&str> {
+    path.to_str()?.strip_suffix(":-").filter(|w| !w.is_empty() && w.chars().all(|c| c.is_ascii_alphanumeric()))
+}
+
+/// Where the bytes written for the output `path` go: `-` (standard output) for `FORMAT:-`, else `path`.
+pub fn destination(path: &Path) -> &Path {
+    if stream_format(path).is_some() {
+        Path::new("-")
+    } else {
+        path
     }
 }
 
@@ -201,7 +227,9 @@ pub fn write_categorical(
     map: &CategoricalMap,
     frame: Option<&MapFrame>,
 ) -> Result<Vec<String>, FormatError> {
-    match Format::of(path)? {
+    let format = Format::of(path)?;
+    let path = destination(path);
+    match format {
         Format::Text => {
             let text = to_text_map(map);
             write_atomically(path, |w| std::io::Write::write_all(w, text.as_bytes()))
@@ -220,12 +248,15 @@ pub fn write_categorical(
 /// [`FormatError::Write`] naming the `.npy` or its sidecar when either cannot be written (the extension is not
 /// checked).
 pub fn write_mass(path: &Path, map: &MassMap, frame: Option<&MapFrame>) -> Result<(), FormatError> {
-    npy::write(path, map, frame)
+    npy::write(destination(path), map, frame)
 }
 
 /// Every file that writing a map to `path` may create (a ROS map also writes
 /// its image, a `.npy` its frame's sidecar).
 pub fn output_files(path: &Path) -> Vec<PathBuf> {
+    if destination(path) != path {
+        return vec![PathBuf::from("-")];
+    }
     let mut files = vec![path.to_path_buf()];
     match Format::of(path) {
         Ok(Format::Ros) => files.push(ros::image_path_for(path)),

@@ -370,7 +370,8 @@ fn header_bytes(width: u32, height: u32) -> Vec<u8> {
 /// # Errors
 /// [`FormatError::Write`] naming the `.npy` or its sidecar, whichever cannot be written.
 pub fn write(path: &Path, map: &MassMap, frame: Option<&MapFrame>) -> Result<(), FormatError> {
-    let Some(frame) = frame else {
+    // A stream has no place for the frame's sidecar.
+    let Some(frame) = frame.filter(|_| path.as_os_str() != "-") else {
         return write_atomically(path, |out| write_array(out, map)).map_err(|e| FormatError::write(path, e));
     };
     let sidecar = super::frame::sidecar_for(path);

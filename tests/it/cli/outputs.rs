@@ -108,3 +108,44 @@ fn outputs_of_one_command_are_distinct_and_checked_before_the_work() {
     assert!(!d.path().join("out.json").exists() && !d.path().join("out.png").exists());
     assert_eq!(std::fs::read_dir(&out).expect("dir").count(), 0);
 }
+
+#[test]
+fn every_map_output_streams_to_standard_output_as_format_colon_dash() {
+    // `-o map:-`, `npy:-`, `png:-` give the bytes of the file `-o X.map` etc. would hold, and the
+    // report goes to standard error so that the stream stays what it says it is.
+    let d = tempfile::tempdir().expect("tempdir");
+    for (stream, file) in [("map:-", "d.map"), ("npy:-", "d.npy"), ("png:-", "d.png")] {
+        let path = d.path().join(file);
+        let to_file = gridlore(&["solve", "examples/office.map", "-o", path.to_str().expect("utf-8")]);
+        assert!(to_file.status.success());
+        let streamed = gridlore(&["solve", "examples/office.map", "-o", stream]);
+        assert!(streamed.status.success(), "{}", String::from_utf8_lossy(&streamed.stderr));
+        assert_eq!(streamed.stdout, std::fs::read(&path).expect("written"), "{stream}");
+        assert!(String::from_utf8_lossy(&streamed.stderr).contains("falsified weight"), "the report, on stderr");
+    }
+    let render = gridlore(&["render", "examples/office.map", "-o", "png:-", "--scale", "2"]);
+    let img = image::load_from_memory(&render.stdout).expect("a PNG on stdout");
+    assert_eq!((img.width(), img.height()), (480, 360));
+    for (args, code) in [
+        (&["solve", "examples/office.map", "-o", "yaml:-"][..], "ros_to_stream"),
+        (&["solve", "examples/office.map", "-o", "-"][..], "unknown_extension"),
+    ] {
+        let o = gridlore(args);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(o.stdout.is_empty());
+        assert!(String::from_utf8_lossy(&o.stderr).contains(code), "{args:?}");
+    }
+}
+
+#[test]
+fn compile_to_standard_output_is_nothing_but_wcnf() {
+    // A MaxSAT solver reading the pipe must see WCNF only: the summary goes to stderr.
+    let o = gridlore(&["compile", "examples/fig1/fig1d.map", "-o", "-"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).expect("utf-8");
+    for line in text.lines() {
+        let first = line.split_whitespace().next().unwrap_or("");
+        assert!(first == "c" || first == "h" || first.parse::<u64>().is_ok(), "not WCNF: {line}");
+    }
+    assert!(String::from_utf8_lossy(&o.stderr).contains("wrote -"));
+}
