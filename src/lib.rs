@@ -45,6 +45,7 @@ pub mod map;
 pub mod mapping;
 pub mod parse;
 pub mod render;
+pub mod report;
 pub mod solve;
 
 pub use check::Checked;

@@ -5,7 +5,7 @@ use super::memory::MemoryArgs;
 use super::outputs::{ensure_not_input, print_warnings};
 use super::outputs::{errln, out, outln};
 use super::program::RulesArgs;
-use gridlore::derive::{self, Certify, Derivation, DeriveOptions, LevelOutcome, RuleOutcome};
+use gridlore::derive::{self, Certify, Derivation, DeriveOptions};
 use gridlore::explain::strength;
 use gridlore::format;
 use gridlore::lower::encode::card::CardEncoding;
@@ -164,58 +164,8 @@ pub fn with_spinner<T>(map: &CategoricalMap, work: impl FnOnce() -> T) -> T {
     out
 }
 
-#[derive(serde::Serialize)]
-struct Summary<'a> {
-    width: u32,
-    height: u32,
-    satisfied_weight: u64,
-    falsified_weight: u64,
-    lower_bound: u64,
-    optimal: bool,
-    instances: usize,
-    variables: u32,
-    clauses: usize,
-    soft_literals: usize,
-    components: usize,
-    changed_cells: usize,
-    seconds: Seconds,
-    /// Per priority level, highest first (one entry, level 0, without `@`).
-    levels: &'a [LevelOutcome],
-    per_rule: &'a [RuleOutcome],
-}
-
-#[derive(serde::Serialize)]
-struct Seconds {
-    ground: f64,
-    lower: f64,
-    solve: f64,
-    write: f64,
-}
-
-fn changed(map: &CategoricalMap, d: &Derivation) -> usize {
-    map.cells().iter().zip(d.derived.cells()).filter(|(a, b)| a != b).count()
-}
-
 pub fn summary_json(map: &CategoricalMap, d: &Derivation, write: f64) -> String {
-    let s = &d.stats;
-    let summary = Summary {
-        width: map.width(),
-        height: map.height(),
-        satisfied_weight: d.satisfied_weight,
-        falsified_weight: d.falsified_weight,
-        lower_bound: d.lower_bound,
-        optimal: d.optimal,
-        instances: s.instances,
-        variables: s.variables,
-        clauses: s.hard_clauses + s.soft_literals,
-        soft_literals: s.soft_literals,
-        components: s.components,
-        changed_cells: changed(map, d),
-        seconds: Seconds { ground: s.seconds.ground, lower: s.seconds.lower, solve: s.seconds.solve, write },
-        levels: &d.levels,
-        per_rule: &d.per_rule,
-    };
-    serde_json::to_string(&summary).unwrap_or_default()
+    gridlore::report::solve_json(map, d, write)
 }
 
 pub fn summary_text(name: &str, map: &CategoricalMap, d: &Derivation, write: f64) -> String {
@@ -239,7 +189,7 @@ pub fn summary_text(name: &str, map: &CategoricalMap, d: &Derivation, write: f64
         let verdict = if d.optimal { "optimal".to_owned() } else { "not proven optimal".to_owned() };
         let _ = writeln!(out, "falsified weight per priority level: {} ({verdict})", levels.join(", "));
     }
-    let _ = writeln!(out, "changed {} cells; uncertain cells left: {after}", changed(map, d));
+    let _ = writeln!(out, "changed {} cells; uncertain cells left: {after}", gridlore::report::changed(map, d));
     let _ = writeln!(
         out,
         "{:<14} {:>10} {:>10} {:>10} {:>12}",

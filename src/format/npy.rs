@@ -171,15 +171,24 @@ fn decode_with<const N: usize>(
         value(a)
     };
     for (x, (cell, b)) in row.iter_mut().zip(data.chunks_exact(4 * N)).enumerate() {
-        let mut m = Mass([at(b, 0), at(b, 1), at(b, 2), at(b, 3)]);
-        // float64 arrays often hold float32 values (`a.astype(np.float64)`): they miss 1 alike.
-        if float32 || m.0.iter().all(|v| f64::from(*v as f32) == *v) {
-            m = renormalised_f32(m);
-        }
-        m.validate().map_err(|e| (x, e))?;
-        *cell = m;
+        *cell = accept_masses(Mass([at(b, 0), at(b, 1), at(b, 2), at(b, 3)]), float32).map_err(|e| (x, e))?;
     }
     Ok(())
+}
+
+/// One cell's masses as numpy holds them, accepted by SEMANTICS §2.6's rule: float32
+/// values (`float32`), or float64 values that are all float32 numbers, summing to one
+/// within float32 precision are rescaled to sum to one; then [`Mass::validate`].
+///
+/// # Errors
+/// The [`MassError`] of [`Mass::validate`].
+pub fn accept_masses(mut m: Mass, float32: bool) -> Result<Mass, MassError> {
+    // float64 arrays often hold float32 values (`a.astype(np.float64)`): they miss 1 alike.
+    if float32 || m.0.iter().all(|v| f64::from(*v as f32) == *v) {
+        m = renormalised_f32(m);
+    }
+    m.validate()?;
+    Ok(m)
 }
 
 /// How far float32 masses may be from summing to one: four values rounded to

@@ -1,0 +1,42 @@
+"""Type stubs of the native module; use the wrappers in ``gridlore`` (they document every argument)."""
+
+from typing import List, Optional, Tuple
+import os
+
+import numpy as np
+import numpy.typing as npt
+
+VERSION: str
+OFFICE_RULES: str
+
+class GridloreError(Exception): ...
+class RulesError(GridloreError): ...
+class MapError(GridloreError): ...
+class DeriveError(GridloreError): ...
+
+def check_json(source: str, name: str, params: List[Tuple[str, str]]) -> str: ...
+def derive_codes(
+    array: npt.NDArray[np.float64],
+    rules: Optional[str],
+    params: List[Tuple[str, str]],
+    timeout: Optional[float],
+    threads: int,
+) -> Tuple[npt.NDArray[np.uint8], str]: ...
+def explain_json(
+    array: npt.NDArray[np.float64],
+    x: int,
+    y: int,
+    rules: Optional[str],
+    params: List[Tuple[str, str]],
+    timeout: Optional[float],
+    threads: int,
+    mass_scale: int,
+) -> str: ...
+def read_map(
+    path: "str | os.PathLike[str]", ambiguous_unknown: bool
+) -> Tuple[npt.NDArray[np.float64], List[int], Optional[Tuple[float, float, float, float]]]: ...
+def write_map(
+    path: "str | os.PathLike[str]",
+    array: npt.NDArray[np.float64],
+    frame: Optional[Tuple[float, float, float, float]],
+) -> List[str]: ...
