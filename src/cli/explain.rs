@@ -10,7 +10,8 @@ use gridlore::explain::strength::KeepCost;
 use gridlore::explain::{decisions, explain_cell, CellReport};
 use gridlore::format::output::{bytes_writer, write_together};
 use gridlore::map::Cell;
-use gridlore::render::decisions::{decision_image, rule_colour};
+use gridlore::render::decisions::{decision_image, decision_legend, rule_colour};
+use gridlore::render::legend;
 use miette::{miette, IntoDiagnostic};
 use std::path::{Path, PathBuf};
 
@@ -26,6 +27,9 @@ pub struct Args {
     /// Explain every changed cell: write `PREFIX.json` (the deciding rule per cell) and `PREFIX.png` (cells coloured by rule).
     #[arg(long, value_name = "PREFIX", conflicts_with = "cell")]
     all: Option<PathBuf>,
+    /// Pixels per cell side in `PREFIX.png` (with `--all`).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=64), requires = "all")]
+    scale: u32,
     /// Say why RULE does not hold (or has no instance) at the cell: the scope, the region, the guard of
     /// every window on the fused map, or the body on the derived map, with the counts each test needs.
     #[arg(long, value_name = "RULE", requires = "cell")]
@@ -69,6 +73,13 @@ pub fn run(args: Args) -> miette::Result<()> {
         let text = serde_json::to_string_pretty(&ds).into_diagnostic()?;
         let names: Vec<&str> = program.rules.iter().map(|r| r.name.as_str()).collect();
         let picture = decision_image(&map, &ds, &names);
+        let picture = image::imageops::resize(
+            &picture,
+            picture.width() * args.scale,
+            picture.height() * args.scale,
+            image::imageops::FilterType::Nearest,
+        );
+        let picture = legend::append(&picture, &decision_legend(&names), &[]);
         let mut png = Vec::new();
         picture.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).into_diagnostic()?;
         write_together(vec![

@@ -2,7 +2,7 @@
 
 use super::outputs::ensure_not_input;
 use gridlore::format::{picture, AnyMap};
-use gridlore::render::{categorical_image, mass_image};
+use gridlore::render::{categorical_image, legend, mass_image, mass_notes};
 use miette::Diagnostic;
 use std::path::PathBuf;
 
@@ -16,6 +16,9 @@ pub struct Args {
     /// Pixels per cell side (mass maps show four mass bars per cell from 4 on).
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
     scale: u32,
+    /// Leave out the legend strip under the picture (the states' colours, how masses are drawn).
+    #[arg(long)]
+    no_legend: bool,
 }
 
 #[derive(Debug, thiserror::Error, Diagnostic)]
@@ -46,10 +49,11 @@ pub fn run(args: Args) -> miette::Result<()> {
     if pixels > MAX_PIXELS || (map.width() as u64 * args.scale as u64) > u32::MAX as u64 {
         return Err(TooLarge { width: map.width(), height: map.height(), scale: args.scale }.into());
     }
-    let img = match &map {
-        AnyMap::Categorical(m) => categorical_image(m, args.scale),
-        AnyMap::Mass(m) => mass_image(m, args.scale),
+    let (img, notes) = match &map {
+        AnyMap::Categorical(m) => (categorical_image(m, args.scale), Vec::new()),
+        AnyMap::Mass(m) => (mass_image(m, args.scale), mass_notes(args.scale)),
     };
+    let img = if args.no_legend { img } else { legend::append(&img, &legend::states(), &notes) };
     picture::write_png(gridlore::format::destination(&args.output), &img)?;
     Ok(())
 }

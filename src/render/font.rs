@@ -1,97 +1,93 @@
-//! A tiny built-in 5 × 7 bitmap font for the labels of picture sheets
-//! (upper-case letters, digits and a little punctuation; lower case is drawn
-//! as upper case, anything else as a box).
+//! Text in pictures: DejaVu Sans (embedded, licence in `DejaVuSans.LICENSE`),
+//! rasterized by `ab_glyph` with anti-aliasing, so labels and legends read as
+//! real text at any size and in any case.
 
+use ab_glyph::{point, Font, FontRef, PxScale, ScaleFont};
 use image::{Rgb, RgbImage};
+use std::sync::OnceLock;
 
-/// Glyph width, in font pixels.
-pub const GLYPH_W: u32 = 5;
-/// Glyph height, in font pixels.
-pub const GLYPH_H: u32 = 7;
-/// Horizontal advance per character, in font pixels.
-pub const ADVANCE: u32 = GLYPH_W + 1;
+/// The font file, compiled in so that a picture never depends on the fonts a machine has.
+const DEJAVU_SANS: &[u8] = include_bytes!("DejaVuSans.ttf");
 
-/// Seven rows of five columns, `#` set.
-fn glyph(c: char) -> [&'static str; 7] {
-    match c.to_ascii_uppercase() {
-        'A' => [" ### ", "#   #", "#   #", "#####", "#   #", "#   #", "#   #"],
-        'B' => ["#### ", "#   #", "#   #", "#### ", "#   #", "#   #", "#### "],
-        'C' => [" ### ", "#   #", "#    ", "#    ", "#    ", "#   #", " ### "],
-        'D' => ["#### ", "#   #", "#   #", "#   #", "#   #", "#   #", "#### "],
-        'E' => ["#####", "#    ", "#    ", "#### ", "#    ", "#    ", "#####"],
-        'F' => ["#####", "#    ", "#    ", "#### ", "#    ", "#    ", "#    "],
-        'G' => [" ### ", "#   #", "#    ", "# ###", "#   #", "#   #", " ####"],
-        'H' => ["#   #", "#   #", "#   #", "#####", "#   #", "#   #", "#   #"],
-        'I' => [" ### ", "  #  ", "  #  ", "  #  ", "  #  ", "  #  ", " ### "],
-        'J' => ["  ###", "   # ", "   # ", "   # ", "   # ", "#  # ", " ##  "],
-        'K' => ["#   #", "#  # ", "# #  ", "##   ", "# #  ", "#  # ", "#   #"],
-        'L' => ["#    ", "#    ", "#    ", "#    ", "#    ", "#    ", "#####"],
-        'M' => ["#   #", "## ##", "# # #", "# # #", "#   #", "#   #", "#   #"],
-        'N' => ["#   #", "#   #", "##  #", "# # #", "#  ##", "#   #", "#   #"],
-        'O' => [" ### ", "#   #", "#   #", "#   #", "#   #", "#   #", " ### "],
-        'P' => ["#### ", "#   #", "#   #", "#### ", "#    ", "#    ", "#    "],
-        'Q' => [" ### ", "#   #", "#   #", "#   #", "# # #", "#  # ", " ## #"],
-        'R' => ["#### ", "#   #", "#   #", "#### ", "# #  ", "#  # ", "#   #"],
-        'S' => [" ####", "#    ", "#    ", " ### ", "    #", "    #", "#### "],
-        'T' => ["#####", "  #  ", "  #  ", "  #  ", "  #  ", "  #  ", "  #  "],
-        'U' => ["#   #", "#   #", "#   #", "#   #", "#   #", "#   #", " ### "],
-        'V' => ["#   #", "#   #", "#   #", "#   #", "#   #", " # # ", "  #  "],
-        'W' => ["#   #", "#   #", "#   #", "# # #", "# # #", "# # #", " # # "],
-        'X' => ["#   #", "#   #", " # # ", "  #  ", " # # ", "#   #", "#   #"],
-        'Y' => ["#   #", "#   #", " # # ", "  #  ", "  #  ", "  #  ", "  #  "],
-        'Z' => ["#####", "    #", "   # ", "  #  ", " #   ", "#    ", "#####"],
-        '0' => [" ### ", "#   #", "#  ##", "# # #", "##  #", "#   #", " ### "],
-        '1' => ["  #  ", " ##  ", "  #  ", "  #  ", "  #  ", "  #  ", " ### "],
-        '2' => [" ### ", "#   #", "    #", "   # ", "  #  ", " #   ", "#####"],
-        '3' => ["#####", "   # ", "  #  ", "   # ", "    #", "#   #", " ### "],
-        '4' => ["   # ", "  ## ", " # # ", "#  # ", "#####", "   # ", "   # "],
-        '5' => ["#####", "#    ", "#### ", "    #", "    #", "#   #", " ### "],
-        '6' => ["  ## ", " #   ", "#    ", "#### ", "#   #", "#   #", " ### "],
-        '7' => ["#####", "    #", "   # ", "  #  ", " #   ", " #   ", " #   "],
-        '8' => [" ### ", "#   #", "#   #", " ### ", "#   #", "#   #", " ### "],
-        '9' => [" ### ", "#   #", "#   #", " ####", "    #", "   # ", " ##  "],
-        ' ' => ["     ", "     ", "     ", "     ", "     ", "     ", "     "],
-        '%' => ["##   ", "##  #", "   # ", "  #  ", " #   ", "#  ##", "   ##"],
-        '.' => ["     ", "     ", "     ", "     ", "     ", " ##  ", " ##  "],
-        ',' => ["     ", "     ", "     ", "     ", " ##  ", "  #  ", " #   "],
-        ':' => ["     ", " ##  ", " ##  ", "     ", " ##  ", " ##  ", "     "],
-        '-' => ["     ", "     ", "     ", "#####", "     ", "     ", "     "],
-        '_' => ["     ", "     ", "     ", "     ", "     ", "     ", "#####"],
-        '=' => ["     ", "     ", "#####", "     ", "#####", "     ", "     "],
-        '+' => ["     ", "  #  ", "  #  ", "#####", "  #  ", "  #  ", "     "],
-        '/' => ["     ", "    #", "   # ", "  #  ", " #   ", "#    ", "     "],
-        '(' => ["   # ", "  #  ", " #   ", " #   ", " #   ", "  #  ", "   # "],
-        ')' => [" #   ", "  #  ", "   # ", "   # ", "   # ", "  #  ", " #   "],
-        _ => ["#####", "#   #", "#   #", "#   #", "#   #", "#   #", "#####"],
+/// The parsed font; `None` only if the embedded file were broken (then text is left out).
+fn font() -> Option<&'static FontRef<'static>> {
+    static FONT: OnceLock<Option<FontRef<'static>>> = OnceLock::new();
+    FONT.get_or_init(|| FontRef::try_from_slice(DEJAVU_SANS).ok()).as_ref()
+}
+
+/// The height of a line of text of `size` pixels (ascent to descent), in whole pixels.
+pub fn line_height(size: f32) -> u32 {
+    font().map_or(0, |f| {
+        let s = f.as_scaled(PxScale::from(size));
+        (s.ascent() - s.descent()).ceil() as u32
+    })
+}
+
+/// Width in pixels of `text` drawn at `size` pixels.
+pub fn text_width(text: &str, size: f32) -> u32 {
+    let Some(f) = font() else { return 0 };
+    let s = f.as_scaled(PxScale::from(size));
+    let mut width = 0.0f32;
+    let mut previous = None;
+    for ch in text.chars() {
+        let id = s.glyph_id(ch);
+        if let Some(p) = previous {
+            width += s.kern(p, id);
+        }
+        width += s.h_advance(id);
+        previous = Some(id);
+    }
+    width.ceil() as u32
+}
+
+/// Draws `text` at `size` pixels with the top of its line box at (x, y),
+/// blending each glyph's coverage over the picture; pixels outside are skipped.
+pub fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str, size: f32, colour: Rgb<u8>) {
+    let Some(f) = font() else { return };
+    let scale = PxScale::from(size);
+    let s = f.as_scaled(scale);
+    let baseline = y as f32 + s.ascent();
+    let mut caret = x as f32;
+    let mut previous = None;
+    for ch in text.chars() {
+        let id = s.glyph_id(ch);
+        if let Some(p) = previous {
+            caret += s.kern(p, id);
+        }
+        let glyph = id.with_scale_and_position(scale, point(caret, baseline));
+        caret += s.h_advance(id);
+        previous = Some(id);
+        let Some(outline) = f.outline_glyph(glyph) else { continue };
+        let bounds = outline.px_bounds();
+        outline.draw(|gx, gy, coverage| {
+            let (px, py) = (bounds.min.x as i64 + gx as i64, bounds.min.y as i64 + gy as i64);
+            if px < 0 || py < 0 || px >= img.width() as i64 || py >= img.height() as i64 {
+                return;
+            }
+            let under = img.get_pixel_mut(px as u32, py as u32);
+            let a = coverage.clamp(0.0, 1.0);
+            for (u, c) in under.0.iter_mut().zip(colour.0) {
+                *u = (f32::from(*u) * (1.0 - a) + f32::from(c) * a).round() as u8;
+            }
+        });
     }
 }
 
-/// Width in image pixels of `text` drawn at `scale`.
-pub fn text_width(text: &str, scale: u32) -> u32 {
-    let n = text.chars().count() as u32;
-    (n * ADVANCE).saturating_sub(1) * scale
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// Draws `text` with its top-left corner at (x, y), each font pixel a
-/// `scale` × `scale` square; pixels outside the image are skipped.
-pub fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str, scale: u32, colour: Rgb<u8>) {
-    for (i, ch) in text.chars().enumerate() {
-        let gx = x + i as u32 * ADVANCE * scale;
-        for (row, bits) in glyph(ch).iter().enumerate() {
-            for (col, b) in bits.bytes().enumerate() {
-                if b != b'#' {
-                    continue;
-                }
-                for dy in 0..scale {
-                    for dx in 0..scale {
-                        let px = gx + col as u32 * scale + dx;
-                        let py = y + row as u32 * scale + dy;
-                        if px < img.width() && py < img.height() {
-                            img.put_pixel(px, py, colour);
-                        }
-                    }
-                }
-            }
-        }
+    #[test]
+    fn text_is_drawn_inside_its_measured_box() {
+        let (w, h) = (text_width("Empty ∅ Θ", 14.0), line_height(14.0));
+        assert!(w > 40 && h >= 14, "{w} × {h}");
+        let mut img = RgbImage::from_pixel(w + 20, h + 20, Rgb([255, 255, 255]));
+        draw_text(&mut img, 10, 10, "Empty ∅ Θ", 14.0, Rgb([0, 0, 0]));
+        let inked: Vec<(u32, u32)> =
+            img.enumerate_pixels().filter(|(_, _, p)| p.0 != [255, 255, 255]).map(|(x, y, _)| (x, y)).collect();
+        assert!(inked.len() > 50, "glyphs drawn");
+        assert!(inked.iter().all(|&(x, y)| (9..=11 + w).contains(&x) && (9..=11 + h).contains(&y)));
+        // Lower case has its own glyphs: "e" and "E" differ.
+        assert_ne!(text_width("eeee", 14.0), text_width("EEEE", 14.0));
     }
 }

@@ -1,12 +1,13 @@
 //! Picture sheets like the paper's Fig. 5: input | derived (one per method) |
 //! ground truth, side by side, each panel labelled.
 
-use super::font::{self, GLYPH_H};
+use super::font;
 use crate::map::CategoricalMap;
 use image::{Rgb, RgbImage};
 
 const MARGIN: u32 = 8;
-const FONT_SCALE: u32 = 2;
+/// Label size in pixels.
+const FONT_SIZE: f32 = 15.0;
 const BACKGROUND: Rgb<u8> = Rgb([230, 230, 230]);
 const FRAME: Rgb<u8> = Rgb([60, 60, 60]);
 const INK: Rgb<u8> = Rgb([0, 0, 0]);
@@ -30,25 +31,21 @@ fn draw_map(img: &mut RgbImage, x0: u32, y0: u32, map: &CategoricalMap, scale: u
 /// All maps are drawn at `scale` pixels per cell with a one-pixel frame.
 pub fn sheet(title: &str, panels: &[(&str, &CategoricalMap)], scale: u32) -> RgbImage {
     let scale = scale.max(1);
-    let line = GLYPH_H * FONT_SCALE + MARGIN;
+    let line = font::line_height(FONT_SIZE) + MARGIN;
     let panel_w = |m: &CategoricalMap| {
-        (m.width() * scale + 2).max(panels.iter().map(|(l, _)| font::text_width(l, FONT_SCALE)).max().unwrap_or(0))
+        (m.width() * scale + 2).max(panels.iter().map(|(l, _)| font::text_width(l, FONT_SIZE)).max().unwrap_or(0))
     };
     let width = MARGIN
-        + panels
-            .iter()
-            .map(|(_, m)| panel_w(m) + MARGIN)
-            .sum::<u32>()
-            .max(font::text_width(title, FONT_SCALE) + MARGIN);
+        + panels.iter().map(|(_, m)| panel_w(m) + MARGIN).sum::<u32>().max(font::text_width(title, FONT_SIZE) + MARGIN);
     let map_h = panels.iter().map(|(_, m)| m.height() * scale + 2).max().unwrap_or(0);
     let height = MARGIN + 2 * line + map_h + MARGIN;
     let mut img = RgbImage::from_pixel(width, height, BACKGROUND);
-    font::draw_text(&mut img, MARGIN, MARGIN, title, FONT_SCALE, INK);
+    font::draw_text(&mut img, MARGIN, MARGIN, title, FONT_SIZE, INK);
     let mut x = MARGIN;
     for (label, map) in panels {
         let w = panel_w(map);
-        let label_x = x + (w - font::text_width(label, FONT_SCALE)) / 2;
-        font::draw_text(&mut img, label_x, MARGIN + line, label, FONT_SCALE, INK);
+        let label_x = x + (w - font::text_width(label, FONT_SIZE)) / 2;
+        font::draw_text(&mut img, label_x, MARGIN + line, label, FONT_SIZE, INK);
         let top = MARGIN + 2 * line;
         let (fw, fh) = (map.width() * scale + 2, map.height() * scale + 2);
         let fx = x + (w - fw) / 2;
@@ -63,5 +60,5 @@ pub fn sheet(title: &str, panels: &[(&str, &CategoricalMap)], scale: u32) -> Rgb
         draw_map(&mut img, fx + 1, top + 1, map, scale);
         x += w + MARGIN;
     }
-    img
+    super::legend::append(&img, &super::legend::states(), &[])
 }

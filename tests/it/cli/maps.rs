@@ -67,10 +67,17 @@ fn render_categorical_and_mass_maps() {
     let o = gridlore(&["render", &fig1("fig1d.map"), "-o", path_str(&pic), "--scale", "3"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let img = image::open(&pic).expect("png").to_rgb8();
-    assert_eq!(img.dimensions(), (15, 15));
+    // The map, then a legend strip under it (and widened for it).
+    assert!(img.width() >= 15 && img.height() > 15 + 12, "{:?}", img.dimensions());
     // Top-right cell (4,4) is occupied (black), bottom-right (4,0) a conflict (red).
     assert_eq!(img.get_pixel(14, 0).0, [0, 0, 0]);
     assert_eq!(img.get_pixel(14, 14).0, [255, 0, 0]);
+    // Without the legend: the picture alone, one 3 × 3 square per cell.
+    let o = gridlore(&["render", &fig1("fig1d.map"), "-o", path_str(&pic), "--scale", "3", "--no-legend"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bare = image::open(&pic).expect("png").to_rgb8();
+    assert_eq!(bare.dimensions(), (15, 15));
+    assert!((0..15).all(|x| (0..15).all(|y| bare.get_pixel(x, y) == img.get_pixel(x, y))));
     let pic = d.path().join("fused.png");
     let o = gridlore(&["render", &fig1("fused.npy"), "-o", path_str(&pic), "--scale", "1"]);
     assert!(o.status.success(), "{}", stderr(&o));

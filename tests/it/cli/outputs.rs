@@ -123,7 +123,7 @@ fn every_map_output_streams_to_standard_output_as_format_colon_dash() {
         assert_eq!(streamed.stdout, std::fs::read(&path).expect("written"), "{stream}");
         assert!(String::from_utf8_lossy(&streamed.stderr).contains("falsified weight"), "the report, on stderr");
     }
-    let render = gridlore(&["render", "examples/office.map", "-o", "png:-", "--scale", "2"]);
+    let render = gridlore(&["render", "examples/office.map", "-o", "png:-", "--scale", "2", "--no-legend"]);
     let img = image::load_from_memory(&render.stdout).expect("a PNG on stdout");
     assert_eq!((img.width(), img.height()), (480, 360));
     for (args, code) in [

@@ -111,7 +111,21 @@ fn explain_a_cell_and_every_changed_cell() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(prefix.with_extension("json")).expect("json")).expect("parse");
     assert_eq!(json.as_array().expect("array").len(), 3);
-    assert!(prefix.with_extension("png").exists());
+    // The picture: each changed cell in its rule's colour (at --scale 4 a 4 × 4 square), and a legend.
+    ok(&["explain", "examples/fig1/fig1d.map", "--all", prefix.to_str().expect("path"), "--scale", "4"]);
+    let img = image::open(prefix.with_extension("png")).expect("png").to_rgb8();
+    assert!(img.height() > 20 + 12, "a legend under the 5 × 5 map");
+    let wall = gridlore::render::decisions::rule_colour(2);
+    for d in json.as_array().expect("array") {
+        let (x, y) = (d["cell"][0].as_u64().expect("x") as u32, d["cell"][1].as_u64().expect("y") as u32);
+        if d["rule"] == "wall" {
+            for (dx, dy) in [(0, 0), (3, 3)] {
+                assert_eq!(img.get_pixel(4 * x + dx, 4 * (4 - y) + dy).0, wall, "cell ({x},{y})");
+            }
+        }
+    }
+    let legend_row = (20..img.height()).any(|py| (0..img.width()).any(|px| img.get_pixel(px, py).0 == wall));
+    assert!(legend_row, "the wall rule's swatch in the legend");
     let outside = gridlore(&["explain", "examples/fig1/fig1d.map", "--cell", "9,9"]);
     assert_eq!(outside.status.code(), Some(1));
 }
