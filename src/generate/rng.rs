@@ -5,10 +5,12 @@
 //! - [`Rng`]: splitmix64 (Steele, Lea, Flood 2014), for the synthetic and
 //!   simulated maps and the randomised tests.
 //! - [`Xoshiro256`]: xoshiro256** (Blackman, Vigna, ACM TOMS 47 (4), 2021;
-//!   <https://prng.di.unimi.it/>), with unbiased bounded integers, for the
-//!   basic-structures benchmark.
+//!   <https://prng.di.unimi.it/>) from `rand_xoshiro`, with unbiased bounded
+//!   integers, for the basic-structures benchmark and the fit's restarts.
 //!
-//! Each keeps its own stream: the documented benchmark maps depend on it.
+//! Each keeps its own stream: the documented benchmark maps depend on it (a
+//! test pins the first outputs). splitmix64 stays by hand: it is six lines,
+//! and the seeds of every synthetic and simulated map are defined by it.
 
 /// One step of splitmix64: advances `state` and returns the next output.
 pub fn splitmix64(state: &mut u64) -> u64 {
@@ -81,32 +83,25 @@ impl Rng {
     }
 }
 
-/// xoshiro256**: 256 bits of state, period 2^256 − 1.
+/// xoshiro256**: 256 bits of state, period 2^256 − 1 (`rand_xoshiro`'s
+/// generator), with the bounded draws the benchmark maps are made of.
 #[derive(Clone, Debug)]
 pub struct Xoshiro256 {
-    s: [u64; 4],
+    inner: rand_xoshiro::Xoshiro256StarStar,
 }
 
 impl Xoshiro256 {
     /// Seeds the four state words from splitmix64, as the authors recommend
-    /// (this can never produce the all-zero state).
+    /// (this can never produce the all-zero state); `rand_xoshiro` seeds so.
     pub fn seed_from_u64(seed: u64) -> Xoshiro256 {
-        let mut sm = seed;
-        let s = [splitmix64(&mut sm), splitmix64(&mut sm), splitmix64(&mut sm), splitmix64(&mut sm)];
-        Xoshiro256 { s }
+        use rand_xoshiro::rand_core::SeedableRng;
+        Xoshiro256 { inner: rand_xoshiro::Xoshiro256StarStar::seed_from_u64(seed) }
     }
 
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        let result = self.s[1].wrapping_mul(5).rotate_left(7).wrapping_mul(9);
-        let t = self.s[1] << 17;
-        self.s[2] ^= self.s[0];
-        self.s[3] ^= self.s[1];
-        self.s[1] ^= self.s[2];
-        self.s[0] ^= self.s[3];
-        self.s[2] ^= t;
-        self.s[3] = self.s[3].rotate_left(45);
-        result
+        use rand_xoshiro::rand_core::Rng as _;
+        self.inner.next_u64()
     }
 
     /// A uniform float in [0, 1) with 53 random bits.

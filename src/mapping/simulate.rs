@@ -324,7 +324,9 @@ fn cast(plan: &FloorPlan, res: f64, origin: [f64; 2], angle: f64, range: f64) ->
     hit
 }
 
-/// A sample of N(0, sigma²) by the Box–Muller transform.
+/// A sample of N(0, sigma²) by the Box–Muller transform. Kept by hand rather than
+/// `rand_distr::Normal` (a ziggurat): the simulated offices, and with them every
+/// figure of docs/RESULTS.md measured on them, are defined by this stream.
 fn gaussian(rng: &mut Rng, sigma: f64) -> f64 {
     let u1 = 1.0 - rng.unit(); // in (0, 1]: the logarithm stays finite
     let u2 = rng.unit();
