@@ -61,7 +61,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         }
     };
     let doc = JsonReport { file: &name, errors, warnings, diagnostics };
-    let text = serde_json::to_string_pretty(&doc).map_err(|e| miette::miette!("cannot write the JSON report: {e}"))?;
+    let text = serde_json::to_string(&doc).map_err(|e| miette::miette!("cannot write the JSON report: {e}"))?;
     outln!("{text}")?;
     if errors > 0 {
         return Err(failed(&name, errors));

@@ -123,7 +123,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         };
         let verdict = reasoner.why_not(rule, Cell::new(x, y));
         if args.json {
-            outln!("{}", serde_json::to_string_pretty(&verdict).into_diagnostic()?)?;
+            outln!("{}", serde_json::to_string(&verdict).into_diagnostic()?)?;
         } else {
             out!("{}", why_not_text(name, (x, y), &verdict))?;
         }
@@ -131,7 +131,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     }
     let report = explain_cell(&program, &map, &run, Cell::new(x, y), args.mass_scale);
     if args.json {
-        outln!("{}", serde_json::to_string_pretty(&report).into_diagnostic()?)?;
+        outln!("{}", serde_json::to_string(&report).into_diagnostic()?)?;
     } else {
         out!("{}", report_text(&report))?;
     }

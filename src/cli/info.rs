@@ -43,21 +43,30 @@ pub fn run(args: Args) -> miette::Result<()> {
 
 /// The JSON line, keys in the documented order.
 fn json(w: u32, h: u32, f: &Fractions, frame: Option<&MapFrame>) -> String {
-    let n = |v: f64| serde_json::Value::from(v).to_string();
-    let frame = frame.map_or("null".to_string(), |fr| {
-        format!(
-            "{{\"resolution\": {}, \"origin\": [{}, {}, {}]}}",
-            n(fr.resolution),
-            n(fr.origin[0]),
-            n(fr.origin[1]),
-            n(fr.origin[2])
-        )
-    });
-    format!(
-        "{{\"width\": {w}, \"height\": {h}, \"fractions\": {{\"empty\": {}, \"occupied\": {}, \"unknown\": {}, \"conflict\": {}}}, \"frame\": {frame}}}",
-        n(f.empty),
-        n(f.occupied),
-        n(f.unknown),
-        n(f.conflict)
-    )
+    #[derive(serde::Serialize)]
+    struct Info<'a> {
+        width: u32,
+        height: u32,
+        fractions: FractionsJson,
+        frame: Option<FrameJson<'a>>,
+    }
+    #[derive(serde::Serialize)]
+    struct FractionsJson {
+        empty: f64,
+        occupied: f64,
+        unknown: f64,
+        conflict: f64,
+    }
+    #[derive(serde::Serialize)]
+    struct FrameJson<'a> {
+        resolution: f64,
+        origin: &'a [f64; 3],
+    }
+    let info = Info {
+        width: w,
+        height: h,
+        fractions: FractionsJson { empty: f.empty, occupied: f.occupied, unknown: f.unknown, conflict: f.conflict },
+        frame: frame.map(|fr| FrameJson { resolution: fr.resolution, origin: &fr.origin }),
+    };
+    serde_json::to_string(&info).unwrap_or_default()
 }

@@ -47,38 +47,39 @@ pub struct Counts {
 
 /// The paper's criteria as fractions in [0, 1]; `None` where undefined.
 ///
-/// Serialises with the paper's names (`CorD`, ..., `TNR`) plus `uncertain`.
+/// Serialises with the paper's names in snake case (`cord`, `wrod`, `notd`, `acc`, `tp`, `fp`, `tn`,
+/// `fn`, `tpr`, `tnr`) plus `uncertain`, as every JSON of gridlore names its keys.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Metrics {
     /// CorD: share of the evaluated cells with D = GT.
-    #[serde(rename = "CorD")]
+    #[serde(rename = "cord")]
     pub cor_d: Option<f64>,
     /// WroD: share of the evaluated cells with D ∈ {e, o} and D ≠ GT.
-    #[serde(rename = "WroD")]
+    #[serde(rename = "wrod")]
     pub wro_d: Option<f64>,
     /// NotD: share of the evaluated cells with D ∈ {Θ, ∅}, i.e. 1 − CorD − WroD from the counts.
-    #[serde(rename = "NotD")]
+    #[serde(rename = "notd")]
     pub not_d: Option<f64>,
     /// ACC = CorD / (CorD + WroD): accuracy over the cells that were decided.
-    #[serde(rename = "ACC")]
+    #[serde(rename = "acc")]
     pub acc: Option<f64>,
     /// TP: share of the evaluated cells with D = o and GT = o.
-    #[serde(rename = "TP")]
+    #[serde(rename = "tp")]
     pub tp: Option<f64>,
     /// FP: share of the evaluated cells with D = o and GT = e.
-    #[serde(rename = "FP")]
+    #[serde(rename = "fp")]
     pub fp: Option<f64>,
     /// TN: share of the evaluated cells with D = e and GT = e.
-    #[serde(rename = "TN")]
+    #[serde(rename = "tn")]
     pub tn: Option<f64>,
     /// FN: share of the evaluated cells with D = e and GT = o.
-    #[serde(rename = "FN")]
+    #[serde(rename = "fn")]
     pub fn_: Option<f64>,
     /// TPR = TP / (TP + FN): of the decided evaluated cells with GT = o, the share with D = o.
-    #[serde(rename = "TPR")]
+    #[serde(rename = "tpr")]
     pub tpr: Option<f64>,
     /// TNR = TN / (TN + FP): of the decided evaluated cells with GT = e, the share with D = e.
-    #[serde(rename = "TNR")]
+    #[serde(rename = "tnr")]
     pub tnr: Option<f64>,
     /// The number of evaluated cells (the denominator of the fractions).
     pub uncertain: usize,

@@ -64,8 +64,8 @@ fn check_summary(dir: &Path, expected: &[String]) {
         let m = &r["metrics"];
         let f = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k} undefined in {r}"));
         assert!(m["uncertain"].as_u64().expect("count") > 0, "{r}");
-        assert!((f("CorD") + f("WroD") + f("NotD") - 1.0).abs() < 1e-9, "{r}");
-        assert!((f("TP") + f("FP") + f("TN") + f("FN") - f("CorD") - f("WroD")).abs() < 1e-9, "{r}");
+        assert!((f("cord") + f("wrod") + f("notd") - 1.0).abs() < 1e-9, "{r}");
+        assert!((f("tp") + f("fp") + f("tn") + f("fn") - f("cord") - f("wrod")).abs() < 1e-9, "{r}");
         assert!(r["seconds"].as_f64().expect("seconds") >= 0.0);
     }
     for file in ["table.md", "sheet.png", "input.png", "truth.map"] {

@@ -53,7 +53,7 @@ fn info_json_is_exact() {
     // Fig. 1d: 15 e, 7 o, 2 Θ, 1 ∅ of 25 cells.
     assert_eq!(
         String::from_utf8_lossy(&o.stdout),
-        "{\"width\": 5, \"height\": 5, \"fractions\": {\"empty\": 0.6, \"occupied\": 0.28, \"unknown\": 0.08, \"conflict\": 0.04}, \"frame\": null}\n"
+        "{\"width\":5,\"height\":5,\"fractions\":{\"empty\":0.6,\"occupied\":0.28,\"unknown\":0.08,\"conflict\":0.04},\"frame\":null}\n"
     );
     let o = gridlore(&["info", &fig1("fused.npy")]);
     let text = String::from_utf8_lossy(&o.stdout);

@@ -22,16 +22,16 @@ fn eval_json_has_exactly_the_paper_keys() {
     let obj = v.as_object().expect("object");
     let mut keys: Vec<&str> = obj.keys().map(String::as_str).collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["ACC", "CorD", "FN", "FP", "NotD", "TN", "TNR", "TP", "TPR", "WroD", "uncertain"]);
+    assert_eq!(keys, ["acc", "cord", "fn", "fp", "notd", "tn", "tnr", "tp", "tpr", "uncertain", "wrod"]);
     assert_eq!(v["uncertain"], 5);
-    assert_eq!(v["CorD"], 0.4);
-    assert_eq!(v["ACC"], 0.5);
+    assert_eq!(v["cord"], 0.4);
+    assert_eq!(v["acc"], 0.5);
 
     // Nothing derived: ACC undefined is null, not 0.
     let out = gridlore(&["eval", "--input", &y, "--derived", &y, "--truth", &gt, "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
-    assert!(v["ACC"].is_null() && v["TPR"].is_null() && v["TNR"].is_null());
-    assert_eq!(v["NotD"], 1.0);
+    assert!(v["acc"].is_null() && v["tpr"].is_null() && v["tnr"].is_null());
+    assert_eq!(v["notd"], 1.0);
 
     let human = gridlore(&["eval", "--input", &y, "--derived", &d, "--truth", &gt]);
     let text = String::from_utf8_lossy(&human.stdout);

@@ -113,8 +113,8 @@ fn json_has_the_paper_keys_and_null_for_undefined() {
     let v = serde_json::to_value(m).expect("json");
     let mut keys: Vec<&str> = v.as_object().expect("object").keys().map(String::as_str).collect();
     keys.sort_unstable();
-    let mut want = ["ACC", "CorD", "FN", "FP", "NotD", "TN", "TNR", "TP", "TPR", "WroD", "uncertain"];
+    let mut want = ["acc", "cord", "fn", "fp", "notd", "tn", "tnr", "tp", "tpr", "uncertain", "wrod"];
     want.sort_unstable();
     assert_eq!(keys, want);
-    assert!(v["ACC"].is_null());
+    assert!(v["acc"].is_null());
 }
