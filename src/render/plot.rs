@@ -13,6 +13,9 @@ pub struct Series {
     pub criterion: String,
     /// (uncertainty level, value), both fractions in [0, 1]; undefined points left out.
     pub points: Vec<(f64, f64)>,
+    /// The spread of each point, (lowest, highest) — e.g. over seeds — drawn as an
+    /// error bar; empty for none, else one per point.
+    pub spread: Vec<(f64, f64)>,
 }
 
 const W: f64 = 720.0;
@@ -28,22 +31,35 @@ fn escape(s: &str) -> String {
 }
 
 /// The SVG text. The x axis spans the levels with a margin of 5 percentage
-/// points; the y axis is 0–100 %.
-pub fn svg(title: &str, series: &[Series]) -> String {
+/// points; the y axis spans the values and their spreads, widened to whole
+/// tens of percent. `notes` are lines under the axis label (what labels mean).
+pub fn svg(title: &str, series: &[Series], notes: &[&str]) -> String {
     let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
     let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
     let (lo, hi) = if lo.is_finite() { ((lo - 0.05).max(0.0), (hi + 0.05).min(1.0)) } else { (0.0, 0.3) };
+    let ys = series.iter().flat_map(|s| s.points.iter().map(|p| p.1).chain(s.spread.iter().flat_map(|b| [b.0, b.1])));
+    let (ylo, yhi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| (lo.min(y), hi.max(y)));
+    let (ylo, yhi) = if ylo.is_finite() {
+        // Whole tens of percent around the data, at least 20 points tall.
+        let lo = ((ylo - 0.02) * 10.0).floor().clamp(0.0, 9.0);
+        let hi = ((yhi + 0.02) * 10.0).ceil().clamp(lo + 1.0, 10.0);
+        let lo = lo.min(hi - 2.0).max(0.0);
+        (lo as i64, hi as i64)
+    } else {
+        (0, 10)
+    };
+    let height = H + 18.0 * notes.len() as f64;
     let pw = W - LEFT - RIGHT;
     let ph = H - TOP - BOTTOM;
     let px = |x: f64| LEFT + (x - lo) / (hi - lo).max(1e-9) * pw;
-    let py = |y: f64| TOP + (1.0 - y) * ph;
+    let py = |y: f64| TOP + (yhi as f64 / 10.0 - y) / ((yhi - ylo) as f64 / 10.0) * ph;
 
     let mut s = String::new();
     let _ = writeln!(
         s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{height}" viewBox="0 0 {W} {height}" font-family="sans-serif" font-size="12">"#
     );
-    let _ = writeln!(s, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
+    let _ = writeln!(s, r#"<rect width="{W}" height="{height}" fill="white"/>"#);
     let _ = writeln!(
         s,
         r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
@@ -51,7 +67,7 @@ pub fn svg(title: &str, series: &[Series]) -> String {
         escape(title)
     );
     // Grid lines and y ticks every 10 %.
-    for i in 0..=10 {
+    for i in ylo..=yhi {
         let v = i as f64 / 10.0;
         let y = py(v);
         let _ = writeln!(
@@ -85,6 +101,10 @@ pub fn svg(title: &str, series: &[Series]) -> String {
         LEFT + pw / 2.0,
         H - 18.0
     );
+    for (k, note) in notes.iter().enumerate() {
+        let _ =
+            writeln!(s, r#"<text x="{LEFT}" y="{:.1}" font-size="11">{}</text>"#, H + 18.0 * k as f64, escape(note));
+    }
     let _ = writeln!(
         s,
         r#"<text transform="translate(18 {:.1}) rotate(-90)" text-anchor="middle">criterion</text>"#,
@@ -103,6 +123,17 @@ pub fn svg(title: &str, series: &[Series]) -> String {
             r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#,
             pts.join(" ")
         );
+        for (&(x, _), &(a, b)) in line.points.iter().zip(&line.spread) {
+            let (x, ya, yb) = (px(x), py(a), py(b));
+            let _ = writeln!(
+                s,
+                r#"<path d="M{:.1},{ya:.1}H{:.1}M{x:.1},{ya:.1}V{yb:.1}M{:.1},{yb:.1}H{:.1}" stroke="{colour}" stroke-width="1.5" fill="none"/>"#,
+                x - 4.0,
+                x + 4.0,
+                x - 4.0,
+                x + 4.0
+            );
+        }
         for &(x, y) in &line.points {
             let _ = if solid {
                 writeln!(s, r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{colour}"/>"#, px(x), py(y))

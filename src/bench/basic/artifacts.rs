@@ -28,34 +28,55 @@ struct RunRecord<'a> {
     memory: &'a crate::bench::memory::MemoryUse,
 }
 
-/// Reads one criterion of a summary row.
-type Criterion = fn(&Row) -> Option<f64>;
-
-/// The plot's lines: ACC and CorD of every method, averaged over structures.
-pub fn plot_series(rows: &[Row]) -> Vec<Series> {
+/// The plot's lines: ACC and CorD of every method at each level, the mean over
+/// seeds (repetitions) of the mean over structures, with the lowest and highest
+/// of those per-seed means as the spread.
+pub fn plot_series(results: &[CaseResult]) -> Vec<Series> {
     let mut methods: Vec<&str> = Vec::new();
     let mut levels: Vec<f64> = Vec::new();
-    for r in rows {
-        if !methods.contains(&r.method.as_str()) {
-            methods.push(&r.method);
+    let mut repetitions: Vec<u32> = Vec::new();
+    for r in results {
+        for run in &r.runs {
+            if !methods.contains(&run.method.as_str()) {
+                methods.push(&run.method);
+            }
         }
-        if !levels.contains(&r.level) {
-            levels.push(r.level);
+        if !levels.contains(&r.case.level) {
+            levels.push(r.case.level);
+        }
+        if !repetitions.contains(&r.case.repetition) {
+            repetitions.push(r.case.repetition);
         }
     }
-    let criteria: [(&str, Criterion); 2] = [("ACC", |r| r.metrics.acc), ("CorD", |r| r.metrics.cor_d)];
+    type Criterion = fn(&crate::eval::Metrics) -> Option<f64>;
+    let criteria: [(&str, Criterion); 2] = [("ACC", |m| m.acc), ("CorD", |m| m.cor_d)];
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
     let mut out = Vec::new();
     for (name, get) in criteria {
         for m in &methods {
-            let points = levels
-                .iter()
-                .filter_map(|&l| {
-                    let vals: Vec<f64> =
-                        rows.iter().filter(|r| r.method == *m && r.level == l).filter_map(get).collect();
-                    (!vals.is_empty()).then(|| (l, vals.iter().sum::<f64>() / vals.len() as f64))
-                })
-                .collect();
-            out.push(Series { method: (*m).to_owned(), criterion: name.to_owned(), points });
+            let (mut points, mut spread) = (Vec::new(), Vec::new());
+            for &l in &levels {
+                // One value per seed: the mean over the structures where the criterion is defined.
+                let per_seed: Vec<f64> = repetitions
+                    .iter()
+                    .filter_map(|&rep| {
+                        let vals: Vec<f64> = results
+                            .iter()
+                            .filter(|r| r.case.level == l && r.case.repetition == rep)
+                            .flat_map(|r| r.runs.iter().filter(|run| run.method == *m))
+                            .filter_map(|run| get(&run.metrics))
+                            .collect();
+                        mean(&vals)
+                    })
+                    .collect();
+                if let Some(v) = mean(&per_seed) {
+                    points.push((l, v));
+                    let (lo, hi) =
+                        per_seed.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+                    spread.push((lo, hi));
+                }
+            }
+            out.push(Series { method: (*m).to_owned(), criterion: name.to_owned(), points, spread });
         }
     }
     out
@@ -123,7 +144,12 @@ pub fn write_all(
         }
     }
 
-    let svg = plot::svg("ACC and CorD against uncertainty (mean over structures and seeds)", &plot_series(rows));
+    let notes = [
+        "BL: the paper's baseline filter; BK: gridlore with the paper's rules (background knowledge).",
+        "Points: the mean over seeds of the mean over structures; bars: the lowest and highest seed.",
+    ];
+    let svg =
+        plot::svg("ACC and CorD against uncertainty (mean over structures and seeds)", &plot_series(results), &notes);
     written.push(write(&dir.join("acc_cord.svg"), svg.as_bytes())?);
     Ok(written)
 }

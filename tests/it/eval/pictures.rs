@@ -46,15 +46,29 @@ fn sheet_draws_every_panel_top_row_up() {
 #[test]
 fn plot_has_a_line_and_legend_entry_per_series() {
     let series = vec![
-        Series { method: "BL".into(), criterion: "ACC".into(), points: vec![(0.05, 0.9), (0.15, 0.92), (0.25, 0.95)] },
-        Series { method: "BL".into(), criterion: "CorD".into(), points: vec![(0.05, 0.8), (0.15, 0.7), (0.25, 0.6)] },
+        Series {
+            method: "BL".into(),
+            criterion: "ACC".into(),
+            points: vec![(0.05, 0.9), (0.15, 0.92), (0.25, 0.95)],
+            spread: vec![(0.85, 0.93), (0.9, 0.94), (0.93, 0.97)],
+        },
+        Series {
+            method: "BL".into(),
+            criterion: "CorD".into(),
+            points: vec![(0.05, 0.8), (0.15, 0.7), (0.25, 0.6)],
+            spread: Vec::new(),
+        },
     ];
-    let text = svg("t", &series);
+    let text = svg("t", &series, &["BL: the baseline"]);
     assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
     assert_eq!(text.matches("<polyline").count(), 2);
     assert_eq!(text.matches("stroke-dasharray").count(), 2, "CorD line and its legend entry");
     assert!(text.contains(">BL ACC<") && text.contains(">BL CorD<"));
-    for tick in [">0%<", ">50%<", ">100%<", ">5%<", ">25%<"] {
+    // x ticks every 5 points over the levels; y ticks every 10 over the values (0.6 to 0.97), not 0–100.
+    for tick in [">0%<", ">5%<", ">25%<", ">50%<", ">60%<", ">100%<"] {
         assert!(text.contains(tick), "tick {tick}");
     }
+    assert!(!text.contains(">40%<"), "the y axis fits the data");
+    assert_eq!(text.matches("<path d=\"M").count(), 3, "one error bar per point with a spread");
+    assert!(text.contains(">BL: the baseline<"));
 }
