@@ -12,7 +12,7 @@ mod occupancy;
 pub use occupancy::{Ambiguous, Interpretation, MapMode, Pixel, Reading};
 
 use super::error::{FormatError, YamlProblem};
-use super::pgm::{self, Pgm};
+use super::pgm;
 use super::yaml::{self, Entry};
 use super::AnyMap;
 use crate::format::output::{bytes_writer, write_together};
@@ -53,13 +53,11 @@ pub struct MapYaml {
 pub fn read(path: &Path, ambiguous: Ambiguous) -> Result<AnyMap, FormatError> {
     let text = super::read_text(path)?;
     let meta = parse_yaml(&text, path)?;
-    let image = read_image(&meta.image, path)?;
-    if image.width == 0 || image.height == 0 {
-        return Err(FormatError::EmptyMap { path: meta.image });
-    }
-    let readings = image.readings(&meta.interpretation);
-    let (w, h) = (image.width, image.height);
+    let (w, h, readings) = read_image(&meta.image, path, &meta.interpretation)?;
     let empty = || FormatError::EmptyMap { path: meta.image.clone() };
+    if w == 0 || h == 0 {
+        return Err(empty());
+    }
     Ok(if readings.iter().any(|r| matches!(r, Reading::Graded(_))) {
         AnyMap::Mass(Grid::from_cells(w, h, readings.iter().map(|r| r.mass(ambiguous)).collect()).ok_or_else(empty)?)
     } else {
@@ -118,54 +116,55 @@ pub fn write(path: &Path, map: &CategoricalMap, frame: Option<&MapFrame>) -> Res
     Ok(warnings)
 }
 
-/// A map image's pixels: grey (PGM) or colour with or without alpha (PNG),
-/// rows top-down as in the file.
-struct Image {
+/// Every cell's reading, bottom row first (the grid's order), from an image's
+/// samples in its own depth: rows top-down, `channels` per pixel (1 grey,
+/// 2 grey + alpha, 3 RGB, 4 RGBA), `maxval` the value of white and of opaque.
+fn readings<T: Copy + Into<f64>>(
+    samples: &[T],
     width: u32,
-    height: u32,
-    /// The value of white and of opaque.
-    maxval: f64,
-    /// Samples per pixel: 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA.
     channels: usize,
-    samples: Vec<u16>,
-}
-
-impl Image {
-    fn from_pgm(pgm: Pgm) -> Image {
-        Image { width: pgm.width, height: pgm.height, maxval: f64::from(pgm.maxval), channels: 1, samples: pgm.pixels }
-    }
-
-    /// Every cell's reading, bottom row first (the grid's order).
-    fn readings(&self, how: &Interpretation) -> Vec<Reading> {
-        let (w, h, n) = (self.width as usize, self.height as usize, self.channels);
-        let colours = if n >= 3 { 3 } else { 1 };
-        let mut cells = Vec::with_capacity(w * h);
-        for row in self.samples.chunks_exact(w * n).rev() {
-            for p in row.chunks_exact(n) {
-                // map_server averages in floating point, not in integers.
-                let colour = p[..colours].iter().map(|&v| f64::from(v)).sum::<f64>() / colours as f64 / self.maxval;
-                let alpha = (n % 2 == 0).then(|| f64::from(p[n - 1]) / self.maxval);
-                cells.push(how.read(Pixel { colour, alpha }));
-            }
+    maxval: f64,
+    how: &Interpretation,
+) -> Vec<Reading> {
+    let colours = if channels >= 3 { 3 } else { 1 };
+    let row_len = (width as usize * channels).max(1);
+    let mut cells = Vec::with_capacity(samples.len() / channels);
+    for row in samples.chunks_exact(row_len).rev() {
+        for p in row.chunks_exact(channels) {
+            // map_server averages in floating point, not in integers.
+            let colour = p[..colours].iter().map(|&v| v.into()).sum::<f64>() / colours as f64 / maxval;
+            let alpha = channels.is_multiple_of(2).then(|| p[channels - 1].into() / maxval);
+            cells.push(how.read(Pixel { colour, alpha }));
         }
-        cells
     }
+    cells
 }
 
-fn read_image(image: &Path, yaml: &Path) -> Result<Image, FormatError> {
+/// The image's width, height and readings. PNGs are read in their own depth
+/// (8-bit images stay 8-bit: a large colour map is not widened in memory).
+fn read_image(image: &Path, yaml: &Path, how: &Interpretation) -> Result<(u32, u32, Vec<Reading>), FormatError> {
+    use image::DynamicImage as D;
     let ext = image.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("pgm") => pgm::read(image).map(Image::from_pgm),
+        Some("pgm") => {
+            let pgm = pgm::read(image)?;
+            Ok((pgm.width, pgm.height, readings(&pgm.pixels, pgm.width, 1, f64::from(pgm.maxval), how)))
+        }
         Some("png") => {
             let png = super::picture::read_png(image)?;
-            let (width, height) = (png.width(), png.height());
-            let (channels, samples) = match (png.color().has_color(), png.color().has_alpha()) {
-                (false, false) => (1, png.into_luma16().into_raw()),
-                (false, true) => (2, png.into_luma_alpha16().into_raw()),
-                (true, false) => (3, png.into_rgb16().into_raw()),
-                (true, true) => (4, png.into_rgba16().into_raw()),
+            let (w, h) = (png.width(), png.height());
+            let r = match png {
+                D::ImageLuma8(b) => readings(b.as_raw(), w, 1, 255.0, how),
+                D::ImageLumaA8(b) => readings(b.as_raw(), w, 2, 255.0, how),
+                D::ImageRgb8(b) => readings(b.as_raw(), w, 3, 255.0, how),
+                D::ImageRgba8(b) => readings(b.as_raw(), w, 4, 255.0, how),
+                D::ImageLuma16(b) => readings(b.as_raw(), w, 1, 65535.0, how),
+                D::ImageLumaA16(b) => readings(b.as_raw(), w, 2, 65535.0, how),
+                D::ImageRgb16(b) => readings(b.as_raw(), w, 3, 65535.0, how),
+                D::ImageRgba16(b) => readings(b.as_raw(), w, 4, 65535.0, how),
+                other => readings(other.into_rgba16().as_raw(), w, 4, 65535.0, how),
             };
-            Ok(Image { width, height, maxval: 65535.0, channels, samples })
+            Ok((w, h, r))
         }
         _ => Err(FormatError::Ros {
             path: yaml.to_path_buf(),
