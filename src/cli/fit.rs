@@ -1,11 +1,10 @@
 //! `gridlore fit`: learn the ranged parameters of a rule program from maps with ground truth.
 
-use super::outputs::{ensure_not_input, errln, outln};
+use super::outputs::{ensure_not_input, outln};
 use super::program::{roots, RulesArgs};
 use super::solve::{timeout_of, SolverArgs};
 use gridlore::fit::{self, write, CordGuard, Example, FitOptions, Objective, Progress};
-use gridlore::format::{self, output::write_atomically};
-use gridlore::map::evidence::Evidence;
+use gridlore::format::output::write_atomically;
 use miette::{miette, IntoDiagnostic};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -145,14 +144,9 @@ pub fn run(args: Args) -> miette::Result<()> {
     let text = write::fitted_source(root, &args.output, &values, &write::header(&result))?;
     write_atomically(&args.output, |w| w.write_all(text.as_bytes()))
         .map_err(|e| miette!("cannot write `{}`: {e}", args.output.display()))?;
-    let to_stdout = args.output.as_os_str() == "-";
+    // With the rules on standard output, `outln!` sends the report to standard error (ensure_not_input).
     if args.json {
-        let text = serde_json::to_string(&result).into_diagnostic()?;
-        if to_stdout {
-            errln!("{text}");
-        } else {
-            outln!("{text}")?;
-        }
+        outln!("{}", serde_json::to_string(&result).into_diagnostic()?)?;
         return Ok(());
     }
     let (before, after) = result.train_pooled();
@@ -172,16 +166,11 @@ pub fn run(args: Args) -> miette::Result<()> {
     for k in &result.knobs {
         lines.push(format!("{}: {} → {}", k.name, k.start, k.fitted));
     }
-    if !to_stdout {
+    if args.output.as_os_str() != "-" {
         lines.push(format!("wrote {}", args.output.display()));
     }
     for line in lines {
-        // With the rules on standard output the summary goes to standard error.
-        if to_stdout {
-            errln!("{line}");
-        } else {
-            outln!("{line}")?;
-        }
+        outln!("{line}")?;
     }
     Ok(())
 }
@@ -212,10 +201,8 @@ fn examples(pairs: &[(PathBuf, PathBuf)]) -> miette::Result<Vec<Example>> {
     pairs
         .iter()
         .map(|(map, truth)| {
-            let (input, evidence) = match super::mapfile::read_any(map)? {
-                format::AnyMap::Categorical(m) => (m, None),
-                format::AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(Arc::new(Evidence::of_masses(&m)))),
-            };
+            let (input, evidence) = super::mapfile::read_fused(map)?;
+            let evidence = evidence.map(Arc::new);
             let truth = super::mapfile::read(truth)?;
             Ok(Example { name: map.display().to_string(), input, evidence, truth })
         })

@@ -99,22 +99,24 @@ impl Format {
     /// An output may also be `FORMAT:-`, standard output in that format, as ImageMagick spells it:
     /// `map:-`, `png:-` or `npy:-` ([`destination`]); `yaml:-` is [`FormatError::RosToStream`].
     pub fn of(path: &Path) -> Result<Format, FormatError> {
+        let unknown = || FormatError::UnknownExtension { path: path.to_path_buf() };
         if let Some(word) = stream_format(path) {
-            return match word.to_ascii_lowercase().as_str() {
-                "map" => Ok(Format::Text),
-                "png" => Ok(Format::Picture),
-                "npy" => Ok(Format::Npy),
-                "yaml" | "yml" => Err(FormatError::RosToStream),
-                _ => Err(FormatError::UnknownExtension { path: path.to_path_buf() }),
+            return match Format::named(word).ok_or_else(unknown)? {
+                Format::Ros => Err(FormatError::RosToStream),
+                format => Ok(format),
             };
         }
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        match ext.as_deref() {
-            Some("map") => Ok(Format::Text),
-            Some("png") => Ok(Format::Picture),
-            Some("yaml" | "yml") => Ok(Format::Ros),
-            Some("npy") => Ok(Format::Npy),
-            _ => Err(FormatError::UnknownExtension { path: path.to_path_buf() }),
+        path.extension().and_then(|e| e.to_str()).and_then(Format::named).ok_or_else(unknown)
+    }
+
+    /// The format an extension (or the `FORMAT` of `FORMAT:-`) names, case-insensitively.
+    fn named(word: &str) -> Option<Format> {
+        match word.to_ascii_lowercase().as_str() {
+            "map" => Some(Format::Text),
+            "png" => Some(Format::Picture),
+            "yaml" | "yml" => Some(Format::Ros),
+            "npy" => Some(Format::Npy),
+            _ => None,
         }
     }
 }

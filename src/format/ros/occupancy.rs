@@ -30,15 +30,6 @@ impl MapMode {
             _ => None,
         }
     }
-
-    /// The YAML word.
-    pub fn name(self) -> &'static str {
-        match self {
-            MapMode::Trinary => "trinary",
-            MapMode::Scale => "scale",
-            MapMode::Raw => "raw",
-        }
-    }
 }
 
 /// What an observed but ambiguous cell (between the thresholds) becomes.
@@ -118,15 +109,18 @@ impl Interpretation {
                 }
             }
             MapMode::Scale if !opaque => Reading::Unknown,
-            MapMode::Scale => match self.threshold(self.occupancy(px.colour)) {
-                Ok(r) => r,
-                // map_server rounds the place in the band to 0–100: the ends are free and occupied.
-                Err(_) => match self.place(self.occupancy(px.colour)).round() {
-                    p if p <= 0.0 => Reading::Free,
-                    p if p >= 100.0 => Reading::Occupied,
-                    p => Reading::Graded(p as u8),
-                },
-            },
+            MapMode::Scale => {
+                let occupancy = self.occupancy(px.colour);
+                match self.threshold(occupancy) {
+                    Ok(r) => r,
+                    // map_server rounds the place in the band to 0–100: the ends are free and occupied.
+                    Err(_) => match self.place(occupancy).round() {
+                        p if p <= 0.0 => Reading::Free,
+                        p if p >= 100.0 => Reading::Occupied,
+                        p => Reading::Graded(p as u8),
+                    },
+                }
+            }
             MapMode::Raw => {
                 // nav2 reads the grey value as the percentage itself, `negate` not applied.
                 let value = (px.colour * 255.0).round();

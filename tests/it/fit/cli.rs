@@ -108,6 +108,12 @@ fn a_zero_budget_keeps_the_starting_values() {
     assert!(text.contains("stopped by --budget"), "{text}");
     // Without --rules the office rules with their ranges were fitted: the file is that program.
     assert!(text.contains("include office\n"), "{text}");
+    // `-o -`: the same rules on standard output, the JSON summary on standard error.
+    let o = gridlore(&["fit", "--train", &train[0], "--budget", "0", "-o", "-", "--json"]);
+    assert!(o.status.success(), "{}", flat_text(&o));
+    assert_eq!(String::from_utf8_lossy(&o.stdout), text);
+    let v: serde_json::Value = serde_json::from_slice(&o.stderr).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(v["stop"], "budget");
     assert!(text.contains("override param wall_len = 5 in 3..40"), "{text}");
 }
 
