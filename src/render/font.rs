@@ -7,7 +7,7 @@ use image::{Rgb, RgbImage};
 use std::sync::OnceLock;
 
 /// The font file, compiled in so that a picture never depends on the fonts a machine has.
-const DEJAVU_SANS: &[u8] = include_bytes!("DejaVuSans.ttf");
+pub(crate) const DEJAVU_SANS: &[u8] = include_bytes!("DejaVuSans.ttf");
 
 /// The parsed font; `None` only if the embedded file were broken (then text is left out).
 fn font() -> Option<&'static FontRef<'static>> {
@@ -21,6 +21,12 @@ pub fn line_height(size: f32) -> u32 {
         let s = f.as_scaled(PxScale::from(size));
         (s.ascent() - s.descent()).ceil() as u32
     })
+}
+
+/// The size (line height, as every function here takes it) of text whose em is
+/// `em` pixels, as SVG's `font-size` means it.
+pub fn size_for_em(em: f32) -> f32 {
+    font().map_or(em, |f| em * f.height_unscaled() / f.units_per_em().unwrap_or(f.height_unscaled()))
 }
 
 /// Width in pixels of `text` drawn at `size` pixels.
@@ -43,11 +49,26 @@ pub fn text_width(text: &str, size: f32) -> u32 {
 /// Draws `text` at `size` pixels with the top of its line box at (x, y),
 /// blending each glyph's coverage over the picture; pixels outside are skipped.
 pub fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str, size: f32, colour: Rgb<u8>) {
+    coverage(text, size, |gx, gy, a| {
+        let (px, py) = (i64::from(x) + gx, i64::from(y) + gy);
+        if px < 0 || py < 0 || px >= i64::from(img.width()) || py >= i64::from(img.height()) {
+            return;
+        }
+        let under = img.get_pixel_mut(px as u32, py as u32);
+        for (u, c) in under.0.iter_mut().zip(colour.0) {
+            *u = (f32::from(*u) * (1.0 - a) + f32::from(c) * a).round() as u8;
+        }
+    });
+}
+
+/// Calls `ink(x, y, coverage)` for every pixel `text` at `size` pixels covers,
+/// relative to the top left of its line box, with coverage in [0, 1].
+pub fn coverage(text: &str, size: f32, mut ink: impl FnMut(i64, i64, f32)) {
     let Some(f) = font() else { return };
     let scale = PxScale::from(size);
     let s = f.as_scaled(scale);
-    let baseline = y as f32 + s.ascent();
-    let mut caret = x as f32;
+    let baseline = s.ascent();
+    let mut caret = 0.0f32;
     let mut previous = None;
     for ch in text.chars() {
         let id = s.glyph_id(ch);
@@ -59,16 +80,8 @@ pub fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str, size: f32, colo
         previous = Some(id);
         let Some(outline) = f.outline_glyph(glyph) else { continue };
         let bounds = outline.px_bounds();
-        outline.draw(|gx, gy, coverage| {
-            let (px, py) = (bounds.min.x as i64 + gx as i64, bounds.min.y as i64 + gy as i64);
-            if px < 0 || py < 0 || px >= img.width() as i64 || py >= img.height() as i64 {
-                return;
-            }
-            let under = img.get_pixel_mut(px as u32, py as u32);
-            let a = coverage.clamp(0.0, 1.0);
-            for (u, c) in under.0.iter_mut().zip(colour.0) {
-                *u = (f32::from(*u) * (1.0 - a) + f32::from(c) * a).round() as u8;
-            }
+        outline.draw(|gx, gy, c| {
+            ink(bounds.min.x as i64 + i64::from(gx), bounds.min.y as i64 + i64::from(gy), c.clamp(0.0, 1.0))
         });
     }
 }

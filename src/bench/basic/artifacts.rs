@@ -148,8 +148,13 @@ pub fn write_all(
         "BL: the paper's baseline filter; BK: gridlore with the paper's rules (background knowledge).",
         "Points: the mean over seeds of the mean over structures; bars: the lowest and highest seed.",
     ];
-    let svg =
-        plot::svg("ACC and CorD against uncertainty (mean over structures and seeds)", &plot_series(results), &notes);
-    written.push(write(&dir.join("acc_cord.svg"), svg.as_bytes())?);
+    let title = "ACC and CorD against uncertainty (mean over structures and seeds)";
+    let series = plot_series(results);
+    let (svg_path, png_path) = (dir.join("acc_cord.svg"), dir.join("acc_cord.png"));
+    let failed = |path: &Path, e: plot::PlotError| ArtifactError { path: path.to_owned(), source: io::Error::other(e) };
+    let svg = plot::svg(title, &series, &notes).map_err(|e| failed(&svg_path, e))?;
+    written.push(write(&svg_path, svg.as_bytes())?);
+    let picture = plot::png(title, &series, &notes).map_err(|e| failed(&png_path, e))?;
+    written.push(png(&png_path, &picture)?);
     Ok(written)
 }

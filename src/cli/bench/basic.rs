@@ -11,7 +11,7 @@ pub struct Args {
     /// Seeded repetitions per structure and level.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
     seeds: u32,
-    /// Folder for the table, JSON, maps, picture sheets and the plot.
+    /// Folder for the table, JSON, maps, picture sheets and the plot (acc_cord.svg and .png).
     #[arg(short = 'o', long = "output", alias = "out", value_name = "DIR")]
     out: Option<PathBuf>,
     /// Rule parameter override for BK, `name=value` (repeatable); applied after the

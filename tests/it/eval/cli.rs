@@ -90,7 +90,7 @@ fn bench_basic_prints_the_table_and_writes_the_output_folder() {
     let table = stdout.as_ref();
     // The default wall window is half the 15-cell width, rounded up; `--set` replaces it.
     assert!(table.contains("office rules with wall_len=8 (default wall_len 8"), "{table}");
-    for f in ["table.md", "runs.json", "summary.json", "acc_cord.svg", "sheets/door_15_r0.png"] {
+    for f in ["table.md", "runs.json", "summary.json", "acc_cord.svg", "acc_cord.png", "sheets/door_15_r0.png"] {
         assert!(out_dir.join(f).is_file(), "{f} missing");
     }
     for what in ["input", "truth", "BL", "BK"] {
