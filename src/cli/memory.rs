@@ -17,24 +17,28 @@ impl MemoryArgs {
 }
 
 /// `500M`, `2G`, `1.5GiB`, `4096` (bytes); binary units, case-insensitive.
+/// bytesize reads the number; `M` and `MB` are made binary first (bytesize takes
+/// them as powers of 1000), as `ulimit`, `free` and container limits read them.
 pub fn parse_size(text: &str) -> Result<u64, String> {
     let t = text.trim();
     let split = t.find(|c: char| !(c.is_ascii_digit() || c == '.')).unwrap_or(t.len());
     let (number, unit) = t.split_at(split);
-    let value: f64 = number.parse().map_err(|_| format!("`{text}` is not a size such as `2G` or `500M`"))?;
-    let shift = match unit.trim().to_ascii_lowercase().as_str() {
-        "" | "b" => 0,
-        "k" | "kb" | "kib" => 10,
-        "m" | "mb" | "mib" => 20,
-        "g" | "gb" | "gib" => 30,
-        "t" | "tb" | "tib" => 40,
+    if number.parse::<f64>().is_err() {
+        return Err(format!("`{text}` is not a size such as `2G` or `500M`"));
+    }
+    let unit = match unit.trim().to_ascii_lowercase().as_str() {
+        "" | "b" => "B",
+        "k" | "kb" | "kib" => "KiB",
+        "m" | "mb" | "mib" => "MiB",
+        "g" | "gb" | "gib" => "GiB",
+        "t" | "tb" | "tib" => "TiB",
         other => return Err(format!("unknown size unit `{other}` (use K, M, G or T)")),
     };
-    let bytes = value * (1u64 << shift) as f64;
-    if !(bytes.is_finite() && bytes >= 1.0 && bytes < u64::MAX as f64) {
+    let bytes = format!("{number} {unit}").parse::<bytesize::ByteSize>().map(|b| b.as_u64()).unwrap_or(0);
+    if bytes == 0 || bytes == u64::MAX {
         return Err(format!("`{text}` is not a size of at least one byte"));
     }
-    Ok(bytes as u64)
+    Ok(bytes)
 }
 
 #[cfg(test)]
@@ -50,5 +54,7 @@ mod tests {
         assert!(parse_size("2X").is_err());
         assert!(parse_size("0").is_err());
         assert!(parse_size("G").is_err());
+        assert!(parse_size("0.5").is_err(), "less than a byte");
+        assert_eq!(parse_size("1.5 k"), Ok(1536));
     }
 }

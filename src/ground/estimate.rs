@@ -84,19 +84,9 @@ pub fn estimate(program: &Program, map: &CategoricalMap) -> SizeEstimate {
     estimate_within(program, map, u64::MAX).0
 }
 
-/// Bytes as `1.5 GiB`, `20.0 MiB`, `512 B`.
+/// Bytes as `1.5 GiB`, `20.0 MiB`, `512 B` (binary units, one decimal).
 pub fn human_bytes(bytes: u64) -> String {
-    const UNITS: [&str; 6] = ["KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
-    if bytes < 1024 {
-        return format!("{bytes} B");
-    }
-    let mut value = bytes as f64 / 1024.0;
-    let mut unit = 0;
-    while value >= 1024.0 && unit + 1 < UNITS.len() {
-        value /= 1024.0;
-        unit += 1;
-    }
-    format!("{value:.1} {}", UNITS[unit])
+    bytesize::ByteSize(bytes).display().iec().to_string()
 }
 
 /// The bytes any job over `map` needs whatever its rules: the map, its
@@ -489,6 +479,14 @@ fn family_windows(program: &Program, f: &Family) -> u64 {
 mod tests {
     use super::*;
     use crate::map::{Grid, StateSet};
+
+    #[test]
+    fn sizes_read_in_binary_units_with_one_decimal() {
+        assert_eq!(human_bytes(512), "512 B");
+        assert_eq!(human_bytes(20 << 20), "20.0 MiB");
+        assert_eq!(human_bytes(3 << 29), "1.5 GiB");
+        assert_eq!(human_bytes(1536), "1.5 KiB");
+    }
 
     fn program(source: &str) -> Program {
         crate::check::analyse(source, &[]).expect("valid program").program
