@@ -1,4 +1,8 @@
 //! Cells and rows of the benchmarks' Markdown tables.
+//!
+//! Written by hand, not with a table crate (tabled, comfy-table): `bench solve`
+//! prints each row the moment it is measured, which a crate that lays out the
+//! whole table first cannot do, and the rows here are one `|`-joined line each.
 
 /// A fraction as a percentage with `decimals` decimals, `–` when undefined.
 pub fn percent(v: Option<f64>, decimals: usize) -> String {

@@ -3,8 +3,12 @@
 //!
 //! The header is parsed here by hand: it is a magic string, a version, a
 //! length and one small Python dict literal (`{'descr': '<f8',
-//! 'fortran_order': False, 'shape': (h, w, 4), }`), too little to justify a
-//! dependency. The data are streamed in batches of rows through one
+//! 'fortran_order': False, 'shape': (h, w, 4), }`). npyz 0.9 was weighed and
+//! not taken: it allocates the header length a file claims before reading it
+//! (4 GiB for a corrupt length field, as `tests/bad/huge_header_len.npy` has),
+//! reads version 1 and 2 headers as UTF-8 rather than latin-1, reports every
+//! header fault as one I/O error, and brings num-bigint and a second
+//! Python-literal parser. The data are streamed in batches of rows through one
 //! buffer of a few MiB straight into the grid, so a 10,000 × 10,000 map
 //! (3.2 GB of f64) never exists twice in memory. Every cell is validated.
 

@@ -1,5 +1,10 @@
 //! Netpbm greyscale pictures (PGM), as ROS map_server uses them: `P5` (binary)
 //! and `P2` (ASCII), maxval up to 65535 (two big-endian bytes per pixel above 255).
+//!
+//! Read here rather than with `image`'s PNM decoder: that decoder rescales samples
+//! to 8 or 16 bits when the maxval is anything else (map_server's thresholds apply
+//! to value / maxval, which the rescaling rounds), saturates a value above the
+//! maxval instead of refusing it, and its errors name no pixel.
 
 use super::error::{FormatError, PgmProblem};
 use std::path::Path;

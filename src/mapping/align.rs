@@ -10,6 +10,10 @@ use rayon::prelude::*;
 
 /// Plan pixel (u, v) (pixel units, y up) → map cell units:
 /// p = R(rotation) · scale · (mirror ? (−u, v) : (u, v)) + translation.
+///
+/// Written out rather than taken from nalgebra: its `Similarity2` has no mirror
+/// (a general `Affine2` and its inverse would be needed), and the crate would be
+/// the largest in the build for these two functions.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Similarity {
     /// Map cells per plan pixel.

@@ -1,6 +1,11 @@
 //! Exact Euclidean distance transform of a grid (Felzenszwalb & Huttenlocher, "Distance
 //! transforms of sampled functions", 2012): two passes of the 1-D lower-envelope
 //! algorithm, linear in the number of cells.
+//!
+//! Kept by hand rather than taken from `imageproc` (whose
+//! `euclidean_squared_distance_transform` is the same algorithm): that crate would add
+//! nalgebra, num, rand 0.10 and about 35 other crates to the build for these 60 lines,
+//! and its input is an 8-bit image, which every caller would first have to build.
 
 /// Distance (in cells) from every cell of a `width` × `height` grid (row-major, bottom
 /// row first) to the nearest cell where `feature` is true; infinite if there is none.
