@@ -79,6 +79,9 @@ def _as_map(map: Any) -> np.ndarray:
     if a.ndim == 3 and a.shape[2] == 4:
         return np.ascontiguousarray(a, dtype=np.float64)
     if a.ndim == 2:
+        if np.issubdtype(a.dtype, np.integer) and a.size and 0 <= a.min() and a.max() <= 3:
+            # One byte a cell; anything else goes as float64 so that the error names the bad cell.
+            return np.ascontiguousarray(a, dtype=np.uint8)
         if not (np.issubdtype(a.dtype, np.integer) or np.issubdtype(a.dtype, np.floating)):
             raise MapError(f"state codes must be integers 0..3, got dtype {a.dtype}")
         return np.ascontiguousarray(a, dtype=np.float64)
@@ -168,8 +171,6 @@ def read_map_with_frame(path: Union[str, "os.PathLike[str]"], ambiguous: str = "
     """
     values, shape, frame = _gridlore.read_map(path, _ambiguous(ambiguous))
     a = values.reshape(shape)
-    if len(shape) == 2:
-        a = a.astype(np.uint8)
     return a, (Frame(*frame) if frame is not None else None)
 
 

@@ -1,6 +1,6 @@
 """Type stubs of the native module; use the wrappers in ``gridlore`` (they document every argument)."""
 
-from typing import List, Optional, Tuple
+from typing import List, Optional, Tuple, Union
 import os
 
 import numpy as np
@@ -16,14 +16,14 @@ class DeriveError(GridloreError): ...
 
 def check_json(source: str, name: str, params: List[Tuple[str, str]]) -> str: ...
 def derive_codes(
-    array: npt.NDArray[np.float64],
+    array: Union[npt.NDArray[np.uint8], npt.NDArray[np.float64]],
     rules: Optional[str],
     params: List[Tuple[str, str]],
     timeout: Optional[float],
     threads: int,
 ) -> Tuple[npt.NDArray[np.uint8], str]: ...
 def explain_json(
-    array: npt.NDArray[np.float64],
+    array: Union[npt.NDArray[np.uint8], npt.NDArray[np.float64]],
     x: int,
     y: int,
     rules: Optional[str],
@@ -34,9 +34,9 @@ def explain_json(
 ) -> str: ...
 def read_map(
     path: "str | os.PathLike[str]", ambiguous_unknown: bool
-) -> Tuple[npt.NDArray[np.float64], List[int], Optional[Tuple[float, float, float, float]]]: ...
+) -> Tuple[Union[npt.NDArray[np.uint8], npt.NDArray[np.float64]], List[int], Optional[Tuple[float, float, float, float]]]: ...
 def write_map(
     path: "str | os.PathLike[str]",
-    array: npt.NDArray[np.float64],
+    array: Union[npt.NDArray[np.uint8], npt.NDArray[np.float64]],
     frame: Optional[Tuple[float, float, float, float]],
 ) -> List[str]: ...

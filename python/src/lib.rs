@@ -72,11 +72,20 @@ fn check_json(source: &str, name: &str, params: Vec<(String, String)>) -> PyResu
     serde_json::to_string(&records).map_err(|e| GridloreError::new_err(e.to_string()))
 }
 
-/// A map from an array, top row first: `(h, w)` state codes (uint8 masks 0 ∅, 1 e, 2 o, 3 Θ)
-/// or `(h, w, 4)` float64 masses in the order m(∅), m(e), m(o), m(Θ).
-fn map_of(array: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<AnyMap> {
-    let shape = array.shape().to_vec();
+/// A map from an array, top row first: `(h, w)` state codes (masks 0 ∅, 1 e, 2 o, 3 Θ, as uint8
+/// or float64) or `(h, w, 4)` float64 masses in the order m(∅), m(e), m(o), m(Θ).
+fn map_of(array: &Bound<'_, PyAny>) -> PyResult<AnyMap> {
+    // uint8 codes are taken as they are: a 20,000² map of codes is 400 MB, not 3.2 GB as float64.
+    if let Ok(codes) = array.extract::<PyReadonlyArrayDyn<'_, u8>>() {
+        let values = codes.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        return map_from(codes.shape(), values, f64::from);
+    }
+    let array = array.extract::<PyReadonlyArrayDyn<'_, f64>>()?;
     let values = array.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+    map_from(array.shape(), values, |v| v)
+}
+
+fn map_from<T: Copy>(shape: &[usize], values: &[T], float: impl Fn(T) -> f64) -> PyResult<AnyMap> {
     let (h, w) = match shape[..] {
         [h, w] | [h, w, 4] if h > 0 && w > 0 => (h, w),
         _ => {
@@ -89,11 +98,11 @@ fn map_of(array: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<AnyMap> {
     let (wu, hu) = (u32::try_from(w).map_err(|_| too_large())?, u32::try_from(h).map_err(|_| too_large())?);
     if shape.len() == 2 {
         let mut cells = Vec::with_capacity(w * h);
-        for (i, row) in values.chunks_exact(w).rev().enumerate() {
+        for (y, row) in values.chunks_exact(w).rev().enumerate() {
             for (x, &v) in row.iter().enumerate() {
+                let v = float(v);
                 let code = v as u8;
                 if f64::from(code) != v || code > 3 {
-                    let y = i;
                     return Err(MapError::new_err(format!(
                         "cell ({x},{y}) (array row {}, column {x}): state code {v} is not 0 (conflict), 1 (empty), 2 (occupied) or 3 (unknown)",
                         h - 1 - y
@@ -107,7 +116,7 @@ fn map_of(array: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<AnyMap> {
     let mut cells = Vec::with_capacity(w * h);
     for (i, row) in values.chunks_exact(4 * w).rev().enumerate() {
         for (x, m) in row.chunks_exact(4).enumerate() {
-            let m = Mass([m[0], m[1], m[2], m[3]]);
+            let m = Mass([float(m[0]), float(m[1]), float(m[2]), float(m[3])]);
             let m = format::npy::accept_masses(m, false)
                 .map_err(|e| MapError::new_err(format!("cell ({x},{i}) (array row {}, column {x}): {e}", h - 1 - i)))?;
             cells.push(m);
@@ -145,7 +154,7 @@ fn run_detached(py: Python<'_>, program: &Program, map: &CategoricalMap, options
 #[pyo3(signature = (array, rules, params, timeout, threads))]
 fn derive_codes<'py>(
     py: Python<'py>,
-    array: PyReadonlyArrayDyn<'py, f64>,
+    array: Bound<'py, PyAny>,
     rules: Option<&str>,
     params: Vec<(String, String)>,
     timeout: Option<f64>,
@@ -164,7 +173,7 @@ fn derive_codes<'py>(
 #[allow(clippy::too_many_arguments)] // one per keyword of the Python function
 fn explain_json(
     py: Python<'_>,
-    array: PyReadonlyArrayDyn<'_, f64>,
+    array: Bound<'_, PyAny>,
     x: u32,
     y: u32,
     rules: Option<&str>,
@@ -198,17 +207,17 @@ fn read_map<'py>(
     py: Python<'py>,
     path: PathBuf,
     ambiguous_unknown: bool,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Vec<usize>, Option<(f64, f64, f64, f64)>)> {
+) -> PyResult<(Bound<'py, PyAny>, Vec<usize>, Option<(f64, f64, f64, f64)>)> {
     let ambiguous = if ambiguous_unknown { Ambiguous::Unknown } else { Ambiguous::Conflict };
     let map = format::read_map_with(&path, &ReadOptions { ambiguous }).map_err(|e| map_error(&e))?;
     let (w, h) = (map.width(), map.height());
     let frame = format::read_frame(&path, w, h).map_err(|e| map_error(&e))?;
     let frame = frame.map(|f| (f.resolution, f.origin[0], f.origin[1], f.origin[2]));
     let (values, shape) = match &map {
-        AnyMap::Categorical(m) => (codes(m).into_iter().map(f64::from).collect(), vec![h as usize, w as usize]),
-        AnyMap::Mass(m) => (mass_values(m), vec![h as usize, w as usize, 4]),
+        AnyMap::Categorical(m) => (PyArray1::from_vec(py, codes(m)).into_any(), vec![h as usize, w as usize]),
+        AnyMap::Mass(m) => (PyArray1::from_vec(py, mass_values(m)).into_any(), vec![h as usize, w as usize, 4]),
     };
-    Ok((PyArray1::from_vec(py, values), shape, frame))
+    Ok((values, shape, frame))
 }
 
 fn mass_values(m: &MassMap) -> Vec<f64> {
@@ -220,11 +229,7 @@ fn mass_values(m: &MassMap) -> Vec<f64> {
 /// categorized. Returns the warnings (conflict cells a ROS map cannot hold).
 #[pyfunction]
 #[pyo3(signature = (path, array, frame))]
-fn write_map(
-    path: PathBuf,
-    array: PyReadonlyArrayDyn<'_, f64>,
-    frame: Option<(f64, f64, f64, f64)>,
-) -> PyResult<Vec<String>> {
+fn write_map(path: PathBuf, array: Bound<'_, PyAny>, frame: Option<(f64, f64, f64, f64)>) -> PyResult<Vec<String>> {
     let map = map_of(&array)?;
     let frame = frame.map(|(resolution, x, y, yaw)| MapFrame { resolution, origin: [x, y, yaw] });
     if let Some(f) = &frame {

@@ -64,7 +64,11 @@ def test_masses_and_codes_of_the_same_map_derive_alike():
     codes = gridlore.read_map(example("office.map"))
     one_hot = np.eye(4)[codes]  # code k -> mass 1 on channel k
     assert one_hot.shape == codes.shape + (4,)
+    assert codes.dtype == np.uint8
     a, ra = gridlore.derive(codes)
+    # Codes of any integer or float type give the same map.
+    for other in (codes.astype(np.int64), codes.astype(np.float64)):
+        np.testing.assert_array_equal(gridlore.derive(other)[0], a)
     b, rb = gridlore.derive(one_hot.astype(np.float32))  # float32 masses are accepted as in .npy
     np.testing.assert_array_equal(a, b)
     assert ra["falsified_weight"] == rb["falsified_weight"]
@@ -101,6 +105,9 @@ def test_bad_maps_raise_map_errors_naming_the_cell():
         gridlore.derive(bad)
     with pytest.raises(gridlore.MapError, match="state code 7"):
         gridlore.derive(np.array([[1, 7]]))
+    # 259 would be 3 after a cast to uint8: it must be refused, not wrapped.
+    with pytest.raises(gridlore.MapError, match=r"cell \(0,0\).*state code 259"):
+        gridlore.derive(np.array([[259, 1]], dtype=np.int64))
     with pytest.raises(gridlore.MapError):
         gridlore.derive(np.zeros((2, 2, 3)))
     with pytest.raises(gridlore.MapError, match="missing.map"):
