@@ -39,21 +39,33 @@ struct TooLarge {
 const MAX_PIXELS: u64 = 1 << 30;
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let is_png = gridlore::format::Format::of(&args.output).ok() == Some(gridlore::format::Format::Picture);
-    if !is_png {
-        return Err(NotPng(args.output).into());
-    }
+    ensure_png(&args.output)?;
     ensure_not_input(&args.output, &[&args.input])?;
     let map = super::mapfile::read_any(&args.input)?;
-    let pixels = map.width() as u64 * map.height() as u64 * (args.scale as u64).pow(2);
-    if pixels > MAX_PIXELS || (map.width() as u64 * args.scale as u64) > u32::MAX as u64 {
-        return Err(TooLarge { width: map.width(), height: map.height(), scale: args.scale }.into());
+    write_picture(&args.output, &map, args.scale, !args.no_legend)
+}
+
+/// Refuses a picture output that is not a PNG (before any work is done).
+pub fn ensure_png(output: &std::path::Path) -> miette::Result<()> {
+    let is_png = gridlore::format::Format::of(output).ok() == Some(gridlore::format::Format::Picture);
+    if is_png {
+        Ok(())
+    } else {
+        Err(NotPng(output.to_owned()).into())
     }
-    let (img, notes) = match &map {
-        AnyMap::Categorical(m) => (categorical_image(m, args.scale), Vec::new()),
-        AnyMap::Mass(m) => (mass_image(m, args.scale), mass_notes(args.scale)),
+}
+
+/// Draws `map` at `scale` pixels per cell side, with the legend strip if asked, and writes it.
+pub fn write_picture(output: &std::path::Path, map: &AnyMap, scale: u32, with_legend: bool) -> miette::Result<()> {
+    let pixels = map.width() as u64 * map.height() as u64 * (scale as u64).pow(2);
+    if pixels > MAX_PIXELS || (map.width() as u64 * scale as u64) > u32::MAX as u64 {
+        return Err(TooLarge { width: map.width(), height: map.height(), scale }.into());
+    }
+    let (img, notes) = match map {
+        AnyMap::Categorical(m) => (categorical_image(m, scale), Vec::new()),
+        AnyMap::Mass(m) => (mass_image(m, scale), mass_notes(scale)),
     };
-    let img = if args.no_legend { img } else { legend::append(&img, &legend::states(), &notes) };
-    picture::write_png(gridlore::format::destination(&args.output), &img)?;
+    let img = if with_legend { legend::append(&img, &legend::states(), &notes) } else { img };
+    picture::write_png(gridlore::format::destination(output), &img)?;
     Ok(())
 }

@@ -27,6 +27,13 @@ pub struct Args {
     /// much weight going back would lose (SEMANTICS §3.10).
     #[arg(short, long, value_name = "DERIVED")]
     pub output: Option<PathBuf>,
+    /// Also draw the derived map as a picture to look at (`.png`, `--scale` pixels per cell, a
+    /// legend under it); `-o X.png` writes the map itself, one pixel per cell, to be read back.
+    #[arg(long, value_name = "PNG")]
+    pub picture: Option<PathBuf>,
+    /// Pixels per cell side in `--picture`.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub scale: u32,
     /// In a derived `.npy`, the keep cost at which a changed cell's state gets mass 3/4.
     #[arg(long, value_name = "K", default_value_t = gridlore::explain::strength::DEFAULT_MASS_SCALE)]
     pub mass_scale: u64,
@@ -120,6 +127,13 @@ pub fn run(args: Args) -> miette::Result<()> {
         ensure_not_input(out, &inputs)?;
         format::Format::of(out)?;
     }
+    if let Some(picture) = &args.picture {
+        let mut inputs: Vec<&Path> = vec![&args.map];
+        inputs.extend(args.rules.paths());
+        inputs.extend(args.output.as_deref());
+        super::render::ensure_png(picture)?;
+        ensure_not_input(picture, &inputs)?;
+    }
     args.frame.check()?;
     let (map, masses) = match super::mapfile::read_any(&args.map)? {
         format::AnyMap::Categorical(m) => (m, None),
@@ -140,12 +154,15 @@ pub fn run(args: Args) -> miette::Result<()> {
         Some(out) => print_warnings(&format::write_categorical(out, &d.derived, frame.as_ref())?),
         None => {}
     }
+    if let Some(picture) = &args.picture {
+        super::render::write_picture(picture, &format::AnyMap::Categorical(d.derived.clone()), args.scale, true)?;
+    }
     let write = t.elapsed().as_secs_f64();
     if args.json {
         outln!("{}", summary_json(&map, d, write))?;
     } else {
         out!("{}", summary_text(&args.map.display().to_string(), &map, d, write))?;
-        if let Some(out) = &args.output {
+        for out in args.output.iter().chain(&args.picture) {
             outln!("wrote {}", out.display())?;
         }
     }

@@ -87,6 +87,33 @@ fn render_categorical_and_mass_maps() {
 }
 
 #[test]
+fn solve_draws_a_picture_beside_the_map_it_writes() {
+    let d = tempfile::tempdir().expect("tempdir");
+    let (map, pic) = (d.path().join("derived.png"), d.path().join("look.png"));
+    let input = fig1("fig1d.map");
+    let o = gridlore(&["solve", &input, "-o", path_str(&map), "--picture", path_str(&pic), "--scale", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("wrote") && out.contains("look.png"), "{out}");
+    // The map stays one pixel per cell, to be read back; the picture is the same map at 5 × 5
+    // pixels a cell, with the legend under it.
+    let cells = image::open(&map).expect("png").to_rgb8();
+    assert_eq!(cells.dimensions(), (5, 5));
+    let img = image::open(&pic).expect("png").to_rgb8();
+    assert!(img.width() >= 25 && img.height() > 25 + 12, "{:?}", img.dimensions());
+    let derived = gridlore::format::read_categorical(&map).expect("derived map");
+    let colour = gridlore::render::palette::colour;
+    for (x, y) in (0..5).flat_map(|x| (0..5).map(move |y| (x, y))) {
+        let state = *derived.get(gridlore::map::Cell::new(x, 4 - y));
+        assert_eq!(img.get_pixel(5 * x + 2, 5 * y + 2).0, colour(state), "cell ({x},{})", 4 - y);
+    }
+    // Not a PNG, or the input itself: refused before solving.
+    let o = gridlore(&["solve", &input, "--picture", path_str(&d.path().join("look.map"))]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("PNG"), "{}", stderr(&o));
+}
+
+#[test]
 fn convert_between_formats_and_warn_about_conflicts() {
     let d = tempfile::tempdir().expect("tempdir");
     let yaml = d.path().join("fig1d.yaml");
