@@ -64,6 +64,9 @@ pub fn run(args: Args) -> miette::Result<()> {
         None => None,
     };
     let (map, evidence) = super::mapfile::read_fused(&args.map)?;
+    if all_paths.is_some() {
+        super::render::ensure_drawable(map.width(), map.height(), args.scale)?;
+    }
     let mut options = args.solver.options()?;
     options.evidence = evidence.map(std::sync::Arc::new);
     let run = with_spinner(&map, || run_pipeline(&program, &map, &options))?;

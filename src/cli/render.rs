@@ -45,6 +45,15 @@ pub fn run(args: Args) -> miette::Result<()> {
     write_picture(&args.output, &map, args.scale, !args.no_legend)
 }
 
+/// Refuses a picture of a `width` × `height` map at `scale` that would exhaust memory.
+pub fn ensure_drawable(width: u32, height: u32, scale: u32) -> miette::Result<()> {
+    let pixels = u64::from(width) * u64::from(height) * u64::from(scale).pow(2);
+    if pixels > MAX_PIXELS || u64::from(width) * u64::from(scale) > u64::from(u32::MAX) {
+        return Err(TooLarge { width, height, scale }.into());
+    }
+    Ok(())
+}
+
 /// Refuses a picture output that is not a PNG (before any work is done).
 pub fn ensure_png(output: &std::path::Path) -> miette::Result<()> {
     let is_png = gridlore::format::Format::of(output).ok() == Some(gridlore::format::Format::Picture);
@@ -57,10 +66,7 @@ pub fn ensure_png(output: &std::path::Path) -> miette::Result<()> {
 
 /// Draws `map` at `scale` pixels per cell side, with the legend strip if asked, and writes it.
 pub fn write_picture(output: &std::path::Path, map: &AnyMap, scale: u32, with_legend: bool) -> miette::Result<()> {
-    let pixels = map.width() as u64 * map.height() as u64 * (scale as u64).pow(2);
-    if pixels > MAX_PIXELS || (map.width() as u64 * scale as u64) > u32::MAX as u64 {
-        return Err(TooLarge { width: map.width(), height: map.height(), scale }.into());
-    }
+    ensure_drawable(map.width(), map.height(), scale)?;
     let (img, notes) = match map {
         AnyMap::Categorical(m) => (categorical_image(m, scale), Vec::new()),
         AnyMap::Mass(m) => (mass_image(m, scale), mass_notes(scale)),
