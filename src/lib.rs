@@ -9,10 +9,11 @@
 //! weighted CNF ──solve──▶ assignment ──derive──▶ derived map ──explain──▶ reasons per cell
 //! ```
 //!
-//! Beside it: the map model ([`map`]), its file formats and atomic output
-//! ([`mod@format`]), pictures ([`render`]), mapping laser logs ([`mapping`]),
-//! generators ([`generate`]), the paper's metrics and baseline ([`eval`])
-//! and the benchmarks ([`mod@bench`]).
+//! Beside it: the canonical layout of `.rules` text ([`mod@fmt`]), the map
+//! model ([`map`]), its file formats and atomic output ([`mod@format`]),
+//! pictures ([`render`]), mapping laser logs ([`mapping`]), generators
+//! ([`generate`]), the paper's metrics and baseline ([`eval`]) and the
+//! benchmarks ([`mod@bench`]).
 //!
 //! The front door is [`derive()`]: rules as text and a fused map in, the derived map out.
 //!
@@ -36,6 +37,7 @@ pub mod eval;
 pub mod expect;
 pub mod explain;
 pub mod fit;
+pub mod fmt;
 pub mod format;
 pub mod generate;
 pub mod ground;

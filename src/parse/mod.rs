@@ -2,19 +2,22 @@
 //!
 //! pest stays inside this module: one builder function per grammar rule,
 //! children taken through a checked cursor (a tree the builder does not
-//! expect is an internal error, never a panic).
+//! expect is an internal error, never a panic). The one exception is
+//! `concrete_tree`, pest's own tree, for the formatter (`crate::fmt`), which
+//! needs every token as written, parentheses included, where the AST keeps meaning.
 
 mod depth;
 mod error;
 mod syntax;
 
 pub use error::ParseError;
+pub(crate) use syntax::Rule;
 
 use crate::ast::*;
 use crate::diag::{Span, Spanned};
 use pest::iterators::Pair;
 use pest::Parser as _;
-use syntax::{Grammar, Rule};
+use syntax::Grammar;
 
 /// Parses a whole program.
 ///
@@ -90,6 +93,16 @@ pub fn parse_at(source: &str, base: usize) -> Result<File, ParseError> {
     })();
     BASE.with(|b| b.set(saved));
     result
+}
+
+/// pest's tree of a program that [`parse`] accepts: every token as written, with its span.
+///
+/// # Errors
+/// Those of [`parse`].
+pub(crate) fn concrete_tree(source: &str) -> Result<Pair<'_, Rule>, ParseError> {
+    parse(source)?;
+    let mut pairs = Grammar::parse(Rule::file, source).map_err(|e| syntax::syntax_error(&e, source))?;
+    pairs.next().ok_or(ParseError::Internal { rule: "file".into(), span: (0, 0).into() })
 }
 
 /// Parses a parameter value as written after `=` or in `--set NAME=VALUE`.

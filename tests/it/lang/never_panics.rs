@@ -1,4 +1,4 @@
-//! The parser and checker never panic: on arbitrary text, on soups of the
+//! The parser, checker and formatter never panic: on arbitrary text, on soups of the
 //! language's own tokens, and on the shipped program with random edits.
 //! Every diagnostic is also rendered, which fails on spans outside the text.
 
@@ -91,6 +91,10 @@ const VOCABULARY: &[&str] = &[
 ];
 
 fn exercise(source: &str, overrides: &[(String, String)]) {
+    // The formatter refuses what does not parse and is a fixpoint on what does.
+    if let Ok(formatted) = gridlore::fmt::format_source(source) {
+        assert_eq!(gridlore::fmt::format_source(&formatted).as_ref(), Ok(&formatted), "{source:?}");
+    }
     match check::analyse(source, overrides) {
         Ok(checked) => {
             // The printer must cope with whatever the checker accepted, and print it back.

@@ -8,7 +8,7 @@ use gridlore::ir::Program;
 
 /// The IR's Debug text with every `Span { start: .., end: .. }` blanked: the
 /// printed program puts each node somewhere else in its text.
-fn without_spans(p: &Program) -> String {
+pub(super) fn without_spans(p: &Program) -> String {
     let text = format!("{p:?}");
     let mut out = String::with_capacity(text.len());
     let mut rest = text.as_str();
