@@ -163,6 +163,18 @@ pub struct LoadFailure {
     errors: Vec<Problem>,
 }
 
+impl LoadFailure {
+    /// The syntax errors of the one file `text`, named `name`, rendered as `check` renders
+    /// them (for `gridlore fmt`, which refuses a file that does not parse).
+    pub fn syntax(name: &str, text: &str, errors: Vec<ParseError>) -> LoadFailure {
+        LoadFailure {
+            summary: summary(name, errors.len()),
+            source_code: Sources::single(name, text),
+            errors: errors.into_iter().map(Problem::Parse).collect(),
+        }
+    }
+}
+
 #[derive(Debug, Error, Diagnostic)]
 enum Problem {
     #[error(transparent)]

@@ -16,6 +16,7 @@ mod demo;
 mod eval;
 mod explain;
 mod fit;
+mod fmt;
 mod frame_args;
 mod fuse;
 mod info;
@@ -74,6 +75,9 @@ enum Command {
     Check(check::Args),
     /// Print a checked rule program as the grounder sees it.
     Show(show::Args),
+    /// Lay out rules files in the canonical layout, in place (`-`: standard input to standard
+    /// output); with --check, write nothing and print a diff for each file not laid out so.
+    Fmt(fmt::Args),
     /// Run a rule file's tests: derive maps and check their `; expect` lines.
     Test(test::Args),
     /// Fuse mass maps with the conjunctive rule: `fuse A.npy B.npy -o F.npy`.
@@ -132,6 +136,7 @@ pub fn main() -> ExitCode {
         Command::Rules(args) => rules::run(args),
         Command::Check(args) => check::run(args),
         Command::Show(args) => show::run(args),
+        Command::Fmt(args) => fmt::run(args),
         Command::Test(args) => test::run(args),
         Command::Fuse(args) => fuse::run(args),
         Command::Convert(args) => convert::run(args),

@@ -1,6 +1,7 @@
 //! The command line: each command end to end.
 
 mod check;
+mod fmt;
 mod frames;
 mod maps;
 mod outputs;
