@@ -472,7 +472,8 @@ impl Program<'_> {
             _ => {
                 self.count(assumed, depth);
                 self.one_of(&[">=", ">", "<=", "<", "==", "!="]);
-                self.one_of(&["0", "3", "k", "r", "75%", "37.5%", "3/8", "0.5", "2 * k - 1", "(k + 1) / 2"]);
+                // `3 / 2` is a division (1) and `3/8` a ratio: spaces decide, so the formatter must keep them apart.
+                self.one_of(&["0", "3", "k", "r", "75%", "37.5%", "3/8", "0.5", "2 * k - 1", "(k + 1) / 2", "3 / 2"]);
             }
         }
     }
