@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Two gridlore binaries side by side on the same job: medians of N runs, each in its own process.
 
-    python3 bench/ab.py BASE NEW --runs 3 -- solve MAP [ARGS...]
+    python3 bench/ab.py --runs 3 BASE NEW -- solve MAP [ARGS...]
 
 Runs alternate (base, new, base, new, ...) so that a busy machine slows both alike. Prints, per
 binary, the median wall, user and system seconds and peak resident memory (from wait4's rusage),
