@@ -229,11 +229,10 @@ pub fn counterfactuals(run: &Run, fused: &CategoricalMap, c: Cell) -> Vec<Counte
     // `E ∨ O` clause) or in none: a link clause joins them for the split and
     // is taken out again, so the component holds every clause either reaches.
     let link = [e.pos_lit(), o.pos_lit()];
-    let hard = cnf.hard.iter().map(|c| &c[..]).chain(std::iter::once(&link[..]));
-    let comps = components::split(cnf.n_vars, hard, &cnf.soft);
-    let Some(mut comp) = comps.into_iter().find(|k| k.vars.binary_search(&e.idx32()).is_ok()) else {
-        return Vec::new();
-    };
+    let hard: Vec<&[Lit]> = cnf.hard.iter().map(|c| &c[..]).chain(std::iter::once(&link[..])).collect();
+    let parts = components::partition(cnf.n_vars, &hard, &cnf.soft);
+    let Some(k) = parts.component_of(e.idx32()) else { return Vec::new() };
+    let mut comp = parts.component(k, &hard, &cnf.soft);
     // The link clause came last, so it is the component's last hard clause.
     comp.hard.pop();
     let local = |v: Var| comp.vars.binary_search(&v.idx32()).ok().map(|i| Var::new(i as u32));

@@ -127,6 +127,43 @@ fn unweighted_fallback(c: &components::Component, fallback: &[bool]) -> Option<o
     })
 }
 
+/// How one component of a decomposed solve came out.
+enum Part {
+    /// Nothing to write: no soft literal, and the fallback satisfies the hard clauses.
+    Kept,
+    /// Enumerated: the model as bits over the component's variables, and its cost.
+    Bits(u32, u64),
+    /// Solved by OLL.
+    Solved(oll::Outcome),
+}
+
+/// Solves component `k` of `parts` without copying it out unless it is large.
+fn solve_part(
+    parts: &components::Partition,
+    k: usize,
+    cnf: &WeightedCnf,
+    fallback: &[bool],
+    deadline: &Deadline,
+    backend: sat::Backend,
+) -> Result<Part, oll::Infeasible> {
+    let hard = || parts.hard(k).iter().map(|&i| cnf.hard[i as usize].iter().map(|&l| parts.localize(l)));
+    let vars = parts.vars(k);
+    if parts.soft(k).is_empty() {
+        let holds = |l: &rustsat::types::Lit| fallback.get(l.var().idx()).copied().unwrap_or(false) != l.is_neg();
+        if parts.hard(k).iter().all(|&i| cnf.hard[i as usize].iter().any(holds)) {
+            return Ok(Part::Kept);
+        }
+    }
+    if vars.len() <= exhaustive::MAX_VARS {
+        let soft = parts.soft(k).iter().map(|&i| (parts.localize(cnf.soft[i as usize].0), cnf.soft[i as usize].1));
+        return exhaustive::solve_view(vars.len(), hard(), soft)
+            .map(|(a, cost)| Part::Bits(a, cost))
+            .ok_or(oll::Infeasible);
+    }
+    solve_by_oll(&parts.component(k, cnf.hard.iter().as_slice(), &cnf.soft), &cnf.levels, deadline, backend)
+        .map(Part::Solved)
+}
+
 /// Solves `cnf` to optimality, or until the timeout. `fallback` gives the
 /// value of every variable of a component the deadline cut off before its
 /// first model (it must satisfy the hard clauses that do not involve rules:
@@ -157,51 +194,75 @@ pub fn solve_until(
         return Err(SolveError::Infeasible);
     }
     let deadline = *deadline;
-    let hard = cnf.hard.iter().map(|c| &c[..]);
-    let mut comps = components::split(cnf.n_vars, hard, &cnf.soft);
-    if !options.decompose {
-        // One OLL problem for everything that carries weight; the parts without
-        // any keep their fused states as in a decomposed solve.
-        let (kept, weighted): (Vec<_>, Vec<_>) =
-            comps.into_iter().partition(|c| unweighted_fallback(c, fallback).is_some());
-        comps = kept;
-        comps.push(components::merge(weighted));
-    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
         .map_err(|_| SolveError::Threads(options.threads))?;
-    let results: Vec<Result<oll::Outcome, oll::Infeasible>> = pool.install(|| {
-        comps
-            .par_iter()
-            .map(|c| {
-                if let Some(kept) = unweighted_fallback(c, fallback) {
-                    return Ok(kept);
-                }
-                if options.decompose {
-                    solve_component(c, &cnf.levels, &deadline, options.backend)
-                } else {
-                    solve_by_oll(c, &cnf.levels, &deadline, options.backend)
-                }
-            })
-            .collect()
-    });
     let mut model = fallback.to_vec();
     model.resize(cnf.n_vars as usize, false);
     let mut lower_bound = cnf.offset;
-    for (c, r) in comps.iter().zip(results) {
-        let r = r.map_err(|_| SolveError::Infeasible)?;
-        if let Some(m) = r.model {
-            for (local, global) in c.vars.iter().enumerate() {
-                model[*global as usize] = m[local];
+    let parts = components::partition(cnf.n_vars, cnf.hard.iter().as_slice(), &cnf.soft);
+    let n_components = if options.decompose {
+        let results: Vec<Result<Part, oll::Infeasible>> = pool.install(|| {
+            (0..parts.len())
+                .into_par_iter()
+                .map(|k| solve_part(&parts, k, cnf, fallback, &deadline, options.backend))
+                .collect()
+        });
+        for (k, r) in results.into_iter().enumerate() {
+            let vars = parts.vars(k);
+            match r.map_err(|_| SolveError::Infeasible)? {
+                Part::Kept => {}
+                Part::Bits(a, cost) => {
+                    for (i, global) in vars.iter().enumerate() {
+                        model[*global as usize] = a >> i & 1 == 1;
+                    }
+                    lower_bound += cost;
+                }
+                Part::Solved(outcome) => {
+                    if let Some(m) = outcome.model {
+                        for (local, global) in vars.iter().enumerate() {
+                            model[*global as usize] = m[local];
+                        }
+                    }
+                    lower_bound += outcome.lower_bound;
+                }
             }
         }
-        lower_bound += r.lower_bound;
-    }
+        parts.len()
+    } else {
+        // One OLL problem for everything that carries weight; the parts without
+        // any keep their fused states as in a decomposed solve.
+        let comps: Vec<components::Component> =
+            (0..parts.len()).map(|k| parts.component(k, cnf.hard.iter().as_slice(), &cnf.soft)).collect();
+        let (kept, weighted): (Vec<_>, Vec<_>) =
+            comps.into_iter().partition(|c| unweighted_fallback(c, fallback).is_some());
+        let mut comps = kept;
+        comps.push(components::merge(weighted));
+        let results: Vec<Result<oll::Outcome, oll::Infeasible>> = pool.install(|| {
+            comps
+                .par_iter()
+                .map(|c| match unweighted_fallback(c, fallback) {
+                    Some(kept) => Ok(kept),
+                    None => solve_by_oll(c, &cnf.levels, &deadline, options.backend),
+                })
+                .collect()
+        });
+        for (c, r) in comps.iter().zip(results) {
+            let r = r.map_err(|_| SolveError::Infeasible)?;
+            if let Some(m) = r.model {
+                for (local, global) in c.vars.iter().enumerate() {
+                    model[*global as usize] = m[local];
+                }
+            }
+            lower_bound += r.lower_bound;
+        }
+        comps.len()
+    };
     let cost = cnf.cost(&|l: rustsat::types::Lit| model[l.var().idx()] != l.is_neg());
     // A bound above a model's cost cannot be: the solver's bookkeeping is wrong.
     if lower_bound > cost {
         return Err(SolveError::Unsound { cost, lower_bound });
     }
-    Ok(Solution { optimal: cost == lower_bound, model, cost, lower_bound, components: comps.len() })
+    Ok(Solution { optimal: cost == lower_bound, model, cost, lower_bound, components: n_components })
 }
