@@ -9,7 +9,8 @@
 //! weighted CNF ──solve──▶ assignment ──derive──▶ derived map ──explain──▶ reasons per cell
 //! ```
 //!
-//! Beside it: the canonical layout of `.rules` text ([`mod@fmt`]), the map
+//! Beside it: the canonical layout of `.rules` text ([`mod@fmt`]), a language
+//! server for editors (`lsp`, with the `lsp` feature), the map
 //! model ([`map`]), its file formats and atomic output ([`mod@format`]),
 //! pictures ([`render`]), mapping laser logs ([`mapping`]), generators
 //! ([`generate`]), the paper's metrics and baseline ([`eval`]) and the
@@ -43,6 +44,8 @@ pub mod generate;
 pub mod ground;
 pub mod ir;
 pub mod lower;
+#[cfg(feature = "lsp")]
+pub mod lsp;
 pub mod map;
 pub mod mapping;
 pub mod parse;

@@ -18,7 +18,8 @@ enum Dom {
 }
 
 /// The shapes, in the order suggestions are tried.
-const SHAPES: [&str; 8] = ["moore", "vonneumann", "rect", "lines", "rects", "placements", "regions", "border"];
+pub(crate) const SHAPES: [&str; 8] =
+    ["moore", "vonneumann", "rect", "lines", "rects", "placements", "regions", "border"];
 
 impl Checker {
     /// A domain that must be a pattern.

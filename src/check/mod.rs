@@ -28,6 +28,11 @@ pub use limits::*;
 pub use modules::{Root, BUILTIN};
 pub use sources::{SourceFile, Sources};
 pub use types::Type;
+// The words the checker resolves, for the language server's completion and hover.
+#[cfg_attr(not(feature = "lsp"), allow(unused_imports))]
+pub(crate) use domain::SHAPES;
+#[cfg_attr(not(feature = "lsp"), allow(unused_imports))]
+pub(crate) use rules::STATE_WORDS;
 
 use crate::ast;
 use crate::diag::Spanned;

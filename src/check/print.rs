@@ -516,3 +516,27 @@ fn collect_families<'a>(e: &'a Expr, out: &mut Vec<Option<&'a Family>>) {
         }
     }
 }
+
+/// A family as `show` prints it inside `rule` (stencil and group names resolved).
+#[cfg_attr(not(feature = "lsp"), allow(dead_code))]
+pub(crate) fn family_text(program: &Program, rule: &Rule, family: &Family) -> String {
+    struct Shown<'a>(Printer<'a>, &'a Family);
+    impl Display for Shown<'_> {
+        fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+            self.0.family(f, self.1)
+        }
+    }
+    Shown(Printer::new(program, rule), family).to_string()
+}
+
+/// A pattern as `show` prints it inside `rule` (variable and group names resolved).
+#[cfg_attr(not(feature = "lsp"), allow(dead_code))]
+pub(crate) fn pattern_text(program: &Program, rule: &Rule, pattern: &Pattern) -> String {
+    struct Shown<'a>(Printer<'a>, &'a Pattern);
+    impl Display for Shown<'_> {
+        fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
+            self.0.pattern(f, self.1)
+        }
+    }
+    Shown(Printer::new(program, rule), pattern).to_string()
+}

@@ -11,7 +11,7 @@ use crate::ir::{self, Binder, Expr, RuleWeight, Value, VarKind};
 use crate::map::StateSet;
 
 /// The words that name state sets, in the order suggestions are tried.
-const STATE_WORDS: [(&str, StateSet); 7] = [
+pub(crate) const STATE_WORDS: [(&str, StateSet); 7] = [
     ("empty", StateSet::single(crate::map::State::Empty)),
     ("occupied", StateSet::single(crate::map::State::Occupied)),
     ("unknown", StateSet::single(crate::map::State::Unknown)),

@@ -20,6 +20,7 @@ mod fmt;
 mod frame_args;
 mod fuse;
 mod info;
+mod lsp;
 mod map_log;
 mod mapfile;
 mod maxsat;
@@ -78,6 +79,9 @@ enum Command {
     /// Lay out rules files in the canonical layout, in place (`-`: standard input to standard
     /// output); with --check, write nothing and print a diff for each file not laid out so.
     Fmt(fmt::Args),
+    /// Serve the Language Server Protocol over standard input and output, for editors: diagnostics,
+    /// hover, go to definition, references, completion, formatting and symbols of `.rules` files.
+    Lsp(lsp::Args),
     /// Run a rule file's tests: derive maps and check their `; expect` lines.
     Test(test::Args),
     /// Fuse mass maps with the conjunctive rule: `fuse A.npy B.npy -o F.npy`.
@@ -137,6 +141,11 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Show(args) => show::run(args),
         Command::Fmt(args) => fmt::run(args),
+        // Its exit code is the protocol's (0 after `shutdown`, 1 without), not an error's.
+        Command::Lsp(args) => match lsp::run(args) {
+            Ok(code) => return code,
+            Err(report) => Err(report),
+        },
         Command::Test(args) => test::run(args),
         Command::Fuse(args) => fuse::run(args),
         Command::Convert(args) => convert::run(args),

@@ -13,6 +13,7 @@ mod fit;
 mod format;
 mod lang;
 mod lower;
+mod lsp;
 mod map;
 mod mapping;
 mod regressions;
