@@ -6,6 +6,7 @@
 //! | methods as values (BL, BK, any closure), measuring one derivation | [`method`] |
 //! | a method in a child process of this binary, so its peak memory is its own | [`isolated`] |
 //! | peak resident memory from `/proc` | [`memory`] |
+//! | a child process's wall, CPU and peak memory, stopped at a deadline | [`process`] |
 //! | every method on one map, evaluated against its ground truth | [`run`] |
 //! | Markdown cells and the output folder shared by the tables | [`markdown`], [`artifacts`] |
 //! | Table 2: basic structures with seeded uncertainty, averaged over seeds | [`basic`] |
@@ -24,6 +25,7 @@ pub mod isolated;
 pub mod markdown;
 pub mod memory;
 pub mod method;
+pub mod process;
 pub mod real;
 pub mod run;
 pub mod solve;

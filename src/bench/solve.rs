@@ -1,8 +1,9 @@
 //! Solver scaling (`gridlore bench solve`): generated office maps of growing
-//! size, time and peak memory per stage, with and without decomposition, and
-//! an external exact MaxSAT solver (for example RC2 of PySAT: `bench/solve.sh`
-//! installs it and passes `--external "python3 bench/rc2.py"`) run side by
-//! side on the same WCNF.
+//! size, time, CPU and peak memory per stage, with and without decomposition,
+//! and external exact MaxSAT solvers ("peers": `--external NAME=CMD`, for
+//! example RC2 of PySAT, which `bench/solve.sh` installs and passes as
+//! `--external rc2="python3 bench/rc2.py"`; `bench/peers.sh` runs eighteen)
+//! side by side on the same WCNF, each optimum checked against gridlore's.
 //!
 //! Every configuration runs in a child process of the `gridlore` binary
 //! (`bench solve-run`, [`measure`] on the child's side), several times; the
@@ -10,6 +11,7 @@
 
 use super::markdown::median;
 use super::memory::peak_rss;
+use super::process::{self, own_cpu_seconds};
 use crate::check::LoadFailure;
 use crate::derive::{run as run_pipeline, DeriveError, DeriveOptions};
 use crate::format::output::write_atomically;
@@ -53,6 +55,9 @@ pub struct Measured {
     pub certify: f64,
     /// Wall-clock seconds of the whole derivation in the child (generating the map and writing the WCNF excluded).
     pub total: f64,
+    /// User + system CPU seconds of the same derivation, all threads; 0 when the JSON has no such field.
+    #[serde(default)]
+    pub cpu: f64,
     /// The child's peak resident set size (VmHWM) in MiB.
     pub peak_mb: f64,
     /// True when the falsified weight is proven minimal.
@@ -115,6 +120,25 @@ pub enum SolveBenchError {
         /// What the child wrote to standard error (invalid UTF-8 replaced).
         stderr: String,
     },
+    /// A bad `--external` argument: `=CMD`, a name and no command, or a name given twice.
+    #[error("bad --external `{arg}`: {why}")]
+    #[diagnostic(
+        code(gridlore::bench::peer),
+        help("use --external NAME=CMD, e.g. --external rc2=\"python3 bench/peers/rc2.py\"")
+    )]
+    Peer {
+        /// The argument.
+        arg: String,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// External solvers proved other optima than gridlore on the same WCNF: a bug in one of them.
+    #[error("external optima differ from gridlore's ({} of them): {}", .0.len(), .0.join("; "))]
+    #[diagnostic(
+        code(gridlore::bench::differs),
+        help("both claim to solve the same WCNF exactly, so one of them is wrong; `gridlore bench solve-run --width W --height H --wall-len L --wcnf FILE.wcnf` writes that map's WCNF to rerun the peer on")
+    )]
+    Differs(Vec<String>),
     /// A child process printed something other than its measurement.
     #[error("reading a benchmark run's result")]
     #[diagnostic(code(gridlore::bench::child_output))]
@@ -151,9 +175,9 @@ pub fn measure(case: &SolveCase, wcnf: Option<&Path>) -> Result<Measured, SolveB
         solve: SolveOptions { threads: 0, timeout: case.timeout, decompose: case.decompose, backend: case.backend },
         ..DeriveOptions::default()
     };
-    let t = Instant::now();
+    let (t, cpu) = (Instant::now(), own_cpu_seconds());
     let r = run_pipeline(&program, &map, &options).map_err(|e| SolveBenchError::Derive(Box::new(e)))?;
-    let total = t.elapsed().as_secs_f64();
+    let (total, cpu) = (t.elapsed().as_secs_f64(), own_cpu_seconds() - cpu);
     let peak = peak_rss().map_or(0.0, |b| b as f64 / (1024.0 * 1024.0));
     if let Some(path) = wcnf {
         let (g, cnf) = (&r.grounding, &r.cnf);
@@ -169,6 +193,7 @@ pub fn measure(case: &SolveCase, wcnf: Option<&Path>) -> Result<Measured, SolveB
         solve: s.seconds.solve,
         certify: s.seconds.certify,
         total,
+        cpu,
         peak_mb: peak,
         optimal: d.optimal,
         falsified_weight: d.falsified_weight,
@@ -207,19 +232,88 @@ pub fn run_child(exe: &Path, case: &SolveCase, wcnf: Option<&Path>) -> Result<Me
     serde_json::from_slice(&out.stdout).map_err(SolveBenchError::ChildOutput)
 }
 
-/// What the external solver did: its optimum (`o COST`, `None` when it timed
-/// out or printed none) and its wall-clock seconds.
+/// An external exact MaxSAT solver: `--external NAME=CMD`, or `--external CMD`
+/// named after the file name of its first word.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Peer {
+    /// Its name in the table.
+    pub name: String,
+    /// The command line, run as `CMD FILE.wcnf` (split at white space).
+    pub command: String,
+}
+
+impl Peer {
+    /// `NAME=CMD` when the text before the first `=` is a name (letters, digits, `_ . + -`), else `CMD`.
+    ///
+    /// # Errors
+    /// [`SolveBenchError::Peer`]: no command, or an empty name.
+    pub fn parse(s: &str) -> Result<Peer, SolveBenchError> {
+        let bad = |why: &str| SolveBenchError::Peer { arg: s.to_owned(), why: why.to_owned() };
+        let is_name = |n: &str| n.chars().all(|c| c.is_ascii_alphanumeric() || "_.+-".contains(c));
+        let (name, command) = match s.split_once('=') {
+            Some((n, c)) if is_name(n) => {
+                if n.is_empty() {
+                    return Err(bad("the name before `=` is empty"));
+                }
+                (n.to_owned(), c.trim().to_owned())
+            }
+            _ => {
+                let first = s.split_whitespace().next().unwrap_or_default();
+                let name = Path::new(first).file_name().map_or(first.into(), |f| f.to_string_lossy());
+                (name.into_owned(), s.trim().to_owned())
+            }
+        };
+        if command.is_empty() {
+            return Err(bad("there is no command"));
+        }
+        Ok(Peer { name, command })
+    }
+}
+
+/// Peers with the same name: the table could not tell them apart.
+///
+/// # Errors
+/// [`SolveBenchError::Peer`] naming the second one.
+pub fn check_names(peers: &[Peer]) -> Result<(), SolveBenchError> {
+    for (i, p) in peers.iter().enumerate() {
+        if peers[..i].iter().any(|q| q.name == p.name) {
+            return Err(SolveBenchError::Peer {
+                arg: format!("{}={}", p.name, p.command),
+                why: format!("a peer is already named `{}`; name them apart with NAME=CMD", p.name),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// What one run of an external solver did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct External {
     /// The cost on its last `o` line (gridlore's offset not included); `None` after a timeout or without one.
     pub cost: Option<u64>,
-    /// Wall-clock seconds from start to exit or kill, reading the file included (polled every 20 ms).
+    /// Wall-clock seconds from start to exit or kill, starting the interpreter and reading the file included.
     pub seconds: f64,
+    /// User + system CPU seconds of it and the children it waited for; `None` where `/proc` is missing.
+    pub cpu: Option<f64>,
+    /// Its peak resident set (`VmHWM`) in MiB, sampled while it ran; `None` when none was read.
+    pub peak_mb: Option<f64>,
     /// True when it was killed at the timeout.
     pub timed_out: bool,
+    /// True when it printed `s OPTIMUM FOUND`.
+    pub optimum_found: bool,
+    /// Its exit code; `None` when killed (at the timeout or by a signal).
+    pub exit_code: Option<i32>,
 }
 
-/// Runs `cmd FILE.wcnf` (the command split at white space), stopping it after `timeout` seconds.
+impl External {
+    /// It ended by itself but not well: a non-zero exit or a signal.
+    pub fn failed(&self) -> bool {
+        !self.timed_out && self.exit_code != Some(0)
+    }
+}
+
+/// Runs `cmd FILE.wcnf` (the command split at white space), stopping it after
+/// `timeout` seconds. Its standard error goes to ours.
 ///
 /// # Errors
 /// The command is empty or cannot be started.
@@ -229,75 +323,115 @@ pub fn external(cmd: &str, wcnf: &Path, timeout: f64) -> Result<External, SolveB
     let program = parts
         .next()
         .ok_or_else(|| spawn(std::io::Error::new(std::io::ErrorKind::InvalidInput, "empty --external command")))?;
-    let t = Instant::now();
-    let mut child = Command::new(program)
-        .args(parts)
-        .arg(wcnf)
-        .stdout(Stdio::piped())
-        .stdin(Stdio::null())
-        .spawn()
-        .map_err(spawn)?;
-    // Read while it runs: a solver that prints more than a pipe holds (a `v`
-    // line of many variables) would otherwise block until the timeout.
-    let reader = child.stdout.take().map(|mut out| {
-        std::thread::spawn(move || {
-            let mut text = Vec::new();
-            let _ = std::io::Read::read_to_end(&mut out, &mut text);
-            text
-        })
-    });
+    let mut command = Command::new(program);
+    command.args(parts).arg(wcnf);
     let deadline = Duration::try_from_secs_f64(timeout).unwrap_or(Duration::MAX);
-    loop {
-        if child.try_wait().map_err(spawn)?.is_some() {
-            break;
-        }
-        if t.elapsed() > deadline {
-            let _ = child.kill();
-            let _ = child.wait();
-            return Ok(External { cost: None, seconds: t.elapsed().as_secs_f64(), timed_out: true });
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let seconds = t.elapsed().as_secs_f64();
-    let out = reader.and_then(|r| r.join().ok()).unwrap_or_default();
-    let text = String::from_utf8_lossy(&out);
-    let cost = text.lines().rev().find_map(|l| l.strip_prefix("o ")).and_then(|c| c.trim().parse().ok());
-    Ok(External { cost, seconds, timed_out: false })
+    let done = process::run(&mut command, Some(deadline), false).map_err(spawn)?;
+    let text = String::from_utf8_lossy(&done.stdout);
+    let timed_out = done.timed_out();
+    let cost = if timed_out {
+        None
+    } else {
+        text.lines().rev().find_map(|l| l.strip_prefix("o ")).and_then(|c| c.trim().parse().ok())
+    };
+    Ok(External {
+        cost,
+        seconds: done.seconds,
+        cpu: done.cpu,
+        peak_mb: done.peak_mb,
+        timed_out,
+        optimum_found: !timed_out && text.lines().any(|l| l.trim_end() == "s OPTIMUM FOUND"),
+        exit_code: done.status.and_then(|s| s.code()),
+    })
 }
 
-/// The table's header lines.
-pub const HEADER: &str = "| map | uncertain | wall_len | decomposition | ground s | lower s | solve s | total s | peak MB | components | variables | clauses | optimum | proven | external s | external optimum |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
+/// Runs a peer on one map up to `runs` times: again only while its runs so
+/// far took less than `timeout` seconds in all, and never after a timeout or a failure.
+///
+/// # Errors
+/// As [`external`].
+pub fn external_runs(cmd: &str, wcnf: &Path, timeout: f64, runs: usize) -> Result<Vec<External>, SolveBenchError> {
+    let mut done: Vec<External> = Vec::new();
+    while done.len() < runs.max(1) {
+        let e = external(cmd, wcnf, timeout)?;
+        done.push(e);
+        if e.timed_out || e.failed() || done.iter().map(|e| e.seconds).sum::<f64>() >= timeout {
+            break;
+        }
+    }
+    Ok(done)
+}
 
-/// One table row: medians of `runs` (at least one) of `case`, and the external solver's result.
-pub fn row(case: &SolveCase, runs: &[Measured], external: Option<&External>, external_timeout: f64) -> String {
+/// How a peer's row ends: what its optimum says against ours.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Every run printed our optimum (offset added).
+    Agrees,
+    /// A run printed another: an exactness disagreement, a bug in one of the two.
+    Differs {
+        /// Its optimum, gridlore's offset added.
+        theirs: u64,
+        /// Gridlore's proven optimum.
+        ours: u64,
+    },
+    /// Its cost is within our bounds, which are not proven (no verdict).
+    OursUnproven,
+    /// Killed at the timeout.
+    TimedOut,
+    /// Not run: it timed out on a map of no more cells with the same `wall_len`.
+    Skipped {
+        /// Width of that map.
+        width: u32,
+        /// Its height.
+        height: u32,
+    },
+    /// It exited non-zero, or by a signal.
+    Failed {
+        /// Its exit code; `None` for a signal.
+        code: Option<i32>,
+    },
+    /// It exited 0 without an `o COST` line.
+    NoCost,
+}
+
+/// The table's header lines. A row per gridlore run (`solver` gridlore,
+/// decomposition on or off) and one per external solver ("peer"); the last
+/// two columns are its wall and CPU seconds over gridlore's with decomposition on.
+pub const HEADER: &str = "| map | uncertain | wall_len | solver | decomposition | runs | ground s | lower s | solve s | total s | cpu s | peak MB | components | variables | clauses | optimum | proven | × time | × cpu |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
+
+/// `x / base` as `12.3×`; `–` without a base.
+fn ratio(x: f64, base: f64) -> String {
+    if base > 0.0 && x.is_finite() {
+        format!("{:.1}×", x / base)
+    } else {
+        "–".to_owned()
+    }
+}
+
+/// Medians of gridlore's runs: wall (total) and CPU seconds, the base of the ratios.
+pub fn base_of(runs: &[Measured]) -> (f64, f64) {
+    (median(runs.iter().map(|r| r.total).collect()), median(runs.iter().map(|r| r.cpu).collect()))
+}
+
+/// A gridlore row: medians of `runs` (at least one) of `case`, with wall and
+/// CPU seconds over `base` (gridlore with decomposition on; this row's own medians give `1.0×`).
+pub fn row(case: &SolveCase, runs: &[Measured], base: (f64, f64)) -> String {
     let Some(first) = runs.first() else { return String::new() };
     let m = |f: fn(&Measured) -> f64| median(runs.iter().map(f).collect());
-    let (ext_s, ext_opt) = match external {
-        Some(e) => {
-            let shown = match e.cost {
-                Some(c) => {
-                    let total = c + first.offset;
-                    let agree = if total == first.falsified_weight { "= ours" } else { "≠ ours" };
-                    format!("{total} {agree}")
-                }
-                None if e.timed_out => format!("timeout after {external_timeout:.0} s"),
-                None => "no `o` line".to_owned(),
-            };
-            (format!("{:.2}", e.seconds), shown)
-        }
-        None => ("–".to_owned(), "–".to_owned()),
-    };
+    let cpu = m(|r| r.cpu);
     format!(
-        "| {}×{} | {:.0} % | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.0} | {} | {} | {} | {} | {} | {ext_s} | {ext_opt} |",
+        "| {}×{} | {:.0} % | {} | gridlore | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.0} | {} | {} | {} | {} | {} | {} | {} |",
         case.width,
         case.height,
         first.uncertain * 100.0,
         case.wall_len,
         if case.decompose { "on" } else { "off" },
+        runs.len(),
         m(|r| r.ground),
         m(|r| r.lower),
         m(|r| r.solve),
         m(|r| r.total),
+        cpu,
         m(|r| r.peak_mb),
         first.components,
         first.variables,
@@ -308,5 +442,95 @@ pub fn row(case: &SolveCase, runs: &[Measured], external: Option<&External>, ext
             format!("{}..{}", first.lower_bound, first.falsified_weight)
         },
         if runs.iter().all(|r| r.optimal) { "yes" } else { "no" },
+        ratio(m(|r| r.total), base.0),
+        ratio(cpu, base.1),
+    )
+}
+
+/// What a peer's runs say against gridlore's result `ours` (the first of its runs with decomposition on).
+pub fn verdict(ours: &Measured, runs: &[External], skipped: Option<(u32, u32)>) -> Verdict {
+    if let Some((width, height)) = skipped {
+        return Verdict::Skipped { width, height };
+    }
+    for e in runs {
+        if e.timed_out {
+            return Verdict::TimedOut;
+        }
+        if e.failed() {
+            return Verdict::Failed { code: e.exit_code };
+        }
+        let Some(cost) = e.cost else { return Verdict::NoCost };
+        let theirs = cost + ours.offset;
+        if !ours.optimal {
+            if !(ours.lower_bound..=ours.falsified_weight).contains(&theirs) {
+                return Verdict::Differs { theirs, ours: ours.falsified_weight };
+            }
+            return Verdict::OursUnproven;
+        }
+        if theirs != ours.falsified_weight {
+            return Verdict::Differs { theirs, ours: ours.falsified_weight };
+        }
+    }
+    if runs.is_empty() {
+        Verdict::NoCost
+    } else {
+        Verdict::Agrees
+    }
+}
+
+/// A peer's row: medians of its runs (a timed-out run counts at the time it was killed),
+/// its optimum against `ours`, and its wall and CPU seconds over `base`.
+pub fn peer_row(
+    case: &SolveCase,
+    ours: &Measured,
+    base: (f64, f64),
+    name: &str,
+    runs: &[External],
+    verdict: &Verdict,
+    timeout: f64,
+) -> String {
+    let map = format!(
+        "| {}×{} | {:.0} % | {} | {name} | – |",
+        case.width,
+        case.height,
+        ours.uncertain * 100.0,
+        case.wall_len
+    );
+    let optimum = match verdict {
+        Verdict::Agrees | Verdict::OursUnproven => {
+            let cost = runs.last().and_then(|e| e.cost).map_or(0, |c| c + ours.offset);
+            if *verdict == Verdict::Agrees {
+                format!("{cost} = ours")
+            } else {
+                format!("{cost} (ours unproven)")
+            }
+        }
+        Verdict::Differs { theirs, ours } => format!("**differs: {theirs}** (ours {ours})"),
+        Verdict::TimedOut => format!("timeout after {timeout} s"),
+        Verdict::Skipped { width, height } => format!("skipped: timed out on {width}×{height}"),
+        Verdict::Failed { code: Some(c) } => format!("failed: exit {c}"),
+        Verdict::Failed { code: None } => "failed: killed by a signal".to_owned(),
+        Verdict::NoCost => "no `o` line".to_owned(),
+    };
+    if runs.is_empty() {
+        return format!("{map} 0 | – | – | – | – | – | – | – | – | – | {optimum} | – | – | – |");
+    }
+    let wall = median(runs.iter().map(|e| e.seconds).collect());
+    let cpu: Option<Vec<f64>> = runs.iter().map(|e| e.cpu).collect();
+    let cpu = cpu.map(median);
+    let peak: Vec<f64> = runs.iter().filter_map(|e| e.peak_mb).collect();
+    let proven = if runs.iter().all(|e| e.optimum_found) { "yes" } else { "no" };
+    let at_least = if *verdict == Verdict::TimedOut { "> " } else { "" };
+    format!(
+        "{map} {} | – | – | – | {wall:.3} | {} | {} | – | – | – | {optimum} | {proven} | {at_least}{} | {} |",
+        runs.len(),
+        cpu.map_or("–".to_owned(), |c| format!("{c:.3}")),
+        if peak.is_empty() { "–".to_owned() } else { format!("{:.0}", median(peak)) },
+        ratio(wall, base.0),
+        match cpu {
+            Some(c) if *verdict == Verdict::TimedOut => format!("> {}", ratio(c, base.1)),
+            Some(c) => ratio(c, base.1),
+            None => "–".to_owned(),
+        },
     )
 }

@@ -1,7 +1,7 @@
 //! `gridlore bench solve`: solver scaling ([`gridlore::bench::solve`]).
 
-use crate::cli::outputs::outln;
-use gridlore::bench::solve::{self, SolveCase, HEADER};
+use crate::cli::outputs::{errln, outln};
+use gridlore::bench::solve::{self, Peer, SolveBenchError, SolveCase, Verdict, HEADER};
 use gridlore::format::output::ScratchDir;
 use miette::{miette, IntoDiagnostic};
 
@@ -22,11 +22,15 @@ pub struct Args {
     /// Skip the runs with decomposition off.
     #[arg(long)]
     no_mono: bool,
-    /// An external exact MaxSAT solver, run as `CMD FILE.wcnf` on the exported WCNF (old `p wcnf`
-    /// format); it must print the optimum as a line `o COST`.
-    #[arg(long, value_name = "CMD")]
-    external: Option<String>,
-    /// Seconds the external solver may take.
+    /// An external exact MaxSAT solver ("peer"), run as `CMD FILE.wcnf` on the exported WCNF (old
+    /// `p wcnf` format); it must print its optimum as a line `o COST`. `NAME=CMD` names its rows;
+    /// a plain `CMD` is named after its first word. Repeat it for several peers: each gets a row
+    /// after gridlore's on every map, and an optimum other than gridlore's fails the bench.
+    #[arg(long, value_name = "NAME=CMD")]
+    external: Vec<String>,
+    /// Seconds one run of a peer may take. A peer is run again (up to --runs times) only while its
+    /// runs on the map took less than this in all; after a timeout it is skipped on maps of as many
+    /// cells or more with the same wall_len.
     #[arg(long, default_value_t = 600.0)]
     external_timeout: f64,
 }
@@ -37,43 +41,85 @@ pub fn run(args: Args) -> miette::Result<()> {
     }
     let mono_timeout = crate::cli::solve::timeout_of("--mono-timeout", Some(args.mono_timeout))?;
     let sizes: Vec<(u32, u32)> = args.sizes.iter().map(|s| solve::parse_size(s)).collect::<Result<_, _>>()?;
+    let peers: Vec<Peer> = args.external.iter().map(|s| Peer::parse(s)).collect::<Result<_, _>>()?;
+    solve::check_names(&peers)?;
     let exe = std::env::current_exe().into_diagnostic()?;
     // Removed however the run ends, signals included.
     let scratch = ScratchDir::new_in(&std::env::temp_dir(), "gridlore-bench-solve").into_diagnostic()?;
+    // Per peer and wall_len: the smallest map it timed out on.
+    let mut timed_out: Vec<Vec<(u32, (u32, u32))>> = vec![Vec::new(); peers.len()];
+    let mut differs = Vec::new();
+    let mut failed = Vec::new();
     outln!("{HEADER}")?;
     for &(width, height) in &sizes {
         for &wall_len in &args.wall_len {
-            let modes: &[bool] = if args.no_mono { &[true] } else { &[true, false] };
-            for &decompose in modes {
-                let case = SolveCase {
-                    width,
-                    height,
-                    wall_len,
-                    seed: 1,
-                    decompose,
-                    timeout: if decompose { None } else { mono_timeout },
-                    backend: gridlore::solve::sat::Backend::default(),
-                };
-                let wcnf = scratch.path().join(format!("{width}x{height}_{wall_len}.wcnf"));
-                let external = args.external.as_deref().filter(|_| decompose);
-                let runs: Vec<solve::Measured> = (0..args.runs)
-                    .map(|i| solve::run_child(&exe, &case, (external.is_some() && i == 0).then_some(wcnf.as_path())))
-                    .collect::<Result<_, _>>()?;
-                let ext = match external {
-                    Some(cmd) => {
-                        let e = solve::external(cmd, &wcnf, args.external_timeout)?;
-                        let _ = std::fs::remove_file(&wcnf);
-                        Some(e)
-                    }
-                    None => None,
-                };
-                outln!("{}", solve::row(&case, &runs, ext.as_ref(), args.external_timeout))?;
+            let case = |decompose: bool| SolveCase {
+                width,
+                height,
+                wall_len,
+                seed: 1,
+                decompose,
+                timeout: if decompose { None } else { mono_timeout },
+                backend: gridlore::solve::sat::Backend::default(),
+            };
+            let wcnf = scratch.path().join(format!("{width}x{height}_{wall_len}.wcnf"));
+            let on = case(true);
+            let runs: Vec<solve::Measured> = (0..args.runs)
+                .map(|i| solve::run_child(&exe, &on, (!peers.is_empty() && i == 0).then_some(wcnf.as_path())))
+                .collect::<Result<_, _>>()?;
+            let base = solve::base_of(&runs);
+            outln!("{}", solve::row(&on, &runs, base))?;
+            if !args.no_mono {
+                let off = case(false);
+                let mono: Vec<solve::Measured> =
+                    (0..args.runs).map(|_| solve::run_child(&exe, &off, None)).collect::<Result<_, _>>()?;
+                outln!("{}", solve::row(&off, &mono, base))?;
             }
+            let ours = &runs[0];
+            let cells = u64::from(width) * u64::from(height);
+            for (peer, timeouts) in peers.iter().zip(&mut timed_out) {
+                let skipped = timeouts
+                    .iter()
+                    .find(|&&(l, (w, h))| l == wall_len && u64::from(w) * u64::from(h) <= cells)
+                    .map(|&(_, size)| size);
+                let ext = match skipped {
+                    Some(_) => Vec::new(),
+                    None => solve::external_runs(&peer.command, &wcnf, args.external_timeout, args.runs)?,
+                };
+                let verdict = solve::verdict(ours, &ext, skipped);
+                let at = format!("{} on {width}×{height}, wall_len {wall_len}", peer.name);
+                match &verdict {
+                    Verdict::TimedOut => timeouts.push((wall_len, (width, height))),
+                    Verdict::Differs { theirs, ours } => {
+                        errln!("error: {at}: optimum {theirs}, gridlore's {ours}: an exactness disagreement");
+                        differs.push(format!("{at}: {theirs} against {ours}"));
+                    }
+                    Verdict::Failed { .. } | Verdict::NoCost => {
+                        errln!("warning: {at} gave no optimum (its own messages are above)");
+                        failed.push(at);
+                    }
+                    Verdict::Agrees | Verdict::OursUnproven | Verdict::Skipped { .. } => {}
+                }
+                outln!("{}", solve::peer_row(&on, ours, base, &peer.name, &ext, &verdict, args.external_timeout))?;
+            }
+            let _ = std::fs::remove_file(&wcnf);
         }
     }
     outln!(
-        "\nmedians of {} runs per row, each in its own process (peak MB = its VmHWM); decomposition off stops after {} s",
+        "\nmedians of {} runs per row, each in its own process (peak MB = its VmHWM; cpu s = user + system CPU seconds); decomposition off stops after {} s",
         args.runs, args.mono_timeout
     )?;
+    if !peers.is_empty() {
+        outln!(
+            "peers: each run of `CMD FILE.wcnf` timed from start to exit (interpreter start and reading the file included), at most {} s, repeated while its runs took less in all; × time and × cpu are over gridlore's row with decomposition on",
+            args.external_timeout
+        )?;
+    }
+    if !failed.is_empty() {
+        errln!("warning: {} peer run(s) gave no optimum: {}", failed.len(), failed.join("; "));
+    }
+    if !differs.is_empty() {
+        return Err(SolveBenchError::Differs(differs).into());
+    }
     Ok(())
 }

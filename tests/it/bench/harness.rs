@@ -4,7 +4,10 @@
 use gridlore::bench::basic::{read_truths, TruthsError};
 use gridlore::bench::markdown::median;
 use gridlore::bench::real::{office_configs, Bench};
-use gridlore::bench::solve::{parse_size, row, External, Measured, SolveBenchError, SolveCase};
+use gridlore::bench::solve::{
+    base_of, check_names, parse_size, peer_row, row, verdict, External, Measured, Peer, SolveBenchError, SolveCase,
+    Verdict,
+};
 use gridlore::format::parse_text_map as parse;
 use gridlore::map::CategoricalMap;
 use std::time::Duration;
@@ -66,6 +69,7 @@ fn measured(total: f64, optimal: bool) -> Measured {
         solve: total / 2.0,
         certify: 0.0,
         total,
+        cpu: total * 1.5,
         peak_mb: 10.0,
         optimal,
         falsified_weight: 42,
@@ -78,9 +82,8 @@ fn measured(total: f64, optimal: bool) -> Measured {
     }
 }
 
-#[test]
-fn a_scaling_row_shows_medians_and_whether_the_external_solver_agrees() {
-    let case = SolveCase {
+fn case() -> SolveCase {
+    SolveCase {
         width: 100,
         height: 50,
         wall_len: 6,
@@ -88,22 +91,102 @@ fn a_scaling_row_shows_medians_and_whether_the_external_solver_agrees() {
         decompose: true,
         timeout: None,
         backend: Default::default(),
-    };
+    }
+}
+
+/// A run of a peer that printed `o cost` and `s OPTIMUM FOUND` after `seconds`.
+fn solved(cost: u64, seconds: f64) -> External {
+    External {
+        cost: Some(cost),
+        seconds,
+        cpu: Some(seconds * 0.9),
+        peak_mb: Some(30.0),
+        timed_out: false,
+        optimum_found: true,
+        exit_code: Some(0),
+    }
+}
+
+#[test]
+fn a_scaling_row_shows_medians_and_the_ratios_to_the_base() {
     let runs = [measured(1.0, true), measured(3.0, true), measured(2.0, true)];
-    let agrees = External { cost: Some(40), seconds: 1.5, timed_out: false };
-    let line = row(&case, &runs, Some(&agrees), 60.0);
-    assert!(
-        line.starts_with(
-            "| 100×50 | 38 % | 6 | on | 1.000 | 0.000 | 1.000 | 2.000 | 10 | 3 | 7 | 9 | 42 | yes | 1.50 | 42 = ours |"
-        ),
-        "{line}"
+    let base = base_of(&runs);
+    assert_eq!(base, (2.0, 3.0));
+    let line = row(&case(), &runs, base);
+    assert_eq!(
+        line,
+        "| 100×50 | 38 % | 6 | gridlore | on | 3 | 1.000 | 0.000 | 1.000 | 2.000 | 3.000 | 10 | 3 | 7 | 9 | 42 | yes | 1.0× | 1.0× |"
     );
-    let differs = External { cost: Some(41), ..agrees };
-    assert!(row(&case, &runs, Some(&differs), 60.0).ends_with("| 43 ≠ ours |"));
-    let timed_out = External { cost: None, seconds: 60.0, timed_out: true };
-    assert!(row(&case, &runs, Some(&timed_out), 60.0).ends_with("| timeout after 60 s |"));
-    let unproven = [measured(1.0, false)];
-    assert!(row(&case, &unproven, None, 60.0).contains("| 40..42 | no | – | – |"));
+    let off = SolveCase { decompose: false, ..case() };
+    let unproven = [measured(8.0, false)];
+    assert!(row(&off, &unproven, base).ends_with(
+        "| off | 1 | 4.000 | 0.000 | 4.000 | 8.000 | 12.000 | 10 | 3 | 7 | 9 | 40..42 | no | 4.0× | 4.0× |"
+    ));
+}
+
+#[test]
+fn a_peer_row_says_whether_its_optimum_is_ours_and_how_much_slower_it_is() {
+    let ours = measured(2.0, true);
+    let base = (2.0, 3.0);
+    let runs = [solved(40, 5.0), solved(40, 7.0), solved(40, 6.0)];
+    let v = verdict(&ours, &runs, None);
+    assert_eq!(v, Verdict::Agrees);
+    assert_eq!(
+        peer_row(&case(), &ours, base, "rc2-g3", &runs, &v, 120.0),
+        "| 100×50 | 38 % | 6 | rc2-g3 | – | 3 | – | – | – | 6.000 | 5.400 | 30 | – | – | – | 42 = ours | yes | 3.0× | 1.8× |"
+    );
+
+    // Any run with another cost (offset added) is a disagreement, shown loudly.
+    let differs = [solved(40, 5.0), solved(41, 5.0)];
+    let v = verdict(&ours, &differs, None);
+    assert_eq!(v, Verdict::Differs { theirs: 43, ours: 42 });
+    assert!(peer_row(&case(), &ours, base, "x", &differs, &v, 120.0).contains("| **differs: 43** (ours 42) | yes |"));
+
+    // Killed at the timeout: the ratios are lower bounds.
+    let killed = External { cost: None, timed_out: true, optimum_found: false, exit_code: None, ..solved(0, 120.0) };
+    let v = verdict(&ours, &[killed], None);
+    assert_eq!(v, Verdict::TimedOut);
+    assert!(peer_row(&case(), &ours, base, "x", &[killed], &v, 120.0).ends_with(
+        "| 1 | – | – | – | 120.000 | 108.000 | 30 | – | – | – | timeout after 120 s | no | > 60.0× | > 36.0× |"
+    ));
+
+    // Not run after a timeout on a smaller map.
+    let v = verdict(&ours, &[], Some((50, 50)));
+    assert_eq!(v, Verdict::Skipped { width: 50, height: 50 });
+    assert!(peer_row(&case(), &ours, base, "x", &[], &v, 120.0)
+        .ends_with("| x | – | 0 | – | – | – | – | – | – | – | – | – | skipped: timed out on 50×50 | – | – | – |"));
+
+    // A crash, and an exit without a cost.
+    let crashed = External { cost: None, optimum_found: false, exit_code: Some(1), ..solved(0, 0.5) };
+    let v = verdict(&ours, &[crashed], None);
+    assert_eq!(v, Verdict::Failed { code: Some(1) });
+    assert!(peer_row(&case(), &ours, base, "x", &[crashed], &v, 120.0).contains("| failed: exit 1 | no |"));
+    let silent = External { cost: None, optimum_found: false, ..solved(0, 0.5) };
+    assert_eq!(verdict(&ours, &[silent], None), Verdict::NoCost);
+
+    // Against unproven bounds 40..42 a cost inside them gets no verdict, one outside differs.
+    let bounds = measured(2.0, false);
+    assert_eq!(verdict(&bounds, &[solved(39, 1.0)], None), Verdict::OursUnproven);
+    assert_eq!(verdict(&bounds, &[solved(41, 1.0)], None), Verdict::Differs { theirs: 43, ours: 42 });
+}
+
+#[test]
+fn a_peer_is_name_equals_command_or_a_command_named_after_its_first_word() {
+    let p = Peer::parse("rc2-g3=python3 bench/peers/rc2.py --solver g3").expect("named");
+    assert_eq!((p.name.as_str(), p.command.as_str()), ("rc2-g3", "python3 bench/peers/rc2.py --solver g3"));
+    let p = Peer::parse("python3 bench/rc2.py").expect("plain");
+    assert_eq!((p.name.as_str(), p.command.as_str()), ("python3", "python3 bench/rc2.py"));
+    let p = Peer::parse("/opt/uwr/bin/uwrmaxsat -m").expect("a path");
+    assert_eq!(p.name, "uwrmaxsat");
+    // `=` after a space belongs to the command.
+    let p = Peer::parse("env A=1 solver").expect("env");
+    assert_eq!((p.name.as_str(), p.command.as_str()), ("env", "env A=1 solver"));
+    for bad in ["=solver", "name=", "name=  ", ""] {
+        assert!(matches!(Peer::parse(bad), Err(SolveBenchError::Peer { .. })), "{bad:?}");
+    }
+    let twice = [Peer::parse("a=x").expect("a"), Peer::parse("b=y").expect("b"), Peer::parse("a=z").expect("a")];
+    assert!(matches!(check_names(&twice), Err(SolveBenchError::Peer { arg, .. }) if arg == "a=z"));
+    assert!(check_names(&twice[..2]).is_ok());
 }
 
 #[test]

@@ -3,5 +3,6 @@
 mod bk;
 mod configs;
 mod harness;
+mod peers;
 mod real;
 mod table2;
