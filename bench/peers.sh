@@ -5,9 +5,10 @@
 # bench checks that every optimum equals gridlore's and exits non-zero when one differs.
 #
 # Installs the peers into a venv (target/peers-venv, or $PEERS_VENV) from bench/peers/requirements.txt;
-# the tests never need them. Settings: SIZES (100,200,400), WALL_LEN (6), RUNS (3), TIMEOUT (120 s
-# per run of a peer), GRIDLORE (a gridlore binary; else `cargo run --release`). Further arguments
-# go to `gridlore bench solve`.
+# and Debian's Sat4j (apt-get install sat4j, when run as root); the tests never need them. Settings:
+# SIZES (100,200,400), WALL_LEN (6), RUNS (3), TIMEOUT (120 s per run of a peer), PEERS (names to
+# run, comma-separated; all by default), GRIDLORE (a gridlore binary; else `cargo run --release`).
+# Further arguments go to `gridlore bench solve`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 venv=${PEERS_VENV:-target/peers-venv}
@@ -37,6 +38,24 @@ peers=(
   "openwbo=$py $p/hermax_engine.py non_incremental.OpenWBO"
   "wmaxcdcl=$py $p/hermax_engine.py non_incremental.WMaxCDCL"
 )
+# Debian's Sat4j (MaxSAT Evaluation 2008-2012 entrant): prints `o`/`s` lines itself, exits 30 at the optimum.
+sat4j=/usr/share/java/org.ow2.sat4j.maxsat.jar
+if [ ! -e "$sat4j" ] && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q sat4j >/dev/null || true
+fi
+if [ -e "$sat4j" ] && command -v java >/dev/null; then
+  peers+=("sat4j=java -jar $sat4j")
+else
+  echo "bench/peers.sh: Sat4j left out (apt-get install sat4j, and a Java runtime)" >&2
+fi
+if [ -n "${PEERS:-}" ]; then
+  # Only the peers named in PEERS (comma-separated), in the order above.
+  chosen=()
+  for peer in "${peers[@]}"; do
+    case ",$PEERS," in *",${peer%%=*},"*) chosen+=("$peer") ;; esac
+  done
+  peers=("${chosen[@]}")
+fi
 args=()
 for peer in "${peers[@]}"; do args+=(--external "$peer"); done
 if [ -n "${GRIDLORE:-}" ]; then gridlore=("$GRIDLORE"); else gridlore=(cargo run --release --quiet --); fi

@@ -306,9 +306,10 @@ pub struct External {
 }
 
 impl External {
-    /// It ended by itself but not well: a non-zero exit or a signal.
+    /// It ended by itself but not well: by a signal, or a non-zero exit without
+    /// `s OPTIMUM FOUND` (MaxSAT Evaluation solvers exit 30 after it).
     pub fn failed(&self) -> bool {
-        !self.timed_out && self.exit_code != Some(0)
+        !self.timed_out && self.exit_code != Some(0) && !(self.optimum_found && self.exit_code.is_some())
     }
 }
 
@@ -392,6 +393,12 @@ pub enum Verdict {
     },
     /// It exited 0 without an `o COST` line.
     NoCost,
+    /// It exited 0 with a cost but without `s OPTIMUM FOUND`: an upper bound, no verdict
+    /// (one below our proven optimum is [`Verdict::Differs`]).
+    NotProven {
+        /// Its best cost, gridlore's offset added.
+        theirs: u64,
+    },
 }
 
 /// The table's header lines. A row per gridlore run (`solver` gridlore,
@@ -461,6 +468,13 @@ pub fn verdict(ours: &Measured, runs: &[External], skipped: Option<(u32, u32)>) 
         }
         let Some(cost) = e.cost else { return Verdict::NoCost };
         let theirs = cost + ours.offset;
+        if !e.optimum_found {
+            // A cost it found is a solution's: below a proven optimum it refutes ours.
+            if ours.optimal && theirs < ours.falsified_weight {
+                return Verdict::Differs { theirs, ours: ours.falsified_weight };
+            }
+            return Verdict::NotProven { theirs };
+        }
         if !ours.optimal {
             if !(ours.lower_bound..=ours.falsified_weight).contains(&theirs) {
                 return Verdict::Differs { theirs, ours: ours.falsified_weight };
@@ -511,6 +525,7 @@ pub fn peer_row(
         Verdict::Failed { code: Some(c) } => format!("failed: exit {c}"),
         Verdict::Failed { code: None } => "failed: killed by a signal".to_owned(),
         Verdict::NoCost => "no `o` line".to_owned(),
+        Verdict::NotProven { theirs } => format!("{theirs}, not proven"),
     };
     if runs.is_empty() {
         return format!("{map} 0 | – | – | – | – | – | – | – | – | – | {optimum} | – | – | – |");

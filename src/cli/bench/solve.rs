@@ -23,7 +23,8 @@ pub struct Args {
     #[arg(long)]
     no_mono: bool,
     /// An external exact MaxSAT solver ("peer"), run as `CMD FILE.wcnf` on the exported WCNF (old
-    /// `p wcnf` format); it must print its optimum as a line `o COST`. `NAME=CMD` names its rows;
+    /// `p wcnf` format); it must print its optimum as a line `o COST` and `s OPTIMUM FOUND`, and exit
+    /// 0 (or any code after `s OPTIMUM FOUND`, as MaxSAT Evaluation solvers exit 30). `NAME=CMD` names its rows;
     /// a plain `CMD` is named after its first word. Repeat it for several peers: each gets a row
     /// after gridlore's on every map, and an optimum other than gridlore's fails the bench.
     #[arg(long, value_name = "NAME=CMD")]
@@ -94,8 +95,8 @@ pub fn run(args: Args) -> miette::Result<()> {
                         errln!("error: {at}: optimum {theirs}, gridlore's {ours}: an exactness disagreement");
                         differs.push(format!("{at}: {theirs} against {ours}"));
                     }
-                    Verdict::Failed { .. } | Verdict::NoCost => {
-                        errln!("warning: {at} gave no optimum (its own messages are above)");
+                    Verdict::Failed { .. } | Verdict::NoCost | Verdict::NotProven { .. } => {
+                        errln!("warning: {at} proved no optimum (its own messages are above)");
                         failed.push(at);
                     }
                     Verdict::Agrees | Verdict::OursUnproven | Verdict::Skipped { .. } => {}
@@ -116,7 +117,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         )?;
     }
     if !failed.is_empty() {
-        errln!("warning: {} peer run(s) gave no optimum: {}", failed.len(), failed.join("; "));
+        errln!("warning: {} peer row(s) without a proven optimum: {}", failed.len(), failed.join("; "));
     }
     if !differs.is_empty() {
         return Err(SolveBenchError::Differs(differs).into());

@@ -164,6 +164,20 @@ fn a_peer_row_says_whether_its_optimum_is_ours_and_how_much_slower_it_is() {
     let silent = External { cost: None, optimum_found: false, ..solved(0, 0.5) };
     assert_eq!(verdict(&ours, &[silent], None), Verdict::NoCost);
 
+    // MaxSAT Evaluation solvers exit 30 after `s OPTIMUM FOUND`.
+    let thirty = External { exit_code: Some(30), ..solved(40, 1.0) };
+    assert!(!thirty.failed());
+    assert_eq!(verdict(&ours, &[thirty], None), Verdict::Agrees);
+    assert!(External { exit_code: Some(30), optimum_found: false, ..solved(40, 1.0) }.failed());
+
+    // A cost without the proof is an upper bound: no verdict, unless it beats our optimum.
+    let bound = External { optimum_found: false, ..solved(45, 1.0) };
+    let v = verdict(&ours, &[bound], None);
+    assert_eq!(v, Verdict::NotProven { theirs: 47 });
+    assert!(peer_row(&case(), &ours, base, "x", &[bound], &v, 120.0).contains("| 47, not proven | no |"));
+    let below = External { optimum_found: false, ..solved(30, 1.0) };
+    assert_eq!(verdict(&ours, &[below], None), Verdict::Differs { theirs: 32, ours: 42 });
+
     // Against unproven bounds 40..42 a cost inside them gets no verdict, one outside differs.
     let bounds = measured(2.0, false);
     assert_eq!(verdict(&bounds, &[solved(39, 1.0)], None), Verdict::OursUnproven);
