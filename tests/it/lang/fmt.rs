@@ -4,7 +4,7 @@
 //! The syntax tree (spans aside) of fmt(x) is that of x, so is the checked IR
 //! when x checks (or the diagnostics when it does not), and fmt(fmt(x)) = fmt(x).
 
-use super::show_round_trip::without_spans;
+use super::show_round_trip::{blank_spans, without_spans};
 use gridlore::check::{self, Root};
 use gridlore::fmt::{format_source, FmtError};
 use rand_xoshiro::rand_core::{Rng as _, SeedableRng};
@@ -15,20 +15,6 @@ use std::path::{Path, PathBuf};
 fn tree_without_spans(source: &str) -> String {
     let file = gridlore::parse::parse(source).expect("parses");
     blank_spans(&format!("{file:?}"))
-}
-
-fn blank_spans(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(at) = rest.find("Span { start: ") {
-        out.push_str(&rest[..at]);
-        let tail = &rest[at..];
-        let end = tail.find('}').expect("a span closes") + 1;
-        out.push_str("Span");
-        rest = &tail[end..];
-    }
-    out.push_str(rest);
-    out
 }
 
 /// The codes and messages of a failed check, in order, without places.

@@ -9,9 +9,13 @@ use gridlore::ir::Program;
 /// The IR's Debug text with every `Span { start: .., end: .. }` blanked: the
 /// printed program puts each node somewhere else in its text.
 pub(super) fn without_spans(p: &Program) -> String {
-    let text = format!("{p:?}");
+    blank_spans(&format!("{p:?}"))
+}
+
+/// A `Debug` text with every `Span { start: .., end: .. }` written as `Span`.
+pub(super) fn blank_spans(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
-    let mut rest = text.as_str();
+    let mut rest = text;
     while let Some(at) = rest.find("Span { start: ") {
         out.push_str(&rest[..at]);
         let tail = &rest[at..];
