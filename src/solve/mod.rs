@@ -110,21 +110,13 @@ pub enum SolveError {
     },
 }
 
-/// A component without soft literals (cells that no weighted instance
-/// mentions) when `fallback` satisfies its hard clauses: every model is
-/// optimal there, and the cells keep their fused states rather than take
-/// the first model the solver finds (an unknown cell no rule touches stays unknown).
-fn unweighted_fallback(c: &components::Component, fallback: &[bool]) -> Option<oll::Outcome> {
-    if !c.soft.is_empty() {
-        return None;
-    }
-    let model: Vec<bool> = c.vars.iter().map(|&v| fallback.get(v as usize).copied().unwrap_or(false)).collect();
-    let holds = |l: &rustsat::types::Lit| model[l.var().idx()] != l.is_neg();
-    c.hard.iter().all(|clause| clause.iter().any(holds)).then_some(oll::Outcome {
-        model: Some(model),
-        cost: 0,
-        lower_bound: 0,
-    })
+/// Whether component `k` has no soft literal (cells that no weighted instance
+/// mentions) and `fallback` satisfies its hard clauses: every model is optimal
+/// there, and the cells keep their fused states rather than take the first
+/// model the solver finds (an unknown cell no rule touches stays unknown).
+fn keeps_fallback(parts: &components::Partition, k: usize, cnf: &WeightedCnf, fallback: &[bool]) -> bool {
+    let holds = |l: &rustsat::types::Lit| fallback.get(l.var().idx()).copied().unwrap_or(false) != l.is_neg();
+    parts.soft(k).is_empty() && parts.hard(k).iter().all(|&i| cnf.hard[i as usize].iter().any(holds))
 }
 
 /// How one component of a decomposed solve came out.
@@ -148,11 +140,8 @@ fn solve_part(
 ) -> Result<Part, oll::Infeasible> {
     let hard = || parts.hard(k).iter().map(|&i| cnf.hard[i as usize].iter().map(|&l| parts.localize(l)));
     let vars = parts.vars(k);
-    if parts.soft(k).is_empty() {
-        let holds = |l: &rustsat::types::Lit| fallback.get(l.var().idx()).copied().unwrap_or(false) != l.is_neg();
-        if parts.hard(k).iter().all(|&i| cnf.hard[i as usize].iter().any(holds)) {
-            return Ok(Part::Kept);
-        }
+    if keeps_fallback(parts, k, cnf, fallback) {
+        return Ok(Part::Kept);
     }
     if vars.len() <= exhaustive::MAX_VARS {
         let soft = parts.soft(k).iter().map(|&i| (parts.localize(cnf.soft[i as usize].0), cnf.soft[i as usize].1));
@@ -233,31 +222,22 @@ pub fn solve_until(
     } else {
         // One OLL problem for everything that carries weight; the parts without
         // any keep their fused states as in a decomposed solve.
-        let comps: Vec<components::Component> =
-            (0..parts.len()).map(|k| parts.component(k, cnf.hard.iter().as_slice(), &cnf.soft)).collect();
-        let (kept, weighted): (Vec<_>, Vec<_>) =
-            comps.into_iter().partition(|c| unweighted_fallback(c, fallback).is_some());
-        let mut comps = kept;
-        comps.push(components::merge(weighted));
-        let results: Vec<Result<oll::Outcome, oll::Infeasible>> = pool.install(|| {
-            comps
-                .par_iter()
-                .map(|c| match unweighted_fallback(c, fallback) {
-                    Some(kept) => Ok(kept),
-                    None => solve_by_oll(c, &cnf.levels, &deadline, options.backend),
-                })
-                .collect()
-        });
-        for (c, r) in comps.iter().zip(results) {
-            let r = r.map_err(|_| SolveError::Infeasible)?;
+        let (kept, weighted): (Vec<usize>, Vec<usize>) =
+            (0..parts.len()).partition(|&k| keeps_fallback(&parts, k, cnf, fallback));
+        if !weighted.is_empty() {
+            let hard = cnf.hard.iter().as_slice();
+            let merged = components::merge(weighted.iter().map(|&k| parts.component(k, hard, &cnf.soft)).collect());
+            let r = pool
+                .install(|| solve_by_oll(&merged, &cnf.levels, &deadline, options.backend))
+                .map_err(|_| SolveError::Infeasible)?;
             if let Some(m) = r.model {
-                for (local, global) in c.vars.iter().enumerate() {
+                for (local, global) in merged.vars.iter().enumerate() {
                     model[*global as usize] = m[local];
                 }
             }
             lower_bound += r.lower_bound;
         }
-        comps.len()
+        kept.len() + 1
     };
     let cost = cnf.cost(&|l: rustsat::types::Lit| model[l.var().idx()] != l.is_neg());
     // A bound above a model's cost cannot be: the solver's bookkeeping is wrong.
