@@ -39,6 +39,8 @@ pub struct SolveCase {
     pub timeout: Option<Duration>,
     /// The SAT back-end under OLL (`--sat`).
     pub backend: Backend,
+    /// Worker threads of the solve (`--threads`; 0: one per core).
+    pub threads: usize,
 }
 
 /// What one run measured, the JSON line a child prints.
@@ -172,7 +174,12 @@ pub fn measure(case: &SolveCase, wcnf: Option<&Path>) -> Result<Measured, SolveB
         .map_err(|e| SolveBenchError::Rules(Box::new(e)))?
         .program;
     let options = DeriveOptions {
-        solve: SolveOptions { threads: 0, timeout: case.timeout, decompose: case.decompose, backend: case.backend },
+        solve: SolveOptions {
+            threads: case.threads,
+            timeout: case.timeout,
+            decompose: case.decompose,
+            backend: case.backend,
+        },
         ..DeriveOptions::default()
     };
     let (t, cpu) = (Instant::now(), own_cpu_seconds());
@@ -214,7 +221,7 @@ pub fn run_child(exe: &Path, case: &SolveCase, wcnf: Option<&Path>) -> Result<Me
     let mut cmd = Command::new(exe);
     cmd.args(["bench", "solve-run", "--width", &case.width.to_string(), "--height", &case.height.to_string()]);
     cmd.args(["--wall-len", &case.wall_len.to_string(), "--seed", &case.seed.to_string()]);
-    cmd.args(["--sat", case.backend.name()]);
+    cmd.args(["--sat", case.backend.name(), "--threads", &case.threads.to_string()]);
     if !case.decompose {
         cmd.arg("--no-decompose");
     }
@@ -402,9 +409,10 @@ pub enum Verdict {
 }
 
 /// The table's header lines. A row per gridlore run (`solver` gridlore,
-/// decomposition on or off) and one per external solver ("peer"); the last
-/// two columns are its wall and CPU seconds over gridlore's with decomposition on.
-pub const HEADER: &str = "| map | uncertain | wall_len | solver | decomposition | runs | ground s | lower s | solve s | total s | cpu s | peak MB | components | variables | clauses | optimum | proven | × time | × cpu |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
+/// decomposition on or off, a thread count) and one per external solver ("peer"); the last
+/// two columns are its wall and CPU seconds over gridlore's with decomposition on and the
+/// first thread count asked for.
+pub const HEADER: &str = "| map | uncertain | wall_len | solver | decomposition | threads | runs | ground s | lower s | solve s | total s | cpu s | peak MB | components | variables | clauses | optimum | proven | × time | × cpu |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
 
 /// `x / base` as `12.3×`; `–` without a base.
 fn ratio(x: f64, base: f64) -> String {
@@ -427,12 +435,13 @@ pub fn row(case: &SolveCase, runs: &[Measured], base: (f64, f64)) -> String {
     let m = |f: fn(&Measured) -> f64| median(runs.iter().map(f).collect());
     let cpu = m(|r| r.cpu);
     format!(
-        "| {}×{} | {:.0} % | {} | gridlore | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.0} | {} | {} | {} | {} | {} | {} | {} |",
+        "| {}×{} | {:.0} % | {} | gridlore | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.0} | {} | {} | {} | {} | {} | {} | {} |",
         case.width,
         case.height,
         first.uncertain * 100.0,
         case.wall_len,
         if case.decompose { "on" } else { "off" },
+        if case.threads == 0 { "all".to_owned() } else { case.threads.to_string() },
         runs.len(),
         m(|r| r.ground),
         m(|r| r.lower),
@@ -504,7 +513,7 @@ pub fn peer_row(
     timeout: f64,
 ) -> String {
     let map = format!(
-        "| {}×{} | {:.0} % | {} | {name} | – |",
+        "| {}×{} | {:.0} % | {} | {name} | – | – |",
         case.width,
         case.height,
         ours.uncertain * 100.0,

@@ -153,13 +153,22 @@ impl<S: SatSolver> Oll<'_, S> {
         // core extraction): new totalizers, and weight for outputs "at most k+1".
         let mut pending = Pending::default();
         let mut threshold = next_threshold(&self.weights, u64::MAX);
+        // The assumptions of the next call: every literal with weight at least the threshold, in
+        // literal order. Kept between calls (a core only removes literals) rather than gathered
+        // from `weights` for each of the thousands of calls on a wall component.
+        let mut assumps: Vec<Lit> = Vec::new();
+        let mut stale = true;
         while lb < ub {
             // The terminator only interrupts the SAT search; encoding and
             // bookkeeping between calls are checked here.
             if deadline.passed() {
                 return Ok(LevelResult { lower_bound: lb, proven: false });
             }
-            let assumps: Vec<Lit> = self.weights.iter().filter(|(_, w)| **w >= threshold).map(|(l, _)| *l).collect();
+            if stale {
+                assumps.clear();
+                assumps.extend(self.weights.iter().filter(|(_, w)| **w >= threshold).map(|(l, _)| *l));
+                stale = false;
+            }
             match self.solver.solve_under(&assumps) {
                 Answer::Sat => {
                     let m = model_of(self.solver, self.n);
@@ -171,6 +180,7 @@ impl<S: SatSolver> Oll<'_, S> {
                     }
                     if !pending.is_empty() {
                         self.encode(&mut pending, &mut cards, &mut output_of);
+                        stale = true;
                         continue;
                     }
                     let lower = next_threshold(&self.weights, threshold);
@@ -180,6 +190,7 @@ impl<S: SatSolver> Oll<'_, S> {
                         break;
                     }
                     threshold = lower;
+                    stale = true;
                 }
                 Answer::Unsat => {
                     let core = self.solver.failed(&assumps);
@@ -188,9 +199,14 @@ impl<S: SatSolver> Oll<'_, S> {
                     }
                     let wmin = core.iter().map(|a| self.weights.get(a).copied().unwrap_or(0)).min().unwrap_or(0);
                     lb += wmin;
+                    // The core's literals that fall below the threshold leave the assumptions.
+                    let mut dropped: Vec<Lit> = Vec::new();
                     for a in &core {
                         if let Some(w) = self.weights.get_mut(a) {
                             *w -= wmin;
+                            if *w < threshold {
+                                dropped.push(*a);
+                            }
                             if *w == 0 {
                                 self.weights.remove(a);
                             }
@@ -200,6 +216,8 @@ impl<S: SatSolver> Oll<'_, S> {
                             *pending.bumps.entry((idx, k + 1)).or_insert(0) += wmin;
                         }
                     }
+                    dropped.sort_unstable();
+                    assumps.retain(|l| dropped.binary_search(l).is_err());
                     if core.len() == 1 {
                         self.solver.add(&[!core[0]]);
                     } else {

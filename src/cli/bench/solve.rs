@@ -19,6 +19,11 @@ pub struct Args {
     /// Seconds a monolithic solve (decomposition off) may take before it stops with bounds.
     #[arg(long, default_value_t = 60.0)]
     mono_timeout: f64,
+    /// Worker threads of gridlore's solves, one row each (0: one per core); the runs of the
+    /// thread counts alternate, and the first count is the base of the ratios and the count of
+    /// the runs with decomposition off.
+    #[arg(long, value_delimiter = ',', default_value = "0")]
+    threads: Vec<usize>,
     /// Skip the runs with decomposition off.
     #[arg(long)]
     no_mono: bool,
@@ -40,6 +45,9 @@ pub fn run(args: Args) -> miette::Result<()> {
     if args.runs == 0 {
         return Err(miette!("--runs must be at least 1"));
     }
+    if args.threads.is_empty() {
+        return Err(miette!("--threads needs at least one count"));
+    }
     let mono_timeout = crate::cli::solve::timeout_of("--mono-timeout", Some(args.mono_timeout))?;
     let sizes: Vec<(u32, u32)> = args.sizes.iter().map(|s| solve::parse_size(s)).collect::<Result<_, _>>()?;
     let peers: Vec<Peer> = args.external.iter().map(|s| Peer::parse(s)).collect::<Result<_, _>>()?;
@@ -54,7 +62,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     outln!("{HEADER}")?;
     for &(width, height) in &sizes {
         for &wall_len in &args.wall_len {
-            let case = |decompose: bool| SolveCase {
+            let case = |decompose: bool, threads: usize| SolveCase {
                 width,
                 height,
                 wall_len,
@@ -62,16 +70,26 @@ pub fn run(args: Args) -> miette::Result<()> {
                 decompose,
                 timeout: if decompose { None } else { mono_timeout },
                 backend: gridlore::solve::sat::Backend::default(),
+                threads,
             };
             let wcnf = scratch.path().join(format!("{width}x{height}_{wall_len}.wcnf"));
-            let on = case(true);
-            let runs: Vec<solve::Measured> = (0..args.runs)
-                .map(|i| solve::run_child(&exe, &on, (!peers.is_empty() && i == 0).then_some(wcnf.as_path())))
-                .collect::<Result<_, _>>()?;
-            let base = solve::base_of(&runs);
-            outln!("{}", solve::row(&on, &runs, base))?;
+            let first = args.threads[0];
+            let on = case(true, first);
+            // Run i of every thread count before run i + 1 of any, so that a busy machine slows them alike.
+            let mut by_threads: Vec<Vec<solve::Measured>> = vec![Vec::new(); args.threads.len()];
+            for i in 0..args.runs {
+                for (t, &threads) in args.threads.iter().enumerate() {
+                    let wcnf = (!peers.is_empty() && i == 0 && t == 0).then_some(wcnf.as_path());
+                    by_threads[t].push(solve::run_child(&exe, &case(true, threads), wcnf)?);
+                }
+            }
+            let runs = &by_threads[0];
+            let base = solve::base_of(runs);
+            for (runs, &threads) in by_threads.iter().zip(&args.threads) {
+                outln!("{}", solve::row(&case(true, threads), runs, base))?;
+            }
             if !args.no_mono {
-                let off = case(false);
+                let off = case(false, first);
                 let mono: Vec<solve::Measured> =
                     (0..args.runs).map(|_| solve::run_child(&exe, &off, None)).collect::<Result<_, _>>()?;
                 outln!("{}", solve::row(&off, &mono, base))?;

@@ -23,6 +23,9 @@ pub struct Args {
     /// The SAT back-end.
     #[arg(long, default_value = "cadical", value_parser = crate::cli::solve::parse_backend)]
     pub sat: gridlore::solve::sat::Backend,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
     /// Also write the WCNF (old format) here, for an external solver.
     #[arg(long)]
     pub wcnf: Option<PathBuf>,
@@ -37,6 +40,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         decompose: !args.no_decompose,
         timeout: crate::cli::solve::timeout_of("--timeout", args.timeout)?,
         backend: args.sat,
+        threads: args.threads,
     };
     let measured = measure(&case, args.wcnf.as_deref())?;
     outln!("{}", serde_json::to_string(&measured).into_diagnostic()?)?;

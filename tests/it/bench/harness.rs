@@ -91,6 +91,7 @@ fn case() -> SolveCase {
         decompose: true,
         timeout: None,
         backend: Default::default(),
+        threads: 2,
     }
 }
 
@@ -115,12 +116,12 @@ fn a_scaling_row_shows_medians_and_the_ratios_to_the_base() {
     let line = row(&case(), &runs, base);
     assert_eq!(
         line,
-        "| 100×50 | 38 % | 6 | gridlore | on | 3 | 1.000 | 0.000 | 1.000 | 2.000 | 3.000 | 10 | 3 | 7 | 9 | 42 | yes | 1.0× | 1.0× |"
+        "| 100×50 | 38 % | 6 | gridlore | on | 2 | 3 | 1.000 | 0.000 | 1.000 | 2.000 | 3.000 | 10 | 3 | 7 | 9 | 42 | yes | 1.0× | 1.0× |"
     );
     let off = SolveCase { decompose: false, ..case() };
     let unproven = [measured(8.0, false)];
     assert!(row(&off, &unproven, base).ends_with(
-        "| off | 1 | 4.000 | 0.000 | 4.000 | 8.000 | 12.000 | 10 | 3 | 7 | 9 | 40..42 | no | 4.0× | 4.0× |"
+        "| off | 2 | 1 | 4.000 | 0.000 | 4.000 | 8.000 | 12.000 | 10 | 3 | 7 | 9 | 40..42 | no | 4.0× | 4.0× |"
     ));
 }
 
@@ -133,7 +134,7 @@ fn a_peer_row_says_whether_its_optimum_is_ours_and_how_much_slower_it_is() {
     assert_eq!(v, Verdict::Agrees);
     assert_eq!(
         peer_row(&case(), &ours, base, "rc2-g3", &runs, &v, 120.0),
-        "| 100×50 | 38 % | 6 | rc2-g3 | – | 3 | – | – | – | 6.000 | 5.400 | 30 | – | – | – | 42 = ours | yes | 3.0× | 1.8× |"
+        "| 100×50 | 38 % | 6 | rc2-g3 | – | – | 3 | – | – | – | 6.000 | 5.400 | 30 | – | – | – | 42 = ours | yes | 3.0× | 1.8× |"
     );
 
     // Any run with another cost (offset added) is a disagreement, shown loudly.
@@ -154,7 +155,7 @@ fn a_peer_row_says_whether_its_optimum_is_ours_and_how_much_slower_it_is() {
     let v = verdict(&ours, &[], Some((50, 50)));
     assert_eq!(v, Verdict::Skipped { width: 50, height: 50 });
     assert!(peer_row(&case(), &ours, base, "x", &[], &v, 120.0)
-        .ends_with("| x | – | 0 | – | – | – | – | – | – | – | – | – | skipped: timed out on 50×50 | – | – | – |"));
+        .ends_with("| x | – | – | 0 | – | – | – | – | – | – | – | – | – | skipped: timed out on 50×50 | – | – | – |"));
 
     // A crash, and an exit without a cost.
     let crashed = External { cost: None, optimum_found: false, exit_code: Some(1), ..solved(0, 0.5) };

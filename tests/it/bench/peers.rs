@@ -58,11 +58,11 @@ fn peers_that_find_our_optimum_get_a_row_each_and_the_bench_succeeds() {
     let names: Vec<&str> = rows.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(names, ["first", "sh"], "{stdout}");
     for (_, cells) in &rows {
-        assert_eq!(cells.len(), 19, "{cells:?}");
-        assert_eq!(cells[5], "2", "two runs: {cells:?}");
-        assert_eq!(cells[15], format!("{ours} = ours"), "{cells:?}");
-        assert_eq!(cells[16], "yes");
-        assert!(cells[17].ends_with('×') && cells[18].ends_with('×'), "{cells:?}");
+        assert_eq!(cells.len(), 20, "{cells:?}");
+        assert_eq!(cells[6], "2", "two runs: {cells:?}");
+        assert_eq!(cells[16], format!("{ours} = ours"), "{cells:?}");
+        assert_eq!(cells[17], "yes");
+        assert!(cells[18].ends_with('×') && cells[19].ends_with('×'), "{cells:?}");
     }
     assert!(stdout.lines().next().is_some_and(|h| h.contains("| solver |")), "{stdout}");
 }
@@ -82,7 +82,7 @@ fn a_peer_with_another_optimum_is_flagged_and_fails_the_bench_after_the_whole_ta
     let (stdout, stderr) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
     assert!(!o.status.success(), "{stdout}");
     let rows = peer_rows(&stdout);
-    let optimum = |name: &str| rows.iter().find(|(n, _)| n == name).map(|(_, c)| c[15].clone()).expect(name);
+    let optimum = |name: &str| rows.iter().find(|(n, _)| n == name).map(|(_, c)| c[16].clone()).expect(name);
     assert_eq!(optimum("wrong"), format!("**differs: {}** (ours {ours})", ours + 1));
     assert_eq!(optimum("slow"), "timeout after 0.5 s");
     assert_eq!(optimum("agree"), format!("{ours} = ours"), "the rows after a disagreement are still measured");
@@ -99,4 +99,24 @@ fn two_peers_of_one_name_are_refused_before_anything_runs() {
     assert!(!o.status.success());
     assert!(o.stdout.is_empty(), "no table");
     assert!(String::from_utf8_lossy(&o.stderr).contains("a peer is already named `a`"));
+}
+
+#[test]
+fn each_thread_count_gets_a_row_with_the_same_optimum_and_ratios_over_the_first() {
+    let o = bench(&[], &["--threads", "1,2"]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Vec<Vec<String>> = stdout
+        .lines()
+        .filter(|l| l.starts_with("| 50×50 ") && l.contains("| gridlore |"))
+        .map(|l| l.trim_matches('|').split('|').map(|c| c.trim().to_owned()).collect())
+        .collect();
+    assert_eq!(rows.len(), 2, "{stdout}");
+    assert_eq!((rows[0][5].as_str(), rows[1][5].as_str()), ("1", "2"), "{stdout}");
+    // Threads never change the optimum (SEMANTICS §3.8), nor the problem.
+    assert_eq!(rows[0][13..18], rows[1][13..18], "{stdout}");
+    assert_eq!((rows[0][18].as_str(), rows[0][19].as_str()), ("1.0×", "1.0×"), "{stdout}");
+    assert!(rows[1][18].ends_with('×') && rows[1][19].ends_with('×'), "{stdout}");
+    let bad = bench(&[], &["--threads", "x"]);
+    assert!(!bad.status.success());
 }
