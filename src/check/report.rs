@@ -53,6 +53,38 @@ impl Record {
     }
 }
 
+/// The JSON document of `gridlore check --format json`: stable field names, diagnostics in source order.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Report {
+    /// The names of the root files, joined with ` + `.
+    pub file: String,
+    /// How many errors (0 when the program checked).
+    pub errors: usize,
+    /// How many warnings (0 when there are errors: they are not looked for then).
+    pub warnings: usize,
+    /// The errors, or else the warnings.
+    pub diagnostics: Vec<Record>,
+}
+
+/// Reads and checks the program of `roots` (with `--set` `overrides`) and reports its diagnostics as data, with the
+/// checked program when it has no error.
+pub fn analyse(roots: &[super::Root], overrides: &[(String, String)]) -> (Report, Option<super::Checked>) {
+    let file = roots.iter().map(|r| r.name.as_str()).collect::<Vec<_>>().join(" + ");
+    let (sources, outcome) = super::analyse_roots(roots, overrides);
+    match outcome {
+        Ok(checked) => {
+            let diagnostics: Vec<Record> = checked.warnings.iter().map(|w| Record::new(w, &sources)).collect();
+            let report = Report { file, errors: 0, warnings: diagnostics.len(), diagnostics };
+            (report, Some(checked))
+        }
+        Err(failure) => {
+            let diagnostics: Vec<Record> =
+                failure.diagnostics().into_iter().map(|d| Record::new(d, &sources)).collect();
+            (Report { file, errors: diagnostics.len(), warnings: 0, diagnostics }, None)
+        }
+    }
+}
+
 /// A labelled stretch of a file: start and end, 1-based, end after the last character.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Place {

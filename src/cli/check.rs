@@ -3,7 +3,7 @@
 
 use super::outputs::outln;
 use super::program::{failed, names, warn, ProgramArgs};
-use gridlore::check::{self, report::Record};
+use gridlore::check::{self, report};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -18,15 +18,6 @@ pub struct Args {
 enum Format {
     Human,
     Json,
-}
-
-/// The JSON document of `--format json`: stable field names, diagnostics in source order.
-#[derive(serde::Serialize)]
-struct JsonReport<'a> {
-    file: &'a str,
-    errors: usize,
-    warnings: usize,
-    diagnostics: Vec<Record>,
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
@@ -47,20 +38,8 @@ pub fn run(args: Args) -> miette::Result<()> {
         )?;
         return Ok(());
     }
-    let (sources, outcome) = check::analyse_roots(&roots, overrides);
-    let (diagnostics, errors, warnings) = match &outcome {
-        Ok(checked) => {
-            let records: Vec<Record> = checked.warnings.iter().map(|w| Record::new(w, &sources)).collect();
-            let n = records.len();
-            (records, 0, n)
-        }
-        Err(failure) => {
-            let records: Vec<Record> = failure.diagnostics().into_iter().map(|d| Record::new(d, &sources)).collect();
-            let n = records.len();
-            (records, n, 0)
-        }
-    };
-    let doc = JsonReport { file: &name, errors, warnings, diagnostics };
+    let (doc, _) = report::analyse(&roots, overrides);
+    let errors = doc.errors;
     let text = serde_json::to_string(&doc).map_err(|e| miette::miette!("cannot write the JSON report: {e}"))?;
     outln!("{text}")?;
     if errors > 0 {

@@ -186,51 +186,5 @@ pub fn summary_json(map: &CategoricalMap, d: &Derivation, write: f64) -> String 
 }
 
 pub fn summary_text(name: &str, map: &CategoricalMap, d: &Derivation, write: f64) -> String {
-    use std::fmt::Write;
-    let s = &d.stats;
-    let uncertain = map.cells().iter().filter(|c| c.is_uncertain()).count();
-    let after = d.derived.cells().iter().filter(|c| c.is_uncertain()).count();
-    let mut out = String::new();
-    let _ = writeln!(out, "{name}: {} × {} cells, {uncertain} uncertain", map.width(), map.height());
-    let verdict =
-        if d.optimal { "optimal".to_owned() } else { format!("not proven optimal (lower bound {})", d.lower_bound) };
-    if let [_] = d.levels[..] {
-        let _ = writeln!(
-            out,
-            "falsified weight {} ({verdict}), satisfied weight {}",
-            d.falsified_weight, d.satisfied_weight
-        );
-    } else {
-        // A scaled total means nothing to a reader: each level in its rules' own weights.
-        let levels: Vec<String> = d.levels.iter().map(|l| format!("@{} {}", l.priority, l.falsified_weight)).collect();
-        let verdict = if d.optimal { "optimal".to_owned() } else { "not proven optimal".to_owned() };
-        let _ = writeln!(out, "falsified weight per priority level: {} ({verdict})", levels.join(", "));
-    }
-    let _ = writeln!(out, "changed {} cells; uncertain cells left: {after}", gridlore::report::changed(map, d));
-    let _ = writeln!(
-        out,
-        "{:<14} {:>10} {:>10} {:>10} {:>12}",
-        "rule", "instances", "satisfied", "falsified", "weight lost"
-    );
-    for r in &d.per_rule {
-        let _ = writeln!(
-            out,
-            "{:<14} {:>10} {:>10} {:>10} {:>12}",
-            r.rule, r.instances, r.satisfied, r.falsified, r.falsified_weight
-        );
-    }
-    for r in d.per_rule.iter().filter(|r| r.dropped > 0) {
-        let _ = writeln!(out, "{}: {} instances dropped, their weight rounds below 1", r.rule, r.dropped);
-    }
-    let _ = writeln!(
-        out,
-        "{} instances, {} variables, {} hard clauses, {} soft literals, {} components",
-        s.instances, s.variables, s.hard_clauses, s.soft_literals, s.components
-    );
-    let _ = writeln!(
-        out,
-        "seconds: ground {:.3}, lower {:.3}, solve {:.3}, write {:.3}",
-        s.seconds.ground, s.seconds.lower, s.seconds.solve, write
-    );
-    out
+    gridlore::report::solve_text(name, map, d, write)
 }

@@ -4,6 +4,7 @@
 
 pub mod reasons;
 pub mod strength;
+pub mod text;
 
 use crate::derive::Run;
 use crate::ground::cells::CellVars;
