@@ -10,7 +10,8 @@
 //! ```
 //!
 //! Beside it: the canonical layout of `.rules` text ([`mod@fmt`]), a language
-//! server for editors (`lsp`, with the `lsp` feature), the map
+//! server for editors (`lsp`, with the `lsp` feature), the playground's web page (`serve`, with the
+//! `serve` feature), the map
 //! model ([`map`]), its file formats and atomic output ([`mod@format`]),
 //! pictures ([`render`]), mapping laser logs ([`mapping`]), generators
 //! ([`generate`]), the paper's metrics and baseline ([`eval`]) and the
@@ -51,6 +52,8 @@ pub mod mapping;
 pub mod parse;
 pub mod render;
 pub mod report;
+#[cfg(feature = "serve")]
+pub mod serve;
 pub mod solve;
 
 pub use check::Checked;

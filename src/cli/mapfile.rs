@@ -15,6 +15,11 @@ pub fn set_read_options(options: ReadOptions) {
     let _ = READ_OPTIONS.set(options);
 }
 
+/// The global options' reading choices.
+pub fn read_options() -> ReadOptions {
+    *READ_OPTIONS.get_or_init(ReadOptions::default)
+}
+
 /// Every map a command reads is read with the global options (`--ambiguous`).
 pub fn read_any(path: &Path) -> Result<AnyMap, FormatError> {
     format::read_map_with(path, READ_OPTIONS.get_or_init(ReadOptions::default))

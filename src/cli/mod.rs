@@ -31,6 +31,7 @@ mod progress;
 mod render;
 mod rules;
 mod sensor_args;
+mod serve;
 mod show;
 mod signals;
 mod simulate;
@@ -82,6 +83,10 @@ enum Command {
     /// Serve the Language Server Protocol over standard input and output, for editors: diagnostics,
     /// hover, go to definition, references, completion, formatting and symbols of `.rules` files.
     Lsp(lsp::Args),
+    /// The playground: a local web page to edit rules with live diagnostics, pick or upload a map,
+    /// solve it and see each cell's explanation. It listens on 127.0.0.1 (this machine only) unless
+    /// --host says otherwise, and refuses maps above --max-cells.
+    Serve(serve::Args),
     /// Run a rule file's tests: derive maps and check their `; expect` lines.
     Test(test::Args),
     /// Fuse mass maps with the conjunctive rule: `fuse A.npy B.npy -o F.npy`.
@@ -146,6 +151,7 @@ pub fn main() -> ExitCode {
             Ok(code) => return code,
             Err(report) => Err(report),
         },
+        Command::Serve(args) => serve::run(args),
         Command::Test(args) => test::run(args),
         Command::Fuse(args) => fuse::run(args),
         Command::Convert(args) => convert::run(args),

@@ -6,6 +6,7 @@ mod frames;
 mod maps;
 mod outputs;
 mod rule_tests;
+mod serve;
 mod simulate;
 mod snapshots;
 mod solve;
