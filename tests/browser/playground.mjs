@@ -198,7 +198,7 @@ async function main() {
     const expected = gridlore('explain', 'examples/office.map', '--rules', rulesFile, '--cell', `${x},${y}`);
     assert.equal(shown, expected);
     assert.match(shown, new RegExp(`^cell \\(${x},${y}\\): fused \\w+, derived \\w+`));
-    console.log(`     cell (${x},${y}): ${shown.split('\n')[0]}`);
+    console.log(`     ${shown.split("\n")[0]}`);
     if (process.env.UPDATE_SCREENSHOT === '1') {
       // The editor from its first line, as a reader opens it.
       await page.evaluate(() => { const a = document.querySelector('#rules'); a.setSelectionRange(0, 0); a.scrollTop = 0; a.dispatchEvent(new Event('scroll')); });
