@@ -51,6 +51,7 @@ pub mod mapping;
 pub mod parse;
 pub mod render;
 pub mod report;
+pub mod session;
 pub mod solve;
 
 pub use check::Checked;

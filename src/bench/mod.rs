@@ -22,6 +22,7 @@ pub mod data;
 pub mod fit;
 pub mod io;
 pub mod isolated;
+pub mod live;
 pub mod markdown;
 pub mod memory;
 pub mod method;

@@ -17,6 +17,7 @@ mod params;
 pub(crate) mod print;
 pub mod report;
 mod revise;
+mod reach;
 mod rules;
 mod scope;
 mod sources;
@@ -25,6 +26,7 @@ mod types;
 
 pub use error::{CheckError, CheckWarning, Kind, OverrideProblem, ValueProblem};
 pub use limits::*;
+pub use reach::Reach;
 pub use modules::{Root, BUILTIN};
 pub use sources::{SourceFile, Sources};
 pub use types::Type;

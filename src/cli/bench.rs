@@ -14,6 +14,7 @@ mod derive_run;
 mod fit;
 mod intel;
 mod io;
+mod live;
 mod office;
 mod solve;
 mod solve_run;
@@ -44,6 +45,9 @@ enum What {
     /// Solver scaling: generated office maps of 100² to 569 × 567 cells (38 % uncertain, like the Intel map),
     /// time and peak memory per stage, decomposition on and off, optionally against an external MaxSAT solver.
     Solve(solve::Args),
+    /// Live re-derivation: random square regions of a map changed to random states, each update derived again
+    /// by a session (only what it reaches), its latency against a whole derivation of the same map.
+    Live(live::Args),
     /// One measured run of `bench solve`, in a child process so that its peak memory is its own.
     #[command(hide = true)]
     SolveRun(solve_run::Args),
@@ -60,6 +64,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         What::Intel(a) => intel::run(a),
         What::Fit(a) => fit::run(a),
         What::Solve(a) => solve::run(a),
+        What::Live(a) => live::run(a),
         What::SolveRun(a) => solve_run::run(a),
         What::DeriveRun(a) => derive_run::run(a),
     }

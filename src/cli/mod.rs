@@ -29,6 +29,7 @@ mod outputs;
 mod program;
 mod progress;
 mod render;
+mod replay;
 mod rules;
 mod sensor_args;
 mod show;
@@ -104,6 +105,9 @@ enum Command {
     Bench(bench::Args),
     /// Build the evidential map of a CARMEN laser log with known poses.
     MapLog(map_log::Args),
+    /// Map a CARMEN laser log scan by scan and derive the rules again after every N scans
+    /// (only what the new scans reach), writing each frame's derived map and the update latency.
+    Replay(replay::Args),
     /// Simulate a robot in a floor plan: its evidential map and the ground truth.
     Simulate(simulate::Args),
     /// Align a floor plan to a map: the estimated ground truth in the map's frame.
@@ -156,6 +160,7 @@ pub fn main() -> ExitCode {
         Command::Fit(args) => fit::run(args),
         Command::Bench(args) => bench::run(args),
         Command::MapLog(args) => map_log::run(args),
+        Command::Replay(args) => replay::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Align(args) => align::run(args),
         Command::Completions { shell } => {

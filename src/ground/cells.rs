@@ -45,6 +45,26 @@ impl CellVars {
         CellVars { dense, uncertain, no_conflict }
     }
 
+    /// [`CellVars::new`] restricted to the cells of `within` (linear indices,
+    /// ascending): the others get no variables. The variable cells keep their
+    /// grid order, so the numbering is that of the whole map with the other cells
+    /// left out (live re-derivation grounds a part of the map so).
+    pub fn within(map: &CategoricalMap, variable: StateSet, within: &[usize]) -> CellVars {
+        debug_assert!(within.windows(2).all(|w| w[0] < w[1]));
+        let mut dense = vec![FIXED; map.len()];
+        let mut uncertain = Vec::new();
+        let mut no_conflict = Vec::new();
+        for &i in within {
+            let s = &map.cells()[i];
+            if s.is_uncertain() || variable.contains(*s) {
+                dense[i] = uncertain.len() as u32;
+                uncertain.push(map.cell_at(i));
+                no_conflict.push(*s != State::Conflict);
+            }
+        }
+        CellVars { dense, uncertain, no_conflict }
+    }
+
     /// The variable cells (uncertain, or revised), in the order of their variables.
     pub fn uncertain(&self) -> &[Cell] {
         &self.uncertain

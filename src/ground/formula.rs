@@ -180,10 +180,13 @@ impl Formulas {
         }
         flat.sort_unstable();
         flat.dedup();
-        // x and ¬x together: a literal and its complement.
-        for pair in flat.windows(2) {
-            if let (Node::Lit(a), Node::Lit(b)) = (self.node(pair[0]), self.node(pair[1])) {
-                if *a == !*b {
+        // x and ¬x together: a literal and its complement, wherever they sit
+        // among the children (so the result does not depend on the order nodes
+        // were interned in, which live re-derivation relies on).
+        for &c in &flat {
+            if let Node::Lit(a) = self.node(c) {
+                let complement = self.lits.get((!*a).lidx()).copied().unwrap_or(NO_NODE);
+                if complement != NO_NODE && flat.binary_search(&NodeId(complement)).is_ok() {
                     return absorbing;
                 }
             }
@@ -306,6 +309,12 @@ mod tests {
         let na = f.not(a);
         assert_eq!(f.and([a, na]), NodeId::FALSE);
         assert_eq!(f.or([a, na]), NodeId::TRUE);
+        // Complements apart in the order of interning are found too.
+        let c = f.lit(lit![2]);
+        let d = f.lit(lit![3]);
+        let nc = f.not(c);
+        assert_eq!(f.and([c, d, nc]), NodeId::FALSE);
+        assert_eq!(f.or([nc, d, c]), NodeId::TRUE);
         assert_eq!(f.at_least(2, [a, b]), f.and([a, b]));
         assert_eq!(f.at_least(1, [a, b, NodeId::FALSE]), f.or([a, b]));
         assert_eq!(f.at_least(3, [a, b, NodeId::TRUE]), f.and([a, b]));

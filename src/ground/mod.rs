@@ -327,7 +327,7 @@ pub fn ground_with_evidence(
 /// The priority levels of the soft rules, from their instances' weights per
 /// rule; an error when the weights, scaled by their levels, add up beyond
 /// [`MAX_TOTAL_WEIGHT`].
-fn levels_of(program: &Program, weight_of_rule: &[u128]) -> Result<Levels, GroundError> {
+pub(crate) fn levels_of(program: &Program, weight_of_rule: &[u128]) -> Result<Levels, GroundError> {
     let soft = || program.rules.iter().zip(weight_of_rule).filter(|(r, _)| r.weight != RuleWeight::Hard);
     let totals = soft().map(|(r, w)| (r.priority, u64::try_from(*w).unwrap_or(u64::MAX))).collect();
     let broken = match Levels::of(totals, MAX_TOTAL_WEIGHT) {

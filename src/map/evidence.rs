@@ -48,6 +48,29 @@ impl Evidence {
         Evidence(m.map(quantise))
     }
 
+    /// The masses of a categorical map: all of a cell's mass on its state.
+    pub fn of_states(m: &CategoricalMap) -> Evidence {
+        Evidence(m.map(|s| {
+            let mut q = [0u16; 4];
+            q[s.mask() as usize] = UNITS as u16;
+            q
+        }))
+    }
+
+    /// The quantised masses of `c`: m(∅), m(e), m(o), m(Θ) in units.
+    pub fn units(&self, c: Cell) -> [u16; 4] {
+        *self.0.get(c)
+    }
+
+    /// Sets the masses of `c`, rounded to units as on reading; returns whether they changed.
+    pub fn set(&mut self, c: Cell, mass: &Mass) -> bool {
+        let q = quantise(mass);
+        let old = self.0.get_mut(c);
+        let changed = *old != q;
+        *old = q;
+        changed
+    }
+
     /// What `of` reads at `c`, in units.
     pub fn get(&self, c: Cell, of: MassOf) -> u32 {
         let q = self.0.get(c);

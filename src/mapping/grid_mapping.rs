@@ -78,24 +78,55 @@ pub fn build_mass_map(
     fusion: &FusionOptions,
     progress: &(dyn Fn(usize) + Sync),
 ) -> MassMap {
-    let mut map: MassMap = Grid::filled(frame.width, frame.height, Mass::VACUOUS);
-    let hit = model.mass(Evidence::Hit, fusion.scan_discount);
-    let free = model.mass(Evidence::Free, fusion.scan_discount);
+    let mut fuser = Fuser::new(frame, model, fusion);
     let mut done = 0;
     for batch in scans.chunks(BATCH) {
-        let evidence: Vec<Vec<u64>> = batch.par_iter().map(|scan| scan_evidence(scan, frame, model)).collect();
-        let cells = map.cells_mut();
-        for keys in &evidence {
-            for &key in keys {
-                let cell = &mut cells[(key / 2) as usize];
-                let observed = if key % 2 == 0 { &hit } else { &free };
-                *cell = discount(cell, fusion.forgetting).combine(observed);
-            }
+        for keys in &rasterise(batch, frame, model) {
+            fuser.fuse(keys, |_| {});
         }
         done += batch.len();
         progress(done);
     }
-    map
+    fuser.map
+}
+
+/// The evidence of some scans ([`scan_evidence`]), rasterised in parallel, in scan order.
+pub fn rasterise(scans: &[Scan], frame: &GridFrame, model: &SensorModel) -> Vec<Vec<u64>> {
+    scans.par_iter().map(|scan| scan_evidence(scan, frame, model)).collect()
+}
+
+/// Scans fused into a map one at a time, in order (what [`build_mass_map`] does):
+/// the map after the first n scans is the map of those n scans in the same grid.
+pub struct Fuser {
+    /// The map fused so far.
+    pub map: MassMap,
+    hit: Mass,
+    free: Mass,
+    forgetting: f64,
+}
+
+impl Fuser {
+    /// A vacuous map of the frame's size.
+    pub fn new(frame: &GridFrame, model: &SensorModel, fusion: &FusionOptions) -> Fuser {
+        Fuser {
+            map: Grid::filled(frame.width, frame.height, Mass::VACUOUS),
+            hit: model.mass(Evidence::Hit, fusion.scan_discount),
+            free: model.mass(Evidence::Free, fusion.scan_discount),
+            forgetting: fusion.forgetting,
+        }
+    }
+
+    /// Fuses one scan's evidence ([`scan_evidence`]); `touched` is told the linear index of every cell it observes.
+    pub fn fuse(&mut self, keys: &[u64], mut touched: impl FnMut(usize)) {
+        let cells = self.map.cells_mut();
+        for &key in keys {
+            let index = (key / 2) as usize;
+            let cell = &mut cells[index];
+            let observed = if key % 2 == 0 { &self.hit } else { &self.free };
+            *cell = discount(cell, self.forgetting).combine(observed);
+            touched(index);
+        }
+    }
 }
 
 /// Shafer's discounting: a fraction `alpha` of every focal mass moves to Θ.

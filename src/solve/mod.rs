@@ -120,7 +120,7 @@ fn keeps_fallback(parts: &components::Partition, k: usize, cnf: &WeightedCnf, fa
 }
 
 /// How one component of a decomposed solve came out.
-enum Part {
+pub(crate) enum Part {
     /// Nothing to write: no soft literal, and the fallback satisfies the hard clauses.
     Kept,
     /// Enumerated: the model as bits over the component's variables, and its cost.
@@ -130,7 +130,7 @@ enum Part {
 }
 
 /// Solves component `k` of `parts` without copying it out unless it is large.
-fn solve_part(
+pub(crate) fn solve_part(
     parts: &components::Partition,
     k: usize,
     cnf: &WeightedCnf,

@@ -8,3 +8,4 @@ mod language;
 mod masses;
 mod priorities;
 mod revise;
+mod session;
