@@ -302,7 +302,12 @@ pub fn compile_within(
 /// A violated hard rule's instances with the reasons on the fused map: the
 /// body judged with every cell as fused (one assumed map among all, and
 /// none satisfies it), naming its window and the fixed cells against it.
-pub(crate) fn with_reasons(program: &Program, map: &CategoricalMap, evidence: Option<&Evidence>, e: GroundError) -> GroundError {
+pub(crate) fn with_reasons(
+    program: &Program,
+    map: &CategoricalMap,
+    evidence: Option<&Evidence>,
+    e: GroundError,
+) -> GroundError {
     let GroundError::HardRuleViolated { mut violations, total } = e else { return e };
     let reasoner = Reasoner { program, fused: map, assumed: map, evidence };
     for v in &mut violations {

@@ -62,8 +62,13 @@ pub enum LiveError {
     #[diagnostic(transparent)]
     Session(#[from] SessionError),
     /// The session's result differs from a whole derivation of the same map (a bug).
-    #[error("internal error: after {updates} updates the session's derivation differs from a whole derivation: {what}")]
-    #[diagnostic(code(gridlore::bench::live_mismatch), help("this is a bug in gridlore; please report it with the map, the rules and the seed"))]
+    #[error(
+        "internal error: after {updates} updates the session's derivation differs from a whole derivation: {what}"
+    )]
+    #[diagnostic(
+        code(gridlore::bench::live_mismatch),
+        help("this is a bug in gridlore; please report it with the map, the rules and the seed")
+    )]
     Mismatch {
         /// Updates done.
         updates: usize,
@@ -117,7 +122,8 @@ pub fn run(
         progress(n + 1);
     }
     let t = Instant::now();
-    let scratch = derive(program, session.map(), &bench.options.derive_options(session.evidence().cloned().map(Arc::new)))?;
+    let scratch =
+        derive(program, session.map(), &bench.options.derive_options(session.evidence().cloned().map(Arc::new)))?;
     let final_derive_seconds = t.elapsed().as_secs_f64();
     if let Some(what) = difference(&session.derivation(), &scratch) {
         return Err(LiveError::Mismatch { updates: bench.updates, what });
@@ -144,7 +150,18 @@ pub fn difference(a: &Derivation, b: &Derivation) -> Option<String> {
         return Some(format!("{cells} cells of the derived maps"));
     }
     let figures = |d: &Derivation| {
-        (d.optimal, d.satisfied_weight, d.falsified_weight, d.lower_bound, d.levels.clone(), d.stats.instances, d.stats.variables, d.stats.hard_clauses, d.stats.soft_literals, d.stats.components)
+        (
+            d.optimal,
+            d.satisfied_weight,
+            d.falsified_weight,
+            d.lower_bound,
+            d.levels.clone(),
+            d.stats.instances,
+            d.stats.variables,
+            d.stats.hard_clauses,
+            d.stats.soft_literals,
+            d.stats.components,
+        )
     };
     let per_rule = |d: &Derivation| serde_json::to_string(&d.per_rule).unwrap_or_default();
     if figures(a) != figures(b) {

@@ -15,9 +15,9 @@ mod mass;
 mod modules;
 mod params;
 pub(crate) mod print;
+mod reach;
 pub mod report;
 mod revise;
-mod reach;
 mod rules;
 mod scope;
 mod sources;
@@ -26,8 +26,8 @@ mod types;
 
 pub use error::{CheckError, CheckWarning, Kind, OverrideProblem, ValueProblem};
 pub use limits::*;
-pub use reach::Reach;
 pub use modules::{Root, BUILTIN};
+pub use reach::Reach;
 pub use sources::{SourceFile, Sources};
 pub use types::Type;
 // The words the checker resolves, for the language server's completion and hover.

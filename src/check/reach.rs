@@ -141,7 +141,8 @@ impl Walk<'_> {
             Pattern::Here => centre,
             Pattern::Moore(r) | Pattern::VonNeumann(r) => centre.saturating_add(*r),
             Pattern::Rect { w, h, dx, dy } => {
-                let far = |d: i32, n: u32| d.unsigned_abs().max((i64::from(d) + i64::from(n) - 1).unsigned_abs() as u32);
+                let far =
+                    |d: i32, n: u32| d.unsigned_abs().max((i64::from(d) + i64::from(n) - 1).unsigned_abs() as u32);
                 centre.saturating_add(far(*dx, *w).max(far(*dy, *h)))
             }
             Pattern::Window(v) | Pattern::Group(v, _) => self.var(*v),
@@ -185,9 +186,9 @@ impl Walk<'_> {
                 self.int(lhs);
                 self.int(rhs);
             }
-            Expr::Count { var, over, cond, .. } | Expr::All { var, over, cond, .. } | Expr::Any { var, over, cond, .. } => {
-                self.over(*var, over, cond)
-            }
+            Expr::Count { var, over, cond, .. }
+            | Expr::All { var, over, cond, .. }
+            | Expr::Any { var, over, cond, .. } => self.over(*var, over, cond),
             Expr::Some { var, over, cond, .. } => {
                 let r = self.family(over);
                 self.read(r);
@@ -245,7 +246,10 @@ mod tests {
             reach("rule r weight 1 { then all(n in moore(1) around here + (0, 4): cell(n) is empty) }"),
             Reach::Within(5)
         );
-        assert_eq!(reach("rule r weight 1 for some w in lines(7) { then all(n in w: cell(n) is occupied) }"), Reach::Within(6));
+        assert_eq!(
+            reach("rule r weight 1 for some w in lines(7) { then all(n in w: cell(n) is occupied) }"),
+            Reach::Within(6)
+        );
         assert_eq!(
             reach("rule r weight 1 for each g in regions(unknown, moore, max 9) { then cell(here) is empty }"),
             Reach::Unbounded

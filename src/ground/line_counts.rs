@@ -13,23 +13,56 @@ use std::sync::OnceLock;
 /// Per (direction, state set), cumulative counts of fused states along every line of the map, built on first use.
 pub struct LineCounts<'a> {
     map: &'a CategoricalMap,
+    /// The box of cells the tables cover (the whole map unless [`LineCounts::within`]).
+    area: Area,
     /// Indexed by direction (in `Direction::ALL` order) × 16 + state-set bits.
     tables: Vec<OnceLock<Vec<u32>>>,
+}
+
+/// A box of cells: columns `x0..x0 + w`, rows `y0..y0 + h`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Area {
+    /// First column.
+    pub x0: i64,
+    /// First row.
+    pub y0: i64,
+    /// Columns.
+    pub w: i64,
+    /// Rows.
+    pub h: i64,
+}
+
+impl Area {
+    fn contains(&self, x: i64, y: i64) -> bool {
+        x >= self.x0 && y >= self.y0 && x < self.x0 + self.w && y < self.y0 + self.h
+    }
+
+    fn index(&self, x: i64, y: i64) -> usize {
+        ((y - self.y0) * self.w + (x - self.x0)) as usize
+    }
 }
 
 impl<'a> LineCounts<'a> {
     /// Counts over `map`, with no table built yet (64 slots: 4 directions × 16 state sets).
     pub fn new(map: &'a CategoricalMap) -> LineCounts<'a> {
-        LineCounts { map, tables: (0..64).map(|_| OnceLock::new()).collect() }
+        let area = Area { x0: 0, y0: 0, w: map.width() as i64, h: map.height() as i64 };
+        LineCounts::within(map, area)
+    }
+
+    /// Counts over the cells of `area` only (inside `map`): every window counted must lie
+    /// in it. Live re-derivation grounds a part of a large map so, without tables over all of it.
+    pub fn within(map: &'a CategoricalMap, area: Area) -> LineCounts<'a> {
+        LineCounts { map, area, tables: (0..64).map(|_| OnceLock::new()).collect() }
     }
 
     /// Bytes of the tables built so far: one `u32` per cell each.
     pub fn bytes(&self) -> u64 {
         let built = self.tables.iter().filter(|t| t.get().is_some()).count() as u64;
-        built * table_bytes(self.map)
+        built * (self.area.w * self.area.h) as u64 * std::mem::size_of::<u32>() as u64
     }
 
-    /// Cells of `states` among the `len` cells from (x, y) in steps of (sx, sy); the window lies inside the map.
+    /// Cells of `states` among the `len` cells from (x, y) in steps of (sx, sy); the window lies inside the
+    /// map (and inside the area of [`LineCounts::within`]).
     pub fn count(&self, x: i64, y: i64, sx: i64, sy: i64, len: u32, states: StateSet) -> u32 {
         let dir = match (sx, sy) {
             (1, 0) => 0,
@@ -39,36 +72,37 @@ impl<'a> LineCounts<'a> {
         };
         let table =
             self.tables[dir * 16 + states.bits() as usize].get_or_init(|| self.build(Direction::ALL[dir], states));
-        let w = self.map.width() as i64;
-        let last = (y + (len as i64 - 1) * sy) * w + x + (len as i64 - 1) * sx;
+        let a = &self.area;
+        let last = a.index(x + (len as i64 - 1) * sx, y + (len as i64 - 1) * sy);
         let before = (x - sx, y - sy);
-        let prior = if self.map.contains(before.0, before.1) { table[(before.1 * w + before.0) as usize] } else { 0 };
-        table[last as usize] - prior
+        let prior = if a.contains(before.0, before.1) { table[a.index(before.0, before.1)] } else { 0 };
+        table[last] - prior
     }
 
-    /// t[c] = cells of `states` on the ray through c, from where it enters the map up to c.
+    /// t[c] = cells of `states` on the ray through c, from where it enters the area up to c.
     fn build(&self, d: Direction, states: StateSet) -> Vec<u32> {
-        let (w, h) = (self.map.width() as i64, self.map.height() as i64);
+        let a = self.area;
         let (sx, sy) = d.step();
         let (sx, sy) = (sx as i64, sy as i64);
-        let mut t = vec![0u32; self.map.len()];
+        let mut t = vec![0u32; (a.w * a.h) as usize];
         let visit = |x: i64, y: i64, t: &mut Vec<u32>| {
             let here = states.contains(*self.map.get(Cell::new(x as u32, y as u32))) as u32;
             let (px, py) = (x - sx, y - sy);
-            let prior = if self.map.contains(px, py) { t[(py * w + px) as usize] } else { 0 };
-            t[(y * w + x) as usize] = prior + here;
+            let prior = if a.contains(px, py) { t[a.index(px, py)] } else { 0 };
+            t[a.index(x, y)] = prior + here;
         };
         // Visit every cell after its predecessor along the direction: column by
         // column when the step moves in x, row by row otherwise.
+        let (xs, ys) = (a.x0..a.x0 + a.w, a.y0..a.y0 + a.h);
         if sx != 0 {
-            for x in 0..w {
-                for y in 0..h {
+            for x in xs {
+                for y in ys.clone() {
                     visit(x, y, &mut t);
                 }
             }
         } else {
-            for y in 0..h {
-                for x in 0..w {
+            for y in ys {
+                for x in xs.clone() {
                     visit(x, y, &mut t);
                 }
             }
@@ -107,6 +141,10 @@ mod tests {
                                 .filter(|i| set.contains(*map.at(x + i * sx, y + i * sy).expect("inside")))
                                 .count() as u32;
                             assert_eq!(lc.count(x, y, sx, sy, len, set), direct);
+                            // Over a box holding the window, the same.
+                            let (bx, by) = (x.min(ex) - (x % 2), y.min(ey).saturating_sub(1).max(0));
+                            let area = Area { x0: bx.max(0), y0: by, w: 7 - bx.max(0), h: 5 - by };
+                            assert_eq!(LineCounts::within(&map, area).count(x, y, sx, sy, len, set), direct);
                         }
                     }
                 }

@@ -5,7 +5,7 @@ use super::{Session, SessionError, SessionOptions};
 use crate::ir::Program;
 use crate::map::{Grid, Mass, State};
 use crate::mapping::frame::GridFrame;
-use crate::mapping::grid_mapping::{rasterise, FusionOptions, Fuser};
+use crate::mapping::grid_mapping::{rasterise, Fuser, FusionOptions};
 use crate::mapping::{Scan, SensorModel};
 use std::time::Instant;
 
@@ -108,8 +108,7 @@ fn update(
     pending.sort_unstable();
     let map = &fuser.map;
     let u = if masses {
-        let cells: Vec<(crate::map::Cell, Mass)> =
-            pending.iter().map(|&i| (map.cell_at(i), map.cells()[i])).collect();
+        let cells: Vec<(crate::map::Cell, Mass)> = pending.iter().map(|&i| (map.cell_at(i), map.cells()[i])).collect();
         session.set_masses(&cells)?
     } else {
         let cells: Vec<(crate::map::Cell, State)> = pending

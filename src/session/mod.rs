@@ -49,7 +49,7 @@ mod parts;
 mod replay;
 
 use crate::cnf::Levels;
-use crate::derive::{keep_fused, DeriveError, DeriveOptions, Derivation, LevelOutcome, Stats, Uncertified};
+use crate::derive::{keep_fused, Derivation, DeriveError, DeriveOptions, LevelOutcome, Stats, Uncertified};
 use crate::ground::cells::CellVars;
 use crate::ground::formula::NodeId;
 use crate::ground::{levels_of, AtCell, GroundError, Violation, MAX_LISTED};
@@ -101,7 +101,7 @@ pub struct Update {
     pub fused_changed: usize,
     /// Ops (a rule at a cell) ground again, counting both passes.
     pub reground: usize,
-    /// Components solved again.
+    /// Components solved again (a component near the change whose variables and clauses are as before keeps its model).
     pub resolved: usize,
     /// True when the whole map was derived again (a priority level's scale changed, or the program has region rules).
     pub whole: bool,
@@ -144,6 +144,7 @@ pub struct Session {
     levels: Levels,
     /// With region rules: the last whole derivation.
     whole: Option<Derivation>,
+    fingerprints: replay::Fingerprints,
     pool: rayon::ThreadPool,
 }
 
@@ -170,6 +171,7 @@ impl Session {
             derived: map.clone(),
             levels: Levels::default(),
             whole: None,
+            fingerprints: replay::Fingerprints::new(),
             program,
             options,
             reach,
@@ -253,10 +255,8 @@ impl Session {
     /// # Errors
     /// A cell outside the map, or those of [`Session::new`] on the new map: then the session is as before.
     pub fn set_states(&mut self, cells: &[(Cell, State)]) -> Result<Update, SessionError> {
-        let changes: Vec<(Cell, State, Option<Mass>)> = cells
-            .iter()
-            .map(|&(c, s)| (c, s, self.evidence.as_ref().map(|_| Mass::categorical(s))))
-            .collect();
+        let changes: Vec<(Cell, State, Option<Mass>)> =
+            cells.iter().map(|&(c, s)| (c, s, self.evidence.as_ref().map(|_| Mass::categorical(s)))).collect();
         self.apply(&changes)
     }
 
@@ -269,7 +269,8 @@ impl Session {
         if self.evidence.is_none() {
             self.evidence = Some(Evidence::of_states(&self.map));
         }
-        let changes: Vec<(Cell, State, Option<Mass>)> = cells.iter().map(|(c, m)| (*c, m.categorize(), Some(*m))).collect();
+        let changes: Vec<(Cell, State, Option<Mass>)> =
+            cells.iter().map(|(c, m)| (*c, m.categorize(), Some(*m))).collect();
         self.apply(&changes)
     }
 
@@ -333,7 +334,9 @@ impl Session {
         let n_rules = self.program.rules.len();
         let variable = self.program.variable_states();
         // 1. The ops that read a changed cell, ground again.
-        let (anchors, near) = if whole { (all(), all()) } else {
+        let (anchors, near) = if whole {
+            (all(), all())
+        } else {
             let anchors = dilate(&self.map, changed.iter().copied(), r);
             let near = dilate(&self.map, anchors.iter().copied(), r);
             (anchors, near)
@@ -415,9 +418,10 @@ impl Session {
             }
         }
         let affected = parts::affected(&self.map, variable, &self.ops, &self.parts, seeds);
-        update.resolved = affected.parts.len();
         // 3. Every op within reach of their cells, ground again in order; their instances lowered and solved.
-        let (anchors, near) = if whole { (all(), all()) } else {
+        let (anchors, near) = if whole {
+            (all(), all())
+        } else {
             let mut cells: Vec<usize> = affected.parts.iter().flatten().map(|v| (v / 2) as usize).collect();
             cells.dedup();
             let anchors = dilate(&self.map, cells, r);
@@ -448,7 +452,8 @@ impl Session {
             }
             selected.push((*key, body, weight));
         }
-        let (g, cnf) = replay::lower_selected(&self.program, &self.map, second, &selected, &levels, self.options.encoding);
+        let (g, cnf) =
+            replay::lower_selected(&self.program, &self.map, second, &selected, &levels, self.options.encoding);
         let split = partition(cnf.n_vars, cnf.hard.iter().as_slice(), &cnf.soft);
         let mut fallback = keep_fused(&g, &self.map);
         fallback.resize(cnf.n_vars as usize, false);
@@ -468,38 +473,67 @@ impl Session {
             }
             index.push(k);
         }
+        // A component with the variables and the local CNF it had keeps its model:
+        // the solver would return the same one.
+        let fingerprints: Vec<u128> = index.iter().map(|&k| self.fingerprints.of(&split, k, &cnf, &fallback)).collect();
+        let kept: Vec<Option<u64>> = affected
+            .parts
+            .iter()
+            .zip(&fingerprints)
+            .map(|(vars, f)| {
+                let old = self.parts.part_of(vars[0]).and_then(|p| self.parts.parts[p as usize].as_ref())?;
+                (old.fingerprint == *f && old.vars == *vars).then_some(old.lower_bound)
+            })
+            .collect();
         let backend = self.options.backend;
-        let solved: Vec<Result<Solved, SolveError>> = self.pool.install(|| {
+        let solved: Vec<Option<Result<Solved, SolveError>>> = self.pool.install(|| {
             index
                 .par_iter()
-                .map(|&k| {
-                    solve_part(&split, k, &cnf, &fallback, &Deadline::NONE, backend).map_err(|_| SolveError::Infeasible)
+                .zip(&kept)
+                .map(|(&k, kept)| {
+                    kept.is_none().then(|| {
+                        solve_part(&split, k, &cnf, &fallback, &Deadline::NONE, backend)
+                            .map_err(|_| SolveError::Infeasible)
+                    })
                 })
                 .collect()
         });
         let mut model = fallback;
         let mut bounds = Vec::with_capacity(index.len());
-        for (&k, s) in index.iter().zip(solved) {
-            let vars = split.vars(k);
-            let bound = match s.map_err(DeriveError::from)? {
-                Solved::Kept => 0,
-                Solved::Bits(a, cost) => {
-                    for (i, v) in vars.iter().enumerate() {
-                        model[*v as usize] = a >> i & 1 == 1;
-                    }
-                    cost
-                }
-                Solved::Solved(outcome) => {
-                    if let Some(m) = outcome.model {
-                        for (local, v) in vars.iter().enumerate() {
-                            model[*v as usize] = m[local];
+        for (((&k, s), kept), vars) in index.iter().zip(solved).zip(&kept).zip(&affected.parts) {
+            let local = split.vars(k);
+            let bound = match (s, kept) {
+                (None, Some(bound)) => {
+                    // The cell variables keep their values (the auxiliary ones no instance reads).
+                    for &code in vars {
+                        if let Some(v) = replay_var(&g.cells, &self.map, code) {
+                            model[v] = self.parts.model[code as usize];
                         }
                     }
-                    outcome.lower_bound
+                    *bound
                 }
+                (None, None) => 0,
+                (Some(s), _) => match s.map_err(DeriveError::from)? {
+                    Solved::Kept => 0,
+                    Solved::Bits(a, cost) => {
+                        for (i, v) in local.iter().enumerate() {
+                            model[*v as usize] = a >> i & 1 == 1;
+                        }
+                        cost
+                    }
+                    Solved::Solved(outcome) => {
+                        if let Some(m) = outcome.model {
+                            for (i, v) in local.iter().enumerate() {
+                                model[*v as usize] = m[i];
+                            }
+                        }
+                        outcome.lower_bound
+                    }
+                },
             };
             bounds.push(bound);
         }
+        update.resolved = kept.iter().filter(|k| k.is_none()).count();
 
         // 4. The new components in, the old ones out, the instances judged on the new model.
         let mut refreshed: Vec<usize> = changed.to_vec();
@@ -513,7 +547,8 @@ impl Session {
             refreshed.push((v / 2) as usize);
         }
         let value = |l: rustsat::types::Lit| model[l.var().idx()] != l.is_neg();
-        for ((vars, &k), lower_bound) in affected.parts.iter().zip(&index).zip(bounds) {
+        for (((vars, &k), lower_bound), fingerprint) in affected.parts.iter().zip(&index).zip(bounds).zip(fingerprints)
+        {
             for &code in vars {
                 if let Some(v) = var_of(code) {
                     self.parts.model[code as usize] = model[v];
@@ -524,6 +559,7 @@ impl Session {
             self.parts.insert(Part {
                 vars: vars.clone(),
                 lower_bound,
+                fingerprint,
                 aux: (all_vars - vars.len()) as u32,
                 hard: split.hard(k).len(),
                 soft: split.soft(k).len(),
@@ -581,10 +617,8 @@ impl Session {
         let evidence = self.evidence.clone().map(std::sync::Arc::new);
         let d = crate::derive::derive(&self.program, &self.map, &self.options.derive_options(evidence))?;
         let before = self.derived();
-        let changed = (0..self.map.len())
-            .map(|i| self.map.cell_at(i))
-            .filter(|c| before.get(*c) != d.derived.get(*c))
-            .collect();
+        let changed =
+            (0..self.map.len()).map(|i| self.map.cell_at(i)).filter(|c| before.get(*c) != d.derived.get(*c)).collect();
         self.whole = Some(d);
         let reground = self.map.len() * self.program.rules.len();
         Ok(Update { changed, fused_changed, reground, resolved: 0, whole: true, seconds: 0.0 })

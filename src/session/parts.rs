@@ -14,6 +14,9 @@ pub(super) struct Part {
     pub vars: Vec<VarCode>,
     /// Its proven lower bound (scaled weights).
     pub lower_bound: u64,
+    /// A 128-bit hash of its local CNF and fused values ([`super::replay::fingerprint`]):
+    /// a component of the new map with the same variables and fingerprint keeps its model.
+    pub fingerprint: u128,
     /// Its auxiliary variables, hard clauses and soft literals (for the figures).
     pub aux: u32,
     pub hard: usize,
@@ -175,4 +178,3 @@ pub(super) fn affected(
     result.orphans.sort_unstable();
     result
 }
-

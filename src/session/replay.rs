@@ -21,6 +21,7 @@ use crate::cnf::{Levels, WeightedCnf};
 use crate::ground::cells::CellVars;
 use crate::ground::eval::Evaluator;
 use crate::ground::formula::{Formulas, NodeId};
+use crate::ground::line_counts::{Area, LineCounts};
 use crate::ground::{instance_of, AtCell, Grounding, Instance};
 use crate::ir::Program;
 use crate::lower::encode::card::CardEncoding;
@@ -28,7 +29,6 @@ use crate::map::evidence::Evidence;
 use crate::map::CategoricalMap;
 use rustc_hash::FxHashMap;
 use rustsat::types::{Lit, Var};
-
 
 /// The ops of some anchors ground over a part of the map.
 pub(super) struct Ground {
@@ -53,6 +53,8 @@ pub(super) fn ground(
     let mut formulas = Formulas::new();
     let mut eval = Evaluator::new(program, map, &cells);
     eval.evidence = evidence;
+    // Line counts over the box of the cells read only, not over the whole map.
+    eval.lines = LineCounts::within(map, bounding_box(map, within));
     let n_rules = program.rules.len() as u64;
     let mut ops = Vec::with_capacity(anchors.len() * program.rules.len());
     for &i in anchors {
@@ -66,6 +68,17 @@ pub(super) fn ground(
     }
     drop(eval);
     Ground { formulas, cells, ops }
+}
+
+/// The smallest box of cells holding the cells of `cells` (linear indices, ascending).
+fn bounding_box(map: &CategoricalMap, cells: &[usize]) -> Area {
+    let (Some(&first), Some(&last)) = (cells.first(), cells.last()) else {
+        return Area { x0: 0, y0: 0, w: 0, h: 0 };
+    };
+    let w = map.width() as usize;
+    let (lo, hi) = cells.iter().fold((usize::MAX, 0), |(lo, hi), &i| (lo.min(i % w), hi.max(i % w)));
+    let (y0, y1) = (first / w, last / w);
+    Area { x0: lo as i64, y0: y0 as i64, w: (hi - lo + 1) as i64, h: (y1 - y0 + 1) as i64 }
 }
 
 impl Ground {
@@ -124,3 +137,49 @@ pub(super) fn lower_selected(
     (g, cnf)
 }
 
+/// Two keyed SipHash hashers (keys drawn once per session), for 128-bit fingerprints.
+pub(super) struct Fingerprints(std::hash::RandomState, std::hash::RandomState);
+
+impl Fingerprints {
+    pub fn new() -> Fingerprints {
+        Fingerprints(std::hash::RandomState::new(), std::hash::RandomState::new())
+    }
+
+    /// A fingerprint of component `k` of `split`: its number of variables, its
+    /// hard clauses and softs over its local variables, in order, and the fallback
+    /// (fused) value of each variable. The model a solver returns depends on
+    /// nothing else, so equal fingerprints (up to a 2⁻¹²⁸ chance) mean the same model.
+    pub fn of(
+        &self,
+        split: &crate::solve::components::Partition,
+        k: usize,
+        cnf: &WeightedCnf,
+        fallback: &[bool],
+    ) -> u128 {
+        use std::hash::{BuildHasher, Hash, Hasher};
+        let mut a = self.0.build_hasher();
+        let mut b = self.1.build_hasher();
+        let mut feed = |x: u64| {
+            x.hash(&mut a);
+            x.hash(&mut b);
+        };
+        let vars = split.vars(k);
+        feed(vars.len() as u64);
+        for &v in vars {
+            feed(u64::from(fallback.get(v as usize).copied().unwrap_or(false)));
+        }
+        for &i in split.hard(k) {
+            let clause = &cnf.hard[i as usize];
+            feed(u64::MAX - clause.len() as u64);
+            for &l in clause.iter() {
+                feed(split.localize(l).lidx() as u64);
+            }
+        }
+        for &i in split.soft(k) {
+            let (l, w) = cnf.soft[i as usize];
+            feed(split.localize(l).lidx() as u64);
+            feed(w);
+        }
+        (u128::from(a.finish()) << 64) | u128::from(b.finish())
+    }
+}
