@@ -14,9 +14,27 @@
 //!    every component the old components there split or merged into;
 //! 3. grounds every op within reach of those components' cells again, in the
 //!    order of a whole grounding, lowers the components' instances and solves
-//!    each component ([`replay`] explains why its local CNF, and so the model
-//!    chosen among tied optima, is the whole-map derivation's);
+//!    each component whose clauses differ from before (a component with the
+//!    same variables, clauses and fused values keeps its model);
 //! 4. reports the cells whose derived state changed.
+//!
+//! **Why the result is the whole derivation's, ties included.** SEMANTICS
+//! §3.8: each component is solved from its own CNF (its variables in ascending
+//! order, its clauses and softs in their original order), and the model chosen
+//! among tied optima depends only on that CNF. The formula store numbers its
+//! nodes in the order they are first built, and that order decides the order
+//! of children, hence of Tseitin variables and clauses. Nodes over a cell's
+//! variables are built only by the ops that read the cell, and an op reads
+//! nothing beyond its rule's reach; so when every op within reach of a
+//! component's cells is ground again in the whole grounding's order, every node
+//! over the component's variables is first built by the same op, in the same
+//! sequence, and the nodes keep their relative order. Lowering the component's
+//! instances in that order gives its clauses in the same order over variables
+//! in the same relative order. Folding never depends on the order of nodes
+//! (complements are found among all children of a conjunction). The property
+//! tests (`tests/it/solve/session.rs`) compare every figure after random
+//! sequences of updates with a whole derivation, and `gridlore bench live`
+//! checks the last map of its run.
 //!
 //! The result equals [`crate::derive::derive`] of the new map bit for bit:
 //! derived map, falsified and satisfied weight, lower bound, per-rule figures

@@ -5,6 +5,7 @@ mod fmt;
 mod frames;
 mod maps;
 mod outputs;
+mod replay;
 mod rule_tests;
 mod simulate;
 mod snapshots;
