@@ -247,11 +247,11 @@ mod tests {
             Reach::Within(5)
         );
         assert_eq!(
-            reach("rule r weight 1 for some w in lines(7) { then all(n in w: cell(n) is occupied) }"),
+            reach("rule r weight 1 { for some w in lines(7) then all(n in w: cell(n) is occupied) }"),
             Reach::Within(6)
         );
         assert_eq!(
-            reach("rule r weight 1 for each g in regions(unknown, moore, max 9) { then cell(here) is empty }"),
+            reach("rule r weight 1 { for each g in regions(unknown, moore, max 9) then cell(here) is empty }"),
             Reach::Unbounded
         );
     }
