@@ -144,7 +144,7 @@ pub fn run(args: Args) -> miette::Result<()> {
             "frames": frames.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
             "updates": replay.steps,
         });
-        outln!("{}", serde_json::to_string_pretty(&json).into_diagnostic()?)?;
+        outln!("{}", serde_json::to_string(&json).into_diagnostic()?)?;
     } else {
         let ms = |s: f64| s * 1000.0;
         outln!(

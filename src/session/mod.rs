@@ -437,15 +437,8 @@ impl Session {
         }
         let affected = parts::affected(&self.map, variable, &self.ops, &self.parts, seeds);
         // 3. Every op within reach of their cells, ground again in order; their instances lowered and solved.
-        let (anchors, near) = if whole {
-            (all(), all())
-        } else {
-            let mut cells: Vec<usize> = affected.parts.iter().flatten().map(|v| (v / 2) as usize).collect();
-            cells.dedup();
-            let anchors = dilate(&self.map, cells, r);
-            let near = dilate(&self.map, anchors.iter().copied(), r);
-            (anchors, near)
-        };
+        let (anchors, near) =
+            if whole { (all(), all()) } else { replay_area(&self.map, affected.parts.iter().flatten().copied(), r) };
         let second = replay::ground(&self.program, &self.map, evidence, &anchors, &near);
         update.reground += anchors.len() * n_rules;
         let mut member: FxHashMap<VarCode, usize> = FxHashMap::default();
@@ -654,6 +647,17 @@ fn internal(problem: String) -> SessionError {
     DeriveError::Uncertified(Box::new(Uncertified { problem: format!("live re-derivation: {problem}") })).into()
 }
 
+/// What must be ground again to rebuild the components of the variables `vars`
+/// as a whole grounding builds them: the anchors within reach `r` of their cells,
+/// and the cells within reach of those (which get variables).
+fn replay_area(map: &CategoricalMap, vars: impl Iterator<Item = VarCode>, r: u32) -> (Vec<usize>, Vec<usize>) {
+    let mut cells: Vec<usize> = vars.map(|v| (v / 2) as usize).collect();
+    cells.dedup();
+    let anchors = dilate(map, cells, r);
+    let near = dilate(map, anchors.iter().copied(), r);
+    (anchors, near)
+}
+
 /// The cells within Chebyshev distance `r` of `cells` (linear indices), ascending.
 fn dilate(map: &CategoricalMap, cells: impl IntoIterator<Item = usize>, r: u32) -> Vec<usize> {
     let (w, h) = (map.width() as i64, map.height() as i64);
@@ -675,4 +679,88 @@ fn dilate(map: &CategoricalMap, cells: impl IntoIterator<Item = usize>, r: u32) 
     }
     out.sort_unstable();
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::rng::Rng;
+    use crate::map::Grid;
+    use rustsat::types::Lit;
+
+    /// A component's local CNF: its variable count, hard clauses and softs over local variables, in order.
+    fn local(
+        split: &crate::solve::components::Partition,
+        k: usize,
+        cnf: &crate::cnf::WeightedCnf,
+    ) -> (usize, Vec<Vec<Lit>>, Vec<(Lit, u64)>) {
+        let hard =
+            split.hard(k).iter().map(|&i| cnf.hard[i as usize].iter().map(|&l| split.localize(l)).collect()).collect();
+        let soft =
+            split.soft(k).iter().map(|&i| (split.localize(cnf.soft[i as usize].0), cnf.soft[i as usize].1)).collect();
+        (split.vars(k).len(), hard, soft)
+    }
+
+    /// The claim the session rests on, checked directly: for every component of a
+    /// whole-map lowering, grounding again only the ops within reach of its cells
+    /// (in grounding order) and lowering only its instances gives the same local CNF,
+    /// clause for clause and literal for literal.
+    #[test]
+    fn a_component_ground_again_alone_has_the_whole_lowerings_cnf() {
+        let sets: [&[(&str, &str)]; 3] =
+            [&[("wall_len", "3")], &[("wall_len", "5")], &[("wall_len", "4"), ("wall_ratio", "50%")]];
+        let mut rng = Rng::new(18);
+        let mut compared = 0;
+        for round in 0..48 {
+            let set: Vec<(String, String)> =
+                sets[round % 3].iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+            let program = crate::check::analyse(crate::OFFICE_RULES, &set).expect("office").program;
+            let r = program.reach().radius().expect("bounded");
+            let (w, h) = (rng.range(6, 24) as u32, rng.range(5, 18) as u32);
+            let cells = (0..w * h)
+                .map(|_| match rng.range(0, 9) {
+                    0..=3 => State::Empty,
+                    4..=6 => State::Occupied,
+                    7 => State::Unknown,
+                    _ => State::Conflict,
+                })
+                .collect();
+            let map = Grid::from_cells(w, h, cells).expect("shape");
+            let Ok((g, cnf)) = crate::derive::compile(&program, &map, CardEncoding::default()) else { continue };
+            let split = partition(cnf.n_vars, cnf.hard.iter().as_slice(), &cnf.soft);
+            for k in 0..split.len() {
+                let code = |v: u32| {
+                    let (d, occupied) = CellVars::decode(rustsat::types::Var::new(v));
+                    2 * map.index(g.cells.uncertain()[d as usize]) as u32 + u32::from(occupied)
+                };
+                let vars: Vec<VarCode> =
+                    split.vars(k).iter().filter(|&&v| v < g.cells.n_vars()).map(|&v| code(v)).collect();
+                let (anchors, near) = replay_area(&map, vars.iter().copied(), r);
+                let part = replay::ground(&program, &map, None, &anchors, &near);
+                let mut selected = Vec::new();
+                for (key, at) in &part.ops {
+                    if let AtCell::Instance(body, weight) = *at {
+                        if let Body::Vars(read) = part.body(&map, body) {
+                            if vars.binary_search(&read[0]).is_ok() {
+                                selected.push((*key, body, weight));
+                            }
+                        }
+                    }
+                }
+                let first = vars[0];
+                let (pg, pcnf) =
+                    replay::lower_selected(&program, &map, part, &selected, &g.levels, CardEncoding::default());
+                let psplit = partition(pcnf.n_vars, pcnf.hard.iter().as_slice(), &pcnf.soft);
+                let v = replay_var(&pg.cells, &map, first).expect("a variable");
+                let pk = psplit.component_of(v as u32).expect("in a clause");
+                assert_eq!(
+                    local(&psplit, pk, &pcnf),
+                    local(&split, k, &cnf),
+                    "round {round}, component {k} of {w}×{h}"
+                );
+                compared += 1;
+            }
+        }
+        assert!(compared > 600, "{compared} components compared");
+    }
 }

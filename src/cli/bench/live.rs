@@ -55,7 +55,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let r = run_live(&bench, &program, &map, evidence, &|n| bar.set_position(n as u64))?;
     bar.finish_and_clear();
     if args.json {
-        outln!("{}", serde_json::to_string_pretty(&r).into_diagnostic()?)?;
+        outln!("{}", serde_json::to_string(&r).into_diagnostic()?)?;
         return Ok(());
     }
     let ms = |s: f64| s * 1000.0;
