@@ -54,6 +54,7 @@ pub mod render;
 pub mod report;
 #[cfg(feature = "serve")]
 pub mod serve;
+pub mod session;
 pub mod solve;
 
 pub use check::Checked;

@@ -15,6 +15,7 @@ mod mass;
 mod modules;
 mod params;
 pub(crate) mod print;
+mod reach;
 pub mod report;
 mod revise;
 mod rules;
@@ -26,6 +27,7 @@ mod types;
 pub use error::{CheckError, CheckWarning, Kind, OverrideProblem, ValueProblem};
 pub use limits::*;
 pub use modules::{Root, BUILTIN};
+pub use reach::Reach;
 pub use sources::{SourceFile, Sources};
 pub use types::Type;
 // The words the checker resolves, for the language server's completion and hover.
