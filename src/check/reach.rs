@@ -29,6 +29,11 @@ impl Reach {
         }
     }
 
+    /// `4`, or `unbounded`.
+    fn short(self) -> String {
+        self.radius().map_or("unbounded".to_owned(), |r| r.to_string())
+    }
+
     fn max(self, other: Reach) -> Reach {
         match (self, other) {
             (Reach::Within(a), Reach::Within(b)) => Reach::Within(a.max(b)),
@@ -50,6 +55,16 @@ impl Program {
     /// The largest reach of its rules ([`Rule::reach`]); `Within(0)` for a program without rules.
     pub fn reach(&self) -> Reach {
         self.rules.iter().fold(Reach::Within(0), |r, rule| r.max(rule.reach(self)))
+    }
+
+    /// The program's reach as a comment for `gridlore show`: the radius, then each rule's.
+    pub fn reach_comment(&self) -> String {
+        let rules: Vec<String> = self.rules.iter().map(|r| format!("{} {}", r.name, r.reach(self).short())).collect();
+        let whole = match self.reach() {
+            Reach::Within(r) => format!("an instance reads the map up to {r} cells from its anchor"),
+            Reach::Unbounded => "unbounded: a rule ranges over regions(...), which may extend anywhere".to_owned(),
+        };
+        format!("# reach: {whole} (Chebyshev distance; by rule: {})", rules.join(", "))
     }
 
     /// Whether some rule reads fused masses (a mass test, or a mass-scaled weight):
@@ -232,6 +247,11 @@ mod tests {
         assert_eq!(office.reach(), Reach::Within(4));
         let by_rule: Vec<Reach> = office.rules.iter().map(|r| r.reach(&office)).collect();
         assert!(by_rule.contains(&Reach::Within(1)), "{by_rule:?}");
+        assert_eq!(
+            office.reach_comment(),
+            "# reach: an instance reads the map up to 4 cells from its anchor (Chebyshev distance; by rule: \
+             default 0, empty 1, wall 4, unexplored 1)"
+        );
     }
 
     #[test]
@@ -254,5 +274,9 @@ mod tests {
             reach("rule r weight 1 { for each g in regions(unknown, moore, max 9) then cell(here) is empty }"),
             Reach::Unbounded
         );
+        let regions = "rule r weight 1 { for each g in regions(unknown, moore, max 9) then cell(here) is empty }";
+        let program = crate::check::analyse(regions, &[]).expect("valid program").program;
+        assert!(program.reach_comment().starts_with("# reach: unbounded: a rule ranges over regions"));
+        assert!(program.reach_comment().ends_with("by rule: r unbounded)"), "{}", program.reach_comment());
     }
 }

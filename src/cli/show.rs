@@ -1,5 +1,6 @@
 //! `gridlore show [RULES] [--set NAME=VALUE]...`: print the checked program
-//! as the grounder sees it (parameters substituted, defaults spelt out).
+//! as the grounder sees it (parameters substituted, defaults spelt out), and
+//! last, as a comment, its reach: how far from its anchor an instance reads.
 //!
 //! `gridlore show [--rules R] MAP --cell X,Y`: print the ground instances at
 //! that cell, their formulas and their clauses with readable names.
@@ -71,6 +72,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let checked = check::load_roots(&program.roots()?, &program.overrides)?;
     super::program::warn(&checked);
     out!("{}", checked.program)?;
+    out!("\n{}\n", checked.program.reach_comment())?;
     Ok(())
 }
 

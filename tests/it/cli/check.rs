@@ -74,6 +74,15 @@ fn show_prints_the_checked_program_with_overrides() {
     assert_eq!(code, 0);
     assert!(stdout.contains("param wall_len: int = 9  # set on the command line"), "{stdout}");
     assert!(stdout.contains("for some w in lines(9, horizontal, vertical, diagonal, antidiagonal)"), "{stdout}");
+    // Last, the reach: a wall window of 9 cells through the anchor reads 8 cells away.
+    assert!(
+        stdout
+            .trim_end()
+            .lines()
+            .last()
+            .is_some_and(|l| l.starts_with("# reach: an instance reads the map up to 8 cells")),
+        "{stdout}"
+    );
     let (code, stdout, _) = gridlore(&["show", "rules/furniture.rules"]);
     assert_eq!(code, 0);
     assert!(stdout.contains("stencil chair {\n  \"LfL\"\n  \"fff\"\n  \"LfL\"\n}"), "{stdout}");
