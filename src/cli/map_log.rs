@@ -42,18 +42,25 @@ pub struct GridArgs {
     pub margin: f64,
 }
 
+impl GridArgs {
+    /// The grid these flags ask for, at most as many cells as the memory limit allows.
+    pub fn log_grid(&self, memory: &MemoryArgs) -> LogGrid {
+        LogGrid {
+            resolution: self.resolution,
+            trim: self.trim,
+            margin: self.margin,
+            max_cells: memory.limit() / BYTES_PER_CELL,
+        }
+    }
+}
+
 pub fn run(args: Args) -> miette::Result<()> {
     check_resolution(args.grid.resolution)?;
     let (model, fusion) = args.sensor.model()?;
     ensure_not_input(&args.output, &[&args.log])?;
     Format::of(&args.output)?;
     let scans = read_log(&args.log)?;
-    let grid = LogGrid {
-        resolution: args.grid.resolution,
-        trim: args.grid.trim,
-        margin: args.grid.margin,
-        max_cells: args.memory.limit() / BYTES_PER_CELL,
-    };
+    let grid = args.grid.log_grid(&args.memory);
     let fused = &scans[..args.first.unwrap_or(scans.len()).min(scans.len())];
     let bar = scan_progress(fused.len(), "mapping");
     let frame = log_frame(&args.log, &scans, &grid, &model)?;

@@ -12,7 +12,7 @@ use super::sensor_args::{scan_progress, SensorArgs};
 use super::solve::parse_backend;
 use gridlore::lower::encode::card::CardEncoding;
 use gridlore::mapping::log_map::{check_resolution, log_frame};
-use gridlore::mapping::{read_log, LogGrid, Scan, BYTES_PER_CELL};
+use gridlore::mapping::{read_log, Scan};
 use gridlore::session::log_replay::{replay_log, Latency, Replay};
 use gridlore::session::{Session, SessionOptions};
 use gridlore::solve::sat::Backend;
@@ -85,12 +85,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let (model, fusion) = args.sensor.model()?;
     let program = args.rules.load()?;
     let scans = read_log(&args.log)?;
-    let grid = LogGrid {
-        resolution: args.grid.resolution,
-        trim: args.grid.trim,
-        margin: args.grid.margin,
-        max_cells: args.memory.limit() / BYTES_PER_CELL,
-    };
+    let grid = args.grid.log_grid(&args.memory);
     let frame = log_frame(&args.log, &scans, &grid, &model)?;
     std::fs::create_dir_all(&args.output)
         .into_diagnostic()
