@@ -99,27 +99,39 @@ pub fn read_map(name: &str, bytes: &[u8], read: &ReadOptions, max_cells: u64) ->
         error.help = error.help.map(|h| h.replace(&prefix, ""));
         error
     })?;
-    let cells = u64::from(any.width()) * u64::from(any.height());
-    if cells > max_cells {
+    if let Some(message) = above_limit(&name, &any, max_cells) {
         return Err(ApiError {
             help: Some("the limit is `gridlore serve --max-cells`".into()),
-            ..ApiError::new(
-                413,
-                format!(
-                    "`{name}` is {} × {} = {cells} cells, more than the playground's limit of {max_cells} cells",
-                    any.width(),
-                    any.height()
-                ),
-            )
+            ..ApiError::new(413, message)
         });
     }
+    loaded(name.clone(), name, any)
+}
+
+/// Why `map`, called `name`, is refused: more cells than `max_cells`; `None` when it is within the limit.
+pub fn above_limit(name: &str, map: &AnyMap, max_cells: u64) -> Option<String> {
+    let cells = u64::from(map.width()) * u64::from(map.height());
+    (cells > max_cells).then(|| {
+        format!(
+            "`{name}` is {} × {} = {cells} cells, more than the playground's limit of {max_cells} cells",
+            map.width(),
+            map.height()
+        )
+    })
+}
+
+/// A map as the page shows it: its fused states and masses, and its picture at one pixel per cell.
+///
+/// # Errors
+/// The picture cannot be encoded (500).
+pub fn loaded(id: String, name: String, any: AnyMap) -> Result<LoadedMap, ApiError> {
     let picture = match &any {
         AnyMap::Categorical(m) => categorical_image(m, 1),
         AnyMap::Mass(m) => mass_image(m, 1),
     };
     let picture = png(&picture)?;
     let (map, evidence) = format::fused(any);
-    Ok(LoadedMap { id: name.clone(), name, map, evidence: evidence.map(Arc::new), picture, rules: None })
+    Ok(LoadedMap { id, name, map, evidence: evidence.map(Arc::new), picture, rules: None })
 }
 
 /// The bytes of a PNG of `img`, as `gridlore render` and `solve -o X.png` encode it.

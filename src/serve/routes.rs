@@ -5,7 +5,7 @@
 use super::api::{self, ApiError, Limits};
 use super::examples;
 use super::page;
-use super::store::{LoadedMap, Store};
+use super::store::Store;
 use super::Options;
 use crate::format::ReadOptions;
 use axum::body::Bytes;
@@ -43,16 +43,12 @@ impl State {
     pub fn new(options: &Options) -> Result<Arc<State>, String> {
         let mut maps = Vec::new();
         if let Some((name, map)) = &options.map {
-            let cells = u64::from(map.width()) * u64::from(map.height());
-            if cells > options.max_cells {
-                return Err(format!(
-                    "`{name}` is {} × {} = {cells} cells, more than the playground's limit of {} cells",
-                    map.width(),
-                    map.height(),
-                    options.max_cells
-                ));
+            if let Some(message) = api::above_limit(name, map, options.max_cells) {
+                return Err(message);
             }
-            maps.push(Arc::new(loaded(name, map)?));
+            let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
+            let m = api::loaded(format!("start-{base}"), base.to_string(), map.clone()).map_err(|e| e.message)?;
+            maps.push(Arc::new(m));
         }
         for e in &examples::MAPS {
             let mut m = api::read_map(e.name, e.bytes, &options.read, u64::MAX).map_err(|e| e.message)?;
@@ -69,28 +65,6 @@ impl State {
             first_map,
         }))
     }
-}
-
-/// The map given at the start, kept as the page shows maps.
-fn loaded(name: &str, map: &crate::format::AnyMap) -> Result<LoadedMap, String> {
-    use crate::render::{categorical_image, mass_image};
-    let img = match map {
-        crate::format::AnyMap::Categorical(m) => categorical_image(m, 1),
-        crate::format::AnyMap::Mass(m) => mass_image(m, 1),
-    };
-    let mut picture = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut picture), image::ImageFormat::Png)
-        .map_err(|e| format!("cannot encode the picture of `{name}`: {e}"))?;
-    let (fused, evidence) = crate::format::fused(map.clone());
-    let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
-    Ok(LoadedMap {
-        id: format!("start-{base}"),
-        name: base.to_string(),
-        map: fused,
-        evidence: evidence.map(Arc::new),
-        picture,
-        rules: None,
-    })
 }
 
 /// The routes.
