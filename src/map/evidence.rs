@@ -57,6 +57,16 @@ impl Evidence {
         }))
     }
 
+    /// Quantised masses as they are, per cell.
+    pub fn from_grid(units: Grid<[u16; 4]>) -> Evidence {
+        Evidence(units)
+    }
+
+    /// The quantised masses of every cell.
+    pub fn grid(&self) -> &Grid<[u16; 4]> {
+        &self.0
+    }
+
     /// The quantised masses of `c`: m(∅), m(e), m(o), m(Θ) in units.
     pub fn units(&self, c: Cell) -> [u16; 4] {
         *self.0.get(c)
