@@ -56,6 +56,7 @@ pub mod report;
 pub mod serve;
 pub mod session;
 pub mod solve;
+pub mod tile;
 
 pub use check::Checked;
 pub use derive::{Derivation, DeriveOptions};

@@ -10,6 +10,7 @@ pub mod eval;
 pub mod formula;
 pub mod limit;
 pub mod line_counts;
+pub(crate) mod part;
 pub mod patterns;
 pub mod regions;
 

@@ -4,7 +4,7 @@ use super::mass::Mass;
 use super::state::State;
 
 /// A cell position: x grows to the right, y upward, (0,0) is bottom-left (SEMANTICS §2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
 pub struct Cell {
     /// Column, 0 at the left edge.
     pub x: u32,

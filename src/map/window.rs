@@ -117,6 +117,12 @@ pub trait MapSource: Sync {
     /// A file that cannot be read there, or a cell that is not a valid state or mass function
     /// (the message names the file and the cell).
     fn window(&self, r: Rect) -> Result<Window, crate::format::FormatError>;
+
+    /// The whole map and its masses, when they are in memory (then checks that judge every
+    /// cell of the map, and explanations of a hard rule's violations, can read it).
+    fn whole(&self) -> Option<(&CategoricalMap, Option<&Evidence>)> {
+        None
+    }
 }
 
 /// A map in memory as a [`MapSource`].
@@ -138,6 +144,10 @@ impl MapSource for InMemory<'_> {
 
     fn window(&self, r: Rect) -> Result<Window, crate::format::FormatError> {
         Ok(Window { map: self.map.crop(r), evidence: self.evidence.map(|e| e.crop(r)) })
+    }
+
+    fn whole(&self) -> Option<(&CategoricalMap, Option<&Evidence>)> {
+        Some((self.map, self.evidence))
     }
 }
 

@@ -1,43 +1,22 @@
-//! Grounding a part of the map exactly as a whole-map grounding would, and
-//! solving the components it holds.
-//!
-//! The formula store numbers its nodes in the order they are first built, and
-//! that order decides the order of children, hence of Tseitin variables and
-//! clauses, hence the model a solver returns among tied optima. Nodes are built
-//! by the ops (rule, anchor) that read their cells, and only by those: an op
-//! reads nothing beyond its rule's reach. So when every op within reach of a
-//! component's cells is ground again, in the whole grounding's order (cells in
-//! row order, rules in program order), every node over the component's
-//! variables is first built by the same op, in the same sequence, as in the
-//! whole grounding, and the nodes keep their relative order. Lowering the
-//! component's instances in that order then gives its clauses in the same
-//! order over variables in the same relative order: the component's local CNF,
-//! and with it the model chosen, is the one a whole-map derivation solves.
-//! (Folding never depends on the order of nodes: complements are found among
-//! all children of a conjunction, [`crate::ground::formula`].)
+//! What the session adds to grounding a part of the map
+//! ([`crate::ground::part`], whose module text says why the result is a whole
+//! grounding's): each op's body as the cell variables it reads, the selected
+//! instances lowered, and fingerprints of components' local CNFs.
 
 use super::ops::{Body, VarCode};
 use crate::cnf::{Levels, WeightedCnf};
 use crate::ground::cells::CellVars;
-use crate::ground::eval::Evaluator;
-use crate::ground::formula::{Formulas, NodeId};
-use crate::ground::line_counts::{Area, LineCounts};
-use crate::ground::{instance_of, AtCell, Grounding, Instance};
+use crate::ground::formula::NodeId;
+use crate::ground::part::{ground_part, PartGround, Within};
+use crate::ground::Grounding;
 use crate::ir::Program;
 use crate::lower::encode::card::CardEncoding;
 use crate::map::evidence::Evidence;
 use crate::map::CategoricalMap;
-use rustc_hash::FxHashMap;
 use rustsat::types::{Lit, Var};
 
 /// The ops of some anchors ground over a part of the map.
-pub(super) struct Ground {
-    pub formulas: Formulas,
-    /// The variables of the cells ground over, numbered in grid order.
-    pub cells: CellVars,
-    /// Per op ground, in grounding order: its key and what the rule has there.
-    pub ops: Vec<(u64, AtCell)>,
-}
+pub(super) type Ground = PartGround;
 
 /// Grounds every rule at each cell of `anchors` (ascending linear indices), in
 /// the order of a whole grounding, with variables for the cells of `within`
@@ -49,48 +28,19 @@ pub(super) fn ground(
     anchors: &[usize],
     within: &[usize],
 ) -> Ground {
-    let cells = CellVars::within(map, program.variable_states(), within);
-    let mut formulas = Formulas::new();
-    let mut eval = Evaluator::new(program, map, &cells);
-    eval.evidence = evidence;
-    // Line counts over the box of the cells read only, not over the whole map.
-    eval.lines = LineCounts::within(map, bounding_box(map, within));
-    let n_rules = program.rules.len() as u64;
-    let mut ops = Vec::with_capacity(anchors.len() * program.rules.len());
-    for &i in anchors {
-        let c = map.cell_at(i);
-        for (r, rule) in program.rules.iter().enumerate() {
-            let at = instance_of(&eval, &mut formulas, rule, c, None);
-            if at != AtCell::Nothing {
-                ops.push((i as u64 * n_rules + r as u64, at));
-            }
-        }
-    }
-    drop(eval);
-    Ground { formulas, cells, ops }
+    ground_part(program, map, evidence, anchors.iter().copied(), Within::Cells(within))
 }
 
-/// The smallest box of cells holding the cells of `cells` (linear indices, ascending).
-fn bounding_box(map: &CategoricalMap, cells: &[usize]) -> Area {
-    let (Some(&first), Some(&last)) = (cells.first(), cells.last()) else {
-        return Area { x0: 0, y0: 0, w: 0, h: 0 };
-    };
-    let w = map.width() as usize;
-    let (lo, hi) = cells.iter().fold((usize::MAX, 0), |(lo, hi), &i| (lo.min(i % w), hi.max(i % w)));
-    let (y0, y1) = (first / w, last / w);
-    Area { x0: lo as i64, y0: y0 as i64, w: (hi - lo + 1) as i64, h: (y1 - y0 + 1) as i64 }
-}
-
-impl Ground {
+impl PartGround {
     /// The variable code of a CNF variable of a cell.
-    pub fn code(&self, map: &CategoricalMap, v: Var) -> VarCode {
+    pub(super) fn code(&self, map: &CategoricalMap, v: Var) -> VarCode {
         let (dense, occupied) = CellVars::decode(v);
         let cell = self.cells.uncertain()[dense as usize];
         2 * map.index(cell) as u32 + u32::from(occupied)
     }
 
     /// A body as the session keeps it.
-    pub fn body(&self, map: &CategoricalMap, body: NodeId) -> Body {
+    pub(super) fn body(&self, map: &CategoricalMap, body: NodeId) -> Body {
         match body.constant() {
             Some(b) => Body::Constant(b),
             None => {
@@ -114,25 +64,7 @@ pub(super) fn lower_selected(
     levels: &Levels,
     encoding: CardEncoding,
 ) -> (Grounding, WeightedCnf) {
-    let n_rules = program.rules.len() as u64;
-    let mut scaled = FxHashMap::default();
-    let mut instances = Vec::with_capacity(selected.len());
-    for (n, &(key, body, weight)) in selected.iter().enumerate() {
-        let rule = (key % n_rules) as u32;
-        if matches!(program.rules[rule as usize].weight, crate::ir::RuleWeight::Scaled(_)) {
-            scaled.insert(n as u32, weight);
-        }
-        let index = (key / n_rules) as usize;
-        instances.push(Instance { rule, cell: map.cell_at(index), body });
-    }
-    let g = Grounding {
-        formulas: ground.formulas,
-        cells: ground.cells,
-        instances,
-        scaled,
-        dropped: vec![0; program.rules.len()],
-        levels: levels.clone(),
-    };
+    let g = ground.into_grounding(program, map, selected, levels);
     let cnf = crate::lower::lower(program, &g, encoding);
     (g, cnf)
 }

@@ -9,3 +9,4 @@ mod masses;
 mod priorities;
 mod revise;
 mod session;
+mod tiled;

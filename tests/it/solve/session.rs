@@ -12,16 +12,16 @@ use gridlore::session::{Session, SessionOptions};
 use proptest::prelude::*;
 use std::sync::Arc;
 
-fn program(source: &str) -> gridlore::ir::Program {
+pub(super) fn program(source: &str) -> gridlore::ir::Program {
     check::load("session.rules", source, &[]).expect("rules").program
 }
 
-fn office(wall_len: u32) -> gridlore::ir::Program {
+pub(super) fn office(wall_len: u32) -> gridlore::ir::Program {
     let set = [("wall_len".to_string(), wall_len.to_string())];
     check::analyse(gridlore::OFFICE_RULES, &set).expect("office rules").program
 }
 
-const LEVELLED: &str = "\
+pub(super) const LEVELLED: &str = "\
 rule default weight 1 { then cell(here) is fused(here) }
 rule empty weight 5 @ 2 {
   when count(n in moore(1): fused(n) is empty) >= 37.5%
@@ -34,7 +34,7 @@ rule wall weight 10 @ 1 {
 }
 ";
 
-const SHAPES: &str = "\
+pub(super) const SHAPES: &str = "\
 rule keep weight 2 { then cell(here) is fused(here) }
 rule block weight 3 {
   for some w in rects(2, 3, rotations)
@@ -51,7 +51,7 @@ rule long weight 1 {
 }
 ";
 
-const HARD: &str = "\
+pub(super) const HARD: &str = "\
 rule keep weight 1 { then cell(here) is fused(here) }
 rule decided hard {
   when count(n in moore(1): fused(n) is occupied) >= 4
@@ -64,7 +64,7 @@ rule wall weight 6 {
 }
 ";
 
-const REVISED: &str = "\
+pub(super) const REVISED: &str = "\
 revise occupied weight 3
 rule default weight 1 { then cell(here) is fused(here) }
 rule lonely weight 2 {
@@ -79,7 +79,7 @@ rule wall weight 5 {
 }
 ";
 
-const MASSES: &str = "\
+pub(super) const MASSES: &str = "\
 rule default weight 2 { then cell(here) is fused(here) }
 rule evidence weight 10 * mass(here, occupied) + 5 * belief(here + (1, 0), empty) {
   then cell(here) is occupied
@@ -90,7 +90,7 @@ rule trusted weight 3 {
 }
 ";
 
-const REGIONS: &str = "\
+pub(super) const REGIONS: &str = "\
 rule default weight 1 { then cell(here) is fused(here) }
 rule pocket weight 2 * size(r) {
   for each r in regions(uncertain, vonneumann, max 4)
@@ -98,7 +98,7 @@ rule pocket weight 2 * size(r) {
 }
 ";
 
-fn state_of(k: u8) -> State {
+pub(super) fn state_of(k: u8) -> State {
     match k % 10 {
         0..=3 => State::Empty,
         4..=6 => State::Occupied,
@@ -107,7 +107,7 @@ fn state_of(k: u8) -> State {
     }
 }
 
-fn mass_of(parts: [u8; 4]) -> Mass {
+pub(super) fn mass_of(parts: [u8; 4]) -> Mass {
     let total: f64 = parts.iter().map(|&p| f64::from(p)).sum::<f64>().max(1.0);
     if parts.iter().all(|&p| p == 0) {
         return Mass::VACUOUS;
@@ -166,7 +166,7 @@ fn cells_of(change: &Change, map: &CategoricalMap) -> Vec<(Cell, State, Mass)> {
     }
 }
 
-fn figures(d: &Derivation) -> serde_json::Value {
+pub(super) fn figures(d: &Derivation) -> serde_json::Value {
     serde_json::json!({
         "optimal": d.optimal,
         "satisfied": d.satisfied_weight,

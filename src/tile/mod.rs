@@ -1,0 +1,338 @@
+//! Tiled exact derivation: a map cut into tiles, each ground and solved on its
+//! own (in parallel, or as separate jobs on other machines), with a result equal
+//! bit for bit to the whole-map derivation: derived map, falsified weight,
+//! lower bound, per-rule figures and sizes.
+//!
+//! Rules are local: an instance reads the map only within the program's reach
+//! ([`crate::ir::Program::reach`]), and the weighted CNF falls apart into
+//! independent components, each solved from its own clauses (SEMANTICS §3.8).
+//! A tile ([`Plan`]) grounds the ops around its core over a window of the map,
+//! in whole-map order, so every component it finds whole has the local CNF —
+//! and so the optimum and the tie chosen — of the whole-map lowering
+//! ([`crate::ground::part`] says why). It solves the components it owns (whose
+//! first cell lies in its core) and hands the pieces of components that cross
+//! its border to a second pass ([`border`]), which solves each of them exactly
+//! once over a window of its own. Every instance is counted once: by the tile
+//! that owns its anchor (how many, and the verdict of the constant ones) and by
+//! whoever solves its component (the verdict of the others).
+//!
+//! Programs with rules over `regions(...)` cannot be tiled (a region may extend
+//! anywhere). With a timeout, components cut off keep the best model found;
+//! every tile is ground whatever the clock says.
+
+pub mod border;
+mod components;
+pub mod first;
+pub mod plan;
+pub mod tally;
+
+pub use border::{clusters, solve_cluster, BorderComponent};
+pub use components::{Patch, Settings};
+pub use first::{solve_tile, tile_totals, TileOutcome};
+pub use plan::{Plan, PlanError};
+pub use tally::{RuleCount, Tally};
+
+use crate::cnf::Levels;
+use crate::derive::{
+    semantic_falsified_weight, Certify, Derivation, DeriveError, DeriveOptions, HardRuleUnmet, LevelOutcome,
+    RuleOutcome, Stats, Uncertified,
+};
+use crate::format::FormatError;
+use crate::ground::{levels_of, GroundError, Violation, MAX_LISTED};
+use crate::ir::{Program, RuleWeight};
+use crate::map::evidence::Evidence;
+use crate::map::{CategoricalMap, Cell, InMemory, MapSource, Rect};
+use crate::solve::{Deadline, SolveError};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// Why a tiled derivation gave no map.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum TileError {
+    /// The program or tile size does not allow tiles.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Plan(#[from] PlanError),
+    /// The map could not be read.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Read(#[from] FormatError),
+    /// Deriving failed as a whole-map derivation would (a hard rule the map contradicts,
+    /// infeasible hard rules, weights beyond 64 bits), or the result failed its check.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Derive(#[from] DeriveError),
+}
+
+impl From<SolveError> for TileError {
+    fn from(e: SolveError) -> TileError {
+        TileError::Derive(DeriveError::Solve(e))
+    }
+}
+
+impl From<GroundError> for TileError {
+    fn from(e: GroundError) -> TileError {
+        TileError::Derive(DeriveError::Ground(e))
+    }
+}
+
+/// What both passes found, before the figures are checked.
+#[derive(Clone, Debug)]
+pub struct Tiled {
+    /// The plan.
+    pub plan: Plan,
+    /// The priority levels the weights were scaled by.
+    pub levels: Levels,
+    /// Every instance's share of the figures.
+    pub tally: Tally,
+    /// Cell variables whose value is not the fused state's, outside the core of the tile that
+    /// found them, and of the components the second pass solved: applied after every core.
+    pub patches: Vec<Patch>,
+    /// Components the second pass solved.
+    pub border_components: usize,
+    /// Clusters of crossing pieces it started from.
+    pub clusters: usize,
+}
+
+/// How far a tiled derivation has got: tiles done of all, then border clusters done of all.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Progress {
+    /// Tiles of the first pass done, of all.
+    Tiles(usize, usize),
+    /// Clusters of the second pass done, of all.
+    Border(usize, usize),
+}
+
+/// The priority levels: without two soft levels every scale is 1 whatever the
+/// weights (checked against the totals at the end); otherwise every tile's
+/// weights are summed first.
+fn levels(program: &Program, source: &dyn MapSource, plan: &Plan) -> Result<Levels, TileError> {
+    let mut priorities: Vec<i64> =
+        program.rules.iter().filter(|r| r.weight != RuleWeight::Hard).map(|r| r.priority).collect();
+    priorities.sort_unstable();
+    priorities.dedup();
+    let totals = if priorities.len() < 2 {
+        vec![0; program.rules.len()]
+    } else {
+        let per_tile: Vec<Vec<u128>> =
+            (0..plan.len()).into_par_iter().map(|k| tile_totals(program, source, plan, k)).collect::<Result<_, _>>()?;
+        per_tile.iter().fold(vec![0; program.rules.len()], |mut sum, t| {
+            sum.iter_mut().zip(t).for_each(|(a, b)| *a += b);
+            sum
+        })
+    };
+    Ok(levels_of(program, &totals)?)
+}
+
+/// Runs both passes over `source`, handing each tile's core to `write` in tile order
+/// (with `threads` tiles in flight at a time, so that a map read window by window is
+/// never whole in memory), then the patches are the caller's to apply.
+///
+/// # Errors
+/// [`TileError`]: the map cannot be read, a hard rule the fused map contradicts (with the
+/// reasons when the map is in memory), weights beyond 64 bits, infeasible hard rules, or what
+/// `write` returns.
+pub fn derive_tiles(
+    program: &Program,
+    source: &dyn MapSource,
+    plan: &Plan,
+    options: &DeriveOptions,
+    write: &mut (dyn FnMut(Rect, &CategoricalMap) -> Result<(), TileError> + Send),
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Tiled, TileError> {
+    let settings = Settings {
+        encoding: options.encoding,
+        backend: options.solve.backend,
+        deadline: Deadline::after(options.solve.timeout),
+    };
+    let threads = options.solve.threads;
+    let pool =
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|_| SolveError::Threads(threads))?;
+    pool.install(|| {
+        let levels = levels(program, source, plan)?;
+        let mut tally = Tally::new(program);
+        let (mut patches, mut pieces, mut violations, mut violated) = (Vec::new(), Vec::new(), Vec::new(), 0);
+        let batch = pool.current_num_threads().max(1);
+        let mut done = 0;
+        progress(Progress::Tiles(0, plan.len()));
+        for start in (0..plan.len()).step_by(batch) {
+            let ks: Vec<usize> = (start..(start + batch).min(plan.len())).collect();
+            let outcomes: Vec<TileOutcome> = ks
+                .par_iter()
+                .map(|&k| solve_tile(program, source, plan, k, &levels, &settings))
+                .collect::<Result<_, _>>()?;
+            for o in outcomes {
+                write(o.core, &o.derived)?;
+                tally.add(&o.tally);
+                patches.extend(o.patches);
+                pieces.extend(o.crossing);
+                violations.extend(o.violations);
+                violated += o.violated;
+                done += 1;
+                progress(Progress::Tiles(done, plan.len()));
+            }
+        }
+        if violated > 0 {
+            return Err(violation(program, source, violations, violated));
+        }
+        // The weights fit in 64 bits, and the levels are the ones a whole grounding finds.
+        if levels_of(program, &tally.totals)? != levels {
+            return Err(internal("the priority levels changed once every tile was ground".into()));
+        }
+        let clusters = border::clusters(&pieces);
+        drop(pieces);
+        progress(Progress::Border(0, clusters.len()));
+        let solved: Vec<Vec<BorderComponent>> = clusters
+            .par_iter()
+            .map(|c| solve_cluster(program, source, plan, c, &levels, &settings))
+            .collect::<Result<_, _>>()?;
+        progress(Progress::Border(clusters.len(), clusters.len()));
+        // Two clusters may have grown into one component: it counts once.
+        let mut by_first: BTreeMap<u64, BorderComponent> = BTreeMap::new();
+        for c in solved.into_iter().flatten() {
+            by_first.entry(c.first).or_insert(c);
+        }
+        let border_components = by_first.len();
+        for c in by_first.into_values() {
+            tally.add(&c.tally);
+            patches.extend(c.patches);
+        }
+        Ok(Tiled { plan: *plan, levels, tally, patches, border_components, clusters: clusters.len() })
+    })
+}
+
+/// The hard rule's violations as a whole grounding reports them: the first
+/// [`MAX_LISTED`] in grounding order, with the reasons when the map is in memory.
+fn violation(program: &Program, source: &dyn MapSource, mut found: Vec<(u64, Cell)>, total: u64) -> TileError {
+    found.sort_unstable_by_key(|v| v.0);
+    let n_rules = program.rules.len() as u64;
+    let violations = found
+        .iter()
+        .take(MAX_LISTED)
+        .map(|&(key, cell)| Violation {
+            rule: program.rules[(key % n_rules) as usize].name.clone(),
+            cell,
+            why: Vec::new(),
+        })
+        .collect();
+    let e = GroundError::HardRuleViolated { violations, total: total as usize };
+    match source.whole() {
+        Some((map, evidence)) => crate::derive::with_reasons(program, map, evidence, e).into(),
+        None => e.into(),
+    }
+}
+
+fn internal(problem: String) -> TileError {
+    DeriveError::Uncertified(Box::new(Uncertified { problem: format!("tiled derivation: {problem}") })).into()
+}
+
+impl Tiled {
+    /// The derivation, its figures checked as a whole-map derivation checks them; `derived` is the
+    /// derived map when it is in memory (an empty map otherwise, and `certify` judges only with it).
+    ///
+    /// # Errors
+    /// [`DeriveError::Uncertified`] when the figures disagree (a bug); [`DeriveError::HardRuleUnmet`]
+    /// when a timeout left fused states that break a hard rule.
+    pub fn derivation(
+        &self,
+        program: &Program,
+        whole: Option<(&CategoricalMap, Option<&Evidence>)>,
+        derived: CategoricalMap,
+        certify: Certify,
+    ) -> Result<Derivation, DeriveError> {
+        let t = &self.tally;
+        let unsound = |problem: String| DeriveError::Uncertified(Box::new(Uncertified { problem }));
+        if t.lower_bound > t.falsified {
+            return Err(unsound(format!(
+                "the solver's lower bound {} is above the weight {} its model falsifies",
+                t.lower_bound, t.falsified
+            )));
+        }
+        if let (Certify::Rules, Some((map, evidence))) = (certify, whole) {
+            let judged = semantic_falsified_weight(program, map, evidence, &derived, &self.levels);
+            if judged != t.falsified {
+                return Err(unsound(format!(
+                    "the rules judged on the derived map falsify weight {judged}, the ground formulas {}",
+                    t.falsified
+                )));
+            }
+        }
+        let per_rule: Vec<RuleOutcome> = program
+            .rules
+            .iter()
+            .zip(&t.per_rule)
+            .map(|(r, c)| RuleOutcome {
+                rule: r.name.clone(),
+                instances: c.instances as usize,
+                satisfied: c.satisfied as usize,
+                falsified: c.falsified as usize,
+                falsified_weight: c.falsified_weight,
+                dropped: c.dropped as usize,
+            })
+            .collect();
+        let unmet = program.rules.iter().zip(&per_rule).find(|(r, o)| r.weight == RuleWeight::Hard && o.falsified > 0);
+        if let Some((rule, out)) = unmet {
+            return Err(DeriveError::HardRuleUnmet(Box::new(HardRuleUnmet {
+                rule: rule.name.clone(),
+                falsified: out.falsified as u64,
+            })));
+        }
+        let levels = self
+            .levels
+            .iter()
+            .zip(self.levels.split(t.falsified))
+            .zip(self.levels.split(t.lower_bound))
+            .map(|((l, falsified_weight), lower_bound)| LevelOutcome {
+                priority: l.priority,
+                falsified_weight,
+                lower_bound,
+            })
+            .collect();
+        let stats = Stats {
+            instances: t.per_rule.iter().map(|r| r.instances as usize).sum(),
+            variables: u32::try_from(2 * t.cells + t.aux).unwrap_or(u32::MAX),
+            hard_clauses: t.hard as usize,
+            soft_literals: t.soft as usize,
+            components: t.components as usize,
+            seconds: Default::default(),
+        };
+        Ok(Derivation {
+            derived,
+            optimal: t.lower_bound == t.falsified,
+            satisfied_weight: t.satisfied,
+            falsified_weight: t.falsified,
+            lower_bound: t.lower_bound,
+            levels,
+            per_rule,
+            stats,
+        })
+    }
+}
+
+/// Derives a map in memory tile by tile (`plan` made for its size): the same result as [`crate::derive::derive`].
+///
+/// # Errors
+/// Those of [`derive_tiles`] and [`Tiled::derivation`].
+pub fn derive_tiled(
+    program: &Program,
+    map: &CategoricalMap,
+    options: &DeriveOptions,
+    plan: &Plan,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<(Derivation, Tiled), TileError> {
+    let start = std::time::Instant::now();
+    crate::derive::check_size(map, options.memory_limit).map_err(DeriveError::from)?;
+    let source = InMemory { map, evidence: options.evidence.as_deref() };
+    let mut derived = map.clone();
+    let mut write = |core: Rect, part: &CategoricalMap| {
+        derived.paste(Cell::new(core.x0, core.y0), part);
+        Ok(())
+    };
+    let tiled = derive_tiles(program, &source, plan, options, &mut write, progress)?;
+    for p in &tiled.patches {
+        p.apply(derived.get_mut(p.cell));
+    }
+    let mut d = tiled.derivation(program, source.whole(), derived, options.certify)?;
+    d.stats.seconds.solve = start.elapsed().as_secs_f64();
+    Ok((d, tiled))
+}

@@ -1,0 +1,166 @@
+//! How a map is cut into tiles, and what of the map each tile reads.
+
+use crate::ir::Program;
+use crate::map::{Cell, Rect};
+
+/// Cells added to twice the reach around each tile's anchors, so that small
+/// components lying across a tile border are solved by the tile, not handed on.
+pub const MARGIN: u32 = 16;
+
+/// Tiles of `tile × tile` cells over a `width × height` map (the last row and
+/// column of tiles may be smaller), numbered in row order from the bottom left.
+///
+/// Around its **core** a tile grounds every op anchored within `halo` cells
+/// (its **anchors**) over a **window** `reach` cells wider still, which holds
+/// every cell those ops read. A component of that grounding whose cells all lie
+/// within `halo − reach` of the core (the tile's **settled** area) is a whole
+/// component of the map: every op that reads one of its cells is anchored
+/// within `reach` of it, so inside the anchors, and was ground.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Plan {
+    /// Columns of the map.
+    pub width: u32,
+    /// Rows of the map.
+    pub height: u32,
+    /// Side of a tile's core, in cells.
+    pub tile: u32,
+    /// The program's reach ([`Program::reach`]).
+    pub reach: u32,
+    /// How far around its core a tile grounds ops: twice the reach and a margin.
+    pub halo: u32,
+}
+
+/// Why a map cannot be derived tile by tile.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum PlanError {
+    /// A rule ranges over `regions(...)`: a region may extend across any number of tiles.
+    #[error("the program cannot be derived tile by tile: rule `{rule}` ranges over regions, which may extend anywhere on the map")]
+    #[diagnostic(
+        code(gridlore::tile::unbounded),
+        help("solve without --tile, or write the rule over a neighbourhood or window instead of `for each` region")
+    )]
+    Unbounded {
+        /// The first such rule.
+        rule: String,
+    },
+    /// `--tile 0`.
+    #[error("a tile must be at least one cell wide, not {tile}")]
+    #[diagnostic(code(gridlore::tile::size), help("give the tile side in cells, e.g. --tile 2048"))]
+    Size {
+        /// The side given.
+        tile: u32,
+    },
+}
+
+impl Plan {
+    /// The tiles of a program over a `width × height` map.
+    ///
+    /// # Errors
+    /// [`PlanError::Unbounded`] for a program with a rule over regions; [`PlanError::Size`] for `tile` 0.
+    pub fn new(program: &Program, width: u32, height: u32, tile: u32) -> Result<Plan, PlanError> {
+        Plan::with_margin(program, width, height, tile, MARGIN)
+    }
+
+    /// [`Plan::new`] with another margin: 0 hands every component that reaches past
+    /// twice the reach from a core to the second pass (what tests want to exercise).
+    ///
+    /// # Errors
+    /// Those of [`Plan::new`].
+    pub fn with_margin(program: &Program, width: u32, height: u32, tile: u32, margin: u32) -> Result<Plan, PlanError> {
+        if tile == 0 {
+            return Err(PlanError::Size { tile });
+        }
+        let Some(reach) = program.reach().radius() else {
+            let rule = program.rules.iter().find(|r| r.reach(program).radius().is_none());
+            return Err(PlanError::Unbounded { rule: rule.map(|r| r.name.clone()).unwrap_or_default() });
+        };
+        Ok(Plan { width, height, tile, reach, halo: 2 * reach + margin })
+    }
+
+    fn columns(&self) -> u32 {
+        self.width.div_ceil(self.tile)
+    }
+
+    /// Number of tiles.
+    pub fn len(&self) -> usize {
+        self.columns() as usize * self.height.div_ceil(self.tile) as usize
+    }
+
+    /// True for an empty map.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The core of tile `k`: the cells it owns.
+    pub fn core(&self, k: usize) -> Rect {
+        let (col, row) = (k as u32 % self.columns(), k as u32 / self.columns());
+        let (x0, y0) = (col * self.tile, row * self.tile);
+        Rect { x0, y0, w: self.tile.min(self.width - x0), h: self.tile.min(self.height - y0) }
+    }
+
+    /// The tile whose core holds `c`.
+    pub fn tile_of(&self, c: Cell) -> usize {
+        (c.y / self.tile * self.columns() + c.x / self.tile) as usize
+    }
+
+    /// Where tile `k` anchors the ops it grounds.
+    pub fn anchors(&self, k: usize) -> Rect {
+        self.core(k).grown(self.halo, self.width, self.height)
+    }
+
+    /// The cells tile `k` reads.
+    pub fn window(&self, k: usize) -> Rect {
+        self.core(k).grown(self.halo + self.reach, self.width, self.height)
+    }
+
+    /// Where the components tile `k` finds are whole.
+    pub fn settled(&self, k: usize) -> Rect {
+        self.core(k).grown(self.halo - self.reach, self.width, self.height)
+    }
+
+    /// The linear index of a cell of the map.
+    pub fn index(&self, c: Cell) -> u64 {
+        u64::from(c.y) * u64::from(self.width) + u64::from(c.x)
+    }
+
+    /// The cell of a linear index.
+    pub fn cell(&self, i: u64) -> Cell {
+        Cell::new((i % u64::from(self.width)) as u32, (i / u64::from(self.width)) as u32)
+    }
+
+    /// Whether the first pass solves the component of these cells (linear indices,
+    /// ascending): the tile that owns its first cell found it whole.
+    pub fn solved_by_a_tile(&self, cells: &[u64]) -> bool {
+        let Some(&first) = cells.first() else { return false };
+        let settled = self.settled(self.tile_of(self.cell(first)));
+        cells.iter().all(|&i| settled.contains(self.cell(i)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tiles_cover_the_map_once_and_grow_clipped() {
+        let program = crate::check::analyse(crate::OFFICE_RULES, &[]).unwrap().program;
+        let plan = Plan::new(&program, 23, 10, 8).unwrap();
+        assert_eq!(plan.len(), 3 * 2);
+        let mut owner = vec![usize::MAX; 230];
+        for k in 0..plan.len() {
+            let core = plan.core(k);
+            for y in core.y0..core.y0 + core.h {
+                for x in core.x0..core.x0 + core.w {
+                    let i = plan.index(Cell::new(x, y)) as usize;
+                    assert_eq!(owner[i], usize::MAX, "({x},{y}) in two tiles");
+                    owner[i] = k;
+                    assert_eq!(plan.tile_of(Cell::new(x, y)), k);
+                }
+            }
+            assert_eq!(plan.window(k), Rect::all(23, 10), "halo {} covers the small map", plan.halo);
+        }
+        assert!(owner.iter().all(|&k| k != usize::MAX));
+        assert_eq!(plan.core(5), Rect { x0: 16, y0: 8, w: 7, h: 2 });
+        assert!(Plan::new(&program, 5, 5, 0).is_err());
+    }
+}
