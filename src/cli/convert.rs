@@ -3,9 +3,8 @@
 
 use super::frame_args::FrameArgs;
 use super::mapfile;
-use super::outputs::{ensure_not_input, read_mass_shown};
+use super::outputs::{ensure_not_input, read_categorical_shown};
 use gridlore::format::{self, Format};
-use gridlore::map::categorize;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -23,12 +22,8 @@ pub fn run(args: Args) -> miette::Result<()> {
     ensure_not_input(&args.output, &[&args.input])?;
     Format::of(&args.output)?;
     args.frame.check()?;
-    // A mass map with a progress bar (it may be gigabytes); the others as they are, one byte a cell.
-    let map = if Format::of(&args.input)? == Format::Npy {
-        categorize(&read_mass_shown(&args.input)?)
-    } else {
-        super::mapfile::read(&args.input)?
-    };
+    // A `.npy` with a progress bar (it may be gigabytes), categorized as it is read.
+    let map = read_categorical_shown(&args.input)?;
     let frame = args.frame.frame_for(format::read_frame(&args.input, map.width(), map.height())?)?;
     mapfile::write(&args.output, &map, frame.as_ref(), &[&args.input])
 }

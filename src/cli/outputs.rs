@@ -2,7 +2,7 @@
 
 use gridlore::format::output::{check_writable, is_same_file};
 use gridlore::format::{self, Format, FormatError};
-use gridlore::map::MassMap;
+use gridlore::map::{CategoricalMap, MassMap};
 use indicatif::ProgressBar;
 use miette::Diagnostic;
 use std::path::{Path, PathBuf};
@@ -130,6 +130,21 @@ pub fn read_mass_shown(path: &Path) -> Result<MassMap, FormatError> {
     }
     let bar = progress(format!("reading {}", path.display()));
     let map = format::npy::read_with_progress(path, &mut |done, total| {
+        bar.set_length(total);
+        bar.set_position(done);
+    });
+    bar.finish_and_clear();
+    map
+}
+
+/// Reads a categorical map (any format), with a progress bar for large `.npy` files,
+/// whose masses are categorized as they are read (1 byte a cell, not 32).
+pub fn read_categorical_shown(path: &Path) -> Result<CategoricalMap, FormatError> {
+    if Format::of(path)? != Format::Npy {
+        return super::mapfile::read_any(path).map(format::AnyMap::into_categorical);
+    }
+    let bar = progress(format!("reading {}", path.display()));
+    let map = format::npy::read_categorical_with_progress(path, &mut |done, total| {
         bar.set_length(total);
         bar.set_position(done);
     });

@@ -1,7 +1,7 @@
 //! Errors of reading and writing map files. Every variant names the file;
 //! text errors carry the line and column, grid errors the cell (x, y).
 
-use crate::map::{Cell, MassError};
+use crate::map::{Cell, MassError, Rect};
 use miette::{Diagnostic, NamedSource, SourceSpan};
 use std::io;
 use std::path::PathBuf;
@@ -148,7 +148,7 @@ pub enum FormatError {
         problem: YamlProblem,
     },
 
-    /// A `.npy` that is no mass map: dtype `<i4`, shape `(20, 30)`, Fortran order, a truncated file.
+    /// A `.npy` that is no map: dtype `<i4`, float64 of shape `(20, 30)`, Fortran order, a truncated file.
     #[error("`{}`: {problem}", path.display())]
     #[diagnostic(code(gridlore::format::npy))]
     Npy {
@@ -171,6 +171,67 @@ pub enum FormatError {
         cell: Cell,
         /// What is wrong with its masses.
         problem: MassError,
+    },
+
+    /// A cell of a uint8 `.npy` map whose state code is none of 0–3: `7`, or `255`.
+    #[error("`{}`: cell {cell}: state code {value} is not 0 (conflict), 1 (empty), 2 (occupied) or 3 (unknown)", path.display())]
+    #[diagnostic(
+        code(gridlore::format::bad_state_code),
+        help("a uint8 .npy map holds one state code per cell, the state's mask: 0 ∅, 1 e, 2 o, 3 Θ")
+    )]
+    BadStateCode {
+        /// The `.npy` file.
+        path: PathBuf,
+        /// The first invalid cell in file order (top row first).
+        cell: Cell,
+        /// Its code.
+        value: u8,
+    },
+
+    /// A window asked of (or put into) a map file that it does not fit in: 10×10 at (95,0) of a 100 × 100 map.
+    #[error("`{}`: the window {rect} lies outside the {width} × {height} map", path.display())]
+    #[diagnostic(code(gridlore::format::window_outside))]
+    WindowOutside {
+        /// The map file.
+        path: PathBuf,
+        /// The window.
+        rect: Rect,
+        /// The map's width in cells.
+        width: u32,
+        /// The map's height in cells.
+        height: u32,
+    },
+
+    /// A window put into a map file with cells of another size than the window's: a 5 × 5 part for a 4×4 window.
+    #[error("`{}`: the window {rect} was given {width} × {height} cells", path.display())]
+    #[diagnostic(code(gridlore::format::window_size))]
+    WindowSize {
+        /// The map file.
+        path: PathBuf,
+        /// The window.
+        rect: Rect,
+        /// The width of the cells given.
+        width: u32,
+        /// The height of the cells given.
+        height: u32,
+    },
+
+    /// A map written a window at a time to standard output, a device or a FIFO: it writes at offsets.
+    #[error("`{}` is not a regular file: a map written a window at a time needs one", path.display())]
+    #[diagnostic(code(gridlore::format::needs_regular_file), help("write to a file, then copy it where it should go"))]
+    NeedsRegularFile {
+        /// The output.
+        path: PathBuf,
+    },
+
+    /// A map written a window at a time whose windows left cells unwritten: the tiles missed a row.
+    #[error("`{}`: cell {cell} was never written (the windows put do not cover the map)", path.display())]
+    #[diagnostic(code(gridlore::format::not_covered))]
+    NotCovered {
+        /// The output.
+        path: PathBuf,
+        /// The first cell no window covers (bottom row first).
+        cell: Cell,
     },
 
     /// A map without cells: a `.map` of comments only, a `.npy` of shape `(0, 5, 4)`.
@@ -355,7 +416,7 @@ pub enum YamlProblem {
     UnsupportedImage(String),
 }
 
-/// What is wrong with a `.npy` mass map.
+/// What is wrong with a `.npy` map.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NpyProblem {
     /// A file that does not start with `\x93NUMPY`: a CSV file renamed `m.npy`.
@@ -370,15 +431,20 @@ pub enum NpyProblem {
     /// A header dict that does not parse: an unknown key such as `'order'`, or `'shape': [3, 2, 4]`.
     #[error("malformed header `{0}`")]
     BadHeader(String),
-    /// An element type other than float64 and float32: `'descr': '<i4'`.
-    #[error("dtype `{0}` is not supported (use float64 `<f8`/`>f8` or float32 `<f4`/`>f4`)")]
+    /// An element type other than float64, float32 and uint8: `'descr': '<i4'`.
+    #[error(
+        "dtype `{0}` is not supported (masses: float64 `<f8`/`>f8` or float32 `<f4`/`>f4`; state codes: uint8 `|u1`)"
+    )]
     BadDtype(String),
     /// An array in Fortran order: `'fortran_order': True`.
     #[error("array is in Fortran order; mass maps are stored in C order")]
     FortranOrder,
-    /// A shape other than (height, width, 4): `(20, 30)`, `(20, 30, 3)`.
-    #[error("shape {0:?} is not (height, width, 4)")]
+    /// A float array of a shape other than (height, width, 4): `(20, 30)`, `(20, 30, 3)`.
+    #[error("shape {0:?} is not (height, width, 4) (masses; a (height, width) map of state codes is uint8)")]
     BadShape(Vec<u64>),
+    /// A uint8 array of a shape other than (height, width): `(20, 30, 4)`.
+    #[error("shape {0:?} is not (height, width) (uint8 state codes; masses are float64 or float32)")]
+    BadCodesShape(Vec<u64>),
     /// Fewer data bytes than the header's shape and dtype need.
     #[error("truncated: {expected} data bytes expected, the file holds {found}")]
     Truncated {

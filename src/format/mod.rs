@@ -5,7 +5,7 @@
 //! | `.map` | categorical text map | [`text`] |
 //! | `.png` | categorical picture in the paper's colours | [`picture`] |
 //! | `.yaml`, `.yml` | ROS map_server map (YAML + PGM/PNG image) | [`ros`], [`pgm`] |
-//! | `.npy` | mass map, float array (h, w, 4) | [`npy`] |
+//! | `.npy` | mass map, float array (h, w, 4), or categorical, uint8 state codes (h, w) | [`npy`] |
 //!
 //! A map's metric frame (resolution, origin) lives in the ROS YAML, or for
 //! `.npy` in a sidecar `X.frame.json` ([`frame`]); `.map` and `.png` have none.
@@ -33,12 +33,12 @@ use crate::map::{CategoricalMap, MapFrame, Mass, MassMap};
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
-/// A map as read from a file: categorical formats give categorical maps, `.npy` gives masses.
+/// A map as read from a file: categorical formats give categorical maps, `.npy` masses (or states, for state codes).
 #[derive(Clone, Debug, PartialEq)]
 pub enum AnyMap {
-    /// From a `.map`, `.png` or ROS `.yaml` file: one state per cell.
+    /// From a `.map`, `.png`, ROS `.yaml` or uint8 `.npy` file: one state per cell.
     Categorical(CategoricalMap),
-    /// From a `.npy` file: four masses per cell.
+    /// From a float `.npy` file (or a graded ROS map): four masses per cell.
     Mass(MassMap),
 }
 
@@ -85,7 +85,7 @@ pub enum Format {
     Picture,
     /// `.yaml` or `.yml`: a ROS map_server YAML and its PGM or PNG image (SEMANTICS §2.5).
     Ros,
-    /// `.npy`: a NumPy array of masses (SEMANTICS §2.6).
+    /// `.npy`: a NumPy array of masses or of state codes (SEMANTICS §2.6).
     Npy,
 }
 
@@ -154,13 +154,13 @@ pub fn read_map(path: &Path) -> Result<AnyMap, FormatError> {
 ///
 /// # Errors
 /// [`FormatError::UnknownExtension`] for an unknown extension, else the errors of the format's reader: [`text::read`],
-/// [`picture::read`], [`ros::read`] or [`npy::read`] (missing file, malformed content, ...).
+/// [`picture::read`], [`ros::read`] or [`npy::read_any`] (missing file, malformed content, ...).
 pub fn read_map_with(path: &Path, options: &ReadOptions) -> Result<AnyMap, FormatError> {
     match Format::of(path)? {
         Format::Text => text::read(path).map(AnyMap::Categorical),
         Format::Picture => picture::read(path).map(AnyMap::Categorical),
         Format::Ros => ros::read(path, options.ambiguous),
-        Format::Npy => npy::read(path).map(AnyMap::Mass),
+        Format::Npy => npy::read_any(path),
     }
 }
 

@@ -38,6 +38,12 @@ where
     }
 }
 
+/// Whether writing `path` streams the bytes rather than replacing a file: `-`, a
+/// character device or a FIFO (links followed), as [`write_atomically`] tells them.
+pub fn is_stream(path: &Path) -> bool {
+    matches!(kind_of(path), Ok(Kind::Stdout | Kind::Stream))
+}
+
 /// Where the bytes for an output path go.
 enum Target {
     /// A regular file, replaced atomically (the final target of any links).
@@ -169,6 +175,87 @@ pub fn write_together(files: Vec<(&Path, Writer<'_>)>) -> Result<(), (PathBuf, i
 /// The bytes of one file for [`write_together`].
 pub fn bytes_writer(bytes: &[u8]) -> Writer<'_> {
     Box::new(move |w: &mut BufWriter<File>| w.write_all(bytes))
+}
+
+/// An output written at offsets rather than front to back (a map written a
+/// window at a time): its temporary sibling, created as [`write_atomically`]
+/// creates one and sized to the final length, is renamed over the output by
+/// [`commit`](InPlaceOutput::commit) and removed if dropped before, so nothing
+/// half-written ever appears under the output's name. Offsets need a regular file:
+/// `-`, a device or a FIFO is an error. Writes take `&self` (positioned writes), so
+/// threads may write disjoint parts at once.
+pub struct InPlaceOutput {
+    file: File,
+    tmp: PathBuf,
+    target: PathBuf,
+    committed: bool,
+}
+
+impl InPlaceOutput {
+    /// The temporary sibling of `path` (the final target of any links), `len` bytes of zeros.
+    ///
+    /// # Errors
+    /// [`io::ErrorKind::InvalidInput`] for `-`, a character device or a FIFO; otherwise those of
+    /// [`write_atomically`] and of sizing the file.
+    pub fn create(path: &Path, len: u64) -> io::Result<InPlaceOutput> {
+        let target = match kind_of(path)? {
+            Kind::File(target) => target,
+            Kind::Stdout | Kind::Stream => {
+                return Err(io::Error::new(io::ErrorKind::InvalidInput, "not a regular file"));
+            }
+        };
+        let (file, tmp) = {
+            let mut pending = pending();
+            let (file, tmp) = temporary_sibling(&target)?;
+            pending.push(tmp.clone());
+            (file, tmp)
+        };
+        let out = InPlaceOutput { file, tmp, target, committed: false };
+        // Sparse until written; a full disk shows when the windows are written.
+        out.file.set_len(len)?;
+        Ok(out)
+    }
+
+    /// Writes `bytes` at `offset` of the temporary file.
+    ///
+    /// # Errors
+    /// The operating system's, e.g. a full disk.
+    pub fn write_at(&self, bytes: &[u8], offset: u64) -> io::Result<()> {
+        std::os::unix::fs::FileExt::write_all_at(&self.file, bytes, offset)
+    }
+
+    /// Syncs the file, writes `companions` (e.g. a `.npy`'s frame) to their temporary
+    /// siblings, and renames this output and then them, in order, as [`write_together`] does.
+    ///
+    /// # Errors
+    /// The path that failed and its error; nothing is renamed unless every file was written.
+    pub fn commit(mut self, companions: Vec<(&Path, Writer<'_>)>) -> Result<(), (PathBuf, io::Error)> {
+        self.file.sync_all().map_err(|e| (self.target.clone(), e))?;
+        let mut written = vec![(self.tmp.clone(), self.target.clone())];
+        for (path, write) in companions {
+            let done = match target_of(path) {
+                Ok(Target::File(target)) => write_temporary(&target, write).map(|tmp| written.push((tmp, target))),
+                Ok(Target::Stream(_)) => Err(io::Error::new(io::ErrorKind::InvalidInput, "not a regular file")),
+                Err(e) => Err(e),
+            };
+            if let Err(e) = done {
+                // This output's own temporary file goes when `self` is dropped.
+                discard(written.into_iter().skip(1).map(|(tmp, _)| tmp));
+                return Err((path.to_owned(), e));
+            }
+        }
+        // From here the temporary files are renamed or removed by `rename_all`.
+        self.committed = true;
+        rename_all(&written)
+    }
+}
+
+impl Drop for InPlaceOutput {
+    fn drop(&mut self) {
+        if !self.committed {
+            discard([self.tmp.clone()]);
+        }
+    }
 }
 
 /// Writes `path`'s temporary sibling and syncs it; registered in the pending
@@ -379,6 +466,35 @@ mod tests {
             .map(|e| e.expect("entry").file_name().to_string_lossy().into())
             .collect();
         assert_eq!(names.len(), 2, "no temporary file left: {names:?}");
+    }
+
+    #[test]
+    fn an_output_written_in_place_appears_whole_or_not_at_all() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("m.npy");
+        fs::write(&path, "old").expect("old");
+        let count = || fs::read_dir(dir.path()).expect("dir").count();
+        // Parts written out of order; dropped before the commit, nothing changes.
+        let out = InPlaceOutput::create(&path, 6).expect("create");
+        out.write_at(b"def", 3).expect("write");
+        assert_eq!(count(), 2, "the temporary file lies beside the output");
+        drop(out);
+        assert_eq!((fs::read(&path).expect("read"), count()), (b"old".to_vec(), 1));
+        // A companion that cannot be written: neither file is replaced, no temporary file stays.
+        let out = InPlaceOutput::create(&path, 6).expect("create");
+        out.write_at(b"abc", 0).expect("write");
+        let missing = dir.path().join("no/such/folder/m.frame.json");
+        let (failed, _) = out.commit(vec![(&missing, bytes_writer(b"{}"))]).expect_err("a missing folder");
+        assert_eq!(failed, missing);
+        assert_eq!((fs::read(&path).expect("read"), count()), (b"old".to_vec(), 1));
+        // Committed with its companion: both appear; unwritten bytes are zeros.
+        let out = InPlaceOutput::create(&path, 6).expect("create");
+        out.write_at(b"ab", 0).expect("write");
+        let sidecar = dir.path().join("m.frame.json");
+        out.commit(vec![(&sidecar, bytes_writer(b"{}"))]).expect("commit");
+        assert_eq!(fs::read(&path).expect("read"), b"ab\0\0\0\0");
+        assert_eq!((fs::read(&sidecar).expect("sidecar"), count()), (b"{}".to_vec(), 2));
+        assert!(InPlaceOutput::create(Path::new("-"), 1).is_err() && is_stream(Path::new("/dev/null")));
     }
 
     #[test]

@@ -53,6 +53,12 @@ impl<T> Grid<T> {
         (cells.len() == width as usize * height as usize).then_some(Grid { width, height, cells })
     }
 
+    /// A grid of cells counted by construction (`width × height` of them, bottom row first), as a crop's.
+    pub(crate) fn from_counted(width: u32, height: u32, cells: Vec<T>) -> Grid<T> {
+        debug_assert_eq!(cells.len(), width as usize * height as usize);
+        Grid { width, height, cells }
+    }
+
     /// Number of columns (cells along x).
     pub fn width(&self) -> u32 {
         self.width

@@ -82,7 +82,7 @@ impl<T: Clone> Grid<T> {
             let row = self.row(y);
             cells.extend_from_slice(&row[r.x0 as usize..(r.x0 + r.w) as usize]);
         }
-        Grid::from_cells(r.w, r.h, cells).expect("the rectangle's size")
+        Grid::from_counted(r.w, r.h, cells)
     }
 
     /// Writes `part` into the grid with its cell (0, 0) at `at`.
