@@ -19,6 +19,7 @@ mod fit;
 mod fmt;
 mod frame_args;
 mod fuse;
+mod generate;
 mod info;
 mod lsp;
 mod map_log;
@@ -115,6 +116,9 @@ enum Command {
     Replay(replay::Args),
     /// Simulate a robot in a floor plan: its evidential map and the ground truth.
     Simulate(simulate::Args),
+    /// Generate a synthetic office map of any size with Intel-like uncertainty (and its ground truth),
+    /// for scale tests: `generate --size 20000x20000 -o office.npy` (a `.npy` gets uint8 state codes).
+    Generate(generate::Args),
     /// Align a floor plan to a map: the estimated ground truth in the map's frame.
     Align(align::Args),
     /// Print a shell completion script: `gridlore completions bash > /etc/bash_completion.d/gridlore`.
@@ -168,6 +172,7 @@ pub fn main() -> ExitCode {
         Command::MapLog(args) => map_log::run(args),
         Command::Replay(args) => replay::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Generate(args) => generate::run(args),
         Command::Align(args) => align::run(args),
         Command::Completions { shell } => {
             let mut script = Vec::new();

@@ -3,6 +3,7 @@
 mod check;
 mod fmt;
 mod frames;
+mod generate;
 mod maps;
 mod outputs;
 mod replay;

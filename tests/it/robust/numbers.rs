@@ -71,12 +71,14 @@ const FLAGS: &[(&str, &[&str])] = &[
             "--max-memory",
         ],
     ),
+    ("generate -o {OUT}/g.npy", &["--size", "--seed", "--max-memory"]),
     ("bench io --dir {OUT}/io", &["--size", "--runs"]),
     ("bench solve --sizes 20", &["--wall-len", "--runs", "--mono-timeout"]),
 ];
 
 /// Small values for the flags not under test, so that valid runs are quick.
 const QUICK: &[(&str, &str, &str)] = &[
+    ("generate", "--size", "40x30"),
     ("bench io", "--size", "30"),
     ("bench io", "--runs", "1"),
     ("bench solve", "--runs", "1"),
