@@ -37,13 +37,46 @@ pub fn changed(map: &CategoricalMap, d: &Derivation) -> usize {
     map.cells().iter().zip(d.derived.cells()).filter(|(a, b)| a != b).count()
 }
 
+/// What the summary says of the map's cells; counted tile by tile when the maps are not in memory.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MapCounts {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Cells fused as Θ or ∅.
+    pub uncertain: usize,
+    /// Cells derived as Θ or ∅.
+    pub uncertain_after: usize,
+    /// Cells whose derived state is not the fused one.
+    pub changed: usize,
+}
+
+impl MapCounts {
+    /// The counts of a fused map and its derived map.
+    pub fn of(map: &CategoricalMap, derived: &CategoricalMap) -> MapCounts {
+        MapCounts {
+            width: map.width(),
+            height: map.height(),
+            uncertain: map.cells().iter().filter(|c| c.is_uncertain()).count(),
+            uncertain_after: derived.cells().iter().filter(|c| c.is_uncertain()).count(),
+            changed: map.cells().iter().zip(derived.cells()).filter(|(a, b)| a != b).count(),
+        }
+    }
+}
+
 /// The one-line JSON object of `solve --json`, fields in this order; `write` is the
 /// seconds spent writing the output.
 pub fn solve_json(map: &CategoricalMap, d: &Derivation, write: f64) -> String {
+    solve_json_of(&MapCounts::of(map, &d.derived), d, write)
+}
+
+/// [`solve_json`] from the counts.
+pub fn solve_json_of(counts: &MapCounts, d: &Derivation, write: f64) -> String {
     let s = &d.stats;
     let summary = Summary {
-        width: map.width(),
-        height: map.height(),
+        width: counts.width,
+        height: counts.height,
         satisfied_weight: d.satisfied_weight,
         falsified_weight: d.falsified_weight,
         lower_bound: d.lower_bound,
@@ -53,7 +86,7 @@ pub fn solve_json(map: &CategoricalMap, d: &Derivation, write: f64) -> String {
         clauses: s.hard_clauses + s.soft_literals,
         soft_literals: s.soft_literals,
         components: s.components,
-        changed_cells: changed(map, d),
+        changed_cells: counts.changed,
         seconds: Seconds { ground: s.seconds.ground, lower: s.seconds.lower, solve: s.seconds.solve, write },
         levels: &d.levels,
         per_rule: &d.per_rule,
@@ -65,12 +98,16 @@ pub fn solve_json(map: &CategoricalMap, d: &Derivation, write: f64) -> String {
 /// (instances, satisfied, falsified, weight lost), the problem's size and the seconds of each stage; `name`
 /// names the map and `write` is the seconds spent writing the output.
 pub fn solve_text(name: &str, map: &CategoricalMap, d: &Derivation, write: f64) -> String {
+    solve_text_of(name, &MapCounts::of(map, &d.derived), d, write)
+}
+
+/// [`solve_text`] from the counts.
+pub fn solve_text_of(name: &str, counts: &MapCounts, d: &Derivation, write: f64) -> String {
     use std::fmt::Write;
     let s = &d.stats;
-    let uncertain = map.cells().iter().filter(|c| c.is_uncertain()).count();
-    let after = d.derived.cells().iter().filter(|c| c.is_uncertain()).count();
+    let (uncertain, after) = (counts.uncertain, counts.uncertain_after);
     let mut out = String::new();
-    let _ = writeln!(out, "{name}: {} × {} cells, {uncertain} uncertain", map.width(), map.height());
+    let _ = writeln!(out, "{name}: {} × {} cells, {uncertain} uncertain", counts.width, counts.height);
     let verdict =
         if d.optimal { "optimal".to_owned() } else { format!("not proven optimal (lower bound {})", d.lower_bound) };
     if let [_] = d.levels[..] {
@@ -85,7 +122,7 @@ pub fn solve_text(name: &str, map: &CategoricalMap, d: &Derivation, write: f64) 
         let verdict = if d.optimal { "optimal".to_owned() } else { "not proven optimal".to_owned() };
         let _ = writeln!(out, "falsified weight per priority level: {} ({verdict})", levels.join(", "));
     }
-    let _ = writeln!(out, "changed {} cells; uncertain cells left: {after}", changed(map, d));
+    let _ = writeln!(out, "changed {} cells; uncertain cells left: {after}", counts.changed);
     let _ = writeln!(
         out,
         "{:<14} {:>10} {:>10} {:>10} {:>12}",

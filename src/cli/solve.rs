@@ -44,6 +44,11 @@ pub struct Args {
     /// Print the summary as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Derive tile by tile, N × N cells a tile, in parallel (the result is the same as without);
+    /// a `.npy` map is then read, and a `.npy` output written (as uint8 state codes), a window
+    /// at a time, so that neither has to fit in memory.
+    #[arg(long, value_name = "N", conflicts_with = "no_decompose")]
+    pub tile: Option<u32>,
 }
 
 #[derive(clap::Args, Clone, Debug)]
@@ -135,6 +140,9 @@ pub fn run(args: Args) -> miette::Result<()> {
         ensure_not_input(picture, &inputs)?;
     }
     args.frame.check()?;
+    if let Some(tile) = args.tile {
+        return super::solve_tiled::run(&args, &program, tile);
+    }
     let (map, masses) = match super::mapfile::read_any(&args.map)? {
         format::AnyMap::Categorical(m) => (m, None),
         format::AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(m)),

@@ -224,6 +224,14 @@ impl InPlaceOutput {
         std::os::unix::fs::FileExt::write_all_at(&self.file, bytes, offset)
     }
 
+    /// Reads back `bytes.len()` bytes at `offset` of the temporary file.
+    ///
+    /// # Errors
+    /// The operating system's.
+    pub fn read_at(&self, bytes: &mut [u8], offset: u64) -> io::Result<()> {
+        std::os::unix::fs::FileExt::read_exact_at(&self.file, bytes, offset)
+    }
+
     /// Syncs the file, writes `companions` (e.g. a `.npy`'s frame) to their temporary
     /// siblings, and renames this output and then them, in order, as [`write_together`] does.
     ///

@@ -32,6 +32,8 @@ pub struct TileOutcome {
     pub violations: Vec<(u64, Cell)>,
     /// How many there are in all.
     pub violated: u64,
+    /// The core's cells: fused as Θ or ∅, derived as Θ or ∅ (as far as this tile solved them), changed.
+    pub counts: [u64; 3],
 }
 
 /// The anchors of `r` (a rectangle of the window `window`) as linear indices of the window, in row order.
@@ -125,7 +127,14 @@ pub fn solve_tile(
             patches.push(p);
         }
     }
-    Ok(TileOutcome { core, derived, patches, crossing, tally, violations, violated })
+    let fused = w.map.crop(Rect { x0: core.x0 - window.x0, y0: core.y0 - window.y0, ..core });
+    let mut counts = [0u64; 3];
+    for (f, d) in fused.cells().iter().zip(derived.cells()) {
+        counts[0] += u64::from(f.is_uncertain());
+        counts[1] += u64::from(d.is_uncertain());
+        counts[2] += u64::from(f != d);
+    }
+    Ok(TileOutcome { core, derived, patches, crossing, tally, violations, violated, counts })
 }
 
 /// The weights as written of the soft instances anchored in tile `k`'s core, per rule

@@ -9,7 +9,7 @@
 //! A tile ([`Plan`]) grounds the ops around its core over a window of the map,
 //! in whole-map order, so every component it finds whole has the local CNF —
 //! and so the optimum and the tie chosen — of the whole-map lowering
-//! ([`crate::ground::part`] says why). It solves the components it owns (whose
+//! (the module `ground::part` says why). It solves the components it owns (whose
 //! first cell lies in its core) and hands the pieces of components that cross
 //! its border to a second pass ([`border`]), which solves each of them exactly
 //! once over a window of its own. Every instance is counted once: by the tile
@@ -41,7 +41,8 @@ use crate::format::FormatError;
 use crate::ground::{levels_of, GroundError, Violation, MAX_LISTED};
 use crate::ir::{Program, RuleWeight};
 use crate::map::evidence::Evidence;
-use crate::map::{CategoricalMap, Cell, InMemory, MapSource, Rect};
+use crate::map::{CategoricalMap, Cell, InMemory, MapSource, Rect, State};
+use crate::report::MapCounts;
 use crate::solve::{Deadline, SolveError};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -76,6 +77,47 @@ impl From<GroundError> for TileError {
     }
 }
 
+/// Where a tiled derivation writes the derived map: each tile's core once, then
+/// single cells that components solved elsewhere changed.
+pub trait DerivedSink: Send {
+    /// Writes the derived states of a tile's core.
+    ///
+    /// # Errors
+    /// The output cannot be written.
+    fn put(&mut self, core: Rect, derived: &CategoricalMap) -> Result<(), TileError>;
+    /// The states written so far at `cells`.
+    ///
+    /// # Errors
+    /// The output cannot be read back.
+    fn states_at(&mut self, cells: &[Cell]) -> Result<Vec<State>, TileError>;
+    /// Writes single cells over their cores' states.
+    ///
+    /// # Errors
+    /// The output cannot be written.
+    fn put_cells(&mut self, cells: &[(Cell, State)]) -> Result<(), TileError>;
+}
+
+/// A derived map in memory, as a [`DerivedSink`].
+pub struct InMemorySink(pub CategoricalMap);
+
+impl DerivedSink for InMemorySink {
+    fn put(&mut self, core: Rect, derived: &CategoricalMap) -> Result<(), TileError> {
+        self.0.paste(Cell::new(core.x0, core.y0), derived);
+        Ok(())
+    }
+
+    fn states_at(&mut self, cells: &[Cell]) -> Result<Vec<State>, TileError> {
+        Ok(cells.iter().map(|c| *self.0.get(*c)).collect())
+    }
+
+    fn put_cells(&mut self, cells: &[(Cell, State)]) -> Result<(), TileError> {
+        for (c, s) in cells {
+            *self.0.get_mut(*c) = *s;
+        }
+        Ok(())
+    }
+}
+
 /// What both passes found, before the figures are checked.
 #[derive(Clone, Debug)]
 pub struct Tiled {
@@ -85,9 +127,10 @@ pub struct Tiled {
     pub levels: Levels,
     /// Every instance's share of the figures.
     pub tally: Tally,
-    /// Cell variables whose value is not the fused state's, outside the core of the tile that
-    /// found them, and of the components the second pass solved: applied after every core.
-    pub patches: Vec<Patch>,
+    /// Cells changed after their cores were written: by a component of another tile, or of the second pass.
+    pub patched: usize,
+    /// The map's cells: uncertain fused and derived, and changed.
+    pub counts: MapCounts,
     /// Components the second pass solved.
     pub border_components: usize,
     /// Clusters of crossing pieces it started from.
@@ -124,9 +167,9 @@ fn levels(program: &Program, source: &dyn MapSource, plan: &Plan) -> Result<Leve
     Ok(levels_of(program, &totals)?)
 }
 
-/// Runs both passes over `source`, handing each tile's core to `write` in tile order
+/// Runs both passes over `source`, writing each tile's core to `sink` in tile order
 /// (with `threads` tiles in flight at a time, so that a map read window by window is
-/// never whole in memory), then the patches are the caller's to apply.
+/// never whole in memory), then the cells that components solved elsewhere changed.
 ///
 /// # Errors
 /// [`TileError`]: the map cannot be read, a hard rule the fused map contradicts (with the
@@ -137,7 +180,7 @@ pub fn derive_tiles(
     source: &dyn MapSource,
     plan: &Plan,
     options: &DeriveOptions,
-    write: &mut (dyn FnMut(Rect, &CategoricalMap) -> Result<(), TileError> + Send),
+    sink: &mut dyn DerivedSink,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Tiled, TileError> {
     let settings = Settings {
@@ -152,6 +195,7 @@ pub fn derive_tiles(
         let levels = levels(program, source, plan)?;
         let mut tally = Tally::new(program);
         let (mut patches, mut pieces, mut violations, mut violated) = (Vec::new(), Vec::new(), Vec::new(), 0);
+        let mut counts = [0u64; 3];
         let batch = pool.current_num_threads().max(1);
         let mut done = 0;
         progress(Progress::Tiles(0, plan.len()));
@@ -162,7 +206,8 @@ pub fn derive_tiles(
                 .map(|&k| solve_tile(program, source, plan, k, &levels, &settings))
                 .collect::<Result<_, _>>()?;
             for o in outcomes {
-                write(o.core, &o.derived)?;
+                sink.put(o.core, &o.derived)?;
+                counts.iter_mut().zip(o.counts).for_each(|(a, b)| *a += b);
                 tally.add(&o.tally);
                 patches.extend(o.patches);
                 pieces.extend(o.crossing);
@@ -197,8 +242,55 @@ pub fn derive_tiles(
             tally.add(&c.tally);
             patches.extend(c.patches);
         }
-        Ok(Tiled { plan: *plan, levels, tally, patches, border_components, clusters: clusters.len() })
+        let patched = apply(source, sink, plan, patches, &mut counts)?;
+        let counts = MapCounts {
+            width: plan.width,
+            height: plan.height,
+            uncertain: counts[0] as usize,
+            uncertain_after: counts[1] as usize,
+            changed: counts[2] as usize,
+        };
+        Ok(Tiled { plan: *plan, levels, tally, patched, counts, border_components, clusters: clusters.len() })
     })
+}
+
+/// Applies the patches to the states the cores wrote (the bits of a cell's two variables
+/// may come from different components), keeping the counts; returns the cells changed.
+fn apply(
+    source: &dyn MapSource,
+    sink: &mut dyn DerivedSink,
+    plan: &Plan,
+    mut patches: Vec<Patch>,
+    counts: &mut [u64; 3],
+) -> Result<usize, TileError> {
+    patches.sort_by_key(|p| plan.index(p.cell));
+    let mut cells: Vec<Cell> = patches.iter().map(|p| p.cell).collect();
+    cells.dedup();
+    let written = sink.states_at(&cells)?;
+    // The fused states of the cells, read a row's stretch at a time.
+    let mut fused = Vec::with_capacity(cells.len());
+    for row in cells.chunk_by(|a, b| a.y == b.y) {
+        let (x0, x1) = (row[0].x, row[row.len() - 1].x);
+        let part = source.window(Rect { x0, y0: row[0].y, w: x1 - x0 + 1, h: 1 })?;
+        fused.extend(row.iter().map(|c| *part.map.get(Cell::new(c.x - x0, 0))));
+    }
+    let mut out = Vec::with_capacity(cells.len());
+    let mut next = patches.iter().peekable();
+    for ((c, before), f) in cells.iter().zip(written).zip(fused) {
+        let mut after = before;
+        while let Some(p) = next.next_if(|p| p.cell == *c) {
+            p.apply(&mut after);
+        }
+        let count = |s: State| [u64::from(s.is_uncertain()), u64::from(s != f)];
+        let (b, a) = (count(before), count(after));
+        counts[1] = counts[1] + a[0] - b[0];
+        counts[2] = counts[2] + a[1] - b[1];
+        if after != before {
+            out.push((*c, after));
+        }
+    }
+    sink.put_cells(&out)?;
+    Ok(out.len())
 }
 
 /// The hard rule's violations as a whole grounding reports them: the first
@@ -323,16 +415,9 @@ pub fn derive_tiled(
     let start = std::time::Instant::now();
     crate::derive::check_size(map, options.memory_limit).map_err(DeriveError::from)?;
     let source = InMemory { map, evidence: options.evidence.as_deref() };
-    let mut derived = map.clone();
-    let mut write = |core: Rect, part: &CategoricalMap| {
-        derived.paste(Cell::new(core.x0, core.y0), part);
-        Ok(())
-    };
-    let tiled = derive_tiles(program, &source, plan, options, &mut write, progress)?;
-    for p in &tiled.patches {
-        p.apply(derived.get_mut(p.cell));
-    }
-    let mut d = tiled.derivation(program, source.whole(), derived, options.certify)?;
+    let mut sink = InMemorySink(map.clone());
+    let tiled = derive_tiles(program, &source, plan, options, &mut sink, progress)?;
+    let mut d = tiled.derivation(program, source.whole(), sink.0, options.certify)?;
     d.stats.seconds.solve = start.elapsed().as_secs_f64();
     Ok((d, tiled))
 }

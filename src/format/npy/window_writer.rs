@@ -42,6 +42,25 @@ impl NpyCodesWriter {
         self.0.put_cells(cells, encode_state)
     }
 
+    /// The states written so far at `cells` (a cell never written reads as ∅, code 0).
+    ///
+    /// # Errors
+    /// [`FormatError::WindowOutside`] for a cell off the map, [`FormatError::Write`] when the file cannot be read.
+    pub fn states_at(&self, cells: &[Cell]) -> Result<Vec<State>, FormatError> {
+        let w = &self.0;
+        cells
+            .iter()
+            .map(|c| {
+                if c.x >= w.width || c.y >= w.height {
+                    return Err(w.outside(Rect { x0: c.x, y0: c.y, w: 1, h: 1 }));
+                }
+                let mut b = [0u8];
+                w.out.read_at(&mut b, w.offset(c.x, c.y)).map_err(|e| FormatError::write(&w.path, e))?;
+                Ok(State::from_mask(b[0] & 3))
+            })
+            .collect()
+    }
+
     /// Syncs the file and renames it over the output, with the frame's sidecar if given.
     ///
     /// # Errors

@@ -2,20 +2,9 @@
 //! masses, or any map format), its truth, the same bytes for the same seed, and
 //! a map that the other commands read.
 
-use crate::support::cli::{flat_text, gridlore};
+use crate::support::cli::{arg as s, flat_text, gridlore, succeed as run};
 use gridlore::format::{read_map, AnyMap};
 use gridlore::map::State;
-use std::path::Path;
-
-fn run(args: &[&str]) -> std::process::Output {
-    let out = gridlore(args);
-    assert!(out.status.success(), "gridlore {}: {}", args.join(" "), String::from_utf8_lossy(&out.stderr));
-    out
-}
-
-fn s(p: &Path) -> String {
-    p.display().to_string()
-}
 
 #[test]
 fn generate_writes_state_codes_and_the_truth_deterministically() {

@@ -12,3 +12,4 @@ mod serve;
 mod simulate;
 mod snapshots;
 mod solve;
+mod tiled;

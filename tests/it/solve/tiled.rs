@@ -35,6 +35,8 @@ fn compare(
             let differ: Vec<Cell> = map.positions().filter(|c| w.derived.get(*c) != t.derived.get(*c)).collect();
             prop_assert!(differ.is_empty(), "tile {}: the derived maps differ at {:?}", tile, differ);
             prop_assert_eq!(figures(&t), figures(&w), "tile {}", tile);
+            // Counted tile by tile and over the patched cells, as for a map that is not in memory.
+            prop_assert_eq!(run.counts, gridlore::report::MapCounts::of(map, &w.derived), "tile {}", tile);
             Ok(Some(run))
         }
         (Err(w), Err(TileError::Derive(t))) => {
@@ -93,8 +95,7 @@ proptest! {
 
     #[test]
     fn tiled_revised_cells(map in map_strategy(36, 30), tile in 1u32..10) {
-        let mut options = DeriveOptions::default();
-        options.certify = gridlore::derive::Certify::Rules;
+        let options = DeriveOptions { certify: gridlore::derive::Certify::Rules, ..DeriveOptions::default() };
         compare(&program(REVISED), &map, &options, tile)?;
     }
 
@@ -154,6 +155,6 @@ fn components_across_several_tiles_are_solved_once_by_the_second_pass() {
 
 #[test]
 fn a_program_over_regions_is_refused_with_the_rule_named() {
-    let e = Plan::new(&program(REGIONS), 8, 8, 4).err().expect("refused");
+    let e = Plan::new(&program(REGIONS), 8, 8, 4).expect_err("refused");
     assert!(e.to_string().contains("rule `pocket` ranges over regions"), "{e}");
 }

@@ -20,3 +20,15 @@ pub fn flat_text(o: &Output) -> String {
         .filter(|c| !c.is_whitespace() && *c != '│')
         .collect()
 }
+
+/// Runs `gridlore` with `args` and fails the test, with its stderr, unless it succeeds.
+pub fn succeed(args: &[&str]) -> Output {
+    let out = gridlore(args);
+    assert!(out.status.success(), "gridlore {}: {}", args.join(" "), String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+/// A path as an argument.
+pub fn arg(p: &std::path::Path) -> String {
+    p.display().to_string()
+}

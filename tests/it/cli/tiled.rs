@@ -1,0 +1,76 @@
+//! `gridlore solve --tile N` end to end: the same derived map and report as
+//! without tiles for every tile size, a `.npy` map read and a `.npy` output
+//! written a window at a time (state codes), and clear refusals.
+
+use crate::support::cli::{arg as s, flat_text, gridlore, succeed as run};
+use gridlore::format::{read_map, AnyMap};
+
+/// `solve --json`'s object without the seconds, which differ from run to run.
+fn report(out: &std::process::Output) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    v.as_object_mut().expect("object").remove("seconds");
+    v
+}
+
+#[test]
+fn tiles_of_every_size_give_the_whole_maps_result() {
+    let d = tempfile::tempdir().expect("tempdir");
+    for map in ["examples/office.map", "examples/chairs.map", "examples/road.map"] {
+        let whole_out = d.path().join("whole.map");
+        let whole = run(&["solve", map, "--json", "-o", &s(&whole_out)]);
+        for tile in ["7", "40", "1000"] {
+            let tiled_out = d.path().join(format!("tiled{tile}.map"));
+            let tiled = run(&["solve", map, "--json", "--tile", tile, "-o", &s(&tiled_out)]);
+            assert_eq!(report(&tiled), report(&whole), "{map} --tile {tile}");
+            assert_eq!(std::fs::read(&tiled_out).expect("tiled"), std::fs::read(&whole_out).expect("whole"));
+        }
+    }
+}
+
+#[test]
+fn a_npy_map_is_read_and_written_a_window_at_a_time_with_the_same_result() {
+    let d = tempfile::tempdir().expect("tempdir");
+    let codes = d.path().join("g.npy");
+    run(&["generate", "--size", "300x220", "--seed", "3", "-o", &s(&codes)]);
+    let whole_out = d.path().join("whole.map");
+    let whole = run(&["solve", &s(&codes), "--json", "-o", &s(&whole_out)]);
+    let tiled_out = d.path().join("tiled.npy");
+    let tiled = run(&["solve", &s(&codes), "--json", "--tile", "64", "--threads", "2", "-o", &s(&tiled_out)]);
+    assert_eq!(report(&tiled), report(&whole));
+    // One byte a cell: state codes, the derived map's.
+    assert_eq!(std::fs::metadata(&tiled_out).expect("meta").len(), 128 + 300 * 220);
+    let derived = read_map(&tiled_out).expect("read");
+    assert!(matches!(derived, AnyMap::Categorical(_)));
+    assert_eq!(derived, read_map(&whole_out).expect("whole"));
+    // The text report names the tiles.
+    let text = run(&["solve", &s(&codes), "--tile", "64"]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(text.contains("tiled: 20 tiles of 64 × 64 cells"), "{text}");
+}
+
+#[test]
+fn tiles_are_refused_for_region_rules_a_zero_size_and_one_problem() {
+    let d = tempfile::tempdir().expect("tempdir");
+    let rules = d.path().join("regions.rules");
+    std::fs::write(
+        &rules,
+        "rule pocket weight 2 * size(r) {\n  for each r in regions(uncertain, vonneumann, max 4)\n  then all(n in r: cell(n) is empty)\n}\n",
+    )
+    .expect("write");
+    let out_path = d.path().join("out.npy");
+    let cases: [(&[&str], &str); 3] = [
+        (&["--rules", &s(&rules), "--tile", "64"], "rule `pocket` ranges over regions"),
+        (&["--tile", "0"], "a tile must be at least one cell wide"),
+        (&["--tile", "64", "--no-decompose"], "cannot be used with"),
+    ];
+    for (extra, message) in cases {
+        let mut args = vec!["solve", "examples/office.map", "-o", out_path.to_str().expect("utf-8")];
+        args.extend_from_slice(extra);
+        let out = gridlore(&args);
+        let err = flat_text(&out);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        let message: String = message.chars().filter(|c| !c.is_whitespace()).collect();
+        assert!(err.contains(&message), "{args:?}: {err}");
+        assert!(!out_path.exists(), "{args:?} wrote an output");
+    }
+}
