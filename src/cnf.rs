@@ -32,11 +32,11 @@ pub struct WeightedCnf {
 /// one number `soft` and `offset` add up to orders solutions exactly as the
 /// levels one after the other, any MaxSAT solver reads it (WCNF), and
 /// [`Levels::split`] recovers each level's own weight from it.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Levels(Vec<Level>);
 
 /// One priority level.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Level {
     /// The `@ LEVEL` written (0 when none is).
     pub priority: i64,

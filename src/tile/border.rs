@@ -21,7 +21,7 @@ use crate::map::{MapSource, Rect};
 use rustc_hash::FxHashMap;
 
 /// One component solved by the second pass.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct BorderComponent {
     /// Its first cell (linear index in the map).
     pub first: u64,

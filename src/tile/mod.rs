@@ -20,12 +20,14 @@
 //! anywhere). With a timeout, components cut off keep the best model found;
 //! every tile is ground whatever the clock says.
 
+mod assembly;
 pub mod border;
 mod components;
 pub mod first;
 pub mod plan;
 pub mod tally;
 
+pub use assembly::Assembly;
 pub use border::{clusters, solve_cluster, BorderComponent};
 pub use components::{Patch, Settings};
 pub use first::{solve_tile, tile_totals, TileOutcome};
@@ -38,14 +40,13 @@ use crate::derive::{
     RuleOutcome, Stats, Uncertified,
 };
 use crate::format::FormatError;
-use crate::ground::{levels_of, GroundError, Violation, MAX_LISTED};
+use crate::ground::{levels_of, GroundError};
 use crate::ir::{Program, RuleWeight};
 use crate::map::evidence::Evidence;
 use crate::map::{CategoricalMap, Cell, InMemory, MapSource, Rect, State};
 use crate::report::MapCounts;
 use crate::solve::{Deadline, SolveError};
 use rayon::prelude::*;
-use std::collections::BTreeMap;
 
 /// Why a tiled derivation gave no map.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
@@ -149,7 +150,10 @@ pub enum Progress {
 /// The priority levels: without two soft levels every scale is 1 whatever the
 /// weights (checked against the totals at the end); otherwise every tile's
 /// weights are summed first.
-fn levels(program: &Program, source: &dyn MapSource, plan: &Plan) -> Result<Levels, TileError> {
+///
+/// # Errors
+/// The map cannot be read, or the weights do not fit in 64 bits.
+pub fn levels(program: &Program, source: &dyn MapSource, plan: &Plan) -> Result<Levels, TileError> {
     let mut priorities: Vec<i64> =
         program.rules.iter().filter(|r| r.weight != RuleWeight::Hard).map(|r| r.priority).collect();
     priorities.sort_unstable();
@@ -193,11 +197,8 @@ pub fn derive_tiles(
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|_| SolveError::Threads(threads))?;
     pool.install(|| {
         let levels = levels(program, source, plan)?;
-        let mut tally = Tally::new(program);
-        let (mut patches, mut pieces, mut violations, mut violated) = (Vec::new(), Vec::new(), Vec::new(), 0);
-        let mut counts = [0u64; 3];
+        let mut assembly = Assembly::new(program, plan, levels.clone());
         let batch = pool.current_num_threads().max(1);
-        let mut done = 0;
         progress(Progress::Tiles(0, plan.len()));
         for start in (0..plan.len()).step_by(batch) {
             let ks: Vec<usize> = (start..(start + batch).min(plan.len())).collect();
@@ -206,115 +207,25 @@ pub fn derive_tiles(
                 .map(|&k| solve_tile(program, source, plan, k, &levels, &settings))
                 .collect::<Result<_, _>>()?;
             for o in outcomes {
-                sink.put(o.core, &o.derived)?;
-                counts.iter_mut().zip(o.counts).for_each(|(a, b)| *a += b);
-                tally.add(&o.tally);
-                patches.extend(o.patches);
-                pieces.extend(o.crossing);
-                violations.extend(o.violations);
-                violated += o.violated;
-                done += 1;
-                progress(Progress::Tiles(done, plan.len()));
+                assembly.add_tile(o, sink)?;
+                progress(Progress::Tiles(assembly.tiles_done(), plan.len()));
             }
         }
-        if violated > 0 {
-            return Err(violation(program, source, violations, violated));
-        }
-        // The weights fit in 64 bits, and the levels are the ones a whole grounding finds.
-        if levels_of(program, &tally.totals)? != levels {
-            return Err(internal("the priority levels changed once every tile was ground".into()));
-        }
-        let clusters = border::clusters(&pieces);
-        drop(pieces);
+        let clusters = assembly.clusters(program, source)?;
         progress(Progress::Border(0, clusters.len()));
         let solved: Vec<Vec<BorderComponent>> = clusters
             .par_iter()
             .map(|c| solve_cluster(program, source, plan, c, &levels, &settings))
             .collect::<Result<_, _>>()?;
         progress(Progress::Border(clusters.len(), clusters.len()));
-        // Two clusters may have grown into one component: it counts once.
-        let mut by_first: BTreeMap<u64, BorderComponent> = BTreeMap::new();
-        for c in solved.into_iter().flatten() {
-            by_first.entry(c.first).or_insert(c);
+        for c in solved {
+            assembly.add_border(c);
         }
-        let border_components = by_first.len();
-        for c in by_first.into_values() {
-            tally.add(&c.tally);
-            patches.extend(c.patches);
-        }
-        let patched = apply(source, sink, plan, patches, &mut counts)?;
-        let counts = MapCounts {
-            width: plan.width,
-            height: plan.height,
-            uncertain: counts[0] as usize,
-            uncertain_after: counts[1] as usize,
-            changed: counts[2] as usize,
-        };
-        Ok(Tiled { plan: *plan, levels, tally, patched, counts, border_components, clusters: clusters.len() })
+        assembly.finish(source, sink)
     })
 }
 
-/// Applies the patches to the states the cores wrote (the bits of a cell's two variables
-/// may come from different components), keeping the counts; returns the cells changed.
-fn apply(
-    source: &dyn MapSource,
-    sink: &mut dyn DerivedSink,
-    plan: &Plan,
-    mut patches: Vec<Patch>,
-    counts: &mut [u64; 3],
-) -> Result<usize, TileError> {
-    patches.sort_by_key(|p| plan.index(p.cell));
-    let mut cells: Vec<Cell> = patches.iter().map(|p| p.cell).collect();
-    cells.dedup();
-    let written = sink.states_at(&cells)?;
-    // The fused states of the cells, read a row's stretch at a time.
-    let mut fused = Vec::with_capacity(cells.len());
-    for row in cells.chunk_by(|a, b| a.y == b.y) {
-        let (x0, x1) = (row[0].x, row[row.len() - 1].x);
-        let part = source.window(Rect { x0, y0: row[0].y, w: x1 - x0 + 1, h: 1 })?;
-        fused.extend(row.iter().map(|c| *part.map.get(Cell::new(c.x - x0, 0))));
-    }
-    let mut out = Vec::with_capacity(cells.len());
-    let mut next = patches.iter().peekable();
-    for ((c, before), f) in cells.iter().zip(written).zip(fused) {
-        let mut after = before;
-        while let Some(p) = next.next_if(|p| p.cell == *c) {
-            p.apply(&mut after);
-        }
-        let count = |s: State| [u64::from(s.is_uncertain()), u64::from(s != f)];
-        let (b, a) = (count(before), count(after));
-        counts[1] = counts[1] + a[0] - b[0];
-        counts[2] = counts[2] + a[1] - b[1];
-        if after != before {
-            out.push((*c, after));
-        }
-    }
-    sink.put_cells(&out)?;
-    Ok(out.len())
-}
-
-/// The hard rule's violations as a whole grounding reports them: the first
-/// [`MAX_LISTED`] in grounding order, with the reasons when the map is in memory.
-fn violation(program: &Program, source: &dyn MapSource, mut found: Vec<(u64, Cell)>, total: u64) -> TileError {
-    found.sort_unstable_by_key(|v| v.0);
-    let n_rules = program.rules.len() as u64;
-    let violations = found
-        .iter()
-        .take(MAX_LISTED)
-        .map(|&(key, cell)| Violation {
-            rule: program.rules[(key % n_rules) as usize].name.clone(),
-            cell,
-            why: Vec::new(),
-        })
-        .collect();
-    let e = GroundError::HardRuleViolated { violations, total: total as usize };
-    match source.whole() {
-        Some((map, evidence)) => crate::derive::with_reasons(program, map, evidence, e).into(),
-        None => e.into(),
-    }
-}
-
-fn internal(problem: String) -> TileError {
+pub(super) fn internal(problem: String) -> TileError {
     DeriveError::Uncertified(Box::new(Uncertified { problem: format!("tiled derivation: {problem}") })).into()
 }
 
