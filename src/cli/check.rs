@@ -20,6 +20,23 @@ enum Format {
     Json,
 }
 
+/// How far the program reads from an anchor, and whether it can be derived tile by tile.
+fn reach_line(p: &gridlore::ir::Program) -> String {
+    match p.reach().radius() {
+        Some(r) => format!(
+            "reach: {r} cells from an anchor (a tile of `solve --tile` reads {} cells around its core)",
+            3 * r + gridlore::tile::plan::MARGIN
+        ),
+        None => {
+            let rule = p.rules.iter().find(|r| r.reach(p).radius().is_none()).map_or("", |r| r.name.as_str());
+            format!(
+                "reach: unbounded: rule `{rule}` ranges over regions, which may extend anywhere, \
+                 so the program cannot be derived tile by tile (--tile)"
+            )
+        }
+    }
+}
+
 pub fn run(args: Args) -> miette::Result<()> {
     let roots = args.program.roots()?;
     let name = names(&roots);
@@ -36,6 +53,7 @@ pub fn run(args: Args) -> miette::Result<()> {
             p.stencils.len(),
             checked.warnings.len()
         )?;
+        outln!("{}", reach_line(p))?;
         return Ok(());
     }
     let (doc, _) = report::analyse(&roots, overrides);

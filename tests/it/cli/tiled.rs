@@ -57,6 +57,10 @@ fn tiles_are_refused_for_region_rules_a_zero_size_and_one_problem() {
         "rule pocket weight 2 * size(r) {\n  for each r in regions(uncertain, vonneumann, max 4)\n  then all(n in r: cell(n) is empty)\n}\n",
     )
     .expect("write");
+    // `check` says so before any map is solved.
+    let checked = flat_text(&run(&["check", &s(&rules)]));
+    assert!(checked.contains("rule`pocket`rangesoverregions"), "{checked}");
+    assert!(checked.contains("cannotbederivedtilebytile"), "{checked}");
     let out_path = d.path().join("out.npy");
     let cases: [(&[&str], &str); 3] = [
         (&["--rules", &s(&rules), "--tile", "64"], "rule `pocket` ranges over regions"),
