@@ -41,6 +41,8 @@ pub struct SolveCase {
     pub backend: Backend,
     /// Worker threads of the solve (`--threads`; 0: one per core).
     pub threads: usize,
+    /// Derive tile by tile, tiles of this side (`--tile`); 0: the whole map at once.
+    pub tile: u32,
 }
 
 /// What one run measured, the JSON line a child prints.
@@ -95,6 +97,10 @@ pub enum SolveBenchError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Derive(Box<DeriveError>),
+    /// The map cannot be tiled (`--tile 0` in a child, or rules over regions).
+    #[error("{0}")]
+    #[diagnostic(code(gridlore::bench::tiles))]
+    Tiles(String),
     /// The WCNF for the external solver cannot be written.
     #[error("cannot write `{}`", path.display())]
     #[diagnostic(code(gridlore::bench::write))]
@@ -182,6 +188,9 @@ pub fn measure(case: &SolveCase, wcnf: Option<&Path>) -> Result<Measured, SolveB
         },
         ..DeriveOptions::default()
     };
+    if case.tile > 0 {
+        return measure_tiled(case, &program, &map, &options);
+    }
     let (t, cpu) = (Instant::now(), own_cpu_seconds());
     let r = run_pipeline(&program, &map, &options).map_err(|e| SolveBenchError::Derive(Box::new(e)))?;
     let (total, cpu) = (t.elapsed().as_secs_f64(), own_cpu_seconds() - cpu);
@@ -213,6 +222,46 @@ pub fn measure(case: &SolveCase, wcnf: Option<&Path>) -> Result<Measured, SolveB
     })
 }
 
+/// [`measure`] tile by tile (no WCNF: there is no whole CNF); the stages are not
+/// apart, so their seconds are 0 and the total is the derivation's.
+fn measure_tiled(
+    case: &SolveCase,
+    program: &crate::ir::Program,
+    map: &crate::map::CategoricalMap,
+    options: &DeriveOptions,
+) -> Result<Measured, SolveBenchError> {
+    use crate::tile::{derive_tiled, Plan, TileError};
+    let (t, cpu) = (Instant::now(), own_cpu_seconds());
+    let failed = |e: TileError| match e {
+        TileError::Derive(e) => SolveBenchError::Derive(Box::new(e)),
+        other => SolveBenchError::Tiles(other.to_string()),
+    };
+    let plan = Plan::new(program, map.width(), map.height(), case.tile).map_err(|e| failed(e.into()))?;
+    let (d, _) = derive_tiled(program, map, options, &plan, &|_| {}).map_err(failed)?;
+    let (total, cpu) = (t.elapsed().as_secs_f64(), own_cpu_seconds() - cpu);
+    let peak = peak_rss().map_or(0.0, |b| b as f64 / (1024.0 * 1024.0));
+    let f = map.fractions();
+    let s = &d.stats;
+    Ok(Measured {
+        ground: 0.0,
+        lower: 0.0,
+        solve: 0.0,
+        certify: 0.0,
+        total,
+        cpu,
+        peak_mb: peak,
+        optimal: d.optimal,
+        falsified_weight: d.falsified_weight,
+        lower_bound: d.lower_bound,
+        // There is no whole CNF; peers are compared with the whole map's row.
+        offset: 0,
+        variables: s.variables,
+        clauses: s.hard_clauses + s.soft_literals,
+        components: s.components,
+        uncertain: f.unknown + f.conflict,
+    })
+}
+
 /// The parent's side: one run of `case` in a child process of the `gridlore` binary `exe`.
 ///
 /// # Errors
@@ -222,6 +271,9 @@ pub fn run_child(exe: &Path, case: &SolveCase, wcnf: Option<&Path>) -> Result<Me
     cmd.args(["bench", "solve-run", "--width", &case.width.to_string(), "--height", &case.height.to_string()]);
     cmd.args(["--wall-len", &case.wall_len.to_string(), "--seed", &case.seed.to_string()]);
     cmd.args(["--sat", case.backend.name(), "--threads", &case.threads.to_string()]);
+    if case.tile > 0 {
+        cmd.args(["--tile", &case.tile.to_string()]);
+    }
     if !case.decompose {
         cmd.arg("--no-decompose");
     }
@@ -440,7 +492,11 @@ pub fn row(case: &SolveCase, runs: &[Measured], base: (f64, f64)) -> String {
         case.height,
         first.uncertain * 100.0,
         case.wall_len,
-        if case.decompose { "on" } else { "off" },
+        match (case.decompose, case.tile) {
+            (false, _) => "off".to_owned(),
+            (true, 0) => "on".to_owned(),
+            (true, t) => format!("tiles {t}"),
+        },
         if case.threads == 0 { "all".to_owned() } else { case.threads.to_string() },
         runs.len(),
         m(|r| r.ground),

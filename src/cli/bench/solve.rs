@@ -24,6 +24,10 @@ pub struct Args {
     /// the runs with decomposition off.
     #[arg(long, value_delimiter = ',', default_value = "0")]
     threads: Vec<usize>,
+    /// Tile sides to derive with, one row each (0: the whole map at once), alternating like the
+    /// thread counts; rows are per thread count and tile side, the first pair the base of the ratios.
+    #[arg(long, value_delimiter = ',', default_value = "0")]
+    tiles: Vec<u32>,
     /// Skip the runs with decomposition off.
     #[arg(long)]
     no_mono: bool,
@@ -45,13 +49,16 @@ pub fn run(args: Args) -> miette::Result<()> {
     if args.runs == 0 {
         return Err(miette!("--runs must be at least 1"));
     }
-    if args.threads.is_empty() {
-        return Err(miette!("--threads needs at least one count"));
+    if args.threads.is_empty() || args.tiles.is_empty() {
+        return Err(miette!("--threads and --tiles need at least one value each"));
     }
     let mono_timeout = crate::cli::solve::timeout_of("--mono-timeout", Some(args.mono_timeout))?;
     let sizes: Vec<(u32, u32)> = args.sizes.iter().map(|s| solve::parse_size(s)).collect::<Result<_, _>>()?;
     let peers: Vec<Peer> = args.external.iter().map(|s| Peer::parse(s)).collect::<Result<_, _>>()?;
     solve::check_names(&peers)?;
+    if !peers.is_empty() && !args.tiles.contains(&0) {
+        return Err(miette!("peers solve the whole map's WCNF: add 0 to --tiles"));
+    }
     let exe = std::env::current_exe().into_diagnostic()?;
     // Removed however the run ends, signals included.
     let scratch = ScratchDir::new_in(&std::env::temp_dir(), "gridlore-bench-solve").into_diagnostic()?;
@@ -62,7 +69,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     outln!("{HEADER}")?;
     for &(width, height) in &sizes {
         for &wall_len in &args.wall_len {
-            let case = |decompose: bool, threads: usize| SolveCase {
+            let case = |decompose: bool, threads: usize, tile: u32| SolveCase {
                 width,
                 height,
                 wall_len,
@@ -71,25 +78,30 @@ pub fn run(args: Args) -> miette::Result<()> {
                 timeout: if decompose { None } else { mono_timeout },
                 backend: gridlore::solve::sat::Backend::default(),
                 threads,
+                tile,
             };
+            let configs: Vec<(usize, u32)> =
+                args.threads.iter().flat_map(|&t| args.tiles.iter().map(move |&tile| (t, tile))).collect();
             let wcnf = scratch.path().join(format!("{width}x{height}_{wall_len}.wcnf"));
             let first = args.threads[0];
-            let on = case(true, first);
-            // Run i of every thread count before run i + 1 of any, so that a busy machine slows them alike.
-            let mut by_threads: Vec<Vec<solve::Measured>> = vec![Vec::new(); args.threads.len()];
+            let on = case(true, first, 0);
+            // Run i of every configuration before run i + 1 of any, so that a busy machine slows them alike.
+            let mut by_config: Vec<Vec<solve::Measured>> = vec![Vec::new(); configs.len()];
             for i in 0..args.runs {
-                for (t, &threads) in args.threads.iter().enumerate() {
-                    let wcnf = (!peers.is_empty() && i == 0 && t == 0).then_some(wcnf.as_path());
-                    by_threads[t].push(solve::run_child(&exe, &case(true, threads), wcnf)?);
+                for (c, &(threads, tile)) in configs.iter().enumerate() {
+                    // The WCNF comes from a whole-map run: tiles have no whole CNF.
+                    let wcnf = (!peers.is_empty() && i == 0 && tile == 0 && threads == first).then_some(wcnf.as_path());
+                    by_config[c].push(solve::run_child(&exe, &case(true, threads, tile), wcnf)?);
                 }
             }
-            let runs = &by_threads[0];
-            let base = solve::base_of(runs);
-            for (runs, &threads) in by_threads.iter().zip(&args.threads) {
-                outln!("{}", solve::row(&case(true, threads), runs, base))?;
+            let base = solve::base_of(&by_config[0]);
+            for (runs, &(threads, tile)) in by_config.iter().zip(&configs) {
+                outln!("{}", solve::row(&case(true, threads, tile), runs, base))?;
             }
+            let whole = configs.iter().position(|&(t, tile)| t == first && tile == 0).unwrap_or(0);
+            let runs = &by_config[whole];
             if !args.no_mono {
-                let off = case(false, first);
+                let off = case(false, first, 0);
                 let mono: Vec<solve::Measured> =
                     (0..args.runs).map(|_| solve::run_child(&exe, &off, None)).collect::<Result<_, _>>()?;
                 outln!("{}", solve::row(&off, &mono, base))?;

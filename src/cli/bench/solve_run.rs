@@ -26,6 +26,9 @@ pub struct Args {
     /// Worker threads (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Derive tile by tile, tiles of this side (0: the whole map).
+    #[arg(long, default_value_t = 0)]
+    pub tile: u32,
     /// Also write the WCNF (old format) here, for an external solver.
     #[arg(long)]
     pub wcnf: Option<PathBuf>,
@@ -41,6 +44,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         timeout: crate::cli::solve::timeout_of("--timeout", args.timeout)?,
         backend: args.sat,
         threads: args.threads,
+        tile: args.tile,
     };
     let measured = measure(&case, args.wcnf.as_deref())?;
     outln!("{}", serde_json::to_string(&measured).into_diagnostic()?)?;

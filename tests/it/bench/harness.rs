@@ -92,6 +92,7 @@ fn case() -> SolveCase {
         timeout: None,
         backend: Default::default(),
         threads: 2,
+        tile: 0,
     }
 }
 

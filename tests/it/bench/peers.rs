@@ -120,3 +120,21 @@ fn each_thread_count_gets_a_row_with_the_same_optimum_and_ratios_over_the_first(
     let bad = bench(&[], &["--threads", "x"]);
     assert!(!bad.status.success());
 }
+
+#[test]
+fn each_tile_side_gets_a_row_with_the_whole_maps_problem_and_optimum() {
+    let o = bench(&[], &["--threads", "2", "--tiles", "0,16"]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Vec<Vec<String>> = stdout
+        .lines()
+        .filter(|l| l.starts_with("| 50×50 ") && l.contains("| gridlore |"))
+        .map(|l| l.trim_matches('|').split('|').map(|c| c.trim().to_owned()).collect())
+        .collect();
+    assert_eq!(rows.len(), 2, "{stdout}");
+    assert_eq!((rows[0][4].as_str(), rows[1][4].as_str()), ("on", "tiles 16"), "{stdout}");
+    // Components, variables, clauses, optimum and proof: tiles derive the whole map's problem.
+    assert_eq!(rows[0][13..18], rows[1][13..18], "{stdout}");
+    let peers = bench(&["p=true".to_owned()], &["--tiles", "16"]);
+    assert!(!peers.status.success() && String::from_utf8_lossy(&peers.stderr).contains("add 0 to --tiles"));
+}
