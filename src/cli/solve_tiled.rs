@@ -61,10 +61,12 @@ pub fn run(args: &Args, program: &Program, tile: u32) -> miette::Result<()> {
     let (width, height) = (source.width(), source.height());
     let plan = Plan::new(program, width, height, tile)?;
     let frame = args.frame.frame_for(format::read_frame(&args.map, width, height)?)?;
+    // The limit bounds the tiles in flight; a map read whole takes its share first.
     if let Some((map, _)) = &whole {
         gridlore::derive::check_size(map, options.memory_limit).map_err(DeriveError::from)?;
+        let map_bytes = gridlore::ground::estimate::map_bytes(map);
+        options.memory_limit = options.memory_limit.map(|l| l.saturating_sub(map_bytes));
     }
-    options.memory_limit = None;
     let streamed = args.output.as_deref().filter(|o| Format::of(o).ok() == Some(Format::Npy));
     let (mut to_file, mut to_memory) = match streamed {
         Some(out) => (Some(NpySink(NpyCodesWriter::create(out, width, height)?)), None),

@@ -59,6 +59,23 @@ pub enum TileError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Read(#[from] FormatError),
+    /// Not even one tile's job fits in the memory limit.
+    #[error(
+        "one tile of {tile} × {tile} cells needs about {} with its halo, more than the memory limit ({})",
+        crate::ground::estimate::human_bytes(*per_tile), crate::ground::estimate::human_bytes(*limit)
+    )]
+    #[diagnostic(
+        code(gridlore::tile::memory),
+        help("use smaller tiles (e.g. --tile 1024), or raise --max-memory if the machine has the memory")
+    )]
+    Memory {
+        /// The tile side.
+        tile: u32,
+        /// What one tile's job needs, in bytes.
+        per_tile: u64,
+        /// The limit, in bytes.
+        limit: u64,
+    },
     /// Deriving failed as a whole-map derivation would (a hard rule the map contradicts,
     /// infeasible hard rules, weights beyond 64 bits), or the result failed its check.
     #[error(transparent)]
@@ -138,6 +155,27 @@ pub struct Tiled {
     pub clusters: usize,
 }
 
+/// Bytes a tile's job needs per cell of its window, at most: grounding, CNF and solvers
+/// (measured: 161 MB peak for a 2000² map in tiles of 256 cells, windows of 316², two at a
+/// time, and 1,009 MB for the whole map, 252 bytes a cell).
+pub const TILE_BYTES_PER_CELL: u64 = 320;
+
+/// How many tiles may be solved at once: one per thread, fewer when `memory` (bytes) would
+/// not hold them.
+///
+/// # Errors
+/// [`DeriveError::TooLarge`]-like [`TileError::Memory`] when not even one tile fits.
+pub fn tiles_in_flight(plan: &Plan, threads: usize, memory: Option<u64>) -> Result<usize, TileError> {
+    let side = |n: u32| u64::from((plan.tile + 2 * (plan.halo + plan.reach)).min(n));
+    let per_tile = side(plan.width) * side(plan.height) * TILE_BYTES_PER_CELL;
+    let threads = threads.max(1);
+    match memory {
+        None => Ok(threads),
+        Some(limit) if limit < per_tile => Err(TileError::Memory { tile: plan.tile, per_tile, limit }),
+        Some(limit) => Ok(threads.min((limit / per_tile) as usize)),
+    }
+}
+
 /// How far a tiled derivation has got: tiles done of all, then border clusters done of all.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Progress {
@@ -198,7 +236,7 @@ pub fn derive_tiles(
     pool.install(|| {
         let levels = levels(program, source, plan)?;
         let mut assembly = Assembly::new(program, plan, levels.clone());
-        let batch = pool.current_num_threads().max(1);
+        let batch = tiles_in_flight(plan, pool.current_num_threads(), options.memory_limit)?;
         progress(Progress::Tiles(0, plan.len()));
         for start in (0..plan.len()).step_by(batch) {
             let ks: Vec<usize> = (start..(start + batch).min(plan.len())).collect();
@@ -325,10 +363,34 @@ pub fn derive_tiled(
 ) -> Result<(Derivation, Tiled), TileError> {
     let start = std::time::Instant::now();
     crate::derive::check_size(map, options.memory_limit).map_err(DeriveError::from)?;
+    // The map and its derived copy take their share of the limit; the tiles in flight the rest.
+    let mut options = options.clone();
+    let map_bytes = crate::ground::estimate::map_bytes(map);
+    options.memory_limit = options.memory_limit.map(|l| l.saturating_sub(map_bytes));
     let source = InMemory { map, evidence: options.evidence.as_deref() };
     let mut sink = InMemorySink(map.clone());
-    let tiled = derive_tiles(program, &source, plan, options, &mut sink, progress)?;
+    let tiled = derive_tiles(program, &source, plan, &options, &mut sink, progress)?;
     let mut d = tiled.derivation(program, source.whole(), sink.0, options.certify)?;
     d.stats.seconds.solve = start.elapsed().as_secs_f64();
     Ok((d, tiled))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_memory_limit_sets_how_many_tiles_are_in_flight() {
+        let program = crate::check::analyse(crate::OFFICE_RULES, &[]).expect("office").program;
+        let plan = Plan::new(&program, 5000, 5000, 1000).expect("plan");
+        let window = u64::from(1000 + 2 * (plan.halo + plan.reach));
+        let one = window * window * TILE_BYTES_PER_CELL;
+        assert_eq!(tiles_in_flight(&plan, 2, None).ok(), Some(2));
+        assert_eq!(tiles_in_flight(&plan, 2, Some(2 * one)).ok(), Some(2));
+        assert_eq!(tiles_in_flight(&plan, 2, Some(2 * one - 1)).ok(), Some(1));
+        assert!(matches!(tiles_in_flight(&plan, 2, Some(one - 1)), Err(TileError::Memory { .. })));
+        // A small map's tiles are clipped to it.
+        let small = Plan::new(&program, 30, 20, 1000).expect("plan");
+        assert_eq!(tiles_in_flight(&small, 4, Some(30 * 20 * TILE_BYTES_PER_CELL)).ok(), Some(1));
+    }
 }

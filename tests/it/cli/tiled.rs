@@ -24,6 +24,9 @@ fn tiles_of_every_size_give_the_whole_maps_result() {
             assert_eq!(report(&tiled), report(&whole), "{map} --tile {tile}");
             assert_eq!(std::fs::read(&tiled_out).expect("tiled"), std::fs::read(&whole_out).expect("whole"));
         }
+        // A memory limit that holds one tile at a time: the same again.
+        let one = run(&["solve", map, "--json", "--tile", "40", "--threads", "2", "--max-memory", "6M"]);
+        assert_eq!(report(&one), report(&whole), "{map}, one tile at a time");
     }
 }
 
@@ -62,7 +65,8 @@ fn tiles_are_refused_for_region_rules_a_zero_size_and_one_problem() {
     assert!(checked.contains("rule`pocket`rangesoverregions"), "{checked}");
     assert!(checked.contains("cannotbederivedtilebytile"), "{checked}");
     let out_path = d.path().join("out.npy");
-    let cases: [(&[&str], &str); 3] = [
+    let cases: [(&[&str], &str); 4] = [
+        (&["--tile", "64", "--max-memory", "2M"], "one tile of 64 × 64 cells needs about"),
         (&["--rules", &s(&rules), "--tile", "64"], "rule `pocket` ranges over regions"),
         (&["--tile", "0"], "a tile must be at least one cell wide"),
         (&["--tile", "64", "--no-decompose"], "cannot be used with"),
