@@ -524,23 +524,7 @@ impl Session {
                     *bound
                 }
                 (None, None) => 0,
-                (Some(s), _) => match s.map_err(DeriveError::from)? {
-                    Solved::Kept => 0,
-                    Solved::Bits(a, cost) => {
-                        for (i, v) in local.iter().enumerate() {
-                            model[*v as usize] = a >> i & 1 == 1;
-                        }
-                        cost
-                    }
-                    Solved::Solved(outcome) => {
-                        if let Some(m) = outcome.model {
-                            for (i, v) in local.iter().enumerate() {
-                                model[*v as usize] = m[i];
-                            }
-                        }
-                        outcome.lower_bound
-                    }
-                },
+                (Some(s), _) => s.map_err(DeriveError::from)?.write(local, &mut model),
             };
             bounds.push(bound);
         }

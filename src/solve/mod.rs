@@ -129,6 +129,30 @@ pub(crate) enum Part {
     Solved(oll::Outcome),
 }
 
+impl Part {
+    /// Writes the component's model over its variables `vars` (ascending, as the partition
+    /// lists them) into `model`, and returns its lower bound (its cost when enumerated).
+    pub(crate) fn write(self, vars: &[u32], model: &mut [bool]) -> u64 {
+        match self {
+            Part::Kept => 0,
+            Part::Bits(a, cost) => {
+                for (i, v) in vars.iter().enumerate() {
+                    model[*v as usize] = a >> i & 1 == 1;
+                }
+                cost
+            }
+            Part::Solved(outcome) => {
+                if let Some(m) = outcome.model {
+                    for (i, v) in vars.iter().enumerate() {
+                        model[*v as usize] = m[i];
+                    }
+                }
+                outcome.lower_bound
+            }
+        }
+    }
+}
+
 /// Solves component `k` of `parts` without copying it out unless it is large.
 pub(crate) fn solve_part(
     parts: &components::Partition,
@@ -199,24 +223,7 @@ pub fn solve_until(
                 .collect()
         });
         for (k, r) in results.into_iter().enumerate() {
-            let vars = parts.vars(k);
-            match r.map_err(|_| SolveError::Infeasible)? {
-                Part::Kept => {}
-                Part::Bits(a, cost) => {
-                    for (i, global) in vars.iter().enumerate() {
-                        model[*global as usize] = a >> i & 1 == 1;
-                    }
-                    lower_bound += cost;
-                }
-                Part::Solved(outcome) => {
-                    if let Some(m) = outcome.model {
-                        for (local, global) in vars.iter().enumerate() {
-                            model[*global as usize] = m[local];
-                        }
-                    }
-                    lower_bound += outcome.lower_bound;
-                }
-            }
+            lower_bound += r.map_err(|_| SolveError::Infeasible)?.write(parts.vars(k), &mut model);
         }
         parts.len()
     } else {

@@ -142,23 +142,7 @@ impl<'a> Lowered<'a> {
             let slot = if apart { n } else { 0 };
             slot_of[k] = slot as u32;
             let vars = self.split.vars(k);
-            let bound = match result? {
-                Part::Kept => 0,
-                Part::Bits(a, cost) => {
-                    for (i, v) in vars.iter().enumerate() {
-                        model[*v as usize] = a >> i & 1 == 1;
-                    }
-                    cost
-                }
-                Part::Solved(outcome) => {
-                    if let Some(m) = outcome.model {
-                        for (i, v) in vars.iter().enumerate() {
-                            model[*v as usize] = m[i];
-                        }
-                    }
-                    outcome.lower_bound
-                }
-            };
+            let bound = result?.write(vars, &mut model);
             let s = &mut out[slot];
             if n == 0 || apart {
                 s.first = self.cells_of(plan, k).first().copied().unwrap_or(0);

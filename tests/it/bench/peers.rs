@@ -33,6 +33,15 @@ fn bench(peers: &[String], extra: &[&str]) -> std::process::Output {
     gridlore(&args)
 }
 
+/// gridlore's rows of the table, as cells.
+fn gridlore_rows(stdout: &str) -> Vec<Vec<String>> {
+    stdout
+        .lines()
+        .filter(|l| l.starts_with("| 50×50 ") && l.contains("| gridlore |"))
+        .map(|l| l.trim_matches('|').split('|').map(|c| c.trim().to_owned()).collect())
+        .collect()
+}
+
 /// The peer rows of the table, by name.
 fn peer_rows(stdout: &str) -> Vec<(String, Vec<String>)> {
     stdout
@@ -106,11 +115,7 @@ fn each_thread_count_gets_a_row_with_the_same_optimum_and_ratios_over_the_first(
     let o = bench(&[], &["--threads", "1,2"]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
-    let rows: Vec<Vec<String>> = stdout
-        .lines()
-        .filter(|l| l.starts_with("| 50×50 ") && l.contains("| gridlore |"))
-        .map(|l| l.trim_matches('|').split('|').map(|c| c.trim().to_owned()).collect())
-        .collect();
+    let rows = gridlore_rows(&stdout);
     assert_eq!(rows.len(), 2, "{stdout}");
     assert_eq!((rows[0][5].as_str(), rows[1][5].as_str()), ("1", "2"), "{stdout}");
     // Threads never change the optimum (SEMANTICS §3.8), nor the problem.
@@ -126,11 +131,7 @@ fn each_tile_side_gets_a_row_with_the_whole_maps_problem_and_optimum() {
     let o = bench(&[], &["--threads", "2", "--tiles", "0,16"]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
-    let rows: Vec<Vec<String>> = stdout
-        .lines()
-        .filter(|l| l.starts_with("| 50×50 ") && l.contains("| gridlore |"))
-        .map(|l| l.trim_matches('|').split('|').map(|c| c.trim().to_owned()).collect())
-        .collect();
+    let rows = gridlore_rows(&stdout);
     assert_eq!(rows.len(), 2, "{stdout}");
     assert_eq!((rows[0][4].as_str(), rows[1][4].as_str()), ("on", "tiles 16"), "{stdout}");
     // Components, variables, clauses, optimum and proof: tiles derive the whole map's problem.
