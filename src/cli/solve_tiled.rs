@@ -103,7 +103,12 @@ pub fn run(args: &Args, program: &Program, tile: u32) -> miette::Result<()> {
         }
     }
     if let Some(picture) = &args.picture {
-        super::render::write_picture(picture, &AnyMap::Categorical(d.derived.clone()), args.scale, true)?;
+        // Written a window at a time, the derived map is read back to be drawn.
+        let derived = match streamed {
+            Some(out) => format::read_map(out)?,
+            None => AnyMap::Categorical(d.derived.clone()),
+        };
+        super::render::write_picture(picture, &derived, args.scale, true)?;
     }
     let write = t.elapsed().as_secs_f64();
     if args.json {

@@ -105,8 +105,9 @@ pub fn solve_tile(
     let (mut chosen, mut crossing, mut patches_found) = (Vec::new(), Vec::new(), Vec::new());
     for c in 0..lowered.len() {
         let cells = lowered.cells_of(plan, c);
+        let Some(&first) = cells.first() else { continue };
         if cells.iter().all(|&i| settled.contains(plan.cell(i))) {
-            if plan.tile_of(plan.cell(cells[0])) == k {
+            if plan.tile_of(plan.cell(first)) == k {
                 chosen.push(c);
             }
         } else if cells.iter().any(|&i| core.contains(plan.cell(i))) {

@@ -38,7 +38,23 @@ fn a_npy_map_is_read_and_written_a_window_at_a_time_with_the_same_result() {
     let whole_out = d.path().join("whole.map");
     let whole = run(&["solve", &s(&codes), "--json", "-o", &s(&whole_out)]);
     let tiled_out = d.path().join("tiled.npy");
-    let tiled = run(&["solve", &s(&codes), "--json", "--tile", "64", "--threads", "2", "-o", &s(&tiled_out)]);
+    let picture = d.path().join("derived.png");
+    let tiled = run(&[
+        "solve",
+        &s(&codes),
+        "--json",
+        "--tile",
+        "64",
+        "--threads",
+        "2",
+        "-o",
+        &s(&tiled_out),
+        "--picture",
+        &s(&picture),
+    ]);
+    // The picture is drawn from the derived map read back: 300 × 220 cells at 4 pixels, a legend below.
+    let png = image::open(&picture).expect("picture");
+    assert_eq!(png.width(), 1200);
     assert_eq!(report(&tiled), report(&whole));
     // One byte a cell: state codes, the derived map's.
     assert_eq!(std::fs::metadata(&tiled_out).expect("meta").len(), 128 + 300 * 220);
