@@ -18,11 +18,19 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
-create_exception!(_gridlore, GridloreError, PyException, "Any error of gridlore; the message is its diagnostic.");
-create_exception!(_gridlore, RulesError, GridloreError, "The rule program does not parse or check.");
-create_exception!(_gridlore, MapError, GridloreError, "A map cannot be read, written or taken from an array.");
+mod tiles;
+mod wire;
+
 create_exception!(
-    _gridlore,
+    gridlore._gridlore,
+    GridloreError,
+    PyException,
+    "Any error of gridlore; the message is its diagnostic."
+);
+create_exception!(gridlore._gridlore, RulesError, GridloreError, "The rule program does not parse or check.");
+create_exception!(gridlore._gridlore, MapError, GridloreError, "A map cannot be read, written or taken from an array.");
+create_exception!(
+    gridlore._gridlore,
     DeriveError,
     GridloreError,
     "Grounding or solving failed (a hard rule the map breaks, a limit)."
@@ -251,6 +259,7 @@ fn _gridlore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(explain_json, m)?)?;
     m.add_function(wrap_pyfunction!(read_map, m)?)?;
     m.add_function(wrap_pyfunction!(write_map, m)?)?;
+    tiles::register(m)?;
     m.add("GridloreError", m.py().get_type::<GridloreError>())?;
     m.add("RulesError", m.py().get_type::<RulesError>())?;
     m.add("MapError", m.py().get_type::<MapError>())?;

@@ -5,32 +5,15 @@
 use super::outputs::{out, outln, print_warnings};
 use super::solve::Args;
 use gridlore::derive::DeriveError;
-use gridlore::format::npy::{NpyCodesWriter, NpyWindows};
+use gridlore::format::npy::NpyWindows;
 use gridlore::format::{self, AnyMap, Format};
 use gridlore::ir::Program;
 use gridlore::map::evidence::Evidence;
-use gridlore::map::{CategoricalMap, Cell, InMemory, MapSource, Rect, State};
+use gridlore::map::{CategoricalMap, InMemory, MapSource, State};
 use gridlore::report;
-use gridlore::tile::{derive_tiles, DerivedSink, InMemorySink, Plan, Progress, TileError};
+use gridlore::tile::{derive_tiles, DerivedSink, InMemorySink, NpySink, Plan, Progress};
 use std::path::Path;
 use std::time::Instant;
-
-/// The derived map written a window at a time to a `.npy` of state codes.
-struct NpySink(NpyCodesWriter);
-
-impl DerivedSink for NpySink {
-    fn put(&mut self, core: Rect, derived: &CategoricalMap) -> Result<(), TileError> {
-        Ok(self.0.put(core, derived)?)
-    }
-
-    fn states_at(&mut self, cells: &[Cell]) -> Result<Vec<State>, TileError> {
-        Ok(self.0.states_at(cells)?)
-    }
-
-    fn put_cells(&mut self, cells: &[(Cell, State)]) -> Result<(), TileError> {
-        Ok(self.0.put_cells(cells)?)
-    }
-}
 
 /// Whether `path` is a `.npy` file that can be read at any offset (not a stream).
 fn windowed_npy(path: &Path) -> bool {
@@ -67,7 +50,7 @@ pub fn run(args: &Args, program: &Program, tile: u32) -> miette::Result<()> {
     options.memory_limit = None;
     let streamed = args.output.as_deref().filter(|o| Format::of(o).ok() == Some(Format::Npy));
     let (mut to_file, mut to_memory) = match streamed {
-        Some(out) => (Some(NpySink(NpyCodesWriter::create(out, width, height)?)), None),
+        Some(out) => (Some(NpySink::create(out, width, height)?), None),
         None => (None, Some(InMemorySink(CategoricalMap::filled(width, height, State::Unknown)))),
     };
     let sink: &mut dyn DerivedSink = match (&mut to_file, &mut to_memory) {
@@ -87,8 +70,8 @@ pub fn run(args: &Args, program: &Program, tile: u32) -> miette::Result<()> {
     let tiled = tiled?;
     let seconds = start.elapsed().as_secs_f64();
     let t = Instant::now();
-    if let Some(NpySink(writer)) = to_file {
-        writer.finish(frame.as_ref())?;
+    if let Some(sink) = to_file {
+        sink.finish(frame.as_ref())?;
     }
     // Not in memory when written a window at a time.
     let derived = to_memory.map_or_else(|| CategoricalMap::filled(0, 0, State::Unknown), |m| m.0);

@@ -24,6 +24,7 @@ mod assembly;
 pub mod border;
 mod components;
 pub mod first;
+mod npy_sink;
 pub mod plan;
 pub mod tally;
 
@@ -31,6 +32,7 @@ pub use assembly::Assembly;
 pub use border::{clusters, solve_cluster, BorderComponent};
 pub use components::{Patch, Settings};
 pub use first::{solve_tile, tile_totals, TileOutcome};
+pub use npy_sink::NpySink;
 pub use plan::{Plan, PlanError};
 pub use tally::{RuleCount, Tally};
 
