@@ -12,6 +12,7 @@ resident memory. Needs the package and dask[distributed] installed (`pip install
 import argparse
 import os
 import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -34,6 +35,13 @@ def main():
     p.add_argument("--bin", default=os.path.join(os.path.dirname(__file__), "..", "target", "release", "gridlore"))
     a = p.parse_args()
     work = tempfile.mkdtemp(prefix="gridlore-dask-bench-")
+    try:
+        run(a, work)
+    finally:
+        shutil.rmtree(work)
+
+
+def run(a, work):
     fused = os.path.join(work, "fused.npy")
     subprocess.run([a.bin, "generate", "--size", a.size, "-o", fused], check=True, stdout=subprocess.DEVNULL)
     reference = None

@@ -37,7 +37,7 @@ def derive(
 ) -> Dict[str, Any]:
     """Derive the ``.npy`` map at ``map_path`` tile by tile on ``client``'s cluster into ``output_path``.
 
-    ``client`` is a ``distributed.Client``; ``rules`` and ``params`` are as :func:`gridlore.derive`
+    ``client`` is a (synchronous) ``distributed.Client``; ``rules`` and ``params`` are as :func:`gridlore.derive`
     takes them; ``tile`` is the side of a tile in cells (a task holds one tile's window at a time);
     ``threads`` is each task's (1: Dask runs tasks side by side; 0: every core of the worker's
     machine); ``encoding`` and ``sat`` are ``solve``'s ``--encoding`` and ``--sat``; ``timeout`` is
@@ -94,8 +94,7 @@ def _deadline(timeout: Optional[float]) -> Optional[float]:
 
 
 def _threads(client: Any) -> int:
-    workers = client.scheduler_info().get("workers", {})
-    return sum(int(w.get("nthreads", 1)) for w in workers.values())
+    return sum(client.nthreads().values())
 
 
 def _batches(clusters: List[List[int]], tasks: int) -> List[List[List[int]]]:

@@ -60,9 +60,10 @@ def test_a_map_thousands_of_cells_a_side_derives_as_on_one_machine(client, tmp_p
     assert ours["changed_cells"] > 0 and set(ours["seconds"]) == {"ground", "lower", "solve", "write"}
 
 
-@pytest.mark.parametrize("tile", [16, 64, 1000])
-def test_every_tile_size_gives_the_whole_maps_result(client, small_map, tmp_path, tile):
-    ours = gridlore.dask.derive(client, small_map, tmp_path / "ours.npy", tile=tile)
+# Border clusters one a task, all in one task, and the default four tasks a worker thread.
+@pytest.mark.parametrize("tile, border_tasks", [(16, 100_000), (64, 1), (1000, None)])
+def test_every_tile_size_gives_the_whole_maps_result(client, small_map, tmp_path, tile, border_tasks):
+    ours = gridlore.dask.derive(client, small_map, tmp_path / "ours.npy", tile=tile, border_tasks=border_tasks)
     theirs = solve_tiled(small_map, tmp_path / "theirs.npy", tile)
     assert_same_run(tmp_path / "ours.npy", tmp_path / "theirs.npy", ours, theirs)
     # And the whole map derived at once, in memory.
