@@ -30,6 +30,7 @@ fn tile_error(e: &TileError) -> PyErr {
         TileError::Plan(p) => PyValueError::new_err(rendered(p)),
         TileError::Read(f) => map_error(f),
         TileError::Derive(d) => derive_error(d),
+        TileError::Memory { .. } => pyo3::exceptions::PyMemoryError::new_err(rendered(e)),
     }
 }
 
