@@ -436,27 +436,10 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
         )));
     }
     // A proven model satisfies every hard clause; a cut-off one may keep fused states that break a hard rule.
-    let hard_unmet =
-        program.rules.iter().zip(&per_rule).find(|(r, out)| r.weight == RuleWeight::Hard && out.falsified > 0);
-    if let Some((rule, out)) = hard_unmet {
-        return Err(DeriveError::HardRuleUnmet(Box::new(HardRuleUnmet {
-            rule: rule.name.clone(),
-            falsified: out.falsified as u64,
-        })));
-    }
+    hard_rules_met(program, &per_rule)?;
     let mut stats = stats;
     stats.seconds.certify = certify_seconds;
-    let levels = g
-        .levels
-        .iter()
-        .zip(g.levels.split(falsified_weight))
-        .zip(g.levels.split(sol.lower_bound))
-        .map(|((l, falsified_weight), lower_bound)| LevelOutcome {
-            priority: l.priority,
-            falsified_weight,
-            lower_bound,
-        })
-        .collect();
+    let levels = level_outcomes(&g.levels, falsified_weight, sol.lower_bound);
     let derivation = Derivation {
         derived,
         levels,
@@ -468,6 +451,35 @@ pub fn run(program: &Program, map: &CategoricalMap, options: &DeriveOptions) -> 
         stats,
     };
     Ok(Run { grounding: g, cnf, model: sol.model, derivation, evidence: options.evidence.clone() })
+}
+
+/// Each priority level's share of a scaled falsified weight and lower bound, highest level first.
+pub(crate) fn level_outcomes(levels: &Levels, falsified: u64, lower_bound: u64) -> Vec<LevelOutcome> {
+    levels
+        .iter()
+        .zip(levels.split(falsified))
+        .zip(levels.split(lower_bound))
+        .map(|((l, falsified_weight), lower_bound)| LevelOutcome {
+            priority: l.priority,
+            falsified_weight,
+            lower_bound,
+        })
+        .collect()
+}
+
+/// A proven model satisfies every hard clause; a cut-off one may keep fused states that break a hard rule.
+///
+/// # Errors
+/// [`DeriveError::HardRuleUnmet`] naming the first hard rule, in program order, with a falsified instance.
+pub(crate) fn hard_rules_met(program: &Program, per_rule: &[RuleOutcome]) -> Result<(), DeriveError> {
+    let unmet = program.rules.iter().zip(per_rule).find(|(r, out)| r.weight == RuleWeight::Hard && out.falsified > 0);
+    match unmet {
+        Some((rule, out)) => Err(DeriveError::HardRuleUnmet(Box::new(HardRuleUnmet {
+            rule: rule.name.clone(),
+            falsified: out.falsified as u64,
+        }))),
+        None => Ok(()),
+    }
 }
 
 /// The assignment in which every uncertain cell keeps its fused state (auxiliary variables false).

@@ -67,7 +67,7 @@ mod parts;
 mod replay;
 
 use crate::cnf::Levels;
-use crate::derive::{keep_fused, Derivation, DeriveError, DeriveOptions, LevelOutcome, Stats, Uncertified};
+use crate::derive::{keep_fused, Derivation, DeriveError, DeriveOptions, Stats, Uncertified};
 use crate::ground::cells::CellVars;
 use crate::ground::formula::NodeId;
 use crate::ground::{levels_of, AtCell, GroundError, Violation, MAX_LISTED};
@@ -234,17 +234,7 @@ impl Session {
         }
         let t = &self.ops.tally;
         let lower_bound = t.offset + self.parts.iter().map(|p| p.lower_bound).sum::<u64>();
-        let levels = self
-            .levels
-            .iter()
-            .zip(self.levels.split(t.falsified))
-            .zip(self.levels.split(lower_bound))
-            .map(|((l, falsified_weight), lower_bound)| LevelOutcome {
-                priority: l.priority,
-                falsified_weight,
-                lower_bound,
-            })
-            .collect();
+        let levels = crate::derive::level_outcomes(&self.levels, t.falsified, lower_bound);
         let variable = self.program.variable_states();
         let cells = (0..self.map.len()).filter(|&i| is_variable(&self.map, variable, i)).count() as u32;
         let stats = Stats {

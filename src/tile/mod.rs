@@ -38,8 +38,7 @@ pub use tally::{RuleCount, Tally};
 
 use crate::cnf::Levels;
 use crate::derive::{
-    semantic_falsified_weight, Certify, Derivation, DeriveError, DeriveOptions, HardRuleUnmet, LevelOutcome,
-    RuleOutcome, Stats, Uncertified,
+    semantic_falsified_weight, Certify, Derivation, DeriveError, DeriveOptions, RuleOutcome, Stats, Uncertified,
 };
 use crate::format::FormatError;
 use crate::ground::{levels_of, GroundError};
@@ -313,24 +312,8 @@ impl Tiled {
                 dropped: c.dropped as usize,
             })
             .collect();
-        let unmet = program.rules.iter().zip(&per_rule).find(|(r, o)| r.weight == RuleWeight::Hard && o.falsified > 0);
-        if let Some((rule, out)) = unmet {
-            return Err(DeriveError::HardRuleUnmet(Box::new(HardRuleUnmet {
-                rule: rule.name.clone(),
-                falsified: out.falsified as u64,
-            })));
-        }
-        let levels = self
-            .levels
-            .iter()
-            .zip(self.levels.split(t.falsified))
-            .zip(self.levels.split(t.lower_bound))
-            .map(|((l, falsified_weight), lower_bound)| LevelOutcome {
-                priority: l.priority,
-                falsified_weight,
-                lower_bound,
-            })
-            .collect();
+        crate::derive::hard_rules_met(program, &per_rule)?;
+        let levels = crate::derive::level_outcomes(&self.levels, t.falsified, t.lower_bound);
         let stats = Stats {
             instances: t.per_rule.iter().map(|r| r.instances as usize).sum(),
             variables: u32::try_from(2 * t.cells + t.aux).unwrap_or(u32::MAX),
