@@ -66,6 +66,26 @@ struct Card {
 /// [`Infeasible`] when the hard clauses are unsatisfiable. A deadline that passes is no error: the best model found is
 /// returned, or `model: None` when it came before the first one.
 pub fn solve<S: SatSolver>(c: &Component, levels: &Levels, deadline: &Deadline) -> Result<Outcome, Infeasible> {
+    solve_in_groups::<S>(c, levels, deadline, GROUP)
+}
+
+/// Soft literals in a group of a stratum's first calls, in the component's order (instance
+/// order: the rules of neighbouring cells). Measured on the Intel map: 256 passes 27 % fewer
+/// assumptions than no groups (64 more calls' models cost more than they save; 1024 leaves the
+/// components of a few hundred literals ungrouped); docs/BENCHMARKS.md, "Where the time goes".
+pub const GROUP: usize = 256;
+
+/// [`solve`] with groups of `group` soft literals (every size gives the optimum; tests use tiny ones).
+///
+/// # Errors
+/// Those of [`solve`].
+pub fn solve_in_groups<S: SatSolver>(
+    c: &Component,
+    levels: &Levels,
+    deadline: &Deadline,
+    group: usize,
+) -> Result<Outcome, Infeasible> {
+    let group = group.max(1);
     let n = c.vars.len() as u32;
     let mut solver = S::new(n, *deadline);
     for clause in &c.hard {
@@ -92,7 +112,7 @@ pub fn solve<S: SatSolver>(c: &Component, levels: &Levels, deadline: &Deadline) 
         }
         let level_cost = |m: &[bool]| -> u64 { falsified(&c.soft, m).map(|(_, w)| levels.own(*w, i)).sum() };
         let mut oll = Oll { solver: &mut solver, vars: &mut vars, n, weights };
-        let found = oll.minimize(&mut best, &cost_of, &level_cost, deadline)?;
+        let found = oll.minimize(&c.soft, group, &mut best, &cost_of, &level_cost, deadline)?;
         lower_bound += found.lower_bound * level.scale;
         if !found.proven {
             break;
@@ -136,108 +156,67 @@ impl<S: SatSolver> Oll<'_, S> {
     /// Minimises the level's weight, keeping in `best` the model of least
     /// `cost_of` (the whole scaled objective: with every higher level fixed,
     /// it orders models by this level first).
+    ///
+    /// A stratum with more than two groups of `group` soft literals is first searched group by
+    /// group, then on all its assumptions: see [`Search::until_sat`].
+    #[allow(clippy::too_many_arguments)]
     fn minimize(
         &mut self,
+        soft: &[(Lit, u64)],
+        group: usize,
         best: &mut Vec<bool>,
         cost_of: &impl Fn(&[bool]) -> u64,
         level_cost: &impl Fn(&[bool]) -> u64,
         deadline: &Deadline,
     ) -> Result<LevelResult, Infeasible> {
-        let mut ub = level_cost(best);
-        let mut best_cost = cost_of(best);
-        let mut lb = 0u64;
-        let mut cards: Vec<Card> = Vec::new();
-        // Which totalizer output an assumption is: (card, k) for "at most k violated". Kept for good.
-        let mut output_of: BTreeMap<Lit, (usize, usize)> = BTreeMap::new();
-        // Work waiting until the current assumptions are satisfiable (weight-aware
-        // core extraction): new totalizers, and weight for outputs "at most k+1".
-        let mut pending = Pending::default();
+        let mut search = Search {
+            ub: level_cost(best),
+            best_cost: cost_of(best),
+            lb: 0,
+            cards: Vec::new(),
+            output_of: BTreeMap::new(),
+            pending: Pending::default(),
+        };
         let mut threshold = next_threshold(&self.weights, u64::MAX);
-        // The assumptions of the next call: every literal with weight at least the threshold, in
-        // literal order. Kept between calls (a core only removes literals) rather than gathered
-        // from `weights` for each of the thousands of calls on a wall component.
-        let mut assumps: Vec<Lit> = Vec::new();
-        let mut stale = true;
-        while lb < ub {
-            // The terminator only interrupts the SAT search; encoding and
-            // bookkeeping between calls are checked here.
-            if deadline.passed() {
-                return Ok(LevelResult { lower_bound: lb, proven: false });
-            }
-            if stale {
-                assumps.clear();
-                assumps.extend(self.weights.iter().filter(|(_, w)| **w >= threshold).map(|(l, _)| *l));
-                stale = false;
-            }
-            match self.solver.solve_under(&assumps) {
-                Answer::Sat => {
-                    let m = model_of(self.solver, self.n);
-                    let cost = cost_of(&m);
-                    if cost < best_cost {
-                        best_cost = cost;
-                        ub = level_cost(&m);
-                        *best = m;
-                    }
-                    if !pending.is_empty() {
-                        self.encode(&mut pending, &mut cards, &mut output_of);
-                        stale = true;
-                        continue;
-                    }
-                    let lower = next_threshold(&self.weights, threshold);
-                    if lower == 0 {
-                        // Every assumption with weight left holds. By the OLL invariant the
-                        // model's cost is the lower bound; if not, the result stays unproven.
-                        break;
-                    }
-                    threshold = lower;
-                    stale = true;
-                }
-                Answer::Unsat => {
-                    let core = self.solver.failed(&assumps);
-                    if core.is_empty() {
-                        return Err(Infeasible);
-                    }
-                    let wmin = core.iter().map(|a| self.weights.get(a).copied().unwrap_or(0)).min().unwrap_or(0);
-                    lb += wmin;
-                    // The core's literals that fall below the threshold leave the assumptions.
-                    let mut dropped: Vec<Lit> = Vec::new();
-                    for a in &core {
-                        if let Some(w) = self.weights.get_mut(a) {
-                            *w -= wmin;
-                            if *w < threshold {
-                                dropped.push(*a);
-                            }
-                            if *w == 0 {
-                                self.weights.remove(a);
-                            }
-                        }
-                        // A violated "at most k" output asks for "at most k+1" (OLL), each time.
-                        if let Some(&(idx, k)) = output_of.get(a) {
-                            *pending.bumps.entry((idx, k + 1)).or_insert(0) += wmin;
-                        }
-                    }
-                    dropped.sort_unstable();
-                    assumps.retain(|l| dropped.binary_search(l).is_err());
-                    if core.len() == 1 {
-                        self.solver.add(&[!core[0]]);
-                    } else {
-                        pending.cores.push((core, wmin));
+        'strata: while search.lb < search.ub && threshold > 0 {
+            if self.weights.values().filter(|w| **w >= threshold).count() > 2 * group {
+                for chunk in soft.chunks(group) {
+                    let mut scope: Vec<Lit> = chunk.iter().map(|(l, _)| *l).collect();
+                    scope.sort_unstable();
+                    scope.dedup();
+                    match search.until_sat(self, Some(scope), threshold, best, cost_of, level_cost, deadline)? {
+                        Stop::Satisfied => {}
+                        Stop::Bound => break 'strata,
+                        Stop::Deadline => return Ok(LevelResult { lower_bound: search.lb, proven: false }),
                     }
                 }
-                Answer::Interrupted => return Ok(LevelResult { lower_bound: lb, proven: false }),
+            }
+            match search.until_sat(self, None, threshold, best, cost_of, level_cost, deadline)? {
+                Stop::Satisfied => threshold = next_threshold(&self.weights, threshold),
+                Stop::Bound => break,
+                Stop::Deadline => return Ok(LevelResult { lower_bound: search.lb, proven: false }),
             }
         }
-        let proven = lb == ub;
+        // Every assumption with weight left holds (threshold 0), or the bound met the model. By the
+        // OLL invariant the model's cost is then the lower bound; if not, the result stays unproven.
+        let proven = search.lb == search.ub;
         if proven {
             // The bound may meet the model with work pending: its weight belongs
             // to the level's remaining assumptions before they are fixed.
-            self.encode(&mut pending, &mut cards, &mut output_of);
+            self.encode(&mut search.pending, &mut search.cards, &mut search.output_of);
         }
-        Ok(LevelResult { lower_bound: lb, proven })
+        Ok(LevelResult { lower_bound: search.lb, proven })
     }
 
     /// Encodes the pending totalizers and output bumps, giving their outputs weight.
-    fn encode(&mut self, pending: &mut Pending, cards: &mut Vec<Card>, output_of: &mut BTreeMap<Lit, (usize, usize)>) {
+    /// Returns the outputs that gained weight.
+    fn encode(
+        &mut self,
+        pending: &mut Pending,
+        cards: &mut Vec<Card>,
+        output_of: &mut BTreeMap<Lit, (usize, usize)>,
+    ) -> Vec<Lit> {
+        let mut weighted = Vec::new();
         for (core, w) in pending.cores.drain(..) {
             let idx = cards.len();
             cards.push(Card { tot: core.iter().map(|a| !*a).collect(), outputs: BTreeMap::new() });
@@ -254,14 +233,149 @@ impl<S: SatSolver> Oll<'_, S> {
                 card.outputs.insert(k, out);
                 output_of.insert(out, (idx, k));
                 *self.weights.entry(out).or_insert(0) += w;
+                weighted.push(out);
             }
         }
+        weighted
     }
 
     /// Fixes the level at its proven optimum: every assumption with weight left becomes a hard unit.
     fn harden(self) {
         for l in self.weights.keys() {
             self.solver.add(&[*l]);
+        }
+    }
+}
+
+/// How a run of SAT calls on one set of assumptions ended.
+enum Stop {
+    /// The assumptions with weight left hold, and nothing is pending.
+    Satisfied,
+    /// The lower bound met the best model's cost.
+    Bound,
+    /// The deadline passed.
+    Deadline,
+}
+
+/// One level's search, carried across strata and groups.
+struct Search {
+    /// The level's cost of the best model.
+    ub: u64,
+    /// The whole objective's cost of the best model.
+    best_cost: u64,
+    /// The level's lower bound, from cores alone.
+    lb: u64,
+    cards: Vec<Card>,
+    /// Which totalizer output an assumption is: (card, k) for "at most k violated". Kept for good.
+    output_of: BTreeMap<Lit, (usize, usize)>,
+    /// Work waiting until the current assumptions are satisfiable (weight-aware
+    /// core extraction): new totalizers, and weight for outputs "at most k+1".
+    pending: Pending,
+}
+
+impl Search {
+    /// Calls the solver until the assumptions with weight at least `threshold` hold with nothing
+    /// pending, or the bound meets the best model.
+    ///
+    /// With a `scope` (a group of neighbouring soft literals, sorted), only its literals are
+    /// assumed, and the outputs of the totalizers built meanwhile join it. A core under some of
+    /// the assumptions is a core under all of them, so OLL's reformulation stays exact; the point
+    /// is speed. A call costs the solver time for every assumption passed (CaDiCaL sorts them,
+    /// and each is asked whether it failed), a wall component has hundreds to thousands of them,
+    /// and its cores join neighbours: groups find most cores passing a few hundred assumptions
+    /// each, and the calls on all of them afterwards find the cores across groups and prove the
+    /// stratum.
+    #[allow(clippy::too_many_arguments)]
+    fn until_sat<S: SatSolver>(
+        &mut self,
+        oll: &mut Oll<'_, S>,
+        mut scope: Option<Vec<Lit>>,
+        threshold: u64,
+        best: &mut Vec<bool>,
+        cost_of: &impl Fn(&[bool]) -> u64,
+        level_cost: &impl Fn(&[bool]) -> u64,
+        deadline: &Deadline,
+    ) -> Result<Stop, Infeasible> {
+        // The assumptions of the next call, in literal order. Kept between calls (a core only
+        // removes literals) rather than gathered from `weights` for each of the thousands of
+        // calls on a wall component.
+        let mut assumps: Vec<Lit> = Vec::new();
+        let mut stale = true;
+        loop {
+            if self.lb >= self.ub {
+                return Ok(Stop::Bound);
+            }
+            // The terminator only interrupts the SAT search; encoding and
+            // bookkeeping between calls are checked here.
+            if deadline.passed() {
+                return Ok(Stop::Deadline);
+            }
+            if stale {
+                assumps.clear();
+                match &scope {
+                    Some(scope) => assumps
+                        .extend(scope.iter().copied().filter(|l| oll.weights.get(l).is_some_and(|w| *w >= threshold))),
+                    None => assumps.extend(oll.weights.iter().filter(|(_, w)| **w >= threshold).map(|(l, _)| *l)),
+                }
+                stale = false;
+                if assumps.is_empty() && self.pending.is_empty() && scope.is_some() {
+                    return Ok(Stop::Satisfied);
+                }
+            }
+            match oll.solver.solve_under(&assumps) {
+                Answer::Sat => {
+                    let m = model_of(oll.solver, oll.n);
+                    let cost = cost_of(&m);
+                    if cost < self.best_cost {
+                        self.best_cost = cost;
+                        self.ub = level_cost(&m);
+                        *best = m;
+                    }
+                    if self.pending.is_empty() {
+                        return Ok(Stop::Satisfied);
+                    }
+                    let outputs = oll.encode(&mut self.pending, &mut self.cards, &mut self.output_of);
+                    if let Some(scope) = &mut scope {
+                        scope.extend(outputs);
+                        scope.sort_unstable();
+                        scope.dedup();
+                    }
+                    stale = true;
+                }
+                Answer::Unsat => {
+                    let core = oll.solver.failed(&assumps);
+                    if core.is_empty() {
+                        return Err(Infeasible);
+                    }
+                    let wmin = core.iter().map(|a| oll.weights.get(a).copied().unwrap_or(0)).min().unwrap_or(0);
+                    self.lb += wmin;
+                    // The core's literals that fall below the threshold leave the assumptions.
+                    let mut dropped: Vec<Lit> = Vec::new();
+                    for a in &core {
+                        if let Some(w) = oll.weights.get_mut(a) {
+                            *w -= wmin;
+                            if *w < threshold {
+                                dropped.push(*a);
+                            }
+                            if *w == 0 {
+                                oll.weights.remove(a);
+                            }
+                        }
+                        // A violated "at most k" output asks for "at most k+1" (OLL), each time.
+                        if let Some(&(idx, k)) = self.output_of.get(a) {
+                            *self.pending.bumps.entry((idx, k + 1)).or_insert(0) += wmin;
+                        }
+                    }
+                    dropped.sort_unstable();
+                    assumps.retain(|l| dropped.binary_search(l).is_err());
+                    if core.len() == 1 {
+                        oll.solver.add(&[!core[0]]);
+                    } else {
+                        self.pending.cores.push((core, wmin));
+                    }
+                }
+                Answer::Interrupted => return Ok(Stop::Deadline),
+            }
         }
     }
 }
@@ -303,4 +417,66 @@ fn encode_bound<S: SatSolver>(
 /// before the many light ones dilute the search.
 fn next_threshold(weights: &BTreeMap<Lit, u64>, above: u64) -> u64 {
     weights.values().copied().filter(|w| *w < above).max().unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::rng::Rng;
+    use crate::solve::sat::Cadical;
+
+    /// A random component over `n` variables: short hard clauses and weighted soft literals,
+    /// with two priority levels when `levels` (weights scaled as the lowering scales them).
+    fn component(rng: &mut Rng, n: u32, two_levels: bool) -> (Component, Levels) {
+        let lit = |rng: &mut Rng| Lit::new(rng.range(0, u64::from(n) - 1) as u32, rng.chance(0.5));
+        let hard =
+            (0..rng.range(0, u64::from(n) + 4)).map(|_| (0..rng.range(1, 3)).map(|_| lit(rng)).collect()).collect();
+        let softs: Vec<(Lit, u64, i64)> = (0..rng.range(3, 70))
+            .map(|_| (lit(rng), [1, 1, 2, 5, 10][rng.range(0, 4) as usize], i64::from(two_levels && rng.chance(0.3))))
+            .collect();
+        let total = |p: i64| softs.iter().filter(|s| s.2 == p).map(|s| s.1).sum::<u64>();
+        let levels = if two_levels {
+            Levels::of(vec![(0, total(0)), (1, total(1))], u64::MAX / 2).expect("small weights")
+        } else {
+            Levels::default()
+        };
+        let soft = softs.iter().map(|&(l, w, p)| (l, w * levels.scale_of(p))).collect();
+        (Component { vars: (0..n).collect(), hard, soft }, levels)
+    }
+
+    /// The optimum by enumeration, `None` when the hard clauses are unsatisfiable.
+    fn brute_force(c: &Component, n: u32) -> Option<u64> {
+        let holds = |m: u64, l: &Lit| ((m >> l.var().idx()) & 1 == 1) != l.is_neg();
+        (0..1u64 << n)
+            .filter(|&m| c.hard.iter().all(|cl| cl.iter().any(|l| holds(m, l))))
+            .map(|m| c.soft.iter().filter(|(l, _)| !holds(m, l)).map(|(_, w)| w).sum())
+            .min()
+    }
+
+    #[test]
+    fn every_group_size_finds_the_optimum_enumeration_finds() {
+        let mut rng = Rng::new(18);
+        let mut grouped = 0;
+        for round in 0..300 {
+            let n = rng.range(4, 12) as u32;
+            let (c, levels) = component(&mut rng, n, round % 3 == 0);
+            let expected = brute_force(&c, n);
+            for group in [1, 2, 3, 7, GROUP] {
+                let got = solve_in_groups::<Cadical>(&c, &levels, &Deadline::NONE, group);
+                match (expected, got) {
+                    (None, Err(Infeasible)) => {}
+                    (Some(opt), Ok(out)) => {
+                        let m = out.model.expect("a model");
+                        assert!(c.hard.iter().all(|cl| cl.iter().any(|l| m[l.var().idx()] != l.is_neg())));
+                        let cost: u64 = falsified(&c.soft, &m).map(|(_, w)| w).sum();
+                        assert_eq!((out.cost, out.lower_bound, cost), (opt, opt, opt), "round {round}, group {group}");
+                    }
+                    (e, g) => panic!("round {round}, group {group}: enumeration {e:?}, OLL {:?}", g.is_ok()),
+                }
+            }
+            grouped += usize::from(c.soft.len() > 2 * 3);
+        }
+        // Most components are large enough for groups of 3 to be tried first.
+        assert!(grouped > 200, "{grouped}");
+    }
 }
