@@ -234,8 +234,9 @@ pub fn semantic_falsified_weight(
 #[diagnostic(
     code(gridlore::derive::too_large),
     help(
-        "raise the limit with `--max-memory SIZE` (e.g. `--max-memory 32G`) if the machine has the memory, \
-         or crop the map, or map it at a coarser resolution"
+        "derive it in tiles from a `.npy` map (`solve --tile auto`), read a window at a time; or raise the \
+         limit with `--max-memory SIZE` (e.g. `--max-memory 32G`) if the machine has the memory, or crop \
+         the map, or map it at a coarser resolution"
     )
 )]
 pub struct TooLarge {

@@ -46,9 +46,29 @@ pub struct Args {
     pub json: bool,
     /// Derive tile by tile, N × N cells a tile, in parallel (the result is the same as without);
     /// a `.npy` map is then read, and a `.npy` output written (as uint8 state codes), a window
-    /// at a time, so that neither has to fit in memory.
-    #[arg(long, value_name = "N", conflicts_with = "no_decompose")]
-    pub tile: Option<u32>,
+    /// at a time, so that neither has to fit in memory. `auto`: the side whose tiles keep the
+    /// threads busiest, or the whole map below a million cells, on one thread, or for rules over
+    /// regions.
+    #[arg(long, value_name = "N|auto", conflicts_with = "no_decompose", value_parser = parse_tile)]
+    pub tile: Option<TileSide>,
+}
+
+/// What `--tile` asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TileSide {
+    /// Tiles of this many cells a side.
+    Cells(u32),
+    /// The side `gridlore::tile::Plan::balanced` picks, or none.
+    Auto,
+}
+
+fn parse_tile(text: &str) -> Result<TileSide, String> {
+    if text == "auto" {
+        return Ok(TileSide::Auto);
+    }
+    text.parse()
+        .map(TileSide::Cells)
+        .map_err(|_| format!("give a tile side in cells (e.g. 2048) or `auto`, not `{text}`"))
 }
 
 #[derive(clap::Args, Clone, Debug)]
@@ -140,10 +160,15 @@ pub fn run(args: Args) -> miette::Result<()> {
         ensure_not_input(picture, &inputs)?;
     }
     args.frame.check()?;
-    if let Some(tile) = args.tile {
-        return super::solve_tiled::run(&args, &program, tile);
-    }
-    let (map, masses) = match super::mapfile::read_any(&args.map)? {
+    let any = match args.tile {
+        None => super::mapfile::read_any(&args.map)?,
+        Some(tile) => match super::solve_tiled::run(&args, &program, tile)? {
+            None => return Ok(()),
+            // `--tile auto` chose the whole map.
+            Some(any) => any,
+        },
+    };
+    let (map, masses) = match any {
         format::AnyMap::Categorical(m) => (m, None),
         format::AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(m)),
     };

@@ -3,7 +3,7 @@
 //! a window at a time (as state codes), so neither is ever whole in memory.
 
 use super::outputs::{out, outln, print_warnings};
-use super::solve::Args;
+use super::solve::{Args, TileSide};
 use gridlore::derive::DeriveError;
 use gridlore::format::npy::NpyWindows;
 use gridlore::format::{self, AnyMap, Format};
@@ -11,7 +11,7 @@ use gridlore::ir::Program;
 use gridlore::map::evidence::Evidence;
 use gridlore::map::{CategoricalMap, InMemory, MapSource, State};
 use gridlore::report;
-use gridlore::tile::{derive_tiles, DerivedSink, InMemorySink, NpySink, Plan, Progress};
+use gridlore::tile::{derive_tiles, DerivedSink, InMemorySink, NpySink, Plan, PlanError, Progress};
 use std::path::Path;
 use std::time::Instant;
 
@@ -20,29 +20,50 @@ fn windowed_npy(path: &Path) -> bool {
     Format::of(path).ok() == Some(Format::Npy) && std::fs::metadata(path).is_ok_and(|m| m.is_file())
 }
 
-pub fn run(args: &Args, program: &Program, tile: u32) -> miette::Result<()> {
+/// Derives the map tile by tile and reports it; `Some(map)`, read whole, when `--tile auto`
+/// leaves the map to the whole-map derivation.
+pub fn run(args: &Args, program: &Program, tile: TileSide) -> miette::Result<Option<AnyMap>> {
     let mut options = args.solver.options()?;
     // The map, whole in memory unless it is a `.npy` file.
-    let whole: Option<(CategoricalMap, Option<Evidence>)> = if windowed_npy(&args.map) {
-        None
-    } else {
-        Some(match super::mapfile::read_any(&args.map)? {
-            AnyMap::Categorical(m) => (m, None),
-            AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(Evidence::of_masses(&m))),
-        })
-    };
-    let windows = match &whole {
+    let any = if windowed_npy(&args.map) { None } else { Some(super::mapfile::read_any(&args.map)?) };
+    let windows = match &any {
         None => Some(NpyWindows::open(&args.map)?),
         Some(_) => None,
     };
+    let (width, height) = match (&any, &windows) {
+        (Some(m), _) => (m.width(), m.height()),
+        (None, Some(w)) => (w.width(), w.height()),
+        (None, None) => return Err(miette::miette!("internal error: the map was not opened")),
+    };
+    let plan = match tile {
+        TileSide::Cells(side) => Plan::new(program, width, height, side)?,
+        TileSide::Auto => {
+            let threads = match options.solve.threads {
+                0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+                n => n,
+            };
+            match Plan::balanced(program, width, height, threads, options.memory_limit) {
+                Ok(Some(plan)) => plan,
+                Ok(None) | Err(PlanError::Unbounded { .. }) => {
+                    return Ok(Some(match any {
+                        Some(any) => any,
+                        None => super::mapfile::read_any(&args.map)?,
+                    }))
+                }
+                Err(e) => return Err(e.into()),
+            }
+        }
+    };
+    let whole: Option<(CategoricalMap, Option<Evidence>)> = any.map(|any| match any {
+        AnyMap::Categorical(m) => (m, None),
+        AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(Evidence::of_masses(&m))),
+    });
     let in_memory = whole.as_ref().map(|(map, evidence)| InMemory { map, evidence: evidence.as_ref() });
     let source: &dyn MapSource = match (&in_memory, &windows) {
         (Some(m), _) => m,
         (None, Some(w)) => w,
         (None, None) => return Err(miette::miette!("internal error: the map was not opened")),
     };
-    let (width, height) = (source.width(), source.height());
-    let plan = Plan::new(program, width, height, tile)?;
     let frame = args.frame.frame_for(format::read_frame(&args.map, width, height)?)?;
     // The limit bounds the tiles in flight; a map read whole takes its share first.
     if let Some((map, _)) = &whole {
@@ -99,8 +120,10 @@ pub fn run(args: &Args, program: &Program, tile: u32) -> miette::Result<()> {
     } else {
         out!("{}", report::solve_text_of(&args.map.display().to_string(), &tiled.counts, &d, write))?;
         outln!(
-            "tiled: {} tiles of {tile} × {tile} cells (halo {}), {} components across tile borders in {} clusters",
+            "tiled: {} tiles of {} × {} cells (halo {}), {} components across tile borders in {} clusters",
             plan.len(),
+            plan.tile,
+            plan.tile,
             plan.halo,
             tiled.border_components,
             tiled.clusters
@@ -109,5 +132,5 @@ pub fn run(args: &Args, program: &Program, tile: u32) -> miette::Result<()> {
             outln!("wrote {}", out.display())?;
         }
     }
-    Ok(())
+    Ok(None)
 }

@@ -139,7 +139,8 @@ pub enum GroundError {
     #[diagnostic(
         code(gridlore::ground::too_large),
         help(
-            "raise the limit with `--max-memory SIZE` (e.g. `--max-memory 32G`) if the machine has the memory, \
+            "derive the map in tiles (`solve --tile auto`), which need memory for a few tiles only; or raise \
+             the limit with `--max-memory SIZE` (e.g. `--max-memory 32G`) if the machine has the memory, \
              or crop the map, or use smaller patterns and windows"
         )
     )]

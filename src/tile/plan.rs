@@ -7,6 +7,17 @@ use crate::map::{Cell, Rect};
 /// components lying across a tile border are solved by the tile, not handed on.
 pub const MARGIN: u32 = 16;
 
+/// `--tile auto` derives maps of fewer cells whole (the generated 569 × 567 office was 1.3 times
+/// slower in tiles, the Intel map no faster: docs/BENCHMARKS.md, "Tiles").
+pub const AUTO_MIN_CELLS: u64 = 1_000_000;
+
+/// The smallest tile side `--tile auto` takes: below it the halos ground twice outweigh the gain.
+pub const AUTO_MIN_SIDE: u32 = 256;
+
+/// What a tile costs beyond its window's cells in the model of [`Plan::balanced`] (setting up
+/// its grounding and solvers, writing its core), in cells.
+pub const TILE_OVERHEAD_CELLS: u64 = 16_384;
+
 /// Tiles of `tile × tile` cells over a `width × height` map (the last row and
 /// column of tiles may be smaller), numbered in row order from the bottom left.
 ///
@@ -75,6 +86,49 @@ impl Plan {
             return Err(PlanError::Unbounded { rule: rule.map(|r| r.name.clone()).unwrap_or_default() });
         };
         Ok(Plan { width, height, tile, reach, halo: 2 * reach + margin })
+    }
+
+    /// The plan of `--tile auto` on `threads` threads within `memory` bytes: the tile side whose
+    /// tiles take the least time, in a model where a tile costs the cells of its window plus
+    /// [`TILE_OVERHEAD_CELLS`] and tiles run as many at a time as
+    /// [`tiles_in_flight`](super::tiles_in_flight) lets, each batch as long as its largest (as
+    /// [`derive_tiles`](super::derive_tiles) runs them). Sides tried: those that cut the width or
+    /// the height into equal parts, from [`AUTO_MIN_SIDE`] up, of which one tile fits in memory.
+    /// `None`: derive the map whole, below [`AUTO_MIN_CELLS`] or on one thread when the whole
+    /// map fits in memory (at [`TILE_BYTES_PER_CELL`](super::TILE_BYTES_PER_CELL) a cell), where
+    /// tiles only ground their halos again.
+    ///
+    /// # Errors
+    /// Those of [`Plan::new`].
+    pub fn balanced(
+        program: &Program,
+        width: u32,
+        height: u32,
+        threads: usize,
+        memory: Option<u64>,
+    ) -> Result<Option<Plan>, PlanError> {
+        let whole = Plan::new(program, width, height, width.max(height).max(1))?;
+        let cells = u64::from(width) * u64::from(height);
+        let whole_fits = memory.is_none_or(|limit| cells.saturating_mul(super::TILE_BYTES_PER_CELL) <= limit);
+        if cells < AUTO_MIN_CELLS || (threads <= 1 && whole_fits) {
+            return Ok(None);
+        }
+        let cost = |plan: &Plan| -> Option<u64> {
+            let batch = super::tiles_in_flight(plan, threads, memory).ok()?.max(1);
+            let tiles: Vec<u64> = (0..plan.len()).map(|k| plan.window(k).len() as u64 + TILE_OVERHEAD_CELLS).collect();
+            Some(tiles.chunks(batch).map(|b| b.iter().copied().max().unwrap_or(0)).sum())
+        };
+        let parts = |n: u32| (1..=n.div_ceil(AUTO_MIN_SIDE)).map(move |k| n.div_ceil(k));
+        let mut sides: Vec<u32> = parts(width).chain(parts(height)).filter(|s| *s >= AUTO_MIN_SIDE).collect();
+        // Larger sides first: of equal costs, the one with fewer tiles wins.
+        sides.sort_unstable_by(|a, b| b.cmp(a));
+        sides.dedup();
+        let costed = sides.into_iter().filter_map(|tile| {
+            let plan = Plan { tile, ..whole };
+            cost(&plan).map(|c| (c, plan))
+        });
+        // `min_by_key` keeps the first of equal costs.
+        Ok(Some(costed.min_by_key(|(c, _)| *c).map_or(Plan { tile: AUTO_MIN_SIDE, ..whole }, |(_, plan)| plan)))
     }
 
     fn columns(&self) -> u32 {
@@ -162,5 +216,35 @@ mod tests {
         assert!(owner.iter().all(|&k| k != usize::MAX));
         assert_eq!(plan.core(5), Rect { x0: 16, y0: 8, w: 7, h: 2 });
         assert!(Plan::new(&program, 5, 5, 0).is_err());
+    }
+
+    #[test]
+    fn auto_tiles_balance_the_threads_within_memory() {
+        let program = crate::check::analyse(crate::OFFICE_RULES, &[]).unwrap().program;
+        // Small maps, and one thread where the map fits, are derived whole.
+        assert_eq!(Plan::balanced(&program, 585, 581, 2, None).unwrap(), None);
+        assert_eq!(Plan::balanced(&program, 1706, 979, 1, None).unwrap(), None);
+        // The 1706 × 979 office on two threads: four tiles, two at a time, a large and a thin one
+        // each (two tiles of 1024 and 682 columns would leave one thread idle a third of the time).
+        let plan = Plan::balanced(&program, 1706, 979, 2, None).unwrap().expect("tiles");
+        assert_eq!((plan.tile, plan.len()), (853, 4));
+        // No side from 256 up costs less in the model, which counts every window's cells.
+        let cost = |tile: u32, batch: usize| -> u64 {
+            let p = Plan { tile, ..plan };
+            let tiles: Vec<u64> = (0..p.len()).map(|k| p.window(k).len() as u64 + TILE_OVERHEAD_CELLS).collect();
+            tiles.chunks(batch).map(|b| *b.iter().max().unwrap()).sum()
+        };
+        assert!((AUTO_MIN_SIDE..=1706).all(|t| cost(t, 2) >= cost(853, 2)));
+        // A memory limit of two small tiles takes a side of which two fit; one thread, a map that
+        // does not fit whole: tiles one at a time.
+        let limit = 2 * 700 * 700 * super::super::TILE_BYTES_PER_CELL;
+        let small = Plan::balanced(&program, 4000, 4000, 2, Some(limit)).unwrap().expect("tiles");
+        assert_eq!(super::super::tiles_in_flight(&small, 2, Some(limit)).unwrap(), 2);
+        let one = Plan::balanced(&program, 4000, 4000, 1, Some(limit)).unwrap().expect("tiles");
+        assert!((one.tile + 2 * (one.halo + one.reach)).pow(2) as u64 * super::super::TILE_BYTES_PER_CELL <= limit);
+        // Rules over regions cannot be tiled at all.
+        let regions = "rule pocket weight 1 {\n  for each r in regions(uncertain, vonneumann, max 4)\n  then all(n in r: cell(n) is empty)\n}\n";
+        let regions = crate::check::analyse(regions, &[]).unwrap().program;
+        assert!(matches!(Plan::balanced(&regions, 2000, 2000, 2, None), Err(PlanError::Unbounded { .. })));
     }
 }

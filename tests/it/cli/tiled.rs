@@ -68,6 +68,44 @@ fn a_npy_map_is_read_and_written_a_window_at_a_time_with_the_same_result() {
 }
 
 #[test]
+fn auto_tiles_a_large_map_and_leaves_a_small_one_whole_with_the_same_result() {
+    let d = tempfile::tempdir().expect("tempdir");
+    let big = d.path().join("big.npy");
+    run(&["generate", "--size", "1100x1000", "--seed", "5", "-o", &s(&big)]);
+    let (whole_out, auto_out) = (d.path().join("whole.map"), d.path().join("auto.map"));
+    let whole = run(&["solve", &s(&big), "--json", "--threads", "2", "-o", &s(&whole_out)]);
+    let auto = run(&["solve", &s(&big), "--json", "--threads", "2", "--tile", "auto", "-o", &s(&auto_out)]);
+    assert_eq!(report(&auto), report(&whole));
+    assert_eq!(std::fs::read(&auto_out).expect("auto"), std::fs::read(&whole_out).expect("whole"));
+    // Tiled when two threads are there: four tiles of 550, two at a time (the stage seconds
+    // of the report are 0, as for every tiled derivation).
+    let seconds = |out: &std::process::Output| -> serde_json::Value {
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).expect("json")["seconds"]["ground"].clone()
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    assert_eq!(seconds(&auto) == serde_json::json!(0.0), cores >= 2, "{}", String::from_utf8_lossy(&auto.stdout));
+    let text = flat_text(&run(&["solve", &s(&big), "--threads", "2", "--tile", "auto"]));
+    assert_eq!(text.contains("tiled:4tilesof550×550cells"), cores >= 2, "{text}");
+    // One thread, a small map, or rules over regions: derived whole, nothing said of tiles.
+    let one = flat_text(&run(&["solve", &s(&big), "--threads", "1", "--tile", "auto"]));
+    let small = flat_text(&run(&["solve", "examples/office.map", "--tile", "auto"]));
+    let rules = d.path().join("regions.rules");
+    std::fs::write(
+        &rules,
+        "rule pocket weight 2 * size(r) {\n  for each r in regions(uncertain, vonneumann, max 4)\n  then all(n in r: cell(n) is empty)\n}\n",
+    )
+    .expect("write");
+    let regions = flat_text(&run(&["solve", &s(&big), "--rules", &s(&rules), "--threads", "2", "--tile", "auto"]));
+    for text in [&one, &small, &regions] {
+        assert!(text.contains("falsifiedweight") && !text.contains("tiled:"), "{text}");
+    }
+    // Anything else is refused with what to give.
+    let bad = gridlore(&["solve", "examples/office.map", "--tile", "banana"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("give a tile side in cells (e.g. 2048) or `auto`"));
+}
+
+#[test]
 fn tiles_are_refused_for_region_rules_a_zero_size_and_one_problem() {
     let d = tempfile::tempdir().expect("tempdir");
     let rules = d.path().join("regions.rules");
