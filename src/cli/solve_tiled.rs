@@ -35,6 +35,13 @@ pub fn run(args: &Args, program: &Program, tile: TileSide) -> miette::Result<Opt
         (None, Some(w)) => (w.width(), w.height()),
         (None, None) => return Err(miette::miette!("internal error: the map was not opened")),
     };
+    // The limit bounds the tiles in flight; a map read whole takes its share first.
+    let map_bytes = match &any {
+        Some(AnyMap::Categorical(m)) => gridlore::ground::estimate::map_bytes(m),
+        Some(AnyMap::Mass(m)) => gridlore::ground::estimate::map_bytes(&gridlore::map::categorize(m)),
+        None => 0,
+    };
+    let tile_memory = options.memory_limit.map(|l| l.saturating_sub(map_bytes));
     let plan = match tile {
         TileSide::Cells(side) => Plan::new(program, width, height, side)?,
         TileSide::Auto => {
@@ -42,7 +49,7 @@ pub fn run(args: &Args, program: &Program, tile: TileSide) -> miette::Result<Opt
                 0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
                 n => n,
             };
-            match Plan::balanced(program, width, height, threads, options.memory_limit) {
+            match Plan::balanced(program, width, height, threads, tile_memory) {
                 Ok(Some(plan)) => plan,
                 Ok(None) | Err(PlanError::Unbounded { .. }) => {
                     return Ok(Some(match any {
@@ -65,12 +72,10 @@ pub fn run(args: &Args, program: &Program, tile: TileSide) -> miette::Result<Opt
         (None, None) => return Err(miette::miette!("internal error: the map was not opened")),
     };
     let frame = args.frame.frame_for(format::read_frame(&args.map, width, height)?)?;
-    // The limit bounds the tiles in flight; a map read whole takes its share first.
     if let Some((map, _)) = &whole {
         gridlore::derive::check_size(map, options.memory_limit).map_err(DeriveError::from)?;
-        let map_bytes = gridlore::ground::estimate::map_bytes(map);
-        options.memory_limit = options.memory_limit.map(|l| l.saturating_sub(map_bytes));
     }
+    options.memory_limit = tile_memory;
     let streamed = args.output.as_deref().filter(|o| Format::of(o).ok() == Some(Format::Npy));
     let (mut to_file, mut to_memory) = match streamed {
         Some(out) => (Some(NpySink::create(out, width, height)?), None),

@@ -29,6 +29,20 @@ pub fn sidecar_bytes(frame: &MapFrame, width: u32, height: u32) -> Vec<u8> {
     text.into_bytes()
 }
 
+/// Removes the sidecar an earlier map left at `npy` after a map without a frame
+/// was written there: kept, it would give the new map the old one's frame
+/// whenever the two have the same size (a size mismatch is caught on reading).
+///
+/// # Errors
+/// [`FormatError::Write`] naming the sidecar when it exists and cannot be removed.
+pub fn remove_stale_sidecar(npy: &Path) -> Result<(), FormatError> {
+    let path = sidecar_for(npy);
+    match std::fs::remove_file(&path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(FormatError::write(&path, e)),
+        _ => Ok(()),
+    }
+}
+
 /// The frame of the `width` × `height` map at `npy`, if a sidecar is beside it.
 ///
 /// # Errors

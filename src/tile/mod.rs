@@ -65,10 +65,7 @@ pub enum TileError {
         "one tile of {tile} × {tile} cells needs about {} with its halo, more than the memory limit ({})",
         crate::ground::estimate::human_bytes(*per_tile), crate::ground::estimate::human_bytes(*limit)
     )]
-    #[diagnostic(
-        code(gridlore::tile::memory),
-        help("use smaller tiles (e.g. --tile 1024), or raise --max-memory if the machine has the memory")
-    )]
+    #[diagnostic(code(gridlore::tile::memory))]
     Memory {
         /// The tile side.
         tile: u32,
@@ -76,6 +73,9 @@ pub enum TileError {
         per_tile: u64,
         /// The limit, in bytes.
         limit: u64,
+        /// What to do instead: the largest side that fits, if any.
+        #[help]
+        advice: String,
     },
     /// Deriving failed as a whole-map derivation would (a hard rule the map contradicts,
     /// infeasible hard rules, weights beyond 64 bits), or the result failed its check.
@@ -172,9 +172,27 @@ pub fn tiles_in_flight(plan: &Plan, threads: usize, memory: Option<u64>) -> Resu
     let threads = threads.max(1);
     match memory {
         None => Ok(threads),
-        Some(limit) if limit < per_tile => Err(TileError::Memory { tile: plan.tile, per_tile, limit }),
+        Some(limit) if limit < per_tile => {
+            let advice = match largest_fitting_side(plan, limit) {
+                Some(side) => format!(
+                    "tiles of up to {side} cells a side fit: use --tile {side} (or --tile auto), or raise --max-memory if the machine has the memory"
+                ),
+                None => "not even a tile of one cell fits with its halo: raise --max-memory".to_string(),
+            };
+            Err(TileError::Memory { tile: plan.tile, per_tile, limit, advice })
+        }
         Some(limit) => Ok(threads.min((limit / per_tile) as usize)),
     }
+}
+
+/// The largest tile side whose window (the side plus the halo and reach on both sides) fits in
+/// `limit` bytes at [`TILE_BYTES_PER_CELL`], as [`tiles_in_flight`] counts it on a map at least
+/// that large; `None` when not even one cell does.
+pub fn largest_fitting_side(plan: &Plan, limit: u64) -> Option<u32> {
+    let cells = limit / TILE_BYTES_PER_CELL;
+    let window = cells.isqrt();
+    let side = window.checked_sub(2 * u64::from(plan.halo + plan.reach)).filter(|s| *s >= 1)?;
+    Some(u32::try_from(side).unwrap_or(u32::MAX))
 }
 
 /// How far a tiled derivation has got: tiles done of all, then border clusters done of all.
@@ -374,6 +392,14 @@ mod tests {
         assert_eq!(tiles_in_flight(&plan, 2, Some(2 * one)).ok(), Some(2));
         assert_eq!(tiles_in_flight(&plan, 2, Some(2 * one - 1)).ok(), Some(1));
         assert!(matches!(tiles_in_flight(&plan, 2, Some(one - 1)), Err(TileError::Memory { .. })));
+        // The side the error advises fits, one cell more does not.
+        let limit = one / 3;
+        let side = largest_fitting_side(&plan, limit).expect("a side fits");
+        let Err(TileError::Memory { advice, .. }) = tiles_in_flight(&plan, 1, Some(limit)) else { panic!("fits") };
+        assert!(advice.contains(&format!("--tile {side}")), "{advice}");
+        let fits = |tile: u32| tiles_in_flight(&Plan::new(&program, 5000, 5000, tile).expect("plan"), 1, Some(limit));
+        assert!(fits(side).is_ok() && fits(side + 1).is_err(), "{side}");
+        assert_eq!(largest_fitting_side(&plan, TILE_BYTES_PER_CELL), None);
         // A small map's tiles are clipped to it.
         let small = Plan::new(&program, 30, 20, 1000).expect("plan");
         assert_eq!(tiles_in_flight(&small, 4, Some(30 * 20 * TILE_BYTES_PER_CELL)).ok(), Some(1));

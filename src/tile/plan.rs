@@ -14,6 +14,12 @@ pub const AUTO_MIN_CELLS: u64 = 1_000_000;
 /// The smallest tile side `--tile auto` takes: below it the halos ground twice outweigh the gain.
 pub const AUTO_MIN_SIDE: u32 = 256;
 
+/// The largest tile side `--tile auto` takes: on the 4000² generated office (two threads, medians
+/// of 3) sides from 334 to 1000 took 25.5–28.0 s and 2000 took 30.2 s with 2.3 GB instead of 0.7 GB;
+/// beyond a million cells a window's halo is under 10 % of it and a larger tile buys only memory,
+/// whose first touch costs time (docs/BENCHMARKS.md, "Second round").
+pub const AUTO_MAX_SIDE: u32 = 1024;
+
 /// What a tile costs beyond its window's cells in the model of [`Plan::balanced`] (setting up
 /// its grounding and solvers, writing its core), in cells.
 pub const TILE_OVERHEAD_CELLS: u64 = 16_384;
@@ -93,7 +99,8 @@ impl Plan {
     /// [`TILE_OVERHEAD_CELLS`] and tiles run as many at a time as
     /// [`tiles_in_flight`](super::tiles_in_flight) lets, each batch as long as its largest (as
     /// [`derive_tiles`](super::derive_tiles) runs them). Sides tried: those that cut the width or
-    /// the height into equal parts, from [`AUTO_MIN_SIDE`] up, of which one tile fits in memory.
+    /// the height into equal parts, from [`AUTO_MIN_SIDE`] to [`AUTO_MAX_SIDE`], of which one tile
+    /// fits in memory.
     /// `None`: derive the map whole, below [`AUTO_MIN_CELLS`] or on one thread when the whole
     /// map fits in memory (at [`TILE_BYTES_PER_CELL`](super::TILE_BYTES_PER_CELL) a cell), where
     /// tiles only ground their halos again.
@@ -119,7 +126,8 @@ impl Plan {
             Some(tiles.chunks(batch).map(|b| b.iter().copied().max().unwrap_or(0)).sum())
         };
         let parts = |n: u32| (1..=n.div_ceil(AUTO_MIN_SIDE)).map(move |k| n.div_ceil(k));
-        let mut sides: Vec<u32> = parts(width).chain(parts(height)).filter(|s| *s >= AUTO_MIN_SIDE).collect();
+        let mut sides: Vec<u32> =
+            parts(width).chain(parts(height)).filter(|s| (AUTO_MIN_SIDE..=AUTO_MAX_SIDE).contains(s)).collect();
         // Larger sides first: of equal costs, the one with fewer tiles wins.
         sides.sort_unstable_by(|a, b| b.cmp(a));
         sides.dedup();
@@ -127,8 +135,13 @@ impl Plan {
             let plan = Plan { tile, ..whole };
             cost(&plan).map(|c| (c, plan))
         });
-        // `min_by_key` keeps the first of equal costs.
-        Ok(Some(costed.min_by_key(|(c, _)| *c).map_or(Plan { tile: AUTO_MIN_SIDE, ..whole }, |(_, plan)| plan)))
+        // `min_by_key` keeps the first of equal costs. When no side from AUTO_MIN_SIDE up fits
+        // the memory, the largest that does (or, if none, one whose run reports the shortfall).
+        let fallback = || {
+            let side = memory.and_then(|limit| super::largest_fitting_side(&whole, limit));
+            Plan { tile: side.unwrap_or(AUTO_MIN_SIDE), ..whole }
+        };
+        Ok(Some(costed.min_by_key(|(c, _)| *c).map_or_else(fallback, |(_, plan)| plan)))
     }
 
     fn columns(&self) -> u32 {
@@ -234,7 +247,16 @@ mod tests {
             let tiles: Vec<u64> = (0..p.len()).map(|k| p.window(k).len() as u64 + TILE_OVERHEAD_CELLS).collect();
             tiles.chunks(batch).map(|b| *b.iter().max().unwrap()).sum()
         };
-        assert!((AUTO_MIN_SIDE..=1706).all(|t| cost(t, 2) >= cost(853, 2)));
+        assert!((AUTO_MIN_SIDE..=AUTO_MAX_SIDE).all(|t| cost(t, 2) >= cost(853, 2)));
+        // A larger map: no side above AUTO_MAX_SIDE, though 2000 costs less in the model.
+        let large = Plan::balanced(&program, 4000, 4000, 2, None).unwrap().expect("tiles");
+        assert_eq!((large.tile, large.len()), (1000, 16));
+        let cost = |tile: u32| {
+            let p = Plan { tile, ..large };
+            let tiles: Vec<u64> = (0..p.len()).map(|k| p.window(k).len() as u64 + TILE_OVERHEAD_CELLS).collect();
+            tiles.chunks(2).map(|b| *b.iter().max().unwrap()).sum::<u64>()
+        };
+        assert!(cost(2000) < cost(1000));
         // A memory limit of two small tiles takes a side of which two fit; one thread, a map that
         // does not fit whole: tiles one at a time.
         let limit = 2 * 700 * 700 * super::super::TILE_BYTES_PER_CELL;
@@ -242,6 +264,11 @@ mod tests {
         assert_eq!(super::super::tiles_in_flight(&small, 2, Some(limit)).unwrap(), 2);
         let one = Plan::balanced(&program, 4000, 4000, 1, Some(limit)).unwrap().expect("tiles");
         assert!((one.tile + 2 * (one.halo + one.reach)).pow(2) as u64 * super::super::TILE_BYTES_PER_CELL <= limit);
+        // A limit below one tile of AUTO_MIN_SIDE: the largest side that fits.
+        let tight = 150 * 150 * super::super::TILE_BYTES_PER_CELL;
+        let fitted = Plan::balanced(&program, 4000, 4000, 2, Some(tight)).unwrap().expect("tiles");
+        assert_eq!(Some(fitted.tile), super::super::largest_fitting_side(&fitted, tight));
+        assert_eq!(super::super::tiles_in_flight(&fitted, 2, Some(tight)).unwrap(), 1);
         // Rules over regions cannot be tiled at all.
         let regions = "rule pocket weight 1 {\n  for each r in regions(uncertain, vonneumann, max 4)\n  then all(n in r: cell(n) is empty)\n}\n";
         let regions = crate::check::analyse(regions, &[]).unwrap().program;

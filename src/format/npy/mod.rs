@@ -27,7 +27,7 @@ pub use windows::NpyWindows;
 
 use super::error::{FormatError, NpyProblem};
 use super::AnyMap;
-use crate::format::output::{bytes_writer, write_atomically, write_together, Writer};
+use crate::format::output::{bytes_writer, is_stream, write_atomically, write_together, Writer};
 use crate::map::{CategoricalMap, Cell, Grid, MapFrame, MassMap};
 use cells::FileCell;
 use rayon::prelude::*;
@@ -192,8 +192,13 @@ fn write_with_frame(
     array: &dyn Fn(&mut BufWriter<File>) -> std::io::Result<()>,
 ) -> Result<(), FormatError> {
     // A stream has no place for the frame's sidecar.
-    let Some(frame) = frame.filter(|_| path.as_os_str() != "-") else {
+    if path.as_os_str() == "-" {
         return write_atomically(path, array).map_err(|e| FormatError::write(path, e));
+    }
+    let Some(frame) = frame else {
+        let stream = is_stream(path);
+        write_atomically(path, array).map_err(|e| FormatError::write(path, e))?;
+        return if stream { Ok(()) } else { super::frame::remove_stale_sidecar(path) };
     };
     let sidecar = super::frame::sidecar_for(path);
     let bytes = super::frame::sidecar_bytes(frame, width, height);

@@ -233,7 +233,13 @@ impl WindowedNpy {
         let bytes = frame.map(|f| crate::format::frame::sidecar_bytes(f, self.width, self.height));
         let companions: Vec<(&Path, Writer<'_>)> = bytes.iter().map(|b| (sidecar.as_path(), bytes_writer(b))).collect();
         let path = self.path.clone();
-        self.out.commit(companions).map_err(|(p, e)| FormatError::write(if p == sidecar { &sidecar } else { &path }, e))
+        self.out
+            .commit(companions)
+            .map_err(|(p, e)| FormatError::write(if p == sidecar { &sidecar } else { &path }, e))?;
+        if frame.is_none() {
+            crate::format::frame::remove_stale_sidecar(&path)?;
+        }
+        Ok(())
     }
 }
 

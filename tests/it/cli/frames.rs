@@ -147,6 +147,18 @@ fn maps_in_different_frames_are_not_fused_and_stale_sidecars_are_caught() {
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("different frames"), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!fused.exists());
+    // A map without a frame written over one with a frame takes its sidecar away, whole or
+    // tile by tile: same size, the old frame would be the new map's.
+    let text = d.path().join("plain.map");
+    ok(&["convert", s(&tb3), "-o", s(&text)]);
+    for job in [vec!["convert", s(&text), "-o", s(&a)], vec!["solve", s(&text), "--tile", "2", "-o", s(&a)]] {
+        ok(&["convert", s(&tb3), "-o", s(&a)]);
+        assert!(d.path().join("a.frame.json").exists(), "{job:?}");
+        ok(&job);
+        assert!(!d.path().join("a.frame.json").exists(), "{job:?} left the old sidecar");
+        assert_eq!(info_frame(&a), serde_json::Value::Null, "{job:?}");
+    }
+    ok(&["convert", s(&tb3), "-o", s(&a)]);
     // A sidecar left beside another map of another size.
     let other = d.path().join("other.npy");
     ok(&["convert", s(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/office.map")), "-o", s(&other)]);
