@@ -86,6 +86,27 @@ fn auto_tiles_a_large_map_and_leaves_a_small_one_whole_with_the_same_result() {
     assert_eq!(seconds(&auto) == serde_json::json!(0.0), cores >= 2, "{}", String::from_utf8_lossy(&auto.stdout));
     let text = flat_text(&run(&["solve", &s(&big), "--threads", "2", "--tile", "auto"]));
     assert_eq!(text.contains("tiled:4tilesof550×550cells"), cores >= 2, "{text}");
+    // A map read whole (a PNG) takes its share of --max-memory before the side is chosen: with
+    // that share and one window of 256 cells a side, no even division fits (the smallest, 275,
+    // would, were the share left out) and the largest side that fits is taken.
+    let png = d.path().join("big.png");
+    run(&["convert", &s(&big), "-o", &s(&png)]);
+    let map = match read_map(&png).expect("png") {
+        AnyMap::Categorical(m) => m,
+        AnyMap::Mass(m) => gridlore::map::categorize(&m),
+    };
+    let share = gridlore::ground::estimate::map_bytes(&map);
+    let program = gridlore::check::analyse(gridlore::OFFICE_RULES, &[]).expect("office").program;
+    let plan = gridlore::tile::Plan::new(&program, 1100, 1000, 256).expect("plan");
+    let window =
+        |side: u32| u64::from(side + 2 * (plan.halo + plan.reach)).pow(2) * gridlore::tile::TILE_BYTES_PER_CELL;
+    assert!(share > window(275) - window(256), "the share must decide the side");
+    let limit = (share + window(256)).to_string();
+    let tight_out = d.path().join("tight.map");
+    let tight =
+        run(&["solve", &s(&png), "--threads", "2", "--tile", "auto", "--max-memory", &limit, "-o", &s(&tight_out)]);
+    assert!(flat_text(&tight).contains("tilesof256×256cells"), "{}", flat_text(&tight));
+    assert_eq!(std::fs::read(&tight_out).expect("tight"), std::fs::read(&whole_out).expect("whole"));
     // One thread, a small map, or rules over regions: derived whole, nothing said of tiles.
     let one = flat_text(&run(&["solve", &s(&big), "--threads", "1", "--tile", "auto"]));
     let small = flat_text(&run(&["solve", "examples/office.map", "--tile", "auto"]));
