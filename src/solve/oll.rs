@@ -112,7 +112,7 @@ pub fn solve_in_groups<S: SatSolver>(
         }
         let level_cost = |m: &[bool]| -> u64 { falsified(&c.soft, m).map(|(_, w)| levels.own(*w, i)).sum() };
         let mut oll = Oll { solver: &mut solver, vars: &mut vars, n, weights };
-        let found = oll.minimize(&c.soft, group, &mut best, &cost_of, &level_cost, deadline)?;
+        let found = oll.minimize(Search::new(&mut best, &cost_of, &level_cost, deadline), &c.soft, group)?;
         lower_bound += found.lower_bound * level.scale;
         if !found.proven {
             break;
@@ -153,30 +153,18 @@ struct LevelResult {
 }
 
 impl<S: SatSolver> Oll<'_, S> {
-    /// Minimises the level's weight, keeping in `best` the model of least
-    /// `cost_of` (the whole scaled objective: with every higher level fixed,
-    /// it orders models by this level first).
+    /// Minimises the level's weight, keeping in the search's best model the one of least
+    /// `cost_of` (the whole scaled objective: with every higher level fixed, it orders models by
+    /// this level first).
     ///
     /// A stratum with more than two groups of `group` soft literals is first searched group by
     /// group, then on all its assumptions: see [`Search::until_sat`].
-    #[allow(clippy::too_many_arguments)]
     fn minimize(
         &mut self,
+        mut search: Search<'_>,
         soft: &[(Lit, u64)],
         group: usize,
-        best: &mut Vec<bool>,
-        cost_of: &impl Fn(&[bool]) -> u64,
-        level_cost: &impl Fn(&[bool]) -> u64,
-        deadline: &Deadline,
     ) -> Result<LevelResult, Infeasible> {
-        let mut search = Search {
-            ub: level_cost(best),
-            best_cost: cost_of(best),
-            lb: 0,
-            cards: Vec::new(),
-            output_of: BTreeMap::new(),
-            pending: Pending::default(),
-        };
         let mut threshold = next_threshold(&self.weights, u64::MAX);
         'strata: while search.lb < search.ub && threshold > 0 {
             if self.weights.values().filter(|w| **w >= threshold).count() > 2 * group {
@@ -184,14 +172,14 @@ impl<S: SatSolver> Oll<'_, S> {
                     let mut scope: Vec<Lit> = chunk.iter().map(|(l, _)| *l).collect();
                     scope.sort_unstable();
                     scope.dedup();
-                    match search.until_sat(self, Some(scope), threshold, best, cost_of, level_cost, deadline)? {
+                    match search.until_sat(self, Some(scope), threshold)? {
                         Stop::Satisfied => {}
                         Stop::Bound => break 'strata,
                         Stop::Deadline => return Ok(LevelResult { lower_bound: search.lb, proven: false }),
                     }
                 }
             }
-            match search.until_sat(self, None, threshold, best, cost_of, level_cost, deadline)? {
+            match search.until_sat(self, None, threshold)? {
                 Stop::Satisfied => threshold = next_threshold(&self.weights, threshold),
                 Stop::Bound => break,
                 Stop::Deadline => return Ok(LevelResult { lower_bound: search.lb, proven: false }),
@@ -258,7 +246,9 @@ enum Stop {
 }
 
 /// One level's search, carried across strata and groups.
-struct Search {
+struct Search<'a> {
+    /// The model of least `cost_of` found so far (on every level).
+    best: &'a mut Vec<bool>,
     /// The level's cost of the best model.
     ub: u64,
     /// The whole objective's cost of the best model.
@@ -271,9 +261,25 @@ struct Search {
     /// Work waiting until the current assumptions are satisfiable (weight-aware
     /// core extraction): new totalizers, and weight for outputs "at most k+1".
     pending: Pending,
+    /// A model's cost on the whole scaled objective, and on this level alone.
+    cost_of: &'a dyn Fn(&[bool]) -> u64,
+    level_cost: &'a dyn Fn(&[bool]) -> u64,
+    deadline: &'a Deadline,
 }
 
-impl Search {
+impl<'a> Search<'a> {
+    /// The search of a level that starts from `best`.
+    fn new(
+        best: &'a mut Vec<bool>,
+        cost_of: &'a dyn Fn(&[bool]) -> u64,
+        level_cost: &'a dyn Fn(&[bool]) -> u64,
+        deadline: &'a Deadline,
+    ) -> Self {
+        let (ub, best_cost) = (level_cost(best), cost_of(best));
+        let (cards, output_of, pending) = (Vec::new(), BTreeMap::new(), Pending::default());
+        Search { best, ub, best_cost, lb: 0, cards, output_of, pending, cost_of, level_cost, deadline }
+    }
+
     /// Calls the solver until the assumptions with weight at least `threshold` hold with nothing
     /// pending, or the bound meets the best model.
     ///
@@ -285,16 +291,11 @@ impl Search {
     /// and its cores join neighbours: groups find most cores passing a few hundred assumptions
     /// each, and the calls on all of them afterwards find the cores across groups and prove the
     /// stratum.
-    #[allow(clippy::too_many_arguments)]
     fn until_sat<S: SatSolver>(
         &mut self,
         oll: &mut Oll<'_, S>,
         mut scope: Option<Vec<Lit>>,
         threshold: u64,
-        best: &mut Vec<bool>,
-        cost_of: &impl Fn(&[bool]) -> u64,
-        level_cost: &impl Fn(&[bool]) -> u64,
-        deadline: &Deadline,
     ) -> Result<Stop, Infeasible> {
         // The assumptions of the next call, in literal order. Kept between calls (a core only
         // removes literals) rather than gathered from `weights` for each of the thousands of
@@ -307,7 +308,7 @@ impl Search {
             }
             // The terminator only interrupts the SAT search; encoding and
             // bookkeeping between calls are checked here.
-            if deadline.passed() {
+            if self.deadline.passed() {
                 return Ok(Stop::Deadline);
             }
             if stale {
@@ -325,11 +326,11 @@ impl Search {
             match oll.solver.solve_under(&assumps) {
                 Answer::Sat => {
                     let m = model_of(oll.solver, oll.n);
-                    let cost = cost_of(&m);
+                    let cost = (self.cost_of)(&m);
                     if cost < self.best_cost {
                         self.best_cost = cost;
-                        self.ub = level_cost(&m);
-                        *best = m;
+                        self.ub = (self.level_cost)(&m);
+                        *self.best = m;
                     }
                     if self.pending.is_empty() {
                         return Ok(Stop::Satisfied);
