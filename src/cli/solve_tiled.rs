@@ -45,10 +45,7 @@ pub fn run(args: &Args, program: &Program, tile: TileSide) -> miette::Result<Opt
     let plan = match tile {
         TileSide::Cells(side) => Plan::new(program, width, height, side)?,
         TileSide::Auto => {
-            let threads = match options.solve.threads {
-                0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
-                n => n,
-            };
+            let threads = gridlore::solve::threads_or_cores(options.solve.threads);
             match Plan::balanced(program, width, height, threads, tile_memory) {
                 Ok(Some(plan)) => plan,
                 Ok(None) | Err(PlanError::Unbounded { .. }) => {

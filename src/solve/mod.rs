@@ -29,6 +29,14 @@ pub struct SolveOptions {
     pub backend: sat::Backend,
 }
 
+/// The worker threads `requested` stands for: itself, or one per core for 0.
+pub fn threads_or_cores(requested: usize) -> usize {
+    match requested {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
+}
+
 impl Default for SolveOptions {
     fn default() -> Self {
         SolveOptions { threads: 0, timeout: None, decompose: true, backend: sat::Backend::default() }
