@@ -121,9 +121,8 @@ impl Plan {
             return Ok(None);
         }
         let cost = |plan: &Plan| -> Option<u64> {
-            let batch = super::tiles_in_flight(plan, threads, memory).ok()?.max(1);
-            let tiles: Vec<u64> = (0..plan.len()).map(|k| plan.window(k).len() as u64 + TILE_OVERHEAD_CELLS).collect();
-            Some(tiles.chunks(batch).map(|b| b.iter().copied().max().unwrap_or(0)).sum())
+            let batch = super::tiles_in_flight(plan, threads, memory).ok()?;
+            Some(plan.modelled_cost(batch))
         };
         let parts = |n: u32| (1..=n.div_ceil(AUTO_MIN_SIDE)).map(move |k| n.div_ceil(k));
         let mut sides: Vec<u32> =
@@ -142,6 +141,13 @@ impl Plan {
             Plan { tile: side.unwrap_or(AUTO_MIN_SIDE), ..whole }
         };
         Ok(Some(costed.min_by_key(|(c, _)| *c).map_or_else(fallback, |(_, plan)| plan)))
+    }
+
+    /// The time [`Plan::balanced`] models for these tiles run `batch` at a time: per batch, its
+    /// largest window's cells plus [`TILE_OVERHEAD_CELLS`].
+    fn modelled_cost(&self, batch: usize) -> u64 {
+        let tiles: Vec<u64> = (0..self.len()).map(|k| self.window(k).len() as u64 + TILE_OVERHEAD_CELLS).collect();
+        tiles.chunks(batch.max(1)).map(|b| b.iter().copied().max().unwrap_or(0)).sum()
     }
 
     fn columns(&self) -> u32 {
@@ -242,20 +248,12 @@ mod tests {
         let plan = Plan::balanced(&program, 1706, 979, 2, None).unwrap().expect("tiles");
         assert_eq!((plan.tile, plan.len()), (853, 4));
         // No side from 256 up costs less in the model, which counts every window's cells.
-        let cost = |tile: u32, batch: usize| -> u64 {
-            let p = Plan { tile, ..plan };
-            let tiles: Vec<u64> = (0..p.len()).map(|k| p.window(k).len() as u64 + TILE_OVERHEAD_CELLS).collect();
-            tiles.chunks(batch).map(|b| *b.iter().max().unwrap()).sum()
-        };
-        assert!((AUTO_MIN_SIDE..=AUTO_MAX_SIDE).all(|t| cost(t, 2) >= cost(853, 2)));
+        let cost = |tile: u32| Plan { tile, ..plan }.modelled_cost(2);
+        assert!((AUTO_MIN_SIDE..=AUTO_MAX_SIDE).all(|t| cost(t) >= cost(853)));
         // A larger map: no side above AUTO_MAX_SIDE, though 2000 costs less in the model.
         let large = Plan::balanced(&program, 4000, 4000, 2, None).unwrap().expect("tiles");
         assert_eq!((large.tile, large.len()), (1000, 16));
-        let cost = |tile: u32| {
-            let p = Plan { tile, ..large };
-            let tiles: Vec<u64> = (0..p.len()).map(|k| p.window(k).len() as u64 + TILE_OVERHEAD_CELLS).collect();
-            tiles.chunks(2).map(|b| *b.iter().max().unwrap()).sum::<u64>()
-        };
+        let cost = |tile: u32| Plan { tile, ..large }.modelled_cost(2);
         assert!(cost(2000) < cost(1000));
         // A memory limit of two small tiles takes a side of which two fit; one thread, a map that
         // does not fit whole: tiles one at a time.
