@@ -191,11 +191,9 @@ fn write_with_frame(
     height: u32,
     array: &dyn Fn(&mut BufWriter<File>) -> std::io::Result<()>,
 ) -> Result<(), FormatError> {
-    // A stream has no place for the frame's sidecar.
-    if path.as_os_str() == "-" {
-        return write_atomically(path, array).map_err(|e| FormatError::write(path, e));
-    }
-    let Some(frame) = frame else {
+    // Standard output has no place for the frame's sidecar; a file written without a frame loses
+    // the one an earlier map left (`is_stream` is also true of `-`).
+    let Some(frame) = frame.filter(|_| path.as_os_str() != "-") else {
         let stream = is_stream(path);
         write_atomically(path, array).map_err(|e| FormatError::write(path, e))?;
         return if stream { Ok(()) } else { super::frame::remove_stale_sidecar(path) };
