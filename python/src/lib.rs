@@ -71,7 +71,7 @@ fn program(rules: Option<&str>, params: &[(String, String)]) -> PyResult<Program
 #[pyfunction]
 #[pyo3(signature = (source, name, params))]
 fn check_json(source: &str, name: &str, params: Vec<(String, String)>) -> PyResult<String> {
-    let roots = [Root { name: name.to_string(), text: source.to_string(), path: None }];
+    let roots = [Root::text(name, source)];
     let (sources, outcome) = check::analyse_roots(&roots, &params);
     let records: Vec<Record> = match &outcome {
         Ok(checked) => checked.warnings.iter().map(|w| Record::new(w, &sources)).collect(),
@@ -217,7 +217,8 @@ fn read_map<'py>(
     ambiguous_unknown: bool,
 ) -> PyResult<(Bound<'py, PyAny>, Vec<usize>, Option<(f64, f64, f64, f64)>)> {
     let ambiguous = if ambiguous_unknown { Ambiguous::Unknown } else { Ambiguous::Conflict };
-    let map = format::read_map_with(&path, &ReadOptions { ambiguous }).map_err(|e| map_error(&e))?;
+    let map = format::read_map_with(&path, &ReadOptions { ambiguous, ..ReadOptions::default() })
+        .map_err(|e| map_error(&e))?;
     let (w, h) = (map.width(), map.height());
     let frame = format::read_frame(&path, w, h).map_err(|e| map_error(&e))?;
     let frame = frame.map(|f| (f.resolution, f.origin[0], f.origin[1], f.origin[2]));

@@ -373,6 +373,36 @@ pub enum CheckError {
         help: String,
     },
 
+    /// A chain of includes deeper than [`crate::check::MAX_INCLUDE_DEPTH`]: `a.rules` includes `b.rules` includes ...
+    #[error("includes nest more than {limit} files deep at `{path}`")]
+    #[diagnostic(
+        code(gridlore::check::includes_too_deep),
+        help("include the shared files from one main file instead of each from the one before")
+    )]
+    IncludesTooDeep {
+        /// The path as written.
+        path: String,
+        /// The deepest chain allowed.
+        limit: usize,
+        /// The include past the limit.
+        #[label("file {} of the chain", limit + 2)]
+        span: SourceSpan,
+    },
+
+    /// `include "/etc/passwd"` in a program whose includes may name only the shipped programs (the playground).
+    #[error("`include \"{path}\"` reads a file, and this program may include only the shipped programs")]
+    #[diagnostic(code(gridlore::check::include_not_allowed))]
+    IncludeNotAllowed {
+        /// The path as written.
+        path: String,
+        /// The quoted path.
+        #[label("not read")]
+        span: SourceSpan,
+        /// The suggestion shown under the message.
+        #[help]
+        help: String,
+    },
+
     /// `--set wall_lenn=5`: the program has no such parameter.
     #[error("unknown parameter `{name}` in `--set`")]
     #[diagnostic(code(gridlore::check::unknown_override))]

@@ -26,7 +26,7 @@ mod types;
 
 pub use error::{CheckError, CheckWarning, Kind, OverrideProblem, ValueProblem};
 pub use limits::*;
-pub use modules::{Root, BUILTIN};
+pub use modules::{Includes, Root, BUILTIN, MAX_INCLUDE_BYTES, MAX_INCLUDE_DEPTH};
 pub use reach::Reach;
 pub use sources::{SourceFile, Sources};
 pub use types::Type;
@@ -103,7 +103,7 @@ impl Failure {
 /// # Errors
 /// Those of [`analyse_roots`].
 pub fn analyse(source: &str, overrides: &[(String, String)]) -> Result<Checked, Failure> {
-    analyse_roots(&[Root { name: "rules".into(), text: source.to_string(), path: None }], overrides).1
+    analyse_roots(&[Root::text("rules", source)], overrides).1
 }
 
 /// Reads the root files and their includes, then checks the whole program;
@@ -132,7 +132,7 @@ pub fn analyse_roots(roots: &[Root], overrides: &[(String, String)]) -> (Sources
 /// # Errors
 /// [`LoadFailure`]: the syntax error, or every check error.
 pub fn load(name: &str, source: &str, overrides: &[(String, String)]) -> Result<Checked, LoadFailure> {
-    load_roots(&[Root { name: name.to_string(), text: source.to_string(), path: None }], overrides)
+    load_roots(&[Root::text(name, source)], overrides)
 }
 
 /// [`load`] for a program of several root files (`--rules A --rules B`) and their includes.

@@ -21,6 +21,25 @@ pub const BUILTIN: [(&str, &str); 4] = [
     ("baseline", include_str!("../../rules/baseline.rules")),
 ];
 
+/// The largest file an `include "PATH"` reads: a rules program is a few kilobytes, and the limit keeps
+/// `include "/dev/zero"`-like mistakes (or a 2 GB log named by accident) from filling the memory.
+pub const MAX_INCLUDE_BYTES: u64 = 1 << 20;
+
+/// How deep includes may nest (a file including a file including ...): deeper chains are an error of their own.
+pub const MAX_INCLUDE_DEPTH: usize = 64;
+
+/// What `include "PATH"` may read, for a root file and everything it includes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Includes {
+    /// Regular files of at most [`MAX_INCLUDE_BYTES`], a relative path from the including file's folder (the command
+    /// line, the editor).
+    #[default]
+    Files,
+    /// The shipped programs by name only (`include office`); the file system is never looked at, not even to tell
+    /// whether a path exists (the playground, whose programs come from web pages).
+    Builtin,
+}
+
 /// One file the program starts from.
 #[derive(Clone, Debug)]
 pub struct Root {
@@ -30,6 +49,15 @@ pub struct Root {
     pub text: String,
     /// Where it is on disk (relative includes start from its folder), if anywhere.
     pub path: Option<PathBuf>,
+    /// What its includes may read.
+    pub includes: Includes,
+}
+
+impl Root {
+    /// A root file that is not on disk (relative includes start from the working folder), including files.
+    pub fn text(name: impl Into<String>, text: impl Into<String>) -> Root {
+        Root { name: name.into(), text: text.into(), path: None, includes: Includes::Files }
+    }
 }
 
 /// What reading the files gave: the declarations, the files, and the
@@ -49,12 +77,13 @@ pub(super) fn read(roots: &[Root]) -> Loaded {
         items: Vec::new(),
         parse_errors: Vec::new(),
         include_errors: Vec::new(),
+        depth: 0,
     };
     for root in roots {
         if let Some(p) = &root.path {
             loader.seen.push(Seen::File(canonical(p)));
         }
-        loader.file(&root.name, &root.text, root.path.clone());
+        loader.file(&root.name, &root.text, root.path.clone(), root.includes);
     }
     Loaded {
         file: File { items: loader.items },
@@ -76,10 +105,12 @@ struct Loader {
     items: Vec<Item>,
     parse_errors: Vec<ParseError>,
     include_errors: Vec<CheckError>,
+    /// How many includes lead to the file being read.
+    depth: usize,
 }
 
 impl Loader {
-    fn file(&mut self, name: &str, text: &str, path: Option<PathBuf>) {
+    fn file(&mut self, name: &str, text: &str, path: Option<PathBuf>, includes: Includes) {
         let dir = path.as_deref().and_then(Path::parent).map(Path::to_path_buf).unwrap_or_default();
         let base = self.sources.push(name, text, path);
         let file = match parse::parse_at(text, base) {
@@ -91,13 +122,13 @@ impl Loader {
         };
         for item in file.items {
             match item {
-                Item::Include(include) => self.include(&include.target, &dir),
+                Item::Include(include) => self.include(&include.target, &dir, includes),
                 other => self.items.push(other),
             }
         }
     }
 
-    fn include(&mut self, target: &IncludeTarget, dir: &Path) {
+    fn include(&mut self, target: &IncludeTarget, dir: &Path, includes: Includes) {
         match target {
             IncludeTarget::Builtin(name) => {
                 let Some((key, text)) = BUILTIN.iter().find(|(n, _)| *n == name.node) else {
@@ -121,7 +152,25 @@ impl Loader {
                     return;
                 }
                 self.seen.push(Seen::Builtin(key));
-                self.file(&format!("{key}.rules (built in)"), text, None);
+                self.file(&format!("{key}.rules (built in)"), text, None, includes);
+            }
+            IncludeTarget::Path(path) if includes == Includes::Builtin => {
+                self.include_errors.push(CheckError::IncludeNotAllowed {
+                    path: path.node.clone(),
+                    span: path.span.into(),
+                    help: format!(
+                        "here a program includes the shipped programs by name only (`include office`): {}; paste the \
+                         file's rules into the program instead",
+                        super::params::quoted_list(&BUILTIN.map(|(n, _)| n))
+                    ),
+                });
+            }
+            IncludeTarget::Path(path) if self.depth >= MAX_INCLUDE_DEPTH => {
+                self.include_errors.push(CheckError::IncludesTooDeep {
+                    path: path.node.clone(),
+                    limit: MAX_INCLUDE_DEPTH,
+                    span: path.span.into(),
+                });
             }
             IncludeTarget::Path(path) => {
                 let resolved = dir.join(&path.node);
@@ -129,10 +178,12 @@ impl Loader {
                 if self.seen.contains(&key) {
                     return;
                 }
-                match crate::format::read_text(&resolved) {
+                match crate::format::read_regular_text(&resolved, MAX_INCLUDE_BYTES) {
                     Ok(text) => {
                         self.seen.push(key);
-                        self.file(&resolved.display().to_string(), &text, Some(resolved));
+                        self.depth += 1;
+                        self.file(&resolved.display().to_string(), &text, Some(resolved), includes);
+                        self.depth -= 1;
                     }
                     Err(e) => self.include_errors.push(CheckError::IncludeFailed {
                         path: path.node.clone(),

@@ -36,11 +36,7 @@ pub struct Args {
 /// office rules with their fitting ranges (`rules/office-fit.rules`).
 pub fn fit_roots(rules: &RulesArgs) -> miette::Result<Vec<gridlore::check::Root>> {
     match rules.rules.len() {
-        0 => Ok(vec![gridlore::check::Root {
-            name: gridlore::OFFICE_FIT_RULES_NAME.into(),
-            text: gridlore::OFFICE_FIT_RULES.into(),
-            path: None,
-        }]),
+        0 => Ok(vec![gridlore::check::Root::text(gridlore::OFFICE_FIT_RULES_NAME, gridlore::OFFICE_FIT_RULES)]),
         1 => roots(&rules.rules),
         n => Err(miette!(
             help = "put the other files in `include \"FILE\"` lines of one file and fit that one",
@@ -165,6 +161,14 @@ pub fn run(args: Args) -> miette::Result<()> {
     }
     for k in &result.knobs {
         lines.push(format!("{}: {} → {}", k.name, k.start, k.fitted));
+    }
+    if result.stop == gridlore::fit::Stop::Unsearched {
+        lines.push(format!(
+            "warning: the ranges were not searched: all {} settings tried besides the start failed{}; narrow the ranges \
+             (`param NAME: TYPE = VALUE in LOW..HIGH`)",
+            result.failed,
+            result.first_failure.as_deref().map(|f| format!(", the first with: {f}")).unwrap_or_default()
+        ));
     }
     if args.output.as_os_str() != "-" {
         lines.push(format!("wrote {}", args.output.display()));

@@ -53,8 +53,12 @@ pub fn run(args: Args) -> miette::Result<()> {
 fn one(path: &Path, check: bool) -> miette::Result<bool> {
     let stdin = path.as_os_str() == "-";
     let (name, text) = if stdin {
-        let text = std::io::read_to_string(std::io::stdin())
+        let mut text = std::io::read_to_string(std::io::stdin())
             .map_err(|e| miette!("cannot read the rules from standard input: {e}"))?;
+        // As for a file: a byte order mark is not part of the program.
+        if text.starts_with('\u{feff}') {
+            text.drain(..'\u{feff}'.len_utf8());
+        }
         ("<stdin>".to_string(), text)
     } else {
         (path.display().to_string(), gridlore::format::read_text(path)?)
@@ -71,11 +75,27 @@ fn one(path: &Path, check: bool) -> miette::Result<bool> {
         }
     } else if stdin {
         out!("{formatted}")?;
+    } else if changed && hard_links(path) > 1 {
+        // Replacing the file would cut it from its other names: rewritten in place instead (the formatted text is
+        // complete in memory, and a rules file is small).
+        write_in_place(path, formatted.as_bytes()).map_err(|e| miette!("cannot write `{name}`: {e}"))?;
     } else if changed {
         write_atomically(path, |w| w.write_all(formatted.as_bytes()))
             .map_err(|e| miette!("cannot write `{name}`: {e}"))?;
     }
     Ok(changed)
+}
+
+/// How many names the file has (1 for a file without other hard links; 0 when it cannot be told).
+fn hard_links(path: &Path) -> u64 {
+    use std::os::unix::fs::MetadataExt;
+    std::fs::metadata(path).map_or(0, |m| m.nlink())
+}
+
+fn write_in_place(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut file = std::fs::OpenOptions::new().write(true).truncate(true).open(path)?;
+    file.write_all(bytes)?;
+    file.sync_all()
 }
 
 /// `old` against `new` as a unified diff, both sides named `name` (so `patch -p0` applies it).

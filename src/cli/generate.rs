@@ -2,7 +2,7 @@
 //! of any size with realistic uncertainty (and its ground truth), for scale tests.
 
 use super::memory::MemoryArgs;
-use super::outputs::{ensure_not_input, outln, print_warnings};
+use super::outputs::{ensure_outputs, outln, print_warnings};
 use super::sensor_args::fractions_line;
 use gridlore::format::npy::NpyMassesWriter;
 use gridlore::format::{self, output, Format};
@@ -52,13 +52,8 @@ pub fn run(args: Args) -> miette::Result<()> {
     let outputs: Vec<&Path> = std::iter::once(args.output.as_path()).chain(args.truth.as_deref()).collect();
     for out in &outputs {
         Format::of(out)?;
-        ensure_not_input(out, &[])?;
     }
-    if let Some(truth) = &args.truth {
-        if truth == &args.output || gridlore::format::output::is_same_file(truth, &[&args.output]) {
-            miette::bail!("--truth and -o both name `{}`", truth.display());
-        }
-    }
+    ensure_outputs(&outputs, &[])?;
     let cells = u64::from(width) * u64::from(height);
     let streamed_masses = outputs.iter().any(|out| one_hot_in_memory(out, args.masses));
     let per_cell = BYTES_PER_CELL + if streamed_masses { 32 } else { 0 };

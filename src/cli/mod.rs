@@ -142,9 +142,18 @@ pub fn main() -> ExitCode {
         AmbiguousArg::Conflict => gridlore::format::ros::Ambiguous::Conflict,
         AmbiguousArg::Unknown => gridlore::format::ros::Ambiguous::Unknown,
     };
-    mapfile::set_read_options(gridlore::format::ReadOptions { ambiguous });
+    // A picture whose decoding needs more than the memory available is refused from its header (instead of an
+    // abort when the allocation fails).
+    let max_decode_bytes = Some(gridlore::ground::limit::available_memory());
+    mapfile::set_read_options(gridlore::format::ReadOptions { ambiguous, max_decode_bytes, max_cells: None });
     let Some(command) = cli.command else {
         return finish(demo::run());
+    };
+    // A command's output files are one transaction: renamed over their targets only once all are written. Not for
+    // the commands that serve, stream updates, or read their own outputs back as they go.
+    let batch = match &command {
+        Command::Serve(_) | Command::Lsp(_) | Command::Replay(_) | Command::Bench(_) => None,
+        _ => gridlore::format::output::Batch::begin(),
     };
     let result = match command {
         Command::Solve(args) => solve::run(args),
@@ -187,6 +196,13 @@ pub fn main() -> ExitCode {
                 Err(e) => Err(miette::miette!("cannot render the manual page: {e}")),
             }
         }
+    };
+    let result = match (result, batch) {
+        (Ok(()), Some(batch)) => {
+            batch.commit().map_err(|(path, e)| miette::miette!("cannot write `{}`: {e}", path.display()))
+        }
+        // Dropped: the files of a failed command are removed, and every earlier output is left as it was.
+        (result, _) => result,
     };
     finish(result)
 }

@@ -24,7 +24,9 @@ macro_rules! outln {
 macro_rules! errln {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        let _ = writeln!(std::io::stderr(), $($arg)*);
+        // Formatted first and written in one call: standard error is unbuffered, and a report written piece by piece
+        // takes a system call per piece.
+        let _ = std::io::stderr().lock().write_all(format!("{}\n", format_args!($($arg)*)).as_bytes());
     }};
 }
 

@@ -36,11 +36,7 @@ pub struct RulesArgs {
 /// dropped, like every text file gridlore reads), or the built-in program.
 pub fn roots(paths: &[PathBuf]) -> miette::Result<Vec<check::Root>> {
     if paths.is_empty() {
-        return Ok(vec![check::Root {
-            name: gridlore::OFFICE_RULES_NAME.into(),
-            text: gridlore::OFFICE_RULES.to_string(),
-            path: None,
-        }]);
+        return Ok(vec![check::Root::text(gridlore::OFFICE_RULES_NAME, gridlore::OFFICE_RULES)]);
     }
     paths
         .iter()
@@ -49,12 +45,11 @@ pub fn roots(paths: &[PathBuf]) -> miette::Result<Vec<check::Root>> {
                 // Standard input (an editor piping its buffer); includes start from the working directory.
                 let text = std::io::read_to_string(std::io::stdin())
                     .map_err(|e| miette!("cannot read the rules from standard input: {e}"))?;
-                return Ok(check::Root { name: "<stdin>".into(), text, path: None });
+                return Ok(check::Root::text("<stdin>", text));
             }
             Ok(check::Root {
-                name: p.display().to_string(),
-                text: gridlore::format::read_text(p)?,
                 path: Some(p.clone()),
+                ..check::Root::text(p.display().to_string(), gridlore::format::read_text(p)?)
             })
         })
         .collect()
@@ -87,8 +82,21 @@ impl RulesArgs {
 
 /// Prints the warnings of a checked program to stderr, with their files.
 pub fn warn(checked: &check::Checked) {
-    for w in checked.warnings.iter().cloned() {
-        errln!("{:?}", Report::new(w).with_source_code(checked.sources.clone()));
+    // A warning repeated word for word (one per conjunct of a long rule) is shown once, with its count: each would
+    // print the same source line again.
+    let mut shown: Vec<(String, usize)> = Vec::new();
+    for w in &checked.warnings {
+        let text = w.to_string();
+        match shown.iter_mut().find(|(t, _)| *t == text) {
+            Some((_, n)) => *n += 1,
+            None => {
+                errln!("{:?}", Report::new(w.clone()).with_source_code(checked.sources.clone()));
+                shown.push((text, 1));
+            }
+        }
+    }
+    for (text, n) in shown.into_iter().filter(|(_, n)| *n > 1) {
+        errln!("  ⚠ {n} times in all, the first shown above (`check --format json` lists each): {text}");
     }
 }
 

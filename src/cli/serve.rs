@@ -20,7 +20,7 @@ pub struct Args {
     #[arg(long, default_value_t = IpAddr::V4(Ipv4Addr::LOCALHOST), value_name = "ADDR")]
     host: IpAddr,
     /// Maps with more cells than this are refused (uploads and MAP).
-    #[arg(long, default_value_t = serve::DEFAULT_MAX_CELLS, value_name = "N")]
+    #[arg(long, default_value_t = serve::DEFAULT_MAX_CELLS, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     max_cells: u64,
     /// Each solve stops after this many seconds and keeps the best map found (marked not proven optimal).
     #[arg(long, value_name = "S", default_value_t = serve::DEFAULT_TIMEOUT.as_secs_f64())]
@@ -28,6 +28,11 @@ pub struct Args {
     /// Worker threads of a solve (0: one per core).
     #[arg(long, default_value_t = 0, value_name = "N")]
     threads: usize,
+    /// Also answer requests that name this host (e.g. the machine's name, with `--host 0.0.0.0`); by default only
+    /// `localhost` and IP addresses are answered, so that no web page can reach the playground under its own name
+    /// (DNS rebinding). Repeatable.
+    #[arg(long = "allow-host", value_name = "NAME")]
+    allow_host: Vec<String>,
     #[command(flatten)]
     memory: MemoryArgs,
 }
@@ -52,6 +57,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         threads: capped_threads(args.threads),
         read: super::mapfile::read_options(),
         map,
+        allowed_hosts: args.allow_host,
     };
     // A standard output that cannot take the URL (closed) leaves the server running all the same.
     serve::run(options, |addr| {

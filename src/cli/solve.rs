@@ -2,7 +2,7 @@
 
 use super::frame_args::FrameArgs;
 use super::memory::MemoryArgs;
-use super::outputs::{ensure_not_input, print_warnings};
+use super::outputs::{ensure_outputs, print_warnings};
 use super::outputs::{errln, out, outln};
 use super::program::RulesArgs;
 use gridlore::derive::{self, Certify, Derivation, DeriveOptions};
@@ -146,19 +146,16 @@ impl SolverArgs {
 
 pub fn run(args: Args) -> miette::Result<()> {
     let program = args.rules.load()?;
+    let mut inputs: Vec<&Path> = vec![&args.map];
+    inputs.extend(args.rules.paths());
     if let Some(out) = &args.output {
-        let mut inputs: Vec<&Path> = vec![&args.map];
-        inputs.extend(args.rules.paths());
-        ensure_not_input(out, &inputs)?;
         format::Format::of(out)?;
     }
     if let Some(picture) = &args.picture {
-        let mut inputs: Vec<&Path> = vec![&args.map];
-        inputs.extend(args.rules.paths());
-        inputs.extend(args.output.as_deref());
         super::render::ensure_png(picture)?;
-        ensure_not_input(picture, &inputs)?;
     }
+    let outputs: Vec<&Path> = args.output.iter().chain(&args.picture).map(PathBuf::as_path).collect();
+    ensure_outputs(&outputs, &inputs)?;
     args.frame.check()?;
     let any = match args.tile {
         None => super::mapfile::read_any(&args.map)?,

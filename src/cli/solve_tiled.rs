@@ -111,7 +111,9 @@ pub fn run(args: &Args, program: &Program, tile: TileSide) -> miette::Result<Opt
     if let Some(picture) = &args.picture {
         // Written a window at a time, the derived map is read back to be drawn.
         let derived = match streamed {
-            Some(out) => format::read_map(out)?,
+            // Still in its temporary file until the command's outputs are renamed together.
+            // (only a `.npy` is written a window at a time).
+            Some(out) => format::npy::read_any(&gridlore::format::output::Batch::staged(out))?,
             None => AnyMap::Categorical(d.derived.clone()),
         };
         super::render::write_picture(picture, &derived, args.scale, true)?;

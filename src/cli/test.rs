@@ -13,7 +13,8 @@ use std::path::{Path, PathBuf};
 pub struct Args {
     /// The rules file under test.
     rules: PathBuf,
-    /// `.map` files with `; expect` lines; default: `tests/<rules name>/*.map` beside the rules file.
+    /// `.map` files with `; expect` lines; default: `tests/<rules name>/*.map` beside the rules file. Or more rules
+    /// files (`gridlore test rules/*.rules`): each is tested with the maps of its own tests folder.
     maps: Vec<PathBuf>,
     /// Override a parameter of the program, e.g. `--set wall_len=7` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::program::parse_override)]
@@ -36,8 +37,42 @@ struct BadExpectation {
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
-    let program = RulesArgs { rules: vec![args.rules.clone()], overrides: args.overrides }.load()?;
-    let maps = if args.maps.is_empty() { default_maps(&args.rules)? } else { args.maps };
+    let is_rules = |p: &PathBuf| p.extension().is_some_and(|x| x == "rules");
+    // `gridlore test rules/*.rules`: each rules file with the maps of its own tests folder.
+    let several = !args.maps.is_empty() && args.maps.iter().all(is_rules);
+    if !several {
+        if let Some(rules) = args.maps.iter().find(|p| is_rules(p)) {
+            return Err(miette!(
+                help = "give one rules file and its maps (`gridlore test r.rules a.map b.map`), or only rules files, \
+                        each tested with the maps of its `tests/<name>/` folder (`gridlore test rules/*.rules`)",
+                "`{}` is a rules file among the maps",
+                rules.display()
+            ));
+        }
+        let (passed, failed, _) = test_one(&args.rules, args.maps, &args.overrides)?;
+        return verdict(passed, failed);
+    }
+    let (mut passed, mut failed, mut maps) = (0, 0, 0);
+    for rules in std::iter::once(&args.rules).chain(&args.maps) {
+        outln!("{}", rules.display())?;
+        let (p, f, m) = test_one(rules, Vec::new(), &args.overrides)?;
+        (passed, failed, maps) = (passed + p, failed + f, maps + m);
+    }
+    outln!("all: {passed} passed, {failed} failed ({} rules files, {maps} maps)", args.maps.len() + 1)?;
+    verdict(passed, failed)
+}
+
+fn verdict(passed: usize, failed: usize) -> miette::Result<()> {
+    if failed > 0 {
+        return Err(miette!("{failed} of {} expectations failed", passed + failed));
+    }
+    Ok(())
+}
+
+/// Tests `rules` on `maps` (its tests folder's when empty); the expectations passed and failed, and the maps.
+fn test_one(rules: &Path, maps: Vec<PathBuf>, overrides: &[(String, String)]) -> miette::Result<(usize, usize, usize)> {
+    let program = RulesArgs { rules: vec![rules.to_path_buf()], overrides: overrides.to_vec() }.load()?;
+    let maps = if maps.is_empty() { default_maps(rules)? } else { maps };
     let (mut passed, mut failed) = (0usize, 0usize);
     for path in &maps {
         let text = gridlore::format::read_text(path)?;
@@ -77,10 +112,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         }
     }
     outln!("{passed} passed, {failed} failed ({} maps)", maps.len())?;
-    if failed > 0 {
-        return Err(miette!("{failed} of {} expectations failed", passed + failed));
-    }
-    Ok(())
+    Ok((passed, failed, maps.len()))
 }
 
 /// `tests/<stem>/*.map` beside the rules file, sorted.

@@ -174,15 +174,19 @@ pub enum Stop {
     Budget,
     /// The round limit was reached.
     Rounds,
+    /// Every setting tried besides the start failed (e.g. each needed more memory than allowed): the ranges were not
+    /// searched, and the start is kept.
+    Unsearched,
 }
 
 impl Stop {
-    /// `converged`, `budget` or `rounds`, as in `--json`.
+    /// `converged`, `budget`, `rounds` or `unsearched`, as in `--json`.
     pub fn name(self) -> &'static str {
         match self {
             Stop::Converged => "converged",
             Stop::Budget => "budget",
             Stop::Rounds => "rounds",
+            Stop::Unsearched => "unsearched",
         }
     }
 }

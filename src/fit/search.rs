@@ -98,6 +98,10 @@ impl<'a> Search<'a> {
                 best = point;
             }
         }
+        // A search whose every probe failed tried one setting, the start: not a local optimum.
+        if stop == Stop::Converged && self.failed() > 0 && self.failed() + 1 == self.scored() {
+            stop = Stop::Unsearched;
+        }
         let after = self.counts(&best).unwrap_or_else(|| base.clone());
         let train = results(train, &base, &after);
         let validate = if validate.is_empty() {

@@ -107,7 +107,7 @@ pub fn fitted_source(
             out.push('\n');
         }
     }
-    let reread = Root { name: output.display().to_string(), text: out.clone(), path: Some(output.to_path_buf()) };
+    let reread = Root { path: Some(output.to_path_buf()), ..Root::text(output.display().to_string(), out.clone()) };
     let program = check::load_roots(&[reread], &[]).map_err(|e| WriteError::Unchecked(vec![e]))?.program;
     for (name, value) in values {
         let found = program.params.iter().find(|p| &p.name == name).map(|p| p.value);
@@ -206,6 +206,7 @@ pub fn header(fit: &Fit) -> Vec<String> {
         super::Stop::Converged => "converged".to_string(),
         super::Stop::Budget => "stopped by --budget".to_string(),
         super::Stop::Rounds => format!("stopped after --rounds {}", fit.rounds),
+        super::Stop::Unsearched => "not searched: every setting tried besides the start failed".to_string(),
     };
     lines.push(format!(
         "# Compass search: {}, {} scored ({} failed), {stop}; {}, seed {}.",
@@ -280,7 +281,7 @@ mod tests {
     use super::*;
 
     fn root(text: &str) -> Root {
-        Root { name: "r.rules".into(), text: text.into(), path: None }
+        Root::text("r.rules", text)
     }
 
     #[test]

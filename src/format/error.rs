@@ -280,6 +280,67 @@ pub enum FormatError {
         height: u32,
     },
 
+    /// A picture whose header gives more pixels than the limit allows: the playground's `--max-cells`.
+    #[error("`{}` is {width} × {height} = {} cells, more than the limit of {limit} cells", path.display(), u64::from(*width) * u64::from(*height))]
+    #[diagnostic(code(gridlore::format::too_many_cells))]
+    TooManyCells {
+        /// The picture.
+        path: PathBuf,
+        /// Its width in pixels, from its header.
+        width: u32,
+        /// Its height in pixels, from its header.
+        height: u32,
+        /// The limit.
+        limit: u64,
+    },
+
+    /// A picture whose decoding would allocate more than the memory limit: a small PNG claiming 60000² 16-bit pixels.
+    #[error("`{}` is {width} × {height} pixels: decoding it needs {need} bytes, more than the limit of {limit}", path.display())]
+    #[diagnostic(
+        code(gridlore::format::decode_too_large),
+        help(
+            "give the map as a smaller file, or on a machine with more memory (an 8-bit PNG needs 1–4 bytes a pixel)"
+        )
+    )]
+    DecodeTooLarge {
+        /// The picture.
+        path: PathBuf,
+        /// Its width in pixels, from its header.
+        width: u32,
+        /// Its height in pixels, from its header.
+        height: u32,
+        /// The bytes decoding needs.
+        need: u64,
+        /// The limit.
+        limit: u64,
+    },
+
+    /// A file that must be read whole and is not a regular file: `include "/dev/zero"`, a FIFO.
+    #[error("`{}` is {kind}, not a regular file", path.display())]
+    #[diagnostic(
+        code(gridlore::format::not_regular_file),
+        help("only regular files are read here (a device or a FIFO could block or never end)")
+    )]
+    NotRegularFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is instead: `a character device`, `a FIFO`, ...
+        kind: &'static str,
+    },
+
+    /// A text file larger than its limit: an included rules file of 2 GB.
+    #[error("`{}` is larger than {limit} bytes", path.display())]
+    #[diagnostic(
+        code(gridlore::format::file_too_large),
+        help("a rules program is a few kilobytes; is this the file meant?")
+    )]
+    FileTooLarge {
+        /// The path.
+        path: PathBuf,
+        /// The limit, in bytes.
+        limit: u64,
+    },
+
     /// A map too large to hold: a `.png` of more than 2³² pixels, a `.npy` of shape `(5000000000, 1, 4)`.
     #[error("`{}`: {width} × {height} cells is too large", path.display())]
     #[diagnostic(code(gridlore::format::too_large))]

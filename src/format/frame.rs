@@ -37,10 +37,7 @@ pub fn sidecar_bytes(frame: &MapFrame, width: u32, height: u32) -> Vec<u8> {
 /// [`FormatError::Write`] naming the sidecar when it exists and cannot be removed.
 pub fn remove_stale_sidecar(npy: &Path) -> Result<(), FormatError> {
     let path = sidecar_for(npy);
-    match std::fs::remove_file(&path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(FormatError::write(&path, e)),
-        _ => Ok(()),
-    }
+    super::output::remove_file(&path).map_err(|e| FormatError::write(&path, e))
 }
 
 /// The frame of the `width` × `height` map at `npy`, if a sidecar is beside it.

@@ -140,6 +140,12 @@ pub fn destination(path: &Path) -> &Path {
 pub struct ReadOptions {
     /// What a ROS map's observed cells between the thresholds become (SEMANTICS §2.5).
     pub ambiguous: ros::Ambiguous,
+    /// Pictures whose header gives more pixels than this are refused before they are decoded (the playground's
+    /// `--max-cells`); `None`: up to [`picture::MAX_PICTURE_CELLS`].
+    pub max_cells: Option<u64>,
+    /// Pictures whose decoding would allocate more bytes than this are refused before they are decoded (the command
+    /// line's memory limit); `None`: what the picture's size needs.
+    pub max_decode_bytes: Option<u64>,
 }
 
 /// Reads a map of any format (by extension), with the default [`ReadOptions`].
@@ -158,8 +164,8 @@ pub fn read_map(path: &Path) -> Result<AnyMap, FormatError> {
 pub fn read_map_with(path: &Path, options: &ReadOptions) -> Result<AnyMap, FormatError> {
     match Format::of(path)? {
         Format::Text => text::read(path).map(AnyMap::Categorical),
-        Format::Picture => picture::read(path).map(AnyMap::Categorical),
-        Format::Ros => ros::read(path, options.ambiguous),
+        Format::Picture => picture::read_with(path, options).map(AnyMap::Categorical),
+        Format::Ros => ros::read(path, options),
         Format::Npy => npy::read_any(path),
     }
 }
@@ -304,6 +310,67 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FormatError> {
     Ok(bytes)
 }
 
+/// What a path names when it is not a regular file or a folder, in words.
+fn file_kind(m: &std::fs::Metadata) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        let t = m.file_type();
+        if t.is_fifo() {
+            return "a FIFO";
+        }
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    let _ = m;
+    "not a regular file"
+}
+
+/// A regular file's whole text, of at most `limit` bytes, without a leading byte order mark: what an `include`
+/// reads. A device, FIFO or socket is refused before it is opened (reading one could block, or never end), and a
+/// file that grows past the limit while read is refused too.
+///
+/// # Errors
+/// Those of [`read_text`], [`FormatError::NotRegularFile`] and [`FormatError::FileTooLarge`].
+pub fn read_regular_text(path: &Path, limit: u64) -> Result<String, FormatError> {
+    let too_large = || FormatError::FileTooLarge { path: path.to_path_buf(), limit };
+    let check = |m: &std::fs::Metadata| {
+        if m.is_dir() {
+            Err(FormatError::IsDirectory { path: path.to_path_buf() })
+        } else if !m.is_file() {
+            Err(FormatError::NotRegularFile { path: path.to_path_buf(), kind: file_kind(m) })
+        } else if m.len() > limit {
+            Err(too_large())
+        } else {
+            Ok(())
+        }
+    };
+    match std::fs::metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(FormatError::NotFound { path: path.to_path_buf() })
+        }
+        Err(e) => return Err(FormatError::read(path, e)),
+        Ok(m) => check(&m)?,
+    }
+    let file = File::open(path).map_err(|e| FormatError::read(path, e))?;
+    // Swapped for a FIFO between the look and the open: the open file is looked at again.
+    check(&file.metadata().map_err(|e| FormatError::read(path, e))?)?;
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, limit + 1), &mut bytes)
+        .map_err(|e| FormatError::read(path, e))?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large());
+    }
+    text_of(path, bytes)
+}
+
 /// The whole file as UTF-8 text, without a leading byte order mark.
 ///
 /// # Errors
@@ -311,7 +378,11 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, FormatError> {
 /// [`FormatError::Read`] when reading fails, [`FormatError::NotUtf8`] with the line and column of the first byte that
 /// is not UTF-8.
 pub fn read_text(path: &Path) -> Result<String, FormatError> {
-    let bytes = read_bytes(path)?;
+    text_of(path, read_bytes(path)?)
+}
+
+/// `bytes` read from `path` as UTF-8 text, without a leading byte order mark.
+fn text_of(path: &Path, bytes: Vec<u8>) -> Result<String, FormatError> {
     match String::from_utf8(bytes) {
         Ok(mut text) => {
             if text.starts_with('\u{feff}') {

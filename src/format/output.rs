@@ -300,8 +300,19 @@ where
 /// Renames every temporary file over its target under the registry's lock: a
 /// signal handler in [`remove_pending`] either waits for all the renames or
 /// deletes the files first. Stops at the first failure, removing the rest.
+/// Inside a [`Batch`] the files are kept for its commit instead.
 fn rename_all<P: AsRef<Path>>(files: &[(PathBuf, P)]) -> Result<(), (PathBuf, io::Error)> {
     let mut pending = pending();
+    if let Some(batch) = batch().as_mut() {
+        for (tmp, path) in files {
+            batch.stage(Step::Rename(tmp.clone(), path.as_ref().to_owned()), &mut pending);
+        }
+        return Ok(());
+    }
+    rename_now(files, &mut pending)
+}
+
+fn rename_now<P: AsRef<Path>>(files: &[(PathBuf, P)], pending: &mut Vec<PathBuf>) -> Result<(), (PathBuf, io::Error)> {
     let mut result = Ok(());
     for (tmp, path) in files {
         if result.is_ok() {
@@ -315,6 +326,138 @@ fn rename_all<P: AsRef<Path>>(files: &[(PathBuf, P)]) -> Result<(), (PathBuf, io
         pending.retain(|p| p != tmp);
     }
     result
+}
+
+/// A command's outputs as one transaction: while a batch is open, every file
+/// written (by [`write_atomically`], [`write_together`] or an
+/// [`InPlaceOutput`]) stays in its temporary sibling, and [`Batch::commit`]
+/// renames them all at the end, so a command that fails on its second output
+/// has replaced none (`solve -o a.map --picture b.png` on a full disk leaves
+/// `a.map` as it was). Dropped without a commit, the batch removes them.
+/// Streams (`-`, devices, FIFOs) are written straight through all the same.
+pub struct Batch(());
+
+enum Step {
+    /// A temporary file and the target it replaces.
+    Rename(PathBuf, PathBuf),
+    /// A file to remove (a stale sidecar), if it exists.
+    Remove(PathBuf),
+}
+
+#[derive(Default)]
+struct Staged {
+    steps: Vec<Step>,
+}
+
+impl Staged {
+    /// Adds `step`; a second write of one target replaces the first's temporary file.
+    fn stage(&mut self, step: Step, pending: &mut Vec<PathBuf>) {
+        let target = match &step {
+            Step::Rename(_, target) | Step::Remove(target) => target.clone(),
+        };
+        self.steps.retain(|old| match old {
+            Step::Rename(tmp, t) if *t == target => {
+                let _ = fs::remove_file(tmp);
+                pending.retain(|p| p != tmp);
+                false
+            }
+            Step::Remove(t) => *t != target,
+            Step::Rename(..) => true,
+        });
+        self.steps.push(step);
+    }
+}
+
+static BATCH: Mutex<Option<Staged>> = Mutex::new(None);
+
+fn batch() -> MutexGuard<'static, Option<Staged>> {
+    BATCH.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+impl Batch {
+    /// Opens the batch of this process (one at a time: a second `begin` before the first ends is `None`).
+    pub fn begin() -> Option<Batch> {
+        let mut batch = batch();
+        if batch.is_some() {
+            return None;
+        }
+        *batch = Some(Staged::default());
+        Some(Batch(()))
+    }
+
+    /// Where the bytes written for `target` are until the commit: its temporary file, or `target` itself when
+    /// nothing is staged for it (for a command that reads an output back, e.g. to draw it).
+    pub fn staged(target: &Path) -> PathBuf {
+        let target = resolve_links(target).unwrap_or_else(|_| target.to_owned());
+        batch()
+            .as_ref()
+            .and_then(|b| {
+                b.steps.iter().rev().find_map(|s| match s {
+                    Step::Rename(tmp, t) if *t == target => Some(tmp.clone()),
+                    _ => None,
+                })
+            })
+            .unwrap_or(target)
+    }
+
+    /// Renames every staged file over its target and removes the staged removals, in the order written, under the
+    /// registry's lock.
+    ///
+    /// # Errors
+    /// The first target that could not be replaced or removed; the files after it are removed, not renamed.
+    pub fn commit(self) -> Result<(), (PathBuf, io::Error)> {
+        let staged = batch().take().unwrap_or_default();
+        let mut pending = pending();
+        let mut result = Ok(());
+        for step in staged.steps {
+            match step {
+                Step::Rename(tmp, target) => {
+                    if result.is_ok() {
+                        result = rename_now(&[(tmp, target)], &mut pending);
+                    } else {
+                        let _ = fs::remove_file(&tmp);
+                        pending.retain(|p| p != &tmp);
+                    }
+                }
+                Step::Remove(path) if result.is_ok() => match fs::remove_file(&path) {
+                    Err(e) if e.kind() != io::ErrorKind::NotFound => result = Err((path, e)),
+                    _ => {}
+                },
+                Step::Remove(_) => {}
+            }
+        }
+        result
+    }
+}
+
+impl Drop for Batch {
+    fn drop(&mut self) {
+        let Some(staged) = batch().take() else { return };
+        let mut pending = pending();
+        for step in staged.steps {
+            if let Step::Rename(tmp, _) = step {
+                let _ = fs::remove_file(&tmp);
+                pending.retain(|p| p != &tmp);
+            }
+        }
+    }
+}
+
+/// Removes `path` if it exists; inside a [`Batch`], at its commit (a stale sidecar goes with the new map, not before).
+///
+/// # Errors
+/// The operating system's, when `path` exists and cannot be removed.
+pub fn remove_file(path: &Path) -> io::Result<()> {
+    let mut pending = pending();
+    if let Some(batch) = batch().as_mut() {
+        batch.stage(Step::Remove(path.to_owned()), &mut pending);
+        return Ok(());
+    }
+    drop(pending);
+    match fs::remove_file(path) {
+        Err(e) if e.kind() != io::ErrorKind::NotFound => Err(e),
+        _ => Ok(()),
+    }
 }
 
 /// Removes temporary files and forgets them.

@@ -2,6 +2,7 @@
 //! cell, top row of the picture = y = h−1.
 
 use super::error::FormatError;
+use super::ReadOptions;
 use crate::format::output::write_atomically;
 use crate::map::{CategoricalMap, Cell, Grid};
 use crate::render::palette::state_of_colour;
@@ -17,7 +18,15 @@ pub const MAX_PICTURE_CELLS: u64 = 1 << 32;
 /// Those of [`read_rgb`]; [`FormatError::EmptyMap`] for a picture without pixels; [`FormatError::UnknownColour`] naming
 /// the first pixel (and its cell) in no map colour.
 pub fn read(path: &Path) -> Result<CategoricalMap, FormatError> {
-    let img = read_rgb(path)?;
+    read_with(path, &ReadOptions::default())
+}
+
+/// [`read`] within the limits of `options` (checked on the picture's header, before decoding).
+///
+/// # Errors
+/// Those of [`read`] and [`read_png_with`].
+pub fn read_with(path: &Path, options: &ReadOptions) -> Result<CategoricalMap, FormatError> {
+    let img = read_png_with(path, options)?.to_rgb8();
     let (w, h) = img.dimensions();
     if w == 0 || h == 0 {
         return Err(FormatError::EmptyMap { path: path.to_path_buf() });
@@ -66,21 +75,42 @@ pub fn read_rgb(path: &Path) -> Result<RgbImage, FormatError> {
 /// [`FormatError::NotFound`], [`FormatError::IsDirectory`] or [`FormatError::Read`] for the file; [`FormatError::Png`]
 /// when it does not decode as PNG; [`FormatError::TooLarge`] above [`MAX_PICTURE_CELLS`] pixels.
 pub fn read_png(path: &Path) -> Result<image::DynamicImage, FormatError> {
+    read_png_with(path, &ReadOptions::default())
+}
+
+/// [`read_png`] within the limits of `options`, checked on the header before any pixel is decoded (a 4.7 KB PNG may
+/// claim 60000 × 60000 16-bit RGBA pixels, 28.8 GB).
+///
+/// # Errors
+/// Those of [`read_png`]; [`FormatError::TooManyCells`] above `options.max_cells`, [`FormatError::DecodeTooLarge`]
+/// when decoding would allocate more than `options.max_decode_bytes`.
+pub fn read_png_with(path: &Path, options: &ReadOptions) -> Result<image::DynamicImage, FormatError> {
     let bytes = super::read_bytes(path)?;
     let png = |error| FormatError::Png { path: path.to_path_buf(), error };
-    // The image crate refuses by default to allocate more than 512 MB, which a
-    // 13000² map already needs: allow what the picture's own size needs (at
-    // most 8 bytes a pixel: 16-bit RGBA), up to MAX_PICTURE_CELLS pixels.
-    let (w, h) = {
+    let (w, h, need) = {
         use image::ImageDecoder;
-        image::codecs::png::PngDecoder::new(std::io::Cursor::new(&bytes)).map_err(png)?.dimensions()
+        let decoder = image::codecs::png::PngDecoder::new(std::io::Cursor::new(&bytes)).map_err(png)?;
+        let (w, h) = decoder.dimensions();
+        (w, h, decoder.total_bytes())
     };
-    if u64::from(w) * u64::from(h) > MAX_PICTURE_CELLS {
+    let cells = u64::from(w) * u64::from(h);
+    if cells > MAX_PICTURE_CELLS {
         return Err(FormatError::TooLarge { path: path.to_path_buf(), width: w.into(), height: h.into() });
     }
+    if let Some(limit) = options.max_cells.filter(|&limit| cells > limit) {
+        return Err(FormatError::TooManyCells { path: path.to_path_buf(), width: w, height: h, limit });
+    }
+    if let Some(limit) = options.max_decode_bytes.filter(|&limit| need > limit) {
+        return Err(FormatError::DecodeTooLarge { path: path.to_path_buf(), width: w, height: h, need, limit });
+    }
+    // The image crate refuses by default to allocate more than 512 MB, which a
+    // 13000² map already needs: allow what the picture's own size needs (the
+    // header's pixels at its colour type and depth), and a little for the decoder.
     let mut reader = image::ImageReader::with_format(std::io::Cursor::new(&bytes), ImageFormat::Png);
     let mut limits = image::Limits::default();
-    limits.max_alloc = Some(u64::from(w) * u64::from(h) * 8 + (1 << 20));
+    limits.max_alloc = Some(need + (1 << 20));
+    limits.max_image_width = Some(w);
+    limits.max_image_height = Some(h);
     reader.limits(limits);
     reader.decode().map_err(png)
 }

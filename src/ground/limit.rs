@@ -11,6 +11,12 @@ const FALLBACK_LIMIT: u64 = 4 << 30;
 /// and the address-space limit (`ulimit -v`). The other half stays for the rest
 /// of the machine and for what the accounting leaves out.
 pub fn default_limit() -> u64 {
+    available_memory() / 2
+}
+
+/// The memory available to this process now: the least of the free RAM, the cgroup's free memory and the address
+/// space limit (a fallback when none can be read).
+pub fn available_memory() -> u64 {
     let memory = RefreshKind::nothing().with_memory(MemoryRefreshKind::nothing().with_ram());
     let system = System::new_with_specifics(memory).ok();
     let candidates = [
@@ -18,7 +24,7 @@ pub fn default_limit() -> u64 {
         system.as_ref().and_then(System::cgroup_limits).map(|cgroup| cgroup.free_memory),
         std::fs::read_to_string("/proc/self/limits").ok().and_then(|text| address_space_limit(&text)),
     ];
-    candidates.into_iter().flatten().min().map_or(FALLBACK_LIMIT, |b| b / 2)
+    candidates.into_iter().flatten().min().unwrap_or(2 * FALLBACK_LIMIT)
 }
 
 /// `Max address space   8589934592   unlimited   bytes`: the soft limit, if any.

@@ -5,7 +5,7 @@
 
 use crate::ast::{self, ArgKind, CompareRhs, DomainKind, ExprKind, IncludeTarget, IntExprKind, Item, MassRhs};
 use crate::check::report::Record;
-use crate::check::{self, Checked, Root, Sources};
+use crate::check::{self, Checked, Includes, Root, Sources};
 use crate::diag::Span;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -128,7 +128,7 @@ pub struct Analysis {
 impl Analysis {
     /// Checks `text` as `check` checks a file named `name` at `path` (which relative includes start from).
     pub fn new(name: &str, text: &str, path: Option<PathBuf>) -> Analysis {
-        let root = Root { name: name.to_string(), text: text.to_string(), path };
+        let root = Root { name: name.to_string(), text: text.to_string(), path, includes: Includes::Files };
         let (sources, outcome) = check::analyse_roots(&[root], &[]);
         let (checked, records) = match outcome {
             Ok(checked) => {

@@ -24,14 +24,29 @@ pub enum Incoming {
 /// When the input cannot be read.
 pub fn read(input: &mut impl BufRead) -> io::Result<Option<Incoming>> {
     let mut length: Option<Result<usize, String>> = None;
-    let mut line = String::new();
+    let mut bytes = Vec::new();
     let mut started = false;
+    let mut bad_header = None;
     loop {
-        line.clear();
-        if input.read_line(&mut line)? == 0 {
+        bytes.clear();
+        if read_line(input, &mut bytes)? == 0 {
             // The end of the input, possibly inside a header.
             return Ok(None);
         }
+        // Bytes that are not text (or a line past the limit) make the frame malformed, not the input unreadable.
+        let line = match std::str::from_utf8(&bytes) {
+            Ok(line) if bytes.len() <= MAX_HEADER_LINE => line,
+            Ok(_) => {
+                bad_header = Some(format!("a header line longer than {MAX_HEADER_LINE} bytes"));
+                started = true;
+                continue;
+            }
+            Err(_) => {
+                bad_header = Some("a header line that is not UTF-8 text".into());
+                started = true;
+                continue;
+            }
+        };
         let header = line.trim_end_matches(['\r', '\n']);
         if header.is_empty() {
             if started {
@@ -47,6 +62,13 @@ pub fn read(input: &mut impl BufRead) -> io::Result<Option<Incoming>> {
             }
         }
     }
+    if let Some(message) = bad_header {
+        // The body's length may be unknown: what follows is read as the next frame's header.
+        if let Some(Ok(n)) = length {
+            io::copy(&mut io::Read::take(&mut *input, n as u64), &mut io::sink())?;
+        }
+        return Ok(Some(malformed(ErrorCode::ParseError, message)));
+    }
     let length = match length {
         Some(Ok(n)) => n,
         Some(Err(message)) => return Ok(Some(malformed(ErrorCode::ParseError, message))),
@@ -59,6 +81,35 @@ pub fn read(input: &mut impl BufRead) -> io::Result<Option<Incoming>> {
     let mut body = vec![0; length];
     input.read_exact(&mut body)?;
     Ok(Some(decode(&body)))
+}
+
+/// The longest header line kept; the rest of a longer one is read and dropped.
+const MAX_HEADER_LINE: usize = 8 << 10;
+
+/// One line of bytes up to and including `\n` into `line` (at most [`MAX_HEADER_LINE`] + 1 of them kept); the bytes
+/// read, 0 at the end of the input.
+fn read_line(input: &mut impl BufRead, line: &mut Vec<u8>) -> io::Result<usize> {
+    let mut total = 0;
+    loop {
+        let (done, used) = {
+            let available = input.fill_buf()?;
+            if available.is_empty() {
+                return Ok(total);
+            }
+            let (done, used) = match available.iter().position(|&b| b == b'\n') {
+                Some(i) => (true, i + 1),
+                None => (false, available.len()),
+            };
+            let room = (MAX_HEADER_LINE + 1).saturating_sub(line.len());
+            line.extend_from_slice(&available[..used.min(room)]);
+            (done, used)
+        };
+        input.consume(used);
+        total += used;
+        if done {
+            return Ok(total);
+        }
+    }
 }
 
 fn malformed(code: ErrorCode, message: String) -> Incoming {
@@ -136,5 +187,32 @@ mod tests {
             });
         }
         assert_eq!(kinds, ["ParseError None", "InvalidRequest Some(RequestId(I32(7)))", "ParseError None", "exit"]);
+    }
+
+    #[test]
+    fn bytes_that_are_not_text_in_a_header_are_a_bad_frame() {
+        let body = r#"{"jsonrpc":"2.0","method":"exit"}"#;
+        let mut text = b"X-Junk: \xff\xfe\x80\r\n".to_vec();
+        text.extend(frame(body).into_bytes());
+        text.extend(format!("X-Long: {}\r\n", "y".repeat(3 * MAX_HEADER_LINE)).into_bytes());
+        text.extend(frame(body).into_bytes());
+        text.extend(frame(body).into_bytes());
+        let mut input = io::Cursor::new(text);
+        let mut kinds = Vec::new();
+        while let Some(frame) = read(&mut input).expect("a read input never fails") {
+            kinds.push(match frame {
+                Incoming::Message(Message::Notification(n)) => n.method,
+                Incoming::Message(other) => format!("{other:?}"),
+                Incoming::Malformed { message, .. } => message,
+            });
+        }
+        assert_eq!(
+            kinds,
+            [
+                "a header line that is not UTF-8 text".to_string(),
+                format!("a header line longer than {MAX_HEADER_LINE} bytes"),
+                "exit".to_string()
+            ]
+        );
     }
 }

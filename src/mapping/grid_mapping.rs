@@ -47,7 +47,8 @@ impl Default for FusionOptions {
 /// The cells one scan says something about, as sorted keys `index·2 + (1 if free)`,
 /// with a hit winning over a pass in the same cell.
 pub fn scan_evidence(scan: &Scan, frame: &GridFrame, model: &SensorModel) -> Vec<u64> {
-    let mut keys = Vec::with_capacity(scan.ranges.len() * 32);
+    let mut keys = Vec::with_capacity((scan.ranges.len() * 32).min(COMPACT_AT));
+    let mut compact_at = COMPACT_AT;
     let origin = [scan.pose.x, scan.pose.y];
     let width = frame.width as u64;
     for (i, &range) in scan.ranges.iter().enumerate() {
@@ -55,19 +56,55 @@ pub fn scan_evidence(scan: &Scan, frame: &GridFrame, model: &SensorModel) -> Vec
             let index = y as u64 * width + x as u64;
             keys.push(index * 2 + u64::from(e == Evidence::Free));
         });
+        // A scan of 200,000 long beams crosses its cells thousands of times: deduplicated as it goes, its keys
+        // stay within twice its distinct cells (the result is the same as deduplicating once at the end).
+        if keys.len() >= compact_at {
+            compact(&mut keys);
+            compact_at = compact_at.max(2 * keys.len());
+        }
     }
+    compact(&mut keys);
+    keys
+}
+
+/// Keys past which a scan's evidence is deduplicated before more are added (8 MB).
+const COMPACT_AT: usize = 1 << 20;
+
+fn compact(keys: &mut Vec<u64>) {
     keys.sort_unstable();
     // After sorting, the hit key (even) of a cell precedes its free key (odd).
     keys.dedup_by_key(|k| *k / 2);
-    keys
 }
 
 /// Memory per cell of a mapping job: the mass map's four f64 (32 bytes), the
 /// categorical map written from it (1), and room for the per-scan evidence.
 pub const BYTES_PER_CELL: u64 = 40;
 
-/// How many scans are rasterised in parallel before they are fused in order.
+/// How many scans are rasterised in parallel before they are fused in order, at most.
 const BATCH: usize = 64;
+/// How many beams a batch holds at most (64 scans of 1,024 beams): a log of huge scans is rasterised a few at a
+/// time, so the batch's evidence stays bounded.
+const BATCH_BEAMS: usize = 64 << 10;
+
+/// `scans` in the batches they are rasterised in: consecutive, at most 64 scans and about 65,536
+/// beams each (one scan at least).
+pub fn batches(scans: &[Scan]) -> impl Iterator<Item = &[Scan]> {
+    let mut rest = scans;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        let mut beams = 0;
+        let mut n = 0;
+        while n < rest.len().min(BATCH) && (n == 0 || beams + rest[n].ranges.len() <= BATCH_BEAMS) {
+            beams += rest[n].ranges.len();
+            n += 1;
+        }
+        let (batch, after) = rest.split_at(n);
+        rest = after;
+        Some(batch)
+    })
+}
 
 /// Builds the evidential map of `scans` in `frame`. `progress` is called with the
 /// number of scans fused so far.
@@ -80,7 +117,7 @@ pub fn build_mass_map(
 ) -> MassMap {
     let mut fuser = Fuser::new(frame, model, fusion);
     let mut done = 0;
-    for batch in scans.chunks(BATCH) {
+    for batch in batches(scans) {
         for keys in &rasterise(batch, frame, model) {
             fuser.fuse(keys, |_| {});
         }
@@ -138,4 +175,49 @@ pub fn discount(m: &Mass, alpha: f64) -> Mass {
     let [c, e, o, _] = m.0;
     let (c, e, o) = (c * keep, e * keep, o * keep);
     Mass::new(c, e, o, 1.0 - c - e - o)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mapping::carmen::Pose;
+
+    fn scan(beams: usize, range: f64) -> Scan {
+        Scan {
+            pose: Pose { x: 10.0, y: 10.0, theta: 0.3 },
+            start_angle: -std::f64::consts::PI,
+            angle_step: 2.0 * std::f64::consts::PI / beams as f64,
+            ranges: (0..beams).map(|i| range * (0.5 + 0.5 * ((i * 7919) % 101) as f64 / 100.0)).collect(),
+            timestamp: f64::NAN,
+            line: 0,
+        }
+    }
+
+    #[test]
+    fn evidence_deduplicated_as_it_goes_is_that_of_one_dedup_at_the_end() {
+        let frame = GridFrame { origin: [0.0, 0.0], resolution: 0.05, width: 400, height: 400 };
+        let model = SensorModel::default();
+        // 20,000 beams of up to 9 m cross far more than COMPACT_AT cells, so the keys are compacted on the way.
+        let s = scan(20_000, 9.0);
+        let mut all = Vec::new();
+        let width = u64::from(frame.width);
+        for (i, &range) in s.ranges.iter().enumerate() {
+            model.beam(&frame, [s.pose.x, s.pose.y], s.beam_angle(i), range, |x, y, e| {
+                all.push((y as u64 * width + x as u64) * 2 + u64::from(e == Evidence::Free));
+            });
+        }
+        assert!(all.len() > 2 * COMPACT_AT, "{} keys: the test must compact", all.len());
+        compact(&mut all);
+        assert_eq!(scan_evidence(&s, &frame, &model), all);
+    }
+
+    #[test]
+    fn batches_bound_beams_and_keep_the_order() {
+        let scans: Vec<Scan> = [10, 200_000, 5, 5, 70_000, 1].iter().map(|&b| scan(b, 1.0)).collect();
+        let sizes: Vec<Vec<usize>> = batches(&scans).map(|b| b.iter().map(|s| s.ranges.len()).collect()).collect();
+        assert_eq!(sizes, vec![vec![10], vec![200_000], vec![5, 5], vec![70_000], vec![1]]);
+        let many: Vec<Scan> = (0..130).map(|_| scan(180, 1.0)).collect();
+        let counts: Vec<usize> = batches(&many).map(<[Scan]>::len).collect();
+        assert_eq!(counts, vec![64, 64, 2]);
+    }
 }

@@ -8,14 +8,22 @@ use super::ParseError;
 pub const MAX_BRACKETS: usize = 32;
 /// Longest run of `not` without parentheses.
 pub const MAX_NOTS: usize = 8;
+/// Longest run of unary `-` (`- - - 1`), which the grammar parses recursively.
+pub const MAX_MINUSES: usize = 8;
+/// Most operands of one chain of `+ - * /` at one level of parentheses (the tree folds to the left, and the
+/// checker recurses down it: with [`MAX_BRACKETS`] this bounds every arithmetic tree's depth).
+pub const MAX_OPERANDS: usize = 64;
 /// Most `except` in one file (each is one level of a left-nested pattern).
 pub const MAX_EXCEPTS: usize = 256;
 
 pub(super) fn check(source: &str) -> Result<(), ParseError> {
     let too_deep = |what, limit, at: usize, len: usize| ParseError::TooDeep { what, limit, span: (at, len).into() };
-    let (mut depth, mut nots, mut excepts) = (0usize, 0usize, 0usize);
+    let (mut depth, mut nots, mut excepts, mut minuses) = (0usize, 0usize, 0usize, 0usize);
     let mut chars = source.char_indices().peekable();
     while let Some((i, c)) = chars.next() {
+        if c != '-' && !c.is_whitespace() {
+            minuses = 0;
+        }
         match c {
             '#' => while chars.next_if(|&(_, c)| c != '\n').is_some() {},
             '"' => {
@@ -56,6 +64,13 @@ pub(super) fn check(source: &str) -> Result<(), ParseError> {
                     _ => nots = 0,
                 }
             }
+            '-' => {
+                nots = 0;
+                minuses += 1;
+                if minuses > MAX_MINUSES {
+                    return Err(too_deep("`-`s", MAX_MINUSES, i, 1));
+                }
+            }
             c if c.is_whitespace() => {}
             _ => nots = 0,
         }
@@ -74,6 +89,9 @@ mod tests {
         let nots = format!("rule r weight 1 {{ then {}true }}", "not ".repeat(5000));
         assert!(matches!(check(&nots), Err(ParseError::TooDeep { .. })));
         assert!(check("rule r weight 1 { then not not (not true) } # ((((((((((((((((((((((((((((((((((").is_ok());
+        let minuses = format!("param a: int = {}1", "- ".repeat(5000));
+        assert!(matches!(check(&minuses), Err(ParseError::TooDeep { what: "`-`s", .. })));
+        assert!(check("param a: int = 1 - -1 - - 2 # - - - - - - - - - - -").is_ok());
         assert!(check("stencil s { \"((((((((((((((((((((((((((((((((((((\" }").is_ok());
     }
 }

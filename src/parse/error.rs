@@ -52,6 +52,20 @@ pub enum ParseError {
         span: SourceSpan,
     },
 
+    /// A chain of arithmetic longer than the checker's recursion allows: `1 + 1 + 1 + ...` by the thousand.
+    #[error("an arithmetic chain of more than {limit} operands")]
+    #[diagnostic(
+        code(gridlore::parse::chain_too_long),
+        help("at most {limit} operands may be joined by `+`, `-`, `*` or `/` at one level; give parts of the sum names with `param`")
+    )]
+    ChainTooLong {
+        /// The most operands one chain may join.
+        limit: usize,
+        /// The operator past the limit.
+        #[label("operand {} starts here", limit + 1)]
+        span: SourceSpan,
+    },
+
     /// An internal bug: the grammar produced a tree the builder does not expect.
     #[error("internal error: the parser built an unexpected tree at `{rule}`")]
     #[diagnostic(
@@ -77,6 +91,7 @@ impl ParseError {
             }
             ParseError::NumberTooLarge { text, span } => ParseError::NumberTooLarge { text, span: shift(span) },
             ParseError::TooDeep { what, limit, span } => ParseError::TooDeep { what, limit, span: shift(span) },
+            ParseError::ChainTooLong { limit, span } => ParseError::ChainTooLong { limit, span: shift(span) },
             ParseError::Internal { rule, span } => ParseError::Internal { rule, span: shift(span) },
         }
     }
@@ -87,6 +102,7 @@ impl ParseError {
             ParseError::Syntax { span, .. }
             | ParseError::NumberTooLarge { span, .. }
             | ParseError::TooDeep { span, .. }
+            | ParseError::ChainTooLong { span, .. }
             | ParseError::Internal { span, .. } => span.offset(),
         }
     }

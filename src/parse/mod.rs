@@ -717,8 +717,17 @@ fn build_arith(pair: Pair<'_, Rule>) -> Result<IntExpr, ParseError> {
     match rule {
         Rule::arith | Rule::arith_term | Rule::sum | Rule::sum_term => {
             let mut acc = build_arith(c.next()?)?;
+            let mut operands = 1;
             while c.has_more() {
                 let op_pair = c.next()?;
+                operands += 1;
+                if operands > depth::MAX_OPERANDS {
+                    // The tree folds to the left, and the checker and evaluators recurse down it.
+                    return Err(ParseError::ChainTooLong {
+                        limit: depth::MAX_OPERANDS,
+                        span: span_of(&op_pair).into(),
+                    });
+                }
                 let op = match op_pair.as_str() {
                     "+" => IntOp::Add,
                     "-" => IntOp::Sub,

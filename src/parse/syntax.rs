@@ -200,17 +200,24 @@ fn found_at(source: &str, offset: usize) -> (String, usize) {
     }
 }
 
+/// The longest word a message quotes whole: a longer one is cut (a 50 MB "word" is not echoed back).
+const QUOTED_CHARS: usize = 40;
+
 fn found_text(found: &str) -> String {
     match found {
         "" => "end of file".to_string(),
         "\n" | "\r" => "end of line".to_string(),
         "`" => "a backtick".to_string(),
+        other if other.chars().nth(QUOTED_CHARS).is_some() => {
+            let cut: String = other.chars().take(QUOTED_CHARS).collect();
+            format!("`{cut}…` (a word of {} characters)", other.chars().count())
+        }
         other => format!("`{other}`"),
     }
 }
 
 fn suggest_keyword(found: &str, expected: &[&str]) -> Option<String> {
-    if !found.chars().next().is_some_and(char::is_alphabetic) {
+    if !found.chars().next().is_some_and(char::is_alphabetic) || found.chars().nth(QUOTED_CHARS).is_some() {
         return None;
     }
     let keywords: Vec<&str> = expected

@@ -4,7 +4,7 @@
 
 use super::store::{LoadedMap, Solved};
 use crate::check::report::{self, Report};
-use crate::check::Root;
+use crate::check::{Includes, Root};
 use crate::derive::{self, DeriveOptions};
 use crate::explain::strength::DEFAULT_MASS_SCALE;
 use crate::explain::{explain_cell, text::cell_text};
@@ -91,9 +91,17 @@ pub fn read_map(name: &str, bytes: &[u8], read: &ReadOptions, max_cells: u64) ->
     let folder = tempfile::tempdir().map_err(|e| ApiError::new(500, format!("cannot keep the upload: {e}")))?;
     let path = folder.path().join(&name);
     std::fs::write(&path, bytes).map_err(|e| ApiError::new(500, format!("cannot keep the upload: {e}")))?;
-    let any = format::read_map_with(&path, read).map_err(|e| {
+    // The picture's header is checked against the limit before it is decoded.
+    let read = ReadOptions { max_cells: Some(max_cells), ..*read };
+    let any = format::read_map_with(&path, &read).map_err(|e| {
         // Messages name the file as uploaded, not the scratch folder it was read from.
-        let mut error = ApiError::of(400, &e);
+        let mut error = match e {
+            format::FormatError::TooManyCells { .. } => ApiError {
+                help: Some("the limit is `gridlore serve --max-cells`".into()),
+                ..ApiError::new(413, e.to_string())
+            },
+            _ => ApiError::of(400, &e),
+        };
         let prefix = format!("{}{}", folder.path().display(), std::path::MAIN_SEPARATOR);
         error.message = error.message.replace(&prefix, "");
         error.help = error.help.map(|h| h.replace(&prefix, ""));
@@ -159,7 +167,7 @@ pub fn map_json(m: &LoadedMap) -> Value {
 
 /// The page's program as one root file.
 fn roots(rules: &str) -> [Root; 1] {
-    [Root { name: RULES_NAME.into(), text: rules.to_string(), path: None }]
+    [Root { includes: Includes::Builtin, ..Root::text(RULES_NAME, rules) }]
 }
 
 /// The diagnostics of the page's program, as `gridlore check --format json` reports them.

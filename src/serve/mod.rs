@@ -18,9 +18,15 @@
 //! | `POST /api/solve` `{"map": ID, "rules": TEXT}` | the derivation's figures, as `gridlore solve --json` |
 //! | `GET /api/solves/ID/derived.png` | the derived map, one pixel per cell |
 //! | `GET /api/solves/ID/explain?x=X&y=Y` | the cell's explanation, as `gridlore explain --cell X,Y` |
+//!
+//! Every request passes a guard first: only the playground's own page, on
+//! `localhost` or an IP address, is answered (no other site's page, no DNS
+//! rebinding), and a page's program may include only the shipped programs
+//! ([`crate::check::Includes::Builtin`]): the server reads no file a request names.
 
 mod api;
 mod examples;
+mod guard;
 mod page;
 mod routes;
 mod store;
@@ -57,6 +63,9 @@ pub struct Options {
     pub read: ReadOptions,
     /// A map to start with, before the shipped examples, with its name (`gridlore serve MAP`).
     pub map: Option<(String, AnyMap)>,
+    /// Host names the server answers besides `localhost` and IP addresses (`--allow-host`): requests naming any other
+    /// host are refused, which defeats DNS rebinding.
+    pub allowed_hosts: Vec<String>,
 }
 
 impl Default for Options {
@@ -70,6 +79,7 @@ impl Default for Options {
             threads: 0,
             read: ReadOptions::default(),
             map: None,
+            allowed_hosts: Vec::new(),
         }
     }
 }
@@ -108,6 +118,9 @@ pub fn run(options: Options, listening: impl FnOnce(SocketAddr)) -> Result<(), S
         .enable_io()
         // The engine's work: one solve at a time holds the engine, explanations and checks beside it.
         .max_blocking_threads(8)
+        // The checker recurses over expressions (bounded by the parser's limits, `parse::depth`): room for the
+        // deepest with a wide margin, as on a main thread.
+        .thread_stack_size(8 << 20)
         .build()?;
     runtime.block_on(async move {
         let addr = SocketAddr::new(options.host, options.port);
@@ -116,6 +129,45 @@ pub fn run(options: Options, listening: impl FnOnce(SocketAddr)) -> Result<(), S
         axum::serve(listener, routes::router(state)).await?;
         Ok(())
     })
+}
+
+/// The playground's routes called in-process, without a socket: every request goes through the same guard and
+/// handlers as over HTTP (for tests and the fuzzer).
+pub struct InProcess {
+    router: axum::Router,
+    runtime: tokio::runtime::Runtime,
+}
+
+impl InProcess {
+    /// The playground of `options`, ready for requests.
+    ///
+    /// # Errors
+    /// As [`run`], but for binding.
+    pub fn new(options: &Options) -> Result<InProcess, ServeError> {
+        let state = routes::State::new(options).map_err(ServeError::TooLarge)?;
+        let runtime = tokio::runtime::Builder::new_current_thread().thread_stack_size(8 << 20).build()?;
+        Ok(InProcess { router: routes::router(state), runtime })
+    }
+
+    /// One request: `method` and `uri` (path and query), the headers, the body; the answer's status and body. A
+    /// request that is not HTTP (a bad method or URI) is answered 400 here.
+    pub fn call(&self, method: &str, uri: &str, headers: &[(&str, &str)], body: Vec<u8>) -> (u16, Vec<u8>) {
+        use tower::ServiceExt;
+        let mut request = axum::http::Request::builder().method(method).uri(uri);
+        for (name, value) in headers {
+            request = request.header(*name, *value);
+        }
+        let Ok(request) = request.body(axum::body::Body::from(body)) else {
+            return (400, b"not an HTTP request".to_vec());
+        };
+        let router = self.router.clone();
+        self.runtime.block_on(async move {
+            let Ok(response) = router.oneshot(request).await;
+            let status = response.status().as_u16();
+            let bytes = axum::body::to_bytes(response.into_body(), usize::MAX).await.map(|b| b.to_vec());
+            (status, bytes.unwrap_or_default())
+        })
+    }
 }
 
 /// The URL of the page at `addr`, as printed on start.

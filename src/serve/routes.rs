@@ -4,6 +4,7 @@
 
 use super::api::{self, ApiError, Limits};
 use super::examples;
+use super::guard::{self, Guard};
 use super::page;
 use super::store::Store;
 use super::Options;
@@ -28,6 +29,8 @@ pub struct State {
     limits: Limits,
     /// The map the page starts with.
     first_map: String,
+    /// Whom the server answers.
+    guard: Guard,
 }
 
 /// A lock, also after a panic while it was held (the store stays consistent: every change is one push or pop).
@@ -52,6 +55,10 @@ impl State {
         }
         for e in &examples::MAPS {
             let mut m = api::read_map(e.name, e.bytes, &options.read, u64::MAX).map_err(|e| e.message)?;
+            // `--max-cells` holds for the shipped maps too.
+            if u64::from(m.map.width()) * u64::from(m.map.height()) > options.max_cells {
+                continue;
+            }
             m.rules = Some(e.rules);
             maps.push(Arc::new(m));
         }
@@ -63,7 +70,13 @@ impl State {
             max_cells: options.max_cells,
             limits: Limits { timeout: options.timeout, memory_limit: options.memory_limit, threads: options.threads },
             first_map,
+            guard: Guard::new(&options.allowed_hosts),
         }))
+    }
+
+    /// Whom the server answers.
+    pub fn guard(&self) -> &Guard {
+        &self.guard
     }
 }
 
@@ -74,14 +87,15 @@ pub fn router(state: Arc<State>) -> Router {
         .route("/app.js", get(|| async { asset("text/javascript; charset=utf-8", page::SCRIPT) }))
         .route("/style.css", get(|| async { asset("text/css; charset=utf-8", page::STYLE) }))
         .route("/api/state", get(state_json))
-        .route("/api/check", post(check))
+        .route("/api/check", post(check).layer(DefaultBodyLimit::max(guard::MAX_PROGRAM_BYTES)))
         .route("/api/maps", post(upload))
         .route("/api/maps/{id}/fused.png", get(fused_picture))
-        .route("/api/solve", post(solve))
+        .route("/api/solve", post(solve).layer(DefaultBodyLimit::max(guard::MAX_PROGRAM_BYTES)))
         .route("/api/solves/{id}/derived.png", get(derived_picture))
         .route("/api/solves/{id}/explain", get(explain))
         .fallback(|| async { error(&ApiError::gone("no such page or request")) })
         .layer(DefaultBodyLimit::max(super::MAX_BODY_BYTES))
+        .layer(axum::middleware::from_fn_with_state(Arc::clone(&state), guard::check))
         .with_state(state)
 }
 
@@ -100,7 +114,8 @@ fn ok(value: &Value) -> Response {
     json_response(StatusCode::OK, value)
 }
 
-fn error(e: &ApiError) -> Response {
+/// The answer of a failed request: its status, and its JSON.
+pub(super) fn error(e: &ApiError) -> Response {
     json_response(StatusCode::from_u16(e.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR), &e.to_json())
 }
 

@@ -5,12 +5,9 @@ use super::{Session, SessionError, SessionOptions};
 use crate::ir::Program;
 use crate::map::{Grid, Mass, State};
 use crate::mapping::frame::GridFrame;
-use crate::mapping::grid_mapping::{rasterise, Fuser, FusionOptions};
+use crate::mapping::grid_mapping::{batches, rasterise, Fuser, FusionOptions};
 use crate::mapping::{Scan, SensorModel};
 use std::time::Instant;
-
-/// Scans rasterised in parallel before they are fused in order.
-const BATCH: usize = 64;
 
 /// One update of a replay.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -71,7 +68,7 @@ pub fn replay_log<E: From<SessionError>>(
     let mut touched = vec![false; fuser.map.len()];
     let mut pending: Vec<usize> = Vec::new();
     let mut done = 0;
-    for batch in scans.chunks(BATCH) {
+    for batch in batches(scans) {
         let t = Instant::now();
         let evidence = rasterise(batch, frame, model);
         replay.mapping_seconds += t.elapsed().as_secs_f64();

@@ -50,10 +50,11 @@ pub struct MapYaml {
 /// Those of [`super::read_text`] and [`parse_yaml`] for the YAML; [`FormatError::Ros`] with
 /// [`YamlProblem::UnsupportedImage`] for an image neither `.pgm` nor `.png`; the errors of [`pgm::read`] or
 /// [`super::picture::read_png`] naming the image; [`FormatError::EmptyMap`] for an image without pixels.
-pub fn read(path: &Path, ambiguous: Ambiguous) -> Result<AnyMap, FormatError> {
+pub fn read(path: &Path, options: &super::ReadOptions) -> Result<AnyMap, FormatError> {
+    let ambiguous = options.ambiguous;
     let text = super::read_text(path)?;
     let meta = parse_yaml(&text, path)?;
-    let (w, h, readings) = read_image(&meta.image, path, &meta.interpretation)?;
+    let (w, h, readings) = read_image(&meta.image, path, &meta.interpretation, options)?;
     let empty = || FormatError::EmptyMap { path: meta.image.clone() };
     if w == 0 || h == 0 {
         return Err(empty());
@@ -142,7 +143,12 @@ fn readings<T: Copy + Into<f64>>(
 
 /// The image's width, height and readings. PNGs are read in their own depth
 /// (8-bit images stay 8-bit: a large colour map is not widened in memory).
-fn read_image(image: &Path, yaml: &Path, how: &Interpretation) -> Result<(u32, u32, Vec<Reading>), FormatError> {
+fn read_image(
+    image: &Path,
+    yaml: &Path,
+    how: &Interpretation,
+    options: &super::ReadOptions,
+) -> Result<(u32, u32, Vec<Reading>), FormatError> {
     use image::DynamicImage as D;
     let ext = image.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
@@ -151,7 +157,7 @@ fn read_image(image: &Path, yaml: &Path, how: &Interpretation) -> Result<(u32, u
             Ok((pgm.width, pgm.height, readings(&pgm.pixels, pgm.width, 1, f64::from(pgm.maxval), how)))
         }
         Some("png") => {
-            let png = super::picture::read_png(image)?;
+            let png = super::picture::read_png_with(image, options)?;
             let (w, h) = (png.width(), png.height());
             let r = match png {
                 D::ImageLuma8(b) => readings(b.as_raw(), w, 1, 255.0, how),

@@ -94,3 +94,22 @@ fn a_missing_file_is_an_error_naming_it() {
     assert_eq!(code, 1);
     assert!(stderr.contains("no/such.rules"), "{stderr}");
 }
+
+#[test]
+fn a_warning_repeated_by_every_conjunct_is_printed_once_with_its_count() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let rules = dir.path().join("long.rules");
+    let body = vec!["fused(here) is empty"; 400].join(" and ");
+    std::fs::write(&rules, format!("rule r weight 1 {{ at uncertain when {body} then cell(here) is empty }}\n"))
+        .expect("write");
+    let o = crate::support::cli::gridlore(&["check", rules.to_str().expect("path")]);
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.matches("can never fire").count(), 2, "the report once, and the count line: {err}");
+    assert!(err.contains("400 times in all"), "{err}");
+    // The source line (8 KB) is printed once, not 400 times.
+    assert!(err.len() < 40_000, "{} bytes", err.len());
+    let json = crate::support::cli::gridlore(&["check", rules.to_str().expect("path"), "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).expect("JSON");
+    assert_eq!(v["warnings"], 400);
+}

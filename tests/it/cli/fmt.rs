@@ -70,8 +70,8 @@ fn an_unchanged_file_keeps_its_time_and_a_link_writes_its_target() {
     assert_eq!(std::fs::read_to_string(&target).expect("read"), FORMATTED);
 }
 
-#[test]
-fn a_dash_formats_standard_input_to_standard_output() {
+/// `gridlore fmt -` with `input` on standard input.
+fn fmt_stdin(input: &str) -> std::process::Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_gridlore"))
         .args(["fmt", "-"])
         .stdin(Stdio::piped())
@@ -79,8 +79,13 @@ fn a_dash_formats_standard_input_to_standard_output() {
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn");
-    child.stdin.take().expect("stdin").write_all(MESSY.as_bytes()).expect("write stdin");
-    let out = child.wait_with_output().expect("wait");
+    child.stdin.take().expect("stdin").write_all(input.as_bytes()).expect("write stdin");
+    child.wait_with_output().expect("wait")
+}
+
+#[test]
+fn a_dash_formats_standard_input_to_standard_output() {
+    let out = fmt_stdin(MESSY);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(String::from_utf8_lossy(&out.stdout), FORMATTED);
 }
@@ -120,4 +125,25 @@ fn the_shipped_programs_pass_fmt_check() {
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let (code, stdout, stderr) = run(&args);
     assert_eq!((code, stdout.as_str()), (0, ""), "{stderr}");
+}
+
+#[test]
+fn standard_input_may_start_with_a_byte_order_mark_as_a_file_may() {
+    let out = fmt_stdin(&format!("\u{feff}{MESSY}"));
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8_lossy(&out.stdout), FORMATTED);
+}
+
+#[test]
+fn a_hard_linked_file_is_rewritten_in_place_so_every_name_sees_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let (a, b) = (dir.path().join("a.rules"), dir.path().join("b.rules"));
+    std::fs::write(&a, MESSY).expect("write");
+    std::fs::hard_link(&a, &b).expect("link");
+    let (code, _, err) = run(&["fmt", path_str(&a)]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(std::fs::read_to_string(&a).expect("a"), FORMATTED);
+    assert_eq!(std::fs::read_to_string(&b).expect("b"), FORMATTED, "the other name sees the formatted text");
+    use std::os::unix::fs::MetadataExt;
+    assert_eq!(std::fs::metadata(&a).expect("meta").nlink(), 2);
 }

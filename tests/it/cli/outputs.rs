@@ -110,6 +110,56 @@ fn outputs_of_one_command_are_distinct_and_checked_before_the_work() {
 }
 
 #[test]
+fn outputs_that_name_one_file_in_other_spellings_are_refused() {
+    let d = tempfile::tempdir().expect("tempdir");
+    let map = manifest("examples/fig1/fig1d.map");
+    std::fs::create_dir(d.path().join("sub")).expect("mkdir");
+    let png = d.path().join("d.png");
+    let spellings = [
+        s(&png).to_string(),
+        format!("{}/./d.png", d.path().display()),
+        format!("{}/sub/../d.png", d.path().display()),
+    ];
+    for other in &spellings {
+        let o = gridlore(&["solve", s(&map), "-o", s(&png), "--picture", other, "--scale", "3"]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(crate::support::cli::flat_text(&o).contains("arethesamefile"), "{}", stderr(&o));
+        let npy = d.path().join("x.npy");
+        let truth = other.replace("d.png", "x.npy");
+        let o = gridlore(&["generate", "--size", "30", "-o", s(&npy), "--truth", &truth]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(crate::support::cli::flat_text(&o).contains("arethesamefile"), "{}", stderr(&o));
+    }
+    assert_eq!(std::fs::read_dir(d.path()).expect("dir").count(), 1, "nothing written but the folder made");
+}
+
+#[test]
+fn a_command_that_fails_on_one_output_replaces_none() {
+    let d = tempfile::tempdir().expect("tempdir");
+    let map = manifest("examples/fig1/fig1d.map");
+    let kept = d.path().join("a.map");
+    std::fs::write(&kept, "precious\n").expect("write");
+    // The picture is a link to a device that is always full: written as a stream, it fails after the map is done.
+    let full = d.path().join("b.png");
+    std::os::unix::fs::symlink("/dev/full", &full).expect("link");
+    let o = gridlore(&["solve", s(&map), "-o", s(&kept), "--picture", s(&full)]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("No space left on device"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&kept).expect("read"), "precious\n");
+    let left: Vec<String> = std::fs::read_dir(d.path())
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left.len(), 2, "no temporary file left: {left:?}");
+    // With both outputs writable, both are replaced.
+    let picture = d.path().join("c.png");
+    let o = gridlore(&["solve", s(&map), "-o", s(&kept), "--picture", s(&picture)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(std::fs::read_to_string(&kept).expect("read"), "precious\n");
+    assert!(picture.exists());
+}
+
+#[test]
 fn every_map_output_streams_to_standard_output_as_format_colon_dash() {
     // `-o map:-`, `npy:-`, `png:-` give the bytes of the file `-o X.map` etc. would hold, and the
     // report goes to standard error so that the stream stays what it says it is.

@@ -71,3 +71,20 @@ fn check_reads_standard_input() {
     let text = flat_text(&o);
     assert!(text.contains("<stdin>:3:") && text.contains("didyoumean`empty`?"), "{text}");
 }
+
+#[test]
+fn several_rules_files_are_each_tested_with_their_own_maps() {
+    let o = gridlore(&["test", "rules/roads.rules", "rules/furniture.rules"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", flat_text(&o));
+    let roads = out.find("rules/roads.rules\n").expect("the roads header");
+    let furniture = out.find("rules/furniture.rules\n").expect("the furniture header");
+    assert!(roads < furniture, "{out}");
+    assert!(out.contains("rules/tests/roads/") && out.contains("rules/tests/furniture/"), "{out}");
+    assert!(out.contains(", 0 failed (2 rules files,"), "{out}");
+    // A rules file among maps is neither: said so, not "has no `; expect` line".
+    let o = gridlore(&["test", "rules/roads.rules", "rules/tests/roads/road.map", "rules/furniture.rules"]);
+    assert_eq!(o.status.code(), Some(1));
+    let text = flat_text(&o);
+    assert!(text.contains("`rules/furniture.rules`isarulesfileamongthemaps"), "{text}");
+}

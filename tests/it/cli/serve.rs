@@ -34,13 +34,17 @@ impl Server {
 
     /// One request; the status and the body.
     fn request(&self, method: &str, path: &str, body: &[u8]) -> (u16, Vec<u8>) {
+        // As the page sends them: JSON, and uploads as bytes.
+        let kind = if path.starts_with("/api/maps") { "application/octet-stream" } else { "application/json" };
+        let kind = if method == "POST" { format!("Content-Type: {kind}\r\n") } else { String::new() };
+        self.raw(&format!("{method} {path} HTTP/1.1\r\nHost: {}\r\n{kind}", self.addr), body)
+    }
+
+    /// A request with the head lines `head` (each ending in CRLF), closed and sized here.
+    fn raw(&self, head: &str, body: &[u8]) -> (u16, Vec<u8>) {
         let mut stream = TcpStream::connect(&self.addr).expect("connect");
         stream.set_read_timeout(Some(Duration::from_secs(120))).expect("timeout");
-        let head = format!(
-            "{method} {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\nContent-Length: {}\r\n\r\n",
-            self.addr,
-            body.len()
-        );
+        let head = format!("{head}Connection: close\r\nContent-Length: {}\r\n\r\n", body.len());
         stream.write_all(head.as_bytes()).expect("send");
         stream.write_all(body).expect("send");
         let mut answer = Vec::new();
@@ -248,4 +252,161 @@ fn a_map_given_at_the_start_comes_first() {
     .expect("JSON");
     assert_eq!(solved["summary"]["falsified_weight"], cli["falsified_weight"]);
     assert_eq!(solved["summary"]["per_rule"], cli["per_rule"]);
+}
+
+/// The attacks of a web page the user visits, or of a client on the network: none reads a file of the
+/// server's machine, none crashes it, and it answers its own page all along.
+#[test]
+fn hostile_requests_are_refused_and_the_server_goes_on() {
+    let server = Server::start(&["--max-cells", "20000"]);
+    let host = format!("Host: {}\r\n", server.addr);
+    let check_body = |rules: &str| json!({ "rules": rules }).to_string();
+    let error_of = |(status, body): (u16, Vec<u8>)| -> (u16, Value) {
+        (status, serde_json::from_slice(&body).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&body))))
+    };
+    // A page of another site can send text/plain without a preflight: refused before the program is read.
+    let body = check_body("include office\n");
+    let (status, answer) = error_of(
+        server.raw(&format!("POST /api/check HTTP/1.1\r\n{host}Content-Type: text/plain\r\n"), body.as_bytes()),
+    );
+    assert_eq!(status, 415, "{answer}");
+    // A foreign Origin, or a Host that is another site's name resolved to us (DNS rebinding).
+    let json_type = "Content-Type: application/json\r\n";
+    let (status, _) = server.raw(
+        &format!("POST /api/check HTTP/1.1\r\n{host}{json_type}Origin: https://evil.example\r\n"),
+        body.as_bytes(),
+    );
+    assert_eq!(status, 403);
+    let (status, answer) = error_of(server.raw("GET /api/state HTTP/1.1\r\nHost: evil.example:8080\r\n", b""));
+    assert_eq!(status, 403, "{answer}");
+    assert!(answer["help"].as_str().expect("help").contains("--allow-host"), "{answer}");
+    // Its own page's origin is answered.
+    let (status, _) = server.raw(
+        &format!("POST /api/check HTTP/1.1\r\n{host}{json_type}Origin: http://{}\r\n", server.addr),
+        body.as_bytes(),
+    );
+    assert_eq!(status, 200);
+    // No file is read, nor its existence told: every path is the same refusal, a device or a FIFO too.
+    let mut answers = Vec::new();
+    for path in ["/etc/passwd", "/no/such/file", "/dev/zero", "../../../../etc/hostname", "Cargo.toml"] {
+        let (status, report) =
+            server.json("POST", "/api/check", check_body(&format!("include \"{path}\"\n")).as_bytes());
+        assert_eq!(status, 200);
+        assert_eq!(report["errors"], 1, "{report}");
+        let d = &report["diagnostics"][0];
+        assert_eq!(d["code"], "gridlore::check::include_not_allowed", "{report}");
+        answers.push(d["message"].as_str().expect("message").replace(path, "PATH"));
+    }
+    assert!(answers.windows(2).all(|w| w[0] == w[1]), "{answers:?}");
+    let (status, answer) = server.solve("road.map", "include \"/etc/passwd\"\n");
+    assert_eq!(status, 400);
+    assert_eq!(answer["diagnostics"]["diagnostics"][0]["code"], "gridlore::check::include_not_allowed");
+    // A flat chain of 10,000 terms: a diagnostic with a span, not a stack overflow.
+    let chain = format!(
+        "rule r weight 1 {{ at uncertain when count(n in moore(1): fused(n) is empty) >= {} then cell(here) is empty }}",
+        vec!["1"; 10_000].join("+")
+    );
+    let (status, report) = server.json("POST", "/api/check", check_body(&chain).as_bytes());
+    assert_eq!(status, 200);
+    assert_eq!(report["diagnostics"][0]["code"], "gridlore::parse::chain_too_long", "{report}");
+    // A program of megabytes is refused unread, and nothing of it is echoed.
+    let huge = check_body(&"a".repeat(3 << 20));
+    let (status, answer) = server.request("POST", "/api/check", huge.as_bytes());
+    assert_eq!(status, 413);
+    assert!(answer.len() < 1000, "{} bytes answered", answer.len());
+    // A word of a few hundred kilobytes is quoted cut.
+    let (status, report) = server.json("POST", "/api/check", check_body(&"a".repeat(300_000)).as_bytes());
+    assert_eq!(status, 200);
+    let message = report["diagnostics"][0]["message"].as_str().expect("message");
+    assert!(message.len() < 200 && message.contains("(a word of 300000 characters)"), "{message}");
+    // A 2 KB PNG claiming 65535² 16-bit RGBA pixels: refused from its header.
+    let bomb = std::fs::read("tests/bad/png_bomb.png").expect("fixture");
+    let (status, answer) = server.json("POST", "/api/maps?name=bomb.png", &bomb);
+    assert_eq!(status, 413, "{answer}");
+    assert!(answer["error"].as_str().expect("message").contains("more than the limit of 20000 cells"), "{answer}");
+    // `--max-cells` holds for the shipped maps too: the 240 × 180 office is not offered.
+    let (_, state) = server.json("GET", "/api/state", b"");
+    let names: Vec<&str> =
+        state["maps"].as_array().expect("maps").iter().map(|m| m["id"].as_str().expect("id")).collect();
+    assert!(!names.contains(&"office.map") && names.contains(&"road.map"), "{names:?}");
+    // And after all of it the page is answered.
+    let (status, solved) = server.solve("road.map", &std::fs::read_to_string("rules/roads.rules").expect("rules"));
+    assert_eq!(status, 200, "{solved}");
+}
+
+#[test]
+fn no_cell_limit_of_zero() {
+    let out = crate::support::cli::gridlore(&["serve", "--port", "0", "--max-cells", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--max-cells"));
+}
+
+mod in_process {
+    //! The routes called in-process with arbitrary bodies, uploads and headers (what `fuzz/fuzz_targets/serve.rs`
+    //! does without end): never a 500 or a panic, and the page is answered afterwards.
+
+    use gridlore::serve::{InProcess, Options};
+    use proptest::prelude::*;
+    use std::sync::OnceLock;
+
+    fn playground() -> &'static InProcess {
+        static ONE: OnceLock<InProcess> = OnceLock::new();
+        ONE.get_or_init(|| {
+            let options = Options {
+                max_cells: 20_000,
+                timeout: Some(std::time::Duration::from_secs(2)),
+                threads: 1,
+                ..Options::default()
+            };
+            InProcess::new(&options).expect("the playground starts")
+        })
+    }
+
+    fn body() -> impl Strategy<Value = Vec<u8>> {
+        prop_oneof![
+            prop::collection::vec(any::<u8>(), 0..300),
+            "\\PC{0,200}".prop_map(|rules| serde_json::json!({ "rules": rules }).to_string().into_bytes()),
+            ("\\PC{0,12}", "\\PC{0,200}")
+                .prop_map(|(map, rules)| serde_json::json!({ "map": map, "rules": rules }).to_string().into_bytes()),
+            Just(std::fs::read("examples/road.map").expect("map")),
+            Just(std::fs::read("tests/bad/png_bomb.png").expect("bomb")),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+        #[test]
+        fn any_request_is_answered_without_a_failure(
+            route in 0usize..6,
+            name in "[a-z._/%]{0,12}(\\.map|\\.png|\\.npy|\\.yaml|)",
+            host in prop::sample::select(vec!["127.0.0.1:1", "localhost", "[::1]:9", "evil.example", ""]),
+            origin in prop::sample::select(vec!["", "http://localhost", "null", "https://evil.example"]),
+            kind in prop::sample::select(vec!["application/json", "application/octet-stream", "text/plain", ""]),
+            body in body(),
+        ) {
+            let (method, uri) = match route {
+                0 => ("POST", "/api/check".to_string()),
+                1 => ("POST", "/api/solve".to_string()),
+                2 => ("POST", format!("/api/maps?name={name}")),
+                3 => ("GET", format!("/api/maps/{name}/fused.png")),
+                4 => ("GET", format!("/api/solves/1/explain?x={}&y=0", name.len())),
+                _ => ("GET", "/api/state".to_string()),
+            };
+            let mut headers = vec![("content-type", kind)];
+            if !host.is_empty() {
+                headers.push(("host", host));
+            }
+            if !origin.is_empty() {
+                headers.push(("origin", origin));
+            }
+            let (status, answer) = playground().call(method, &uri, &headers, body);
+            prop_assert!(status != 500, "{method} {uri}: {}", String::from_utf8_lossy(&answer));
+            if !host.is_empty() && (host == "evil.example" || origin == "null" || origin.contains("evil")) {
+                prop_assert_eq!(status, 403);
+            }
+            let (status, _) = playground().call("GET", "/api/state", &[("host", "127.0.0.1")], Vec::new());
+            prop_assert_eq!(status, 200);
+        }
+    }
 }

@@ -157,3 +157,25 @@ fn bad_fits_fail_with_a_clear_error() {
     assert_eq!(o.status.code(), Some(1));
     assert!(flat_text(&o).contains("gridlore::fit::no_ranges"), "{}", flat_text(&o));
 }
+
+#[test]
+fn a_range_whose_every_probe_fails_is_reported_unsearched_not_converged() {
+    let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
+    let train = maps(dir.path());
+    let rules = dir.path().join("r.rules");
+    std::fs::write(&rules, "include office\noverride param wall_len = 5 in 0..100000\n")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let out = dir.path().join("f.rules");
+    let o = gridlore(&["fit", "--rules", &s(&rules), "--train", &train[0], "-o", &s(&out)]);
+    assert!(o.status.success(), "{}", flat_text(&o));
+    let text = flat_text(&o);
+    assert!(text.contains("unsearched") && text.contains("warning:therangeswerenotsearched"), "{text}");
+    assert!(text.contains("doesnotcheckwithwall_len=0"), "{text}");
+    let written = std::fs::read_to_string(&out).unwrap_or_else(|e| panic!("{e}"));
+    assert!(written.contains("not searched: every setting tried besides the start failed"), "{written}");
+    // A range that can be searched still converges.
+    std::fs::write(&rules, "include office\noverride param wall_len = 5 in 3..9\n").unwrap_or_else(|e| panic!("{e}"));
+    let o = gridlore(&["fit", "--rules", &s(&rules), "--train", &train[0], "-o", &s(&out), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(v["stop"], "converged");
+}

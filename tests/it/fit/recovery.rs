@@ -11,7 +11,7 @@ use gridlore::ir::{Program, Value};
 use gridlore::map::{CategoricalMap, State};
 
 fn builtin() -> Vec<Root> {
-    vec![Root { name: "office-fit.rules".into(), text: gridlore::OFFICE_FIT_RULES.into(), path: None }]
+    vec![Root::text("office-fit.rules", gridlore::OFFICE_FIT_RULES)]
 }
 
 fn program(overrides: &[(&str, &str)]) -> Program {

@@ -114,7 +114,8 @@ fn graded_cells_are_conflict_with_their_grade_or_unknown_when_asked() {
         }
     }
     // --ambiguous unknown: the same cells are Θ instead; nothing else changes.
-    let unknown = read_map_with(&y, &ReadOptions { ambiguous: Ambiguous::Unknown }).expect("scale map");
+    let unknown =
+        read_map_with(&y, &ReadOptions { ambiguous: Ambiguous::Unknown, ..ReadOptions::default() }).expect("scale map");
     let unknown = unknown.into_categorical();
     for x in 0..9 {
         let c = Cell::new(x, 0);

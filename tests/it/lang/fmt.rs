@@ -34,7 +34,7 @@ fn same_meaning(name: &str, source: &str, path: Option<&Path>) -> bool {
     assert_eq!(twice, once, "{name}: formatting is no fixpoint\n--- once:\n{once}");
     assert_eq!(tree_without_spans(&once), tree_without_spans(source), "{name}: the syntax tree changed\n{once}");
     let analyse = |text: &str| {
-        let root = Root { name: name.into(), text: text.into(), path: path.map(Path::to_path_buf) };
+        let root = Root { path: path.map(Path::to_path_buf), ..Root::text(name, text) };
         check::analyse_roots(&[root], &super::fixtures::overrides(text)).1
     };
     match (analyse(source), analyse(&once)) {

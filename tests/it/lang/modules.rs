@@ -17,9 +17,8 @@ fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
 
 fn root(path: &Path) -> Root {
     Root {
-        name: path.display().to_string(),
-        text: std::fs::read_to_string(path).expect("read"),
         path: Some(path.to_path_buf()),
+        ..Root::text(path.display().to_string(), std::fs::read_to_string(path).expect("read"))
     }
 }
 

@@ -53,7 +53,7 @@ fn every_fixture_and_shipped_program_prints_back_to_the_same_ir() {
         paths.sort();
         for path in paths.into_iter().filter(|p| p.extension().is_some_and(|e| e == "rules")) {
             let text = std::fs::read_to_string(&path).expect("read");
-            let root = Root { name: path.display().to_string(), text: text.clone(), path: Some(path.clone()) };
+            let root = Root { path: Some(path.clone()), ..Root::text(path.display().to_string(), text.clone()) };
             let p = check::load_roots(&[root], &overrides(&text)).expect("checks").program;
             round_trips(&path.display().to_string(), &p);
             checked += 1;

@@ -68,6 +68,9 @@ const CASES: &[(&str, i32, &[&str])] = &[
     ("align --plan plan_no_walls.png --map good.map -o {OUT}/t.map", 1, &["gridlore::mapping::no_walls", "nothing to align"]),
     // a header claiming 10¹² pixels: refused before any allocation
     ("info png_huge_dims.png", 1, &["png_huge_dims.png", "1000000 × 1000000 cells is too large"]),
+    // 2 KB claiming 65535² 16-bit RGBA pixels (34 GB): refused from the header, not an abort
+    ("info png_bomb.png", 1, &["png_bomb.png", "decoding it needs 34358689800 bytes"]),
+    ("solve png_bomb.png -o {OUT}/d.png", 1, &["png_bomb.png", "decoding it needs"]),
     ("info png_unknown_colour.png", 1, &["png_unknown_colour.png", "pixel (1, 0)", "(0, 255, 0)"]),
     ("convert png_unknown_colour.png -o {OUT}/c.map", 1, &["png_unknown_colour.png", "pixel (1, 0)"]),
     // text maps
@@ -97,6 +100,12 @@ const CASES: &[(&str, i32, &[&str])] = &[
     ("check rules_huge_radius.rules", 1, &["rules_huge_radius.rules:2:", "100000"]),
     ("check rules_huge_number.rules", 1, &["rules_huge_number.rules:1:", "too large"]),
     ("check rules_deep.rules", 1, &["rules_deep.rules:2:", "too deeply"]),
+    // flat chains: refused past a limit (the checker recurses down the folded tree), not a stack overflow
+    ("check rules_long_chain.rules", 1, &["rules_long_chain.rules:3:", "more than 64 operands"]),
+    ("check rules_long_product.rules", 1, &["rules_long_product.rules:2:", "more than 64 operands"]),
+    ("check rules_minuses.rules", 1, &["rules_minuses.rules:1:", "`-`s nest too deeply"]),
+    // an include reads regular files only: a device is refused before it is opened
+    ("check rules_include_device.rules", 1, &["cannot include `/dev/zero`", "a character device, not a regular file"]),
     ("check a_dir.map", 1, &["a_dir.map"]),
     ("check does_not_exist.rules", 1, &["does_not_exist.rules"]),
     ("solve --rules rules_syntax.rules good.map -o {OUT}/d.map", 1, &["rules_syntax.rules:3:1"]),

@@ -203,3 +203,27 @@ fn a_program_weighing_u64_max_is_refused_and_one_below_gets_a_top() {
     let header = text.lines().find(|l| l.starts_with("p wcnf")).expect("header");
     assert!(header.ends_with(&format!(" {}", u64::MAX)), "{header}");
 }
+
+/// One scan of 200,000 beams of 40 m crosses its cells 160 million times: mapped within 1.5 GB of address space
+/// (the evidence is deduplicated as the beams are cast, not after).
+#[test]
+fn a_scan_of_many_long_beams_is_mapped_in_bounded_memory() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let beams = |n: usize, range: &str| vec![range; n].join(" ");
+    let log = dir.path().join("l.log");
+    std::fs::write(
+        &log,
+        format!("FLASER 200000 {} 0 0 0 0 0 0 1 p 1\nFLASER 1 2 0.1 0 0 0 0 0 2 p 2\n", beams(200_000, "40.0")),
+    )
+    .expect("write log");
+    let out = dir.path().join("o.npy");
+    let script = format!(
+        "ulimit -v 1500000 && exec {} map-log {} -o {} --max-memory 300M",
+        env!("CARGO_BIN_EXE_gridlore"),
+        log.display(),
+        out.display()
+    );
+    let o = Command::new("sh").args(["-c", &script]).output().expect("sh");
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(out.exists());
+}

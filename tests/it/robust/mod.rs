@@ -2,6 +2,7 @@
 
 mod bad_inputs;
 mod determinism;
+mod includes;
 mod limits;
 mod numbers;
 mod signals;

@@ -173,7 +173,7 @@ fn keep_costs_match_the_rules_judged_with_the_cell_put_back() {
 fn office_evidence() -> gridlore::ir::Program {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rules/office-evidence.rules");
     let text = std::fs::read_to_string(&path).expect("rules");
-    let root = gridlore::check::Root { name: "office-evidence.rules".into(), text, path: Some(path) };
+    let root = gridlore::check::Root { path: Some(path), ..gridlore::check::Root::text("office-evidence.rules", text) };
     gridlore::check::load_roots(&[root], &[]).expect("checks").program
 }
 
