@@ -1,4 +1,4 @@
-//! `gridlore info`: size, frame and state fractions of a map.
+//! `gridlore info`: size, frame and state fractions of a map; a bag's topics, types, counts and time span.
 
 use super::outputs::outln;
 use gridlore::format::{self, AnyMap};
@@ -7,14 +7,18 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Any map file (a mass map is categorized for the fractions).
+    /// Any map file (a mass map is categorized for the fractions), or a bag.
     input: PathBuf,
-    /// Print `{"width": W, "height": H, "fractions": {...}, "frame": {...} or null}`.
+    /// Print `{"width": W, "height": H, "fractions": {...}, "frame": {...} or null}`; for a bag
+    /// `{"bag": PATH, "topics": [{"name", "type", "count", "start", "end"}], "start", "end"}` (seconds).
     #[arg(long)]
     json: bool,
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
+    if gridlore::format::bag::is_bag(&args.input) {
+        return bag_info(&args);
+    }
     let map = super::mapfile::read_any(&args.input)?;
     let kind = match map {
         AnyMap::Categorical(_) => "categorical map",
@@ -69,4 +73,45 @@ fn json(w: u32, h: u32, f: &Fractions, frame: Option<&MapFrame>) -> String {
         frame: frame.map(|fr| FrameJson { resolution: fr.resolution, origin: &fr.origin }),
     };
     serde_json::to_string(&info).unwrap_or_default()
+}
+
+/// The topics of a bag.
+fn bag_info(args: &Args) -> miette::Result<()> {
+    let topics = gridlore::format::bag::topics(&args.input)?;
+    let seconds = |ns: i64| ns as f64 / 1e9;
+    let start = topics.iter().filter_map(|t| t.span.map(|s| s.0)).min();
+    let end = topics.iter().filter_map(|t| t.span.map(|s| s.1)).max();
+    if args.json {
+        let list: Vec<serde_json::Value> = topics
+            .iter()
+            .map(|t| {
+                serde_json::json!({
+                    "name": t.name,
+                    "type": t.type_name,
+                    "count": t.count,
+                    "start": t.span.map(|s| seconds(s.0)),
+                    "end": t.span.map(|s| seconds(s.1)),
+                })
+            })
+            .collect();
+        let json = serde_json::json!({
+            "bag": args.input.display().to_string(),
+            "topics": list,
+            "start": start.map(seconds),
+            "end": end.map(seconds),
+        });
+        outln!("{}", serde_json::to_string(&json).unwrap_or_default())?;
+        return Ok(());
+    }
+    let total: u64 = topics.iter().map(|t| t.count).sum();
+    outln!("{}: bag, {} topics, {total} messages", args.input.display(), topics.len())?;
+    if let (Some(a), Some(b)) = (start, end) {
+        outln!("time      {:.3} s to {:.3} s ({:.3} s)", seconds(a), seconds(b), seconds(b - a))?;
+    }
+    let width = topics.iter().map(|t| t.name.chars().count()).max().unwrap_or(0);
+    let type_width = topics.iter().map(|t| t.type_name.chars().count()).max().unwrap_or(0);
+    for t in &topics {
+        outln!("{:<width$}  {:<type_width$}  {:>8} messages", t.name, t.type_name, t.count)?;
+    }
+    Ok(())
 }

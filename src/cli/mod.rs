@@ -38,6 +38,7 @@ mod show;
 mod signals;
 mod simulate;
 mod solve;
+mod solve_bag;
 mod solve_tiled;
 mod test;
 

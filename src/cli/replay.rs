@@ -3,7 +3,7 @@
 //! session (only what the new scans can reach), each frame's derived map
 //! written, and the latency of the updates.
 
-use super::map_log::GridArgs;
+use super::map_log::{read_scans, BagArgs, GridArgs};
 use super::mapfile;
 use super::memory::MemoryArgs;
 use super::outputs::{errln, outln};
@@ -12,7 +12,7 @@ use super::sensor_args::{scan_progress, SensorArgs};
 use super::solve::parse_backend;
 use gridlore::lower::encode::card::CardEncoding;
 use gridlore::mapping::log_map::{check_resolution, log_frame};
-use gridlore::mapping::{read_log, Scan};
+use gridlore::mapping::Scan;
 use gridlore::session::log_replay::{replay_log, Latency, Replay};
 use gridlore::session::{Session, SessionOptions};
 use gridlore::solve::sat::Backend;
@@ -22,8 +22,11 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The log (`FLASER` lines with corrected poses; `.gz` accepted).
+    /// The log: CARMEN (`FLASER` lines with corrected poses; `.gz` accepted), or a bag with
+    /// LaserScan and TF messages (as `map-log` reads it).
     log: PathBuf,
+    #[command(flatten)]
+    bag: BagArgs,
     /// Derive again after every N scans (and after the last one).
     #[arg(long, default_value_t = 10, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     every: u64,
@@ -84,7 +87,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     check_resolution(args.grid.resolution)?;
     let (model, fusion) = args.sensor.model()?;
     let program = args.rules.load()?;
-    let scans = read_log(&args.log)?;
+    let scans = read_scans(&args.log, &args.bag)?;
     let grid = args.grid.log_grid(&args.memory);
     let frame = log_frame(&args.log, &scans, &grid, &model)?;
     std::fs::create_dir_all(&args.output)

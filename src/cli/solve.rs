@@ -51,6 +51,25 @@ pub struct Args {
     /// regions.
     #[arg(long, value_name = "N|auto", conflicts_with = "no_decompose", value_parser = parse_tile)]
     pub tile: Option<TileSide>,
+    #[command(flatten)]
+    pub bag: BagSolveArgs,
+}
+
+/// Which maps of a bag to derive, and where the derived maps go.
+#[derive(clap::Args)]
+pub struct BagSolveArgs {
+    /// In a bag: the `nav_msgs/OccupancyGrid` topic whose messages are derived [default: /map].
+    #[arg(long, value_name = "TOPIC")]
+    pub topic: Option<String>,
+    /// In a bag: only the last message stamped at or before TIME (seconds, as its header stamp).
+    #[arg(long, value_name = "TIME", conflicts_with = "every")]
+    pub at: Option<f64>,
+    /// In a bag: every Nth message (the 1st, N+1st, ...) and the last.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub every: Option<u64>,
+    /// In the bag `-o X.mcap` writes: the topic of the derived maps.
+    #[arg(long, value_name = "TOPIC", default_value = "/map_derived")]
+    pub output_topic: String,
 }
 
 /// What `--tile` asks for.
@@ -146,19 +165,23 @@ impl SolverArgs {
 
 pub fn run(args: Args) -> miette::Result<()> {
     let program = args.rules.load()?;
+    if gridlore::format::bag::is_bag(&args.map) {
+        return super::solve_bag::run(&args, program);
+    }
+    if args.bag.topic.is_some() || args.bag.at.is_some() || args.bag.every.is_some() {
+        return Err(miette::miette!(
+            help = "give a bag: a ROS 2 .mcap, .db3 or bag folder, or a ROS 1 .bag",
+            "`--topic`, `--at` and `--every` choose messages of a bag, and `{}` is not one",
+            args.map.display()
+        ));
+    }
     if let Some(out) = &args.output {
         let mut inputs: Vec<&Path> = vec![&args.map];
         inputs.extend(args.rules.paths());
         ensure_not_input(out, &inputs)?;
         format::Format::of(out)?;
     }
-    if let Some(picture) = &args.picture {
-        let mut inputs: Vec<&Path> = vec![&args.map];
-        inputs.extend(args.rules.paths());
-        inputs.extend(args.output.as_deref());
-        super::render::ensure_png(picture)?;
-        ensure_not_input(picture, &inputs)?;
-    }
+    check_picture(&args)?;
     args.frame.check()?;
     let any = match args.tile {
         None => super::mapfile::read_any(&args.map)?,
@@ -173,15 +196,39 @@ pub fn run(args: Args) -> miette::Result<()> {
         format::AnyMap::Mass(m) => (gridlore::map::categorize(&m), Some(m)),
     };
     let frame = args.frame.frame_for(format::read_frame(&args.map, map.width(), map.height())?)?;
+    derive_and_write(&args, &program, map, masses, frame, &args.map.display().to_string())
+}
+
+/// Checks `--picture` before any work: a `.png` that is none of the inputs or the output.
+pub fn check_picture(args: &Args) -> miette::Result<()> {
+    if let Some(picture) = &args.picture {
+        let mut inputs: Vec<&Path> = vec![&args.map];
+        inputs.extend(args.rules.paths());
+        inputs.extend(args.output.as_deref());
+        super::render::ensure_png(picture)?;
+        ensure_not_input(picture, &inputs)?;
+    }
+    Ok(())
+}
+
+/// Derives a read map and writes what `args` ask for; `name` names the map in the summary.
+pub fn derive_and_write(
+    args: &Args,
+    program: &gridlore::ir::Program,
+    map: CategoricalMap,
+    masses: Option<gridlore::map::MassMap>,
+    frame: Option<gridlore::map::MapFrame>,
+    name: &str,
+) -> miette::Result<()> {
     let mut options = args.solver.options()?;
     options.evidence = masses.as_ref().map(|m| std::sync::Arc::new(Evidence::of_masses(m)));
-    let run = with_spinner(&map, || derive::run(&program, &map, &options))?;
+    let run = with_spinner(&map, || derive::run(program, &map, &options))?;
     let d = &run.derivation;
     let t = Instant::now();
     match &args.output {
         Some(out) if format::Format::of(out)? == format::Format::Npy => {
             let fused = masses.unwrap_or_else(|| map.map(|s| Mass::categorical(*s)));
-            let derived = strength::derived_masses(&program, &fused, &map, &run, args.mass_scale);
+            let derived = strength::derived_masses(program, &fused, &map, &run, args.mass_scale);
             format::write_mass(out, &derived, frame.as_ref())?;
         }
         Some(out) => print_warnings(&format::write_categorical(out, &d.derived, frame.as_ref())?),
@@ -194,7 +241,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     if args.json {
         outln!("{}", summary_json(&map, d, write))?;
     } else {
-        out!("{}", summary_text(&args.map.display().to_string(), &map, d, write))?;
+        out!("{}", summary_text(name, &map, d, write))?;
         for out in args.output.iter().chain(&args.picture) {
             outln!("wrote {}", out.display())?;
         }

@@ -13,6 +13,7 @@
 //! Every file stores rows top-down (the first row is y = h−1, SEMANTICS §2);
 //! the grids in memory are bottom row first. Readers and writers translate.
 
+pub mod bag;
 mod error;
 pub mod frame;
 pub mod npy;

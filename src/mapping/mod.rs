@@ -2,6 +2,7 @@
 //! simulated robot in a floor plan, and the ground truth derived from floor plans.
 
 pub mod align;
+pub mod bag_scans;
 pub mod carmen;
 pub mod distance;
 pub mod frame;

@@ -1,0 +1,218 @@
+//! `gridlore solve BAG --topic /map [--at TIME | --every N] -o derived.mcap`: the
+//! OccupancyGrid messages of a bag derived one after another, a live session
+//! carried from a message to the next while the geometry stays (only what
+//! changed is derived again), and the derived maps written as a bag on
+//! `/map_derived` with the input's stamps, frame, resolution and origin.
+//! `-o X.yaml` (or any map format) takes one message as `solve` takes a map.
+
+use super::mapfile::read_options;
+use super::outputs::{ensure_not_input, errln, outln, print_warnings};
+use super::solve::{check_picture, derive_and_write, Args};
+use gridlore::format::bag::grids::{read_grids, GridMessage};
+use gridlore::format::bag::messages::OccupancyGrid;
+use gridlore::format::bag::write::{occupancy_mcap, Stamped};
+use gridlore::format::output::write_atomically;
+use gridlore::format::{self, AnyMap};
+use gridlore::ir::Program;
+use gridlore::map::evidence::Evidence;
+use gridlore::map::{categorize, CategoricalMap, Cell, Mass};
+use gridlore::session::{Session, SessionOptions};
+use miette::IntoDiagnostic;
+use std::io::Write;
+use std::path::Path;
+use std::time::Instant;
+
+/// Whether `path` asks for a bag: `.mcap`.
+fn is_mcap(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+}
+
+/// The messages `--at` or `--every` select (all of them without either).
+fn select<'a>(grids: &'a [GridMessage], args: &Args, bag: &Path) -> miette::Result<Vec<&'a GridMessage>> {
+    if let Some(at) = args.bag.at {
+        let limit = (at * 1e9).floor();
+        return match grids.iter().rev().find(|g| (g.grid.stamp as f64) <= limit) {
+            Some(g) => Ok(vec![g]),
+            None => Err(miette::miette!(
+                help = "`gridlore info` on the bag shows its time span",
+                "`{}`: no message on the topic is stamped at or before {at} s",
+                bag.display()
+            )),
+        };
+    }
+    let every = args.bag.every.map_or(1, |n| usize::try_from(n).unwrap_or(usize::MAX));
+    let last = grids.len().saturating_sub(1);
+    Ok(grids.iter().enumerate().filter(|(i, _)| i % every == 0 || *i == last).map(|(_, g)| g).collect())
+}
+
+/// A message's map as the rules read it: states, and masses when it has grades.
+fn map_of(g: &GridMessage, bag: &Path) -> miette::Result<(CategoricalMap, Option<gridlore::map::MassMap>)> {
+    let any = g.grid.to_map(read_options().ambiguous).ok_or_else(|| {
+        miette::miette!(
+            "`{}`: message {} is an empty grid ({} × {} cells)",
+            bag.display(),
+            g.index,
+            g.grid.width,
+            g.grid.height
+        )
+    })?;
+    Ok(match any {
+        AnyMap::Categorical(m) => (m, None),
+        AnyMap::Mass(m) => (categorize(&m), Some(m)),
+    })
+}
+
+pub fn run(args: &Args, program: Program) -> miette::Result<()> {
+    let topic = args.bag.topic.as_deref().unwrap_or("/map");
+    let mut inputs: Vec<&Path> = vec![&args.map];
+    inputs.extend(args.rules.paths());
+    if let Some(out) = &args.output {
+        ensure_not_input(out, &inputs)?;
+        if !is_mcap(out) {
+            format::Format::of(out)?;
+        }
+    }
+    check_picture(args)?;
+    if args.tile.is_some() {
+        return Err(miette::miette!(
+            "`--tile` derives one large map; a bag's maps are derived whole, one message after another"
+        ));
+    }
+    let (grids, _) = read_grids(&args.map, topic)?;
+    let chosen = select(&grids, args, &args.map)?;
+    if chosen.is_empty() {
+        return Err(miette::miette!("`{}`: topic `{topic}` holds no message", args.map.display()));
+    }
+    let many_out = args.output.as_deref().is_some_and(is_mcap);
+    if !many_out && (chosen.len() > 1 || args.picture.is_some() && chosen.len() > 1) {
+        return match &args.output {
+            Some(out) => Err(miette::miette!(
+                help = "choose one with `--at TIME`, or write them all to a bag: `-o derived.mcap`",
+                "`{}` holds one map and topic `{topic}` has {} messages",
+                out.display(),
+                chosen.len()
+            )),
+            None => derive_all(args, program, topic, &chosen),
+        };
+    }
+    if !many_out {
+        let g = chosen[0];
+        let (map, masses) = map_of(g, &args.map)?;
+        let frame = args.frame.frame_for(Some(g.grid.frame()))?;
+        let name = format!("{} {topic} message {}", args.map.display(), g.index);
+        return derive_and_write(args, &program, map, masses, frame, &name);
+    }
+    derive_all(args, program, topic, &chosen)
+}
+
+/// One derived message: what the summary tells.
+#[derive(serde::Serialize)]
+struct Derived {
+    index: u64,
+    stamp: f64,
+    width: u32,
+    height: u32,
+    /// Cells the rules changed.
+    changed: usize,
+    /// Whether a new session derived the map whole (first message, or the geometry changed).
+    whole: bool,
+    seconds: f64,
+}
+
+/// Derives every chosen message with a live session and writes the bag (`-o X.mcap`) if asked.
+fn derive_all(args: &Args, program: Program, topic: &str, chosen: &[&GridMessage]) -> miette::Result<()> {
+    let options = SessionOptions::of(&args.solver.options()?);
+    let bar = super::progress::bar(chosen.len() as u64, "{msg} {wide_bar} {pos}/{len} maps").with_message("deriving");
+    let mut session: Option<(Session, &OccupancyGrid)> = None;
+    let mut out: Vec<(OccupancyGrid, i64)> = Vec::with_capacity(chosen.len());
+    let mut report = Vec::with_capacity(chosen.len());
+    let mut conflicts = 0usize;
+    for g in chosen {
+        let t = Instant::now();
+        let (map, masses) = map_of(g, &args.map)?;
+        let whole = !matches!(&session, Some((_, prev)) if prev.same_geometry(&g.grid));
+        if whole {
+            let evidence = masses.as_ref().map(Evidence::of_masses);
+            session = Some((Session::new(program.clone(), map.clone(), evidence, options.clone())?, &g.grid));
+        } else if let Some((s, prev)) = &mut session {
+            update(s, prev, &g.grid, &map, masses.as_ref())?;
+            *prev = &g.grid;
+        }
+        let Some((s, _)) = &session else { continue };
+        let derived = s.derived();
+        let changed = map.cells().iter().zip(derived.cells()).filter(|(a, b)| a != b).count();
+        let (grid, c) = g.grid.with_cells(derived);
+        conflicts += c;
+        out.push((grid, g.log_time));
+        report.push(Derived {
+            index: g.index,
+            stamp: g.grid.stamp as f64 / 1e9,
+            width: g.grid.width,
+            height: g.grid.height,
+            changed,
+            whole,
+            seconds: t.elapsed().as_secs_f64(),
+        });
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if let Some(path) = &args.output {
+        let maps: Vec<Stamped<'_>> = out.iter().map(|(grid, log_time)| Stamped { grid, log_time: *log_time }).collect();
+        let bytes = occupancy_mcap(&args.bag.output_topic, &maps)
+            .map_err(|e| miette::miette!("cannot encode the derived maps as MCAP: {e}"))?;
+        write_atomically(path, |w| w.write_all(&bytes))
+            .map_err(|error| format::FormatError::Write { path: path.clone(), error })?;
+    }
+    if conflicts > 0 {
+        print_warnings(&[format!(
+            "{conflicts} conflict cell(s) written as unknown (−1): ROS maps have no conflict value"
+        )]);
+    }
+    if args.json {
+        let json = serde_json::json!({
+            "bag": args.map.display().to_string(),
+            "topic": topic,
+            "output_topic": args.output.as_ref().map(|_| &args.bag.output_topic),
+            "messages": report,
+        });
+        outln!("{}", serde_json::to_string(&json).into_diagnostic()?)?;
+    } else {
+        for d in &report {
+            outln!(
+                "{topic} message {} (stamp {:.3} s): {} × {} cells, {} changed by the rules, {} in {:.1} ms",
+                d.index,
+                d.stamp,
+                d.width,
+                d.height,
+                d.changed,
+                if d.whole { "derived whole" } else { "updated" },
+                d.seconds * 1000.0
+            )?;
+        }
+        if let Some(path) = &args.output {
+            errln!("wrote {} derived map(s) on `{}` to {}", out.len(), args.bag.output_topic, path.display());
+        }
+    }
+    Ok(())
+}
+
+/// Sets in the session the cells whose value differs from the previous message's.
+fn update(
+    session: &mut Session,
+    before: &OccupancyGrid,
+    now: &OccupancyGrid,
+    map: &CategoricalMap,
+    masses: Option<&gridlore::map::MassMap>,
+) -> miette::Result<()> {
+    let changed: Vec<usize> = (0..map.len()).filter(|&i| before.data.get(i) != now.data.get(i)).collect();
+    if masses.is_some() || session.evidence().is_some() {
+        let mass = |i: usize| masses.map_or(Mass::categorical(map.cells()[i]), |m| m.cells()[i]);
+        let cells: Vec<(Cell, Mass)> = changed.iter().map(|&i| (map.cell_at(i), mass(i))).collect();
+        session.set_masses(&cells)?;
+    } else {
+        let cells: Vec<(Cell, gridlore::map::State)> =
+            changed.iter().map(|&i| (map.cell_at(i), map.cells()[i])).collect();
+        session.set_states(&cells)?;
+    }
+    Ok(())
+}
