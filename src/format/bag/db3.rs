@@ -12,6 +12,7 @@ use std::path::Path;
 /// [`BagError::Corrupt`] when SQLite cannot open or read the file (or it lacks rosbag2's tables), or what the sink
 /// returns.
 pub fn read(path: &Path, sink: &mut Sink<'_>) -> Result<(), BagError> {
+    check_length(path)?;
     let fail = |at: Location| move |e: rusqlite::Error| BagError::corrupt(path, Container::Sqlite, at, e.to_string());
     let start = Location::Row(0);
     // Read-only and immutable: nothing (no journal, no lock file) is written beside the bag.
@@ -50,6 +51,35 @@ pub fn read(path: &Path, sink: &mut Sink<'_>) -> Result<(), BagError> {
             )
         })?;
         sink.message(i, Message { time, data, at: last })?;
+    }
+    Ok(())
+}
+
+/// Fails on a file shorter than the pages its header counts: SQLite reads a
+/// cut file whose lost pages are free without a word, and a bag cut short must
+/// not pass for a shorter recording.
+fn check_length(path: &Path) -> Result<(), BagError> {
+    let io = |source| BagError::Io { path: path.to_path_buf(), source };
+    let mut file = std::fs::File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    let mut header = [0u8; 100];
+    let short =
+        || BagError::corrupt(path, Container::Sqlite, Location::Byte(len), "the file ends inside the SQLite header");
+    std::io::Read::read_exact(&mut file, &mut header).map_err(|_| short())?;
+    let be32 = |at: usize| u32::from_be_bytes([header[at], header[at + 1], header[at + 2], header[at + 3]]);
+    let page_size = match u16::from_be_bytes([header[16], header[17]]) {
+        1 => 65536,
+        n => u64::from(n),
+    };
+    // The page count is valid when the change counter matches "version-valid-for" (SQLite's file format, §1.3.7).
+    let pages = u64::from(be32(28));
+    if be32(24) == be32(92) && pages > 0 && page_size * pages > len {
+        return Err(BagError::corrupt(
+            path,
+            Container::Sqlite,
+            Location::Byte(len),
+            format!("its header counts {pages} pages of {page_size} bytes, {} bytes, but the file has {len}: it was cut short", page_size * pages),
+        ));
     }
     Ok(())
 }

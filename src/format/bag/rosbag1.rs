@@ -14,6 +14,7 @@ const MAGIC: &[u8] = b"#ROSBAG V2.0\n";
 const CHUNK_LIMIT: u64 = 1 << 30;
 
 const OP_MESSAGE: u8 = 0x02;
+const OP_BAG_HEADER: u8 = 0x03;
 const OP_CHUNK: u8 = 0x05;
 const OP_CONNECTION: u8 = 0x07;
 
@@ -59,6 +60,8 @@ fn split_u32(b: &[u8]) -> Option<(u32, &[u8])> {
 /// The state of a read: connections by id.
 struct Reader<'p, 's, 'w> {
     path: &'p Path,
+    /// The file's length: the bag header's index must lie within it.
+    len: u64,
     sink: &'s mut Sink<'w>,
     connections: HashMap<u32, usize>,
 }
@@ -115,7 +118,20 @@ impl Reader<'_, '_, '_> {
                     rest = tail;
                 }
             }
-            // The bag header, index data and chunk info: what a linear read does not need.
+            OP_BAG_HEADER => {
+                // The index is written last: a bag cut short has lost it (rosbag's "unindexed bag").
+                let index = match fields.get("index_pos") {
+                    Some(&[a, b, c, d, e, f, g, h]) => u64::from_le_bytes([a, b, c, d, e, f, g, h]),
+                    _ => return Err(self.corrupt(at, "the bag header lacks an 8-byte `index_pos`")),
+                };
+                if index == 0 || index > self.len {
+                    return Err(self.corrupt(
+                        at,
+                        format!("its index should start at byte {index}, but the file has {} bytes: it was cut short or never closed", self.len),
+                    ));
+                }
+            }
+            // Index data and chunk info: what a linear read does not need.
             _ => {}
         }
         Ok(())
@@ -169,7 +185,7 @@ pub fn read(path: &Path, sink: &mut Sink<'_>) -> Result<(), BagError> {
     let file = std::fs::File::open(path).map_err(io)?;
     let len = file.metadata().map_err(io)?.len();
     let mut file = BufReader::new(file);
-    let mut reader = Reader { path, sink, connections: HashMap::new() };
+    let mut reader = Reader { path, len, sink, connections: HashMap::new() };
     match read_exact(&mut file, MAGIC.len() as u64).map_err(io)? {
         Ok(magic) if magic == MAGIC => {}
         _ => return Err(reader.corrupt(0, "the file does not start with `#ROSBAG V2.0`")),

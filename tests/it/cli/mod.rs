@@ -1,5 +1,6 @@
 //! The command line: each command end to end.
 
+mod bags;
 mod check;
 mod fmt;
 mod frames;
