@@ -99,7 +99,7 @@ pub fn read_bag_scans(path: &Path, topics: &ScanTopics) -> Result<BagScans, BagE
             type_name: topic.type_name.clone(),
             index: topic.count,
             at: message.at,
-            reason,
+            reason: Box::new(reason),
         };
         if topic.name == topics.scan {
             raw.push(LaserScan::decode(message.data, encoding).map_err(fail)?);

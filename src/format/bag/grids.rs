@@ -37,7 +37,7 @@ pub fn read_grids(path: &Path, topic: &str) -> Result<(Vec<GridMessage>, Vec<Top
             type_name: t.type_name.clone(),
             index: t.count,
             at: m.at,
-            reason,
+            reason: Box::new(reason),
         })?;
         grids.push(GridMessage { log_time: m.time, index: t.count, grid });
         Ok(())

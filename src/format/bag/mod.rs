@@ -1,7 +1,7 @@
 //! Robot bags: ROS 2 MCAP ([`mcap`]) and SQLite ([`db3`]) files and folders,
 //! ROS 1 `.bag` files ([`rosbag1`]); the messages gridlore uses decoded from
 //! CDR or the ROS 1 serialisation ([`messages`]); the TF tree ([`tf`]); and an
-//! MCAP writer of derived maps ([`write`]).
+//! MCAP writer of derived maps ([`mod@write`]).
 //!
 //! A container is told by its first bytes, not its name. Every length and
 //! offset read from a file is checked: a truncated or corrupt bag is a
@@ -168,8 +168,8 @@ pub enum BagError {
         index: u64,
         /// Where it is.
         at: Location,
-        /// What is wrong.
-        reason: WireError,
+        /// What is wrong (boxed: it would double the size of every bag result).
+        reason: Box<WireError>,
     },
     /// The topic asked for is not in the bag.
     #[error("`{}` has no topic `{topic}`", path.display())]

@@ -160,8 +160,11 @@ impl Reader<'_, '_, '_> {
     }
 }
 
+/// A record's header, its data, and the bytes after it.
+type Split<'a> = (&'a [u8], &'a [u8], &'a [u8]);
+
 /// A record at the front of `b`: its header, data and what follows.
-fn split_record(b: &[u8]) -> Result<(&[u8], &[u8], &[u8]), &'static str> {
+fn split_record(b: &[u8]) -> Result<Split<'_>, &'static str> {
     let (hlen, rest) = split_u32(b).ok_or("a record's header length is cut short")?;
     let header = rest.get(..hlen as usize).ok_or("a record's header runs past the end")?;
     let (dlen, rest) = split_u32(&rest[hlen as usize..]).ok_or("a record's data length is cut short")?;
