@@ -8,19 +8,17 @@
 use super::mapfile::read_options;
 use super::outputs::{ensure_not_input, errln, outln, print_warnings};
 use super::solve::{check_picture, derive_and_write, Args};
-use gridlore::format::bag::grids::{read_grids, GridMessage};
-use gridlore::format::bag::messages::OccupancyGrid;
+use gridlore::format::bag::grids::{self, read_grids, GridMessage};
 use gridlore::format::bag::write::{occupancy_mcap, Stamped};
 use gridlore::format::output::write_atomically;
 use gridlore::format::{self, AnyMap};
 use gridlore::ir::Program;
-use gridlore::map::evidence::Evidence;
-use gridlore::map::{categorize, CategoricalMap, Cell, Mass};
-use gridlore::session::{Session, SessionOptions};
+use gridlore::map::{categorize, CategoricalMap};
+use gridlore::session::grids::{derive_grids, DerivedGrid};
+use gridlore::session::SessionOptions;
 use miette::IntoDiagnostic;
 use std::io::Write;
 use std::path::Path;
-use std::time::Instant;
 
 /// Whether `path` asks for a bag: `.mcap`.
 fn is_mcap(path: &Path) -> bool {
@@ -29,20 +27,16 @@ fn is_mcap(path: &Path) -> bool {
 
 /// The messages `--at` or `--every` select (all of them without either).
 fn select<'a>(grids: &'a [GridMessage], args: &Args, bag: &Path) -> miette::Result<Vec<&'a GridMessage>> {
-    if let Some(at) = args.bag.at {
-        let limit = (at * 1e9).floor();
-        return match grids.iter().rev().find(|g| (g.grid.stamp as f64) <= limit) {
-            Some(g) => Ok(vec![g]),
-            None => Err(miette::miette!(
-                help = "`gridlore info` on the bag shows its time span",
-                "`{}`: no message on the topic is stamped at or before {at} s",
-                bag.display()
-            )),
-        };
+    let every = args.bag.every.map(|n| usize::try_from(n).unwrap_or(usize::MAX));
+    let chosen = grids::select(grids, args.bag.at, every);
+    match args.bag.at {
+        Some(at) if chosen.is_empty() => Err(miette::miette!(
+            help = "`gridlore info` on the bag shows its time span",
+            "`{}`: no message on the topic is stamped at or before {at} s",
+            bag.display()
+        )),
+        _ => Ok(chosen),
     }
-    let every = args.bag.every.map_or(1, |n| usize::try_from(n).unwrap_or(usize::MAX));
-    let last = grids.len().saturating_sub(1);
-    Ok(grids.iter().enumerate().filter(|(i, _)| i % every == 0 || *i == last).map(|(_, g)| g).collect())
 }
 
 /// A message's map as the rules read it: states, and masses when it has grades.
@@ -105,114 +99,66 @@ pub fn run(args: &Args, program: Program) -> miette::Result<()> {
     derive_all(args, program, topic, &chosen)
 }
 
-/// One derived message: what the summary tells.
-#[derive(serde::Serialize)]
-struct Derived {
-    index: u64,
-    stamp: f64,
-    width: u32,
-    height: u32,
-    /// Cells the rules changed.
-    changed: usize,
-    /// Whether a new session derived the map whole (first message, or the geometry changed).
-    whole: bool,
-    seconds: f64,
-}
-
 /// Derives every chosen message with a live session and writes the bag (`-o X.mcap`) if asked.
 fn derive_all(args: &Args, program: Program, topic: &str, chosen: &[&GridMessage]) -> miette::Result<()> {
     let options = SessionOptions::of(&args.solver.options()?);
     let bar = super::progress::bar(chosen.len() as u64, "{msg} {wide_bar} {pos}/{len} maps").with_message("deriving");
-    let mut session: Option<(Session, &OccupancyGrid)> = None;
-    let mut out: Vec<(OccupancyGrid, i64)> = Vec::with_capacity(chosen.len());
-    let mut report = Vec::with_capacity(chosen.len());
-    let mut conflicts = 0usize;
-    for g in chosen {
-        let t = Instant::now();
-        let (map, masses) = map_of(g, &args.map)?;
-        let whole = !matches!(&session, Some((_, prev)) if prev.same_geometry(&g.grid));
-        if whole {
-            let evidence = masses.as_ref().map(Evidence::of_masses);
-            session = Some((Session::new(program.clone(), map.clone(), evidence, options.clone())?, &g.grid));
-        } else if let Some((s, prev)) = &mut session {
-            update(s, prev, &g.grid, &map, masses.as_ref())?;
-            *prev = &g.grid;
-        }
-        let Some((s, _)) = &session else { continue };
-        let derived = s.derived();
-        let changed = map.cells().iter().zip(derived.cells()).filter(|(a, b)| a != b).count();
-        let (grid, c) = g.grid.with_cells(derived);
-        conflicts += c;
-        out.push((grid, g.log_time));
-        report.push(Derived {
-            index: g.index,
-            stamp: g.grid.stamp as f64 / 1e9,
-            width: g.grid.width,
-            height: g.grid.height,
-            changed,
-            whole,
-            seconds: t.elapsed().as_secs_f64(),
-        });
-        bar.inc(1);
-    }
+    let derived =
+        derive_grids(&program, chosen, &options, read_options().ambiguous, &|done| bar.set_position(done as u64))
+            .map_err(|e| miette::Report::new(e).wrap_err(format!("`{}` topic `{topic}`", args.map.display())))?;
     bar.finish_and_clear();
     if let Some(path) = &args.output {
-        let maps: Vec<Stamped<'_>> = out.iter().map(|(grid, log_time)| Stamped { grid, log_time: *log_time }).collect();
+        let maps: Vec<Stamped<'_>> = derived.iter().map(|d| Stamped { grid: &d.grid, log_time: d.log_time }).collect();
         let bytes = occupancy_mcap(&args.bag.output_topic, &maps)
             .map_err(|e| miette::miette!("cannot encode the derived maps as MCAP: {e}"))?;
         write_atomically(path, |w| w.write_all(&bytes))
             .map_err(|error| format::FormatError::Write { path: path.clone(), error })?;
     }
+    let conflicts: usize = derived.iter().map(|d| d.conflicts).sum();
     if conflicts > 0 {
         print_warnings(&[format!(
             "{conflicts} conflict cell(s) written as unknown (−1): ROS maps have no conflict value"
         )]);
     }
+    let stamp = |d: &DerivedGrid| d.grid.stamp as f64 / 1e9;
     if args.json {
+        let messages: Vec<serde_json::Value> = derived
+            .iter()
+            .map(|d| {
+                serde_json::json!({
+                    "index": d.index,
+                    "stamp": stamp(d),
+                    "width": d.grid.width,
+                    "height": d.grid.height,
+                    "changed": d.changed,
+                    "whole": d.whole,
+                    "seconds": d.seconds,
+                })
+            })
+            .collect();
         let json = serde_json::json!({
             "bag": args.map.display().to_string(),
             "topic": topic,
             "output_topic": args.output.as_ref().map(|_| &args.bag.output_topic),
-            "messages": report,
+            "messages": messages,
         });
         outln!("{}", serde_json::to_string(&json).into_diagnostic()?)?;
     } else {
-        for d in &report {
+        for d in &derived {
             outln!(
                 "{topic} message {} (stamp {:.3} s): {} × {} cells, {} changed by the rules, {} in {:.1} ms",
                 d.index,
-                d.stamp,
-                d.width,
-                d.height,
+                stamp(d),
+                d.grid.width,
+                d.grid.height,
                 d.changed,
                 if d.whole { "derived whole" } else { "updated" },
                 d.seconds * 1000.0
             )?;
         }
         if let Some(path) = &args.output {
-            errln!("wrote {} derived map(s) on `{}` to {}", out.len(), args.bag.output_topic, path.display());
+            errln!("wrote {} derived map(s) on `{}` to {}", derived.len(), args.bag.output_topic, path.display());
         }
-    }
-    Ok(())
-}
-
-/// Sets in the session the cells whose value differs from the previous message's.
-fn update(
-    session: &mut Session,
-    before: &OccupancyGrid,
-    now: &OccupancyGrid,
-    map: &CategoricalMap,
-    masses: Option<&gridlore::map::MassMap>,
-) -> miette::Result<()> {
-    let changed: Vec<usize> = (0..map.len()).filter(|&i| before.data.get(i) != now.data.get(i)).collect();
-    if masses.is_some() || session.evidence().is_some() {
-        let mass = |i: usize| masses.map_or(Mass::categorical(map.cells()[i]), |m| m.cells()[i]);
-        let cells: Vec<(Cell, Mass)> = changed.iter().map(|&i| (map.cell_at(i), mass(i))).collect();
-        session.set_masses(&cells)?;
-    } else {
-        let cells: Vec<(Cell, gridlore::map::State)> =
-            changed.iter().map(|&i| (map.cell_at(i), map.cells()[i])).collect();
-        session.set_states(&cells)?;
     }
     Ok(())
 }

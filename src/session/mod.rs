@@ -61,6 +61,7 @@
 //! assert!(update.changed.is_empty(), "the derived map is as before");
 //! ```
 
+pub mod grids;
 pub mod log_replay;
 mod ops;
 mod parts;

@@ -112,3 +112,15 @@ impl OccupancyGrid {
         (OccupancyGrid { data, ..self.clone() }, conflicts)
     }
 }
+
+/// The messages `solve --at`/`--every` pick: with `at` (seconds) the last one stamped at or before
+/// it (none if all are later); with `every` N the 1st, N+1st, ... and the last; else all.
+pub fn select(grids: &[GridMessage], at: Option<f64>, every: Option<usize>) -> Vec<&GridMessage> {
+    if let Some(at) = at {
+        let limit = (at * 1e9).floor();
+        return grids.iter().rev().find(|g| (g.grid.stamp as f64) <= limit).into_iter().collect();
+    }
+    let every = every.unwrap_or(1).max(1);
+    let last = grids.len().saturating_sub(1);
+    grids.iter().enumerate().filter(|(i, _)| i % every == 0 || *i == last).map(|(_, g)| g).collect()
+}
