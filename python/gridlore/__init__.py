@@ -46,6 +46,10 @@ __all__ = [
     "write_map",
     "from_occupancy_grid",
     "to_occupancy_grid",
+    "BagMap",
+    "bag_topics",
+    "read_bag",
+    "derive_bag",
 ]
 
 __version__ = _gridlore.VERSION
@@ -229,3 +233,67 @@ def to_occupancy_grid(codes: Any) -> np.ndarray:
     out[c == EMPTY] = 0
     out[c == OCCUPIED] = 100
     return out[::-1].reshape(-1).copy()
+
+
+class BagMap(NamedTuple):
+    """One ``nav_msgs/OccupancyGrid`` message of a bag, as :func:`read_bag` gives it."""
+
+    log_time: int
+    """When it was recorded, nanoseconds."""
+    stamp: int
+    """Its header stamp, nanoseconds."""
+    frame_id: str
+    """Its header frame."""
+    index: int
+    """Its number on the topic, from 1."""
+    map: np.ndarray
+    """State codes ``(h, w)``, or masses ``(h, w, 4)`` when a cell is graded (1..99); top row first."""
+    frame: Frame
+    """Its resolution and origin."""
+
+
+def bag_topics(path: Union[str, "os.PathLike[str]"]) -> List[Dict[str, Any]]:
+    """The topics of a bag (ROS 2 ``.mcap``, ``.db3`` or bag folder, ROS 1 ``.bag``), as ``gridlore info --json``
+    lists them: ``name``, ``type``, ``count``, and ``start`` / ``end`` in seconds."""
+    return json.loads(_gridlore.bag_topics_json(path))
+
+
+def read_bag(path: Union[str, "os.PathLike[str]"], topic: str = "/map", ambiguous: str = "conflict") -> List[BagMap]:
+    """The OccupancyGrid messages on ``topic`` of a bag, as ``gridlore solve BAG --topic`` reads them.
+
+    -1 is unknown, 0 empty, 100 occupied; a value 1..99 (map_server's ``scale`` grades) is an observed
+    cell between the thresholds, kept as masses like a graded ROS map (SEMANTICS §2.5), whose state is
+    ``ambiguous`` (``"conflict"`` or ``"unknown"``). A corrupt or cut bag is a :class:`MapError` naming
+    the byte.
+    """
+    out = []
+    for log_time, stamp, frame_id, index, values, shape, frame in _gridlore.read_bag_maps(path, topic, _ambiguous(ambiguous)):
+        out.append(BagMap(log_time, stamp, frame_id, index, values.reshape(shape), Frame(*frame)))
+    return out
+
+
+def derive_bag(
+    path: Union[str, "os.PathLike[str]"],
+    output: Optional[Union[str, "os.PathLike[str]"]] = None,
+    topic: str = "/map",
+    output_topic: str = "/map_derived",
+    rules: Optional[str] = None,
+    params: Optional[Mapping[str, Any]] = None,
+    at: Optional[float] = None,
+    every: Optional[int] = None,
+    threads: int = 0,
+    ambiguous: str = "conflict",
+) -> List[Dict[str, Any]]:
+    """Derive the OccupancyGrid messages of a bag, as ``gridlore solve BAG --topic T -o X.mcap``.
+
+    Each message on ``topic`` (or the last one stamped at or before ``at`` seconds, or every
+    ``every``-th and the last) is derived with the rules, a live session carried between messages of
+    the same geometry; with ``output`` the derived maps go to an MCAP bag on ``output_topic`` with the
+    input's stamps, frame, resolution and origin (-1 / 0 / 100). Returns one report a message (``index``,
+    ``stamp``, ``changed``, ``whole``, ...), the ``messages`` of ``gridlore solve BAG --json``.
+    """
+    out = None if output is None else os.fspath(output)
+    report = _gridlore.derive_bag_json(
+        path, out, topic, output_topic, rules, _params(params), at, every, threads, _ambiguous(ambiguous)
+    )
+    return json.loads(report)

@@ -41,6 +41,22 @@ def write_map(
     array: Union[npt.NDArray[np.uint8], npt.NDArray[np.float64]],
     frame: Optional[Tuple[float, float, float, float]],
 ) -> List[str]: ...
+def read_bag_maps(
+    path: "str | os.PathLike[str]", topic: str, ambiguous_unknown: bool
+) -> List[Tuple[int, int, str, int, Union[npt.NDArray[np.uint8], npt.NDArray[np.float64]], List[int], Tuple[float, float, float, float]]]: ...
+def bag_topics_json(path: "str | os.PathLike[str]") -> str: ...
+def derive_bag_json(
+    path: "str | os.PathLike[str]",
+    output: Optional[str],
+    topic: str,
+    output_topic: str,
+    rules: Optional[str],
+    params: List[Tuple[str, str]],
+    at: Optional[float],
+    every: Optional[int],
+    threads: int,
+    ambiguous_unknown: bool,
+) -> str: ...
 def tile_plan(
     map: "str | os.PathLike[str]",
     rules: Optional[str],

@@ -18,6 +18,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
+mod bags;
 mod tiles;
 mod wire;
 
@@ -37,7 +38,7 @@ create_exception!(
 );
 
 /// The diagnostic as `gridlore check` renders it (source, labels, help), without colour.
-fn rendered(d: &dyn miette::Diagnostic) -> String {
+pub(crate) fn rendered(d: &dyn miette::Diagnostic) -> String {
     let mut out = String::new();
     let handler = miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode_nocolor());
     match handler.render_report(&mut out, d) {
@@ -59,7 +60,7 @@ fn derive_error(e: &derive::DeriveError) -> PyErr {
 }
 
 /// The program: `rules` (a `.rules` text) or the paper's office rules, with `params` overrides.
-fn program(rules: Option<&str>, params: &[(String, String)]) -> PyResult<Program> {
+pub(crate) fn program(rules: Option<&str>, params: &[(String, String)]) -> PyResult<Program> {
     let (name, text) = match rules {
         Some(text) => ("rules", text),
         None => (gridlore::OFFICE_RULES_NAME, gridlore::OFFICE_RULES),
@@ -147,7 +148,7 @@ fn options(timeout: Option<f64>, threads: usize, evidence: Option<Evidence>) -> 
 }
 
 /// Flat state codes of a categorical map, top row first.
-fn codes(map: &CategoricalMap) -> Vec<u8> {
+pub(crate) fn codes(map: &CategoricalMap) -> Vec<u8> {
     let w = map.width() as usize;
     map.cells().chunks_exact(w.max(1)).rev().flatten().map(|s| s.mask()).collect()
 }
@@ -228,7 +229,7 @@ fn read_map<'py>(
     Ok((values, shape, frame))
 }
 
-fn mass_values(m: &MassMap) -> Vec<f64> {
+pub(crate) fn mass_values(m: &MassMap) -> Vec<f64> {
     let w = m.width() as usize;
     m.cells().chunks_exact(w.max(1)).rev().flatten().flat_map(|c| c.0).collect()
 }
@@ -259,6 +260,9 @@ fn _gridlore(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(explain_json, m)?)?;
     m.add_function(wrap_pyfunction!(read_map, m)?)?;
     m.add_function(wrap_pyfunction!(write_map, m)?)?;
+    m.add_function(wrap_pyfunction!(bags::read_bag_maps, m)?)?;
+    m.add_function(wrap_pyfunction!(bags::bag_topics_json, m)?)?;
+    m.add_function(wrap_pyfunction!(bags::derive_bag_json, m)?)?;
     tiles::register(m)?;
     m.add("GridloreError", m.py().get_type::<GridloreError>())?;
     m.add("RulesError", m.py().get_type::<RulesError>())?;

@@ -70,6 +70,10 @@ pub struct BagSolveArgs {
     /// In the bag `-o X.mcap` writes: the topic of the derived maps.
     #[arg(long, value_name = "TOPIC", default_value = "/map_derived")]
     pub output_topic: String,
+    /// In the bag `-o X.mcap` writes: also the derived masses (belief and plausibility of occupied
+    /// and empty, conflict) as a `foxglove_msgs/msg/Grid` on this topic, for Foxglove's 3D panel.
+    #[arg(long, value_name = "TOPIC")]
+    pub masses_topic: Option<String>,
 }
 
 /// What `--tile` asks for.

@@ -67,6 +67,9 @@ pub fn run(args: &Args, program: Program) -> miette::Result<()> {
         }
     }
     check_picture(args)?;
+    if args.bag.masses_topic.is_some() && !args.output.as_deref().is_some_and(is_mcap) {
+        return Err(miette::miette!("`--masses-topic` is a topic of the bag `-o X.mcap` writes"));
+    }
     if args.tile.is_some() {
         return Err(miette::miette!(
             "`--tile` derives one large map; a bag's maps are derived whole, one message after another"
@@ -99,6 +102,16 @@ pub fn run(args: &Args, program: Program) -> miette::Result<()> {
     derive_all(args, program, topic, &chosen)
 }
 
+/// The derived masses of one message (SEMANTICS §3.10), from a whole derivation: the keep costs need its model.
+fn derived_masses(args: &Args, program: &Program, g: &GridMessage) -> miette::Result<gridlore::map::MassMap> {
+    let (map, masses) = map_of(g, &args.map)?;
+    let mut options = args.solver.options()?;
+    options.evidence = masses.as_ref().map(|m| std::sync::Arc::new(gridlore::map::evidence::Evidence::of_masses(m)));
+    let run = gridlore::derive::run(program, &map, &options)?;
+    let fused = masses.unwrap_or_else(|| map.map(|s| gridlore::map::Mass::categorical(*s)));
+    Ok(gridlore::explain::strength::derived_masses(program, &fused, &map, &run, args.mass_scale))
+}
+
 /// Derives every chosen message with a live session and writes the bag (`-o X.mcap`) if asked.
 fn derive_all(args: &Args, program: Program, topic: &str, chosen: &[&GridMessage]) -> miette::Result<()> {
     let options = SessionOptions::of(&args.solver.options()?);
@@ -107,9 +120,18 @@ fn derive_all(args: &Args, program: Program, topic: &str, chosen: &[&GridMessage
         derive_grids(&program, chosen, &options, read_options().ambiguous, &|done| bar.set_position(done as u64))
             .map_err(|e| miette::Report::new(e).wrap_err(format!("`{}` topic `{topic}`", args.map.display())))?;
     bar.finish_and_clear();
+    let masses = match &args.bag.masses_topic {
+        Some(_) => chosen.iter().map(|g| derived_masses(args, &program, g)).collect::<miette::Result<Vec<_>>>()?,
+        None => Vec::new(),
+    };
     if let Some(path) = &args.output {
-        let maps: Vec<Stamped<'_>> = derived.iter().map(|d| Stamped { grid: &d.grid, log_time: d.log_time }).collect();
-        let bytes = occupancy_mcap(&args.bag.output_topic, &maps)
+        let maps: Vec<Stamped<'_>> = derived
+            .iter()
+            .enumerate()
+            .map(|(i, d)| Stamped { grid: &d.grid, log_time: d.log_time, masses: masses.get(i) })
+            .collect();
+        let masses_topic = args.bag.masses_topic.as_deref().unwrap_or_default();
+        let bytes = occupancy_mcap(&args.bag.output_topic, masses_topic, &maps)
             .map_err(|e| miette::miette!("cannot encode the derived maps as MCAP: {e}"))?;
         write_atomically(path, |w| w.write_all(&bytes))
             .map_err(|error| format::FormatError::Write { path: path.clone(), error })?;

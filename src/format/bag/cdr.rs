@@ -98,6 +98,11 @@ impl CdrWriter {
         self.bytes.resize(aligned, 0);
     }
 
+    /// A `uint8`.
+    pub fn u8(&mut self, v: u8) {
+        self.bytes.push(v);
+    }
+
     /// A `uint32`.
     pub fn u32(&mut self, v: u32) {
         self.align(4);

@@ -1,7 +1,7 @@
 //! Robot bags: ROS 2 MCAP ([`mcap`]) and SQLite ([`db3`]) files and folders,
 //! ROS 1 `.bag` files ([`rosbag1`]); the messages gridlore uses decoded from
 //! CDR or the ROS 1 serialisation ([`messages`]); the TF tree ([`tf`]); and an
-//! MCAP writer of derived maps ([`mod@write`]).
+//! MCAP writer of derived maps ([`mod@write`]), with their masses as Foxglove grids ([`foxglove`]).
 //!
 //! A container is told by its first bytes, not its name. Every length and
 //! offset read from a file is checked: a truncated or corrupt bag is a
@@ -9,6 +9,7 @@
 
 pub mod cdr;
 pub mod db3;
+pub mod foxglove;
 pub mod grids;
 pub mod mcap;
 pub mod messages;

@@ -146,6 +146,16 @@ fn solve_derives_each_map_of_a_bag_into_a_bag_with_its_stamps_and_frame() {
     let again = d.path().join("again.mcap");
     ok(&["solve", s(&fixture("map_mcap")), "-o", s(&again)]);
     assert_eq!(std::fs::read(&out).expect("first"), std::fs::read(&again).expect("second"));
+    // With the masses beside the maps, as Foxglove grids: a second topic, one grid a map.
+    let with_masses = d.path().join("masses.mcap");
+    ok(&["solve", s(&fixture("map_mcap")), "-o", s(&with_masses), "--masses-topic", "/map_masses"]);
+    let topics = gridlore::format::bag::topics(&with_masses).expect("bag");
+    let listed: Vec<(&str, &str, u64)> =
+        topics.iter().map(|t| (t.name.as_str(), t.type_name.as_str(), t.count)).collect();
+    assert_eq!(
+        listed,
+        [("/map_derived", "nav_msgs/msg/OccupancyGrid", 2), ("/map_masses", "foxglove_msgs/msg/Grid", 2)]
+    );
     // `--every 2` keeps the first and the last.
     let json = ok(&["solve", s(&fixture("map_mcap")), "--every", "5", "--json"]);
     let json: serde_json::Value = serde_json::from_str(&json).expect("JSON");
