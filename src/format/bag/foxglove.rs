@@ -42,7 +42,7 @@ pub fn grid_cdr(like: &OccupancyGrid, masses: &MassMap) -> Vec<u8> {
         w.u8(FLOAT32);
     }
     // Rows from the origin along +y: the grid's own order (bottom row first).
-    let data: Vec<u8> = masses.cells().iter().flat_map(|m| layers(m)).flat_map(f32::to_le_bytes).collect();
+    let data: Vec<u8> = masses.cells().iter().flat_map(layers).flat_map(f32::to_le_bytes).collect();
     w.bytes(&data);
     w.finish()
 }
