@@ -11,6 +11,7 @@
 //! | Markdown cells and the output folder shared by the tables | [`markdown`], [`artifacts`] |
 //! | Table 2: basic structures with seeded uncertainty, averaged over seeds | [`basic`] |
 //! | Tables 3 and 4: a simulated office and the Intel map, configurations C1..C5 | [`real`] |
+//! | real logs judged by what omitted scans reveal (no ground truth) | [`reveal`] |
 //! | solver scaling on generated maps, against an external MaxSAT solver | [`solve`] |
 //! | mass map load, fuse, categorize and write throughput | [`io`] |
 //! | `gridlore fit` judged on maps it never saw (leave one out) | [`fit`] |
@@ -28,6 +29,7 @@ pub mod memory;
 pub mod method;
 pub mod process;
 pub mod real;
+pub mod reveal;
 pub mod run;
 pub mod solve;
 

@@ -16,6 +16,7 @@ mod intel;
 mod io;
 mod live;
 mod office;
+mod reveal;
 mod solve;
 mod solve_run;
 
@@ -42,6 +43,10 @@ enum What {
     /// `gridlore fit` on maps it never saw: each simulated floor plan left out in turn (fit on the others,
     /// score it with the defaults, the fitted values and the baseline), then the Intel map.
     Fit(fit::Args),
+    /// Real logs without ground truth: each log mapped whole and thinned (every k-th scan, its first part, every
+    /// k-th beam) on one grid; the programs and both filters derive the thinned map, judged on the cells the thinned
+    /// map left uncertain and the whole log observes.
+    Reveal(reveal::Args),
     /// Solver scaling: generated office maps of 100² to 569 × 567 cells (38 % uncertain, like the Intel map),
     /// time and peak memory per stage, decomposition on and off, optionally against an external MaxSAT solver.
     Solve(solve::Args),
@@ -63,6 +68,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         What::Office(a) => office::run(a),
         What::Intel(a) => intel::run(a),
         What::Fit(a) => fit::run(a),
+        What::Reveal(a) => reveal::run(a),
         What::Solve(a) => solve::run(a),
         What::Live(a) => live::run(a),
         What::SolveRun(a) => solve_run::run(a),

@@ -5,9 +5,13 @@
 //! |---|---|
 //! | CorD, WroD, NotD, ACC, confusion matrix | [`metrics`] |
 //! | baseline filter (BL) | [`mod@baseline`] |
+//! | the larger-mass filter: e or o by m(e) vs m(o) | [`larger_mass`] |
+//! | scoring against what later scans reveal | [`reveal`] |
 
 pub mod baseline;
+pub mod larger_mass;
 pub mod metrics;
+pub mod reveal;
 
 pub use baseline::baseline;
 pub use metrics::{evaluate, Counts, Metrics, ShapeMismatch};

@@ -11,6 +11,7 @@ pub mod plan;
 pub mod raycast;
 pub mod sensor;
 pub mod simulate;
+pub mod thin;
 pub mod tour;
 
 pub use carmen::{read_log, Pose, Scan};
@@ -18,3 +19,4 @@ pub use frame::{GridFrame, GridTooLarge};
 pub use grid_mapping::{build_mass_map, FusionOptions, BYTES_PER_CELL};
 pub use log_map::{map_log, LogGrid, MapLogError};
 pub use sensor::SensorModel;
+pub use thin::Thinning;

@@ -7,6 +7,7 @@ pub mod font;
 pub mod legend;
 pub mod palette;
 pub mod plot;
+pub mod reveal;
 pub mod sheet;
 
 use crate::map::{CategoricalMap, Cell, Mass, MassMap, State};

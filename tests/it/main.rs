@@ -17,5 +17,6 @@ mod lsp;
 mod map;
 mod mapping;
 mod regressions;
+mod reveal;
 mod robust;
 mod solve;
