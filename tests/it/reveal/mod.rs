@@ -4,3 +4,4 @@
 mod cli;
 mod grid;
 mod metrics;
+mod program;
