@@ -1,4 +1,5 @@
-//! rules/scans.rules on a mass map: the evidence decides lean cells as the larger-mass filter does.
+//! rules/scans.rules on a mass map: the evidence decides lean cells as the larger-mass filter does,
+//! the neighbours a conflict.
 
 use gridlore::check::{load_roots, Root};
 use gridlore::derive::{derive, DeriveOptions};
@@ -37,4 +38,6 @@ fn scans_rules_follow_the_evidence_where_it_leans() {
         assert_eq!(derived.get(c), filter.get(c), "at {c}");
     }
     assert_eq!(*derived.get(Cell::new(3, 2)), State::Occupied, "the evidence outweighs the floor around it");
+    assert_eq!(*filter.get(conflict), State::Occupied);
+    assert_eq!(*derived.get(conflict), State::Empty, "a conflict takes the side of its neighbours");
 }
