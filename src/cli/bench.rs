@@ -16,7 +16,7 @@ mod intel;
 mod io;
 mod live;
 mod office;
-mod reveal;
+pub(super) mod reveal;
 mod solve;
 mod solve_run;
 

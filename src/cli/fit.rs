@@ -17,11 +17,21 @@ pub struct Args {
     rules: RulesArgs,
     /// A training map and its ground truth, `MAP:TRUTH` (MAP any map format, a mass map's masses
     /// kept for the rules; TRUTH a categorical map); repeatable, the maps' cells are pooled.
-    #[arg(long, value_name = "MAP:TRUTH", required = true)]
+    #[arg(long, value_name = "MAP:TRUTH", required_unless_present = "reveal")]
     train: Vec<String>,
     /// A map scored before and after but never used to choose values, `MAP:TRUTH`; repeatable.
     #[arg(long, value_name = "MAP:TRUTH")]
     validate: Vec<String>,
+    /// A laser log to fit on without ground truth (repeatable): the log thinned (`--keep`, `--first`,
+    /// `--beams`) is the input, the map of the whole log the truth on the cells the thinned map left
+    /// uncertain (SEMANTICS §9.4). The objective is then `precise` unless `--objective` says otherwise.
+    #[arg(long, value_name = "LOG")]
+    reveal: Vec<PathBuf>,
+    /// A laser log scored like `--reveal` before and after, never used to choose values; repeatable.
+    #[arg(long, value_name = "LOG")]
+    validate_reveal: Vec<PathBuf>,
+    #[command(flatten)]
+    thin: super::bench::reveal::ThinArgs,
     #[command(flatten)]
     search: FitArgs,
     /// Write the fitted rules here: the rules file with the fitted values and a comment block (`-`: standard output).
@@ -52,9 +62,13 @@ pub fn fit_roots(rules: &RulesArgs) -> miette::Result<Vec<gridlore::check::Root>
 /// How the search runs: shared by `fit` and `bench fit`.
 #[derive(clap::Args)]
 pub struct FitArgs {
-    /// The figure to maximise on the training maps.
-    #[arg(long, value_enum, default_value_t = Objective::Acc)]
-    pub objective: Objective,
+    /// The figure to maximise on the training maps (default `acc`; `precise` with `--reveal`).
+    #[arg(long, value_enum)]
+    pub objective: Option<Objective>,
+    /// The precision at which `--objective precise` breaks even: a wrong cell costs p / (1 − p) right
+    /// ones (default: with `--reveal`, the larger-mass filter's precision on the training logs; else 0.5).
+    #[arg(long, value_name = "P")]
+    pub precision_floor: Option<f64>,
     /// Refuse values that lower the training CorD more than this many points below the start's.
     #[arg(long, value_name = "POINTS", default_value_t = 1.0)]
     max_cord_loss: f64,
@@ -93,8 +107,14 @@ impl FitArgs {
         let mut derive = self.solver.options()?;
         let threads = derive.solve.threads;
         derive.solve.threads = 1;
+        if let Some(p) = self.precision_floor {
+            if !(0.0..1.0).contains(&p) {
+                return Err(miette!(help = "give a precision in [0, 1), e.g. 0.98", "invalid --precision-floor `{p}`"));
+            }
+        }
         Ok(FitOptions {
-            objective: self.objective,
+            objective: self.objective.unwrap_or_default(),
+            precision_floor: self.precision_floor.unwrap_or(fit::objective::DEFAULT_PRECISION_FLOOR),
             max_cord_loss: self.max_cord_loss,
             cord_guard: self.cord_guard,
             budget,
@@ -118,9 +138,24 @@ pub fn run(args: Args) -> miette::Result<()> {
         inputs.push(m);
         inputs.push(t);
     }
+    inputs.extend(args.reveal.iter().chain(&args.validate_reveal).map(PathBuf::as_path));
     ensure_not_input(&args.output, &inputs)?;
-    let (train, validate) = (examples(&train_pairs)?, examples(&validate_pairs)?);
-    let options = args.search.options()?;
+    let (mut train, mut validate) = (examples(&train_pairs)?, examples(&validate_pairs)?);
+    let mut options = args.search.options()?;
+    if !args.reveal.is_empty() || !args.validate_reveal.is_empty() {
+        let (train_logs, floor) = reveal_examples(&args.reveal, &args.thin)?;
+        let (validate_logs, _) = reveal_examples(&args.validate_reveal, &args.thin)?;
+        train.extend(train_logs);
+        validate.extend(validate_logs);
+        if !args.reveal.is_empty() && args.search.objective.is_none() {
+            options.objective = Objective::Precise;
+        }
+        if args.search.precision_floor.is_none() {
+            if let Some(p) = floor {
+                options.precision_floor = p;
+            }
+        }
+    }
     let bar = super::progress::bar(0, "{spinner} fit {msg} · {pos} derivations {elapsed}");
     let done = AtomicU64::new(0);
     let label = options.objective.label();
@@ -194,6 +229,25 @@ fn split_pair(text: &str) -> miette::Result<(PathBuf, PathBuf)> {
             "`{text}` is not `MAP:TRUTH`"
         )),
     }
+}
+
+/// The logs of `--reveal` as examples (thinned map in, full map as truth) and the
+/// larger-mass filter's pooled precision on them.
+fn reveal_examples(
+    logs: &[PathBuf],
+    thin: &super::bench::reveal::ThinArgs,
+) -> miette::Result<(Vec<Example>, Option<f64>)> {
+    if logs.is_empty() {
+        return Ok((Vec::new(), None));
+    }
+    let (model, fusion) = (gridlore::mapping::SensorModel::default(), gridlore::mapping::FusionOptions::default());
+    let grid = gridlore::mapping::LogGrid {
+        max_cells: gridlore::ground::limit::default_limit() / gridlore::mapping::BYTES_PER_CELL,
+        ..Default::default()
+    };
+    let cases = super::bench::reveal::map_logs(logs, &thin.thinning(), &grid, &model, &fusion)?;
+    let floor = gridlore::bench::reveal::case::larger_mass_precision(&cases);
+    Ok((cases.iter().map(|c| c.example()).collect(), floor))
 }
 
 /// The maps of `MAP:TRUTH` pairs, a mass map categorized with its masses kept.

@@ -35,13 +35,6 @@ pub fn read_fused(path: &Path) -> Result<(CategoricalMap, Option<Evidence>), For
     Ok(format::fused(read_any(path)?))
 }
 
-/// A categorical map and its frame, if its format keeps one.
-pub fn read_with_frame(path: &Path) -> miette::Result<(CategoricalMap, Option<MapFrame>)> {
-    let map = read(path)?;
-    let frame = format::read_frame(path, map.width(), map.height())?;
-    Ok((map, frame))
-}
-
 /// Writes `map` (and its frame) to `output` (format by extension), refusing to overwrite any of `inputs`.
 pub fn write(output: &Path, map: &CategoricalMap, frame: Option<&MapFrame>, inputs: &[&Path]) -> miette::Result<()> {
     ensure_not_input(output, inputs)?;

@@ -64,6 +64,8 @@ pub struct FitOptions {
     pub only: Vec<String>,
     /// Derivations running at once (0: one per core); each derivation uses one thread.
     pub threads: usize,
+    /// The precision p at which [`Objective::Precise`] breaks even (a wrong cell costs p / (1 − p) right ones).
+    pub precision_floor: f64,
     /// How every map is derived (its solver threads are set to one).
     pub derive: DeriveOptions,
 }
@@ -80,6 +82,7 @@ impl Default for FitOptions {
             seed: 1,
             only: Vec::new(),
             threads: 0,
+            precision_floor: objective::DEFAULT_PRECISION_FLOOR,
             derive: DeriveOptions::default(),
         }
     }
@@ -104,6 +107,8 @@ pub struct Fit {
     pub objective: Objective,
     /// The CorD guard, in percentage points ([`FitOptions::max_cord_loss`]).
     pub max_cord_loss: f64,
+    /// The precision floor of [`Objective::Precise`] ([`FitOptions::precision_floor`]).
+    pub precision_floor: f64,
     /// Where the guard applies.
     pub cord_guard: CordGuard,
     /// Every parameter searched, in declaration order.
@@ -303,6 +308,7 @@ pub fn fit(
     Ok(Fit {
         objective: options.objective,
         max_cord_loss: options.max_cord_loss,
+        precision_floor: options.precision_floor,
         cord_guard: options.cord_guard,
         knobs: results,
         train: outcome.train,

@@ -177,7 +177,7 @@ impl<'a> Search<'a> {
         if !floor.admits(&counts) {
             return None;
         }
-        self.options.objective.score(&total)
+        self.options.objective.score_at(&total, self.options.precision_floor)
     }
 
     fn counts(&self, point: &[Value]) -> Option<Vec<Counts>> {

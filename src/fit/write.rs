@@ -201,7 +201,16 @@ pub fn header(fit: &Fit) -> Vec<String> {
             }
         ),
     };
-    lines.push(format!("# Objective: {}{guard}; the training maps' cells pooled.", o.label()));
+    let at = if o == Objective::Precise {
+        format!(
+            " at precision floor {:.2} % (a wrong cell costs {:.2} right ones)",
+            100.0 * fit.precision_floor,
+            super::objective::wrong_cost(fit.precision_floor)
+        )
+    } else {
+        String::new()
+    };
+    lines.push(format!("# Objective: {}{at}{guard}; the training maps' cells pooled.", o.label()));
     let stop = match fit.stop {
         super::Stop::Converged => "converged".to_string(),
         super::Stop::Budget => "stopped by --budget".to_string(),
@@ -246,9 +255,10 @@ fn push_maps(lines: &mut Vec<String>, what: &str, o: Objective, maps: &[MapResul
     }
 }
 
-/// `ACC 78.0 % → 88.1 %, CorD 33.0 % → 34.1 %, WroD 9.3 % → 4.6 %` (the objective first).
+/// `ACC 78.0 % → 88.1 %, CorD 33.0 % → 34.1 %, WroD 9.3 % → 4.6 %` (the objective first;
+/// [`Objective::Precise`], which depends on its floor, is told by ACC, CorD and WroD).
 pub fn change(o: Objective, before: &Counts, after: &Counts) -> String {
-    let mut figures = vec![o];
+    let mut figures = if o == Objective::Precise { Vec::new() } else { vec![o] };
     for f in [Objective::Acc, Objective::Cord] {
         if !figures.contains(&f) {
             figures.push(f);

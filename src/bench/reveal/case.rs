@@ -1,9 +1,12 @@
 //! A log mapped twice on one grid: whole, and thinned.
 
+use crate::fit::Example;
+use crate::map::evidence::Evidence;
 use crate::map::{CategoricalMap, MassMap};
 use crate::mapping::log_map::{log_frame, MapLogError};
 use crate::mapping::{build_mass_map, FusionOptions, GridFrame, LogGrid, Scan, SensorModel, Thinning};
 use std::path::Path;
+use std::sync::Arc;
 
 /// One log, whole and thinned, in the whole log's grid.
 #[derive(Clone, Debug)]
@@ -55,4 +58,31 @@ pub fn map_case(
     let kept_scans = thinning.apply(scans);
     let thinned = build_mass_map(&kept_scans, &frame, model, fusion, &|n| progress(scans.len() + n));
     Ok(LogCase { name: log_name(path), frame, scans: scans.len(), kept: kept_scans.len(), thinned, full_masses, full })
+}
+
+impl LogCase {
+    /// The log as a fitting example (SEMANTICS §9.4): the thinned map, its masses kept for
+    /// the rules, with the full map as truth, so the evaluated cells are the revealed ones.
+    pub fn example(&self) -> Example {
+        Example {
+            name: self.name.clone(),
+            input: self.thinned.map(|m| m.categorize()),
+            evidence: Some(Arc::new(Evidence::of_masses(&self.thinned))),
+            truth: self.full.clone(),
+        }
+    }
+}
+
+/// The precision of the larger-mass filter on the revealed cells of `cases`, pooled;
+/// `None` when it decides none.
+pub fn larger_mass_precision(cases: &[LogCase]) -> Option<f64> {
+    let (mut right, mut decided) = (0, 0);
+    for case in cases {
+        let derived = crate::eval::larger_mass::larger_mass(&case.thinned);
+        if let Ok(s) = crate::eval::reveal::score(&case.thinned, &derived, &case.full) {
+            right += s.all().right;
+            decided += s.all().decided;
+        }
+    }
+    (decided > 0).then(|| right as f64 / decided as f64)
 }

@@ -42,9 +42,22 @@ pub struct Args {
     /// Folder for the table (`fit.md`), the summary (`fit.json`) and each fold's fitted rules.
     #[arg(short = 'o', long = "output", value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Leave one laser log out instead, without ground truth (SEMANTICS §9.4): fit `--reveal` on the
+    /// other logs, score the left-out one with the shipped and fitted values and both filters.
+    /// Default program: rules/scans.rules.
+    #[arg(long)]
+    reveal: bool,
+    /// The logs of `--reveal` (repeatable; default: the three logs of `data/logs`).
+    #[arg(long = "reveal-log", value_name = "LOG", requires = "reveal")]
+    reveal_logs: Vec<PathBuf>,
+    #[command(flatten)]
+    thin: super::reveal::ThinArgs,
 }
 
 pub fn run(args: Args) -> miette::Result<()> {
+    if args.reveal {
+        return run_reveal(&args);
+    }
     let roots = fit_roots(&args.rules)?;
     let options = args.fit.options()?;
     let plans = if args.plans.is_empty() { default_plans()? } else { args.plans.clone() };
@@ -143,4 +156,64 @@ fn default_plans() -> miette::Result<Vec<PathBuf>> {
         .collect();
     plans.sort();
     Ok(plans)
+}
+
+/// `--reveal`: leave one log out, the thinned log in and its full map as truth.
+fn run_reveal(args: &Args) -> miette::Result<()> {
+    let roots = if args.rules.rules.is_empty() {
+        let (name, text) = super::reveal::DEFAULT_PROGRAMS[1];
+        vec![gridlore::check::Root { name: format!("{name}.rules"), text: text.to_owned(), path: None }]
+    } else {
+        fit_roots(&args.rules)?
+    };
+    let mut options = args.fit.options()?;
+    if args.fit.objective.is_none() {
+        options.objective = gridlore::fit::Objective::Precise;
+    }
+    let logs = super::reveal::logs_or_default(args.reveal_logs.clone())?;
+    let thinning = args.thin.thinning();
+    let grid = gridlore::mapping::LogGrid {
+        max_cells: gridlore::ground::limit::default_limit() / gridlore::mapping::BYTES_PER_CELL,
+        ..Default::default()
+    };
+    let (model, fusion) = (gridlore::mapping::SensorModel::default(), gridlore::mapping::FusionOptions::default());
+    let cases = super::reveal::map_logs(&logs, &thinning, &grid, &model, &fusion)?;
+    let mut folds = Vec::new();
+    let mut filters =
+        String::from("| Left out | precision floor | larger-mass filter: recall | precision |\n|---|--:|--:|--:|\n");
+    for (i, case) in cases.iter().enumerate() {
+        let others: Vec<_> = cases.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, c)| c.clone()).collect();
+        let train: Vec<Example> = others.iter().map(|c| c.example()).collect();
+        let mut fold_options = options.clone();
+        if args.fit.precision_floor.is_none() {
+            if let Some(p) = gridlore::bench::reveal::case::larger_mass_precision(&others) {
+                fold_options.precision_floor = p;
+            }
+        }
+        let held_out = case.example();
+        let lm = gridlore::eval::larger_mass::larger_mass(&case.thinned);
+        let lm = gridlore::eval::metrics::count(&held_out.input, &lm, &held_out.truth).into_diagnostic()?;
+        filters.push_str(&format!(
+            "| {} | {:.2} % | {} | {} |\n",
+            case.name,
+            100.0 * fold_options.precision_floor,
+            percent(lm.metrics().cor_d),
+            percent(lm.metrics().acc)
+        ));
+        folds.push(run_fold(&roots, &args.rules.overrides, &train, &held_out, &fold_options, args.out.as_deref())?);
+    }
+    let text = format!(
+        "# gridlore fit --reveal, leave one log out ({}, objective {}; CorD is the recall, ACC the precision on the revealed cells)\n\n{}\n{}",
+        thinning.label(),
+        options.objective.label(),
+        report(&folds),
+        filters
+    );
+    out!("{text}")?;
+    if let Some(dir) = &args.out {
+        write(&dir.join("fit.md"), text.as_bytes())?;
+        json(&dir.join("fit.json"), &folds)?;
+        errln!("wrote {}", dir.display());
+    }
+    Ok(())
 }

@@ -7,7 +7,7 @@ use crate::cli::outputs::{errln, out};
 use crate::cli::program::{names, roots, warn};
 use crate::cli::sensor_args::{scan_progress, SensorArgs};
 use gridlore::bench::data;
-use gridlore::bench::reveal::{self, case::log_name, map_case, RevealMethod};
+use gridlore::bench::reveal::{self, case::log_name, map_case, LogCase, RevealMethod};
 use gridlore::check;
 use gridlore::format::output::is_same_file;
 use gridlore::mapping::{read_log, Thinning};
@@ -133,6 +133,28 @@ pub fn programs(rules: &[PathBuf]) -> miette::Result<Vec<RevealMethod>> {
     Ok(methods)
 }
 
+/// Every log mapped whole and thinned, a progress bar over each one's scans.
+pub fn map_logs(
+    logs: &[PathBuf],
+    thinning: &Thinning,
+    grid: &gridlore::mapping::LogGrid,
+    model: &gridlore::mapping::SensorModel,
+    fusion: &gridlore::mapping::FusionOptions,
+) -> miette::Result<Vec<LogCase>> {
+    let mut cases = Vec::new();
+    for log in logs {
+        let scans = read_log(log)?;
+        if scans.is_empty() {
+            return Err(miette!("`{}` holds no FLASER scan", log.display()));
+        }
+        let bar = scan_progress(2 * scans.len(), &format!("mapping {}", log_name(log)));
+        let case = map_case(log, &scans, thinning, grid, model, fusion, &|n| bar.set_position(n as u64))?;
+        bar.finish_and_clear();
+        cases.push(case);
+    }
+    Ok(cases)
+}
+
 pub fn run(args: Args) -> miette::Result<()> {
     let logs = logs_or_default(args.logs)?;
     let (model, fusion) = args.sensor.model()?;
@@ -155,18 +177,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         .build()
         .into_diagnostic()?;
     let started = std::time::Instant::now();
-    let mut cases = Vec::new();
-    for log in &logs {
-        let scans = read_log(log)?;
-        if scans.is_empty() {
-            return Err(miette!("`{}` holds no FLASER scan", log.display()));
-        }
-        let bar = scan_progress(2 * scans.len(), &format!("mapping {}", log_name(log)));
-        let case =
-            pool.install(|| map_case(log, &scans, &thinning, &grid, &model, &fusion, &|n| bar.set_position(n as u64)))?;
-        bar.finish_and_clear();
-        cases.push(case);
-    }
+    let cases = pool.install(|| map_logs(&logs, &thinning, &grid, &model, &fusion))?;
     let mapped = started.elapsed().as_secs_f64();
     let bar = crate::cli::progress::bar(
         (cases.len() * methods.len()) as u64,

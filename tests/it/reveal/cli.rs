@@ -54,6 +54,14 @@ fn bench_reveal_writes_its_report_pictures_and_json_the_same_on_any_threads() {
     // Keeping every 4th scan of a drive leaves cells for the rest to reveal.
     assert!(methods[0]["all"]["revealed"].as_u64().unwrap() > 0);
     assert_eq!(methods[1]["vacuous"]["decided"], 0, "the larger-mass filter never decides a vacuous cell");
+    // `baseline --larger-mass` on the thinned map written is the filter bench reveal scored.
+    let thinned = a.join("corridor/thinned.npy");
+    let filtered = dir.path().join("filtered.map");
+    succeed(&["baseline", "--larger-mass", &arg(&thinned), "-o", &arg(&filtered)]);
+    let masses = gridlore::format::read_mass(&thinned).unwrap();
+    let got = gridlore::format::read_map(&filtered).unwrap().into_categorical();
+    assert_eq!(got, gridlore::eval::larger_mass::larger_mass(&masses));
+    assert!(got.cells().iter().zip(masses.cells()).any(|(s, m)| s.is_fixed() && !m.categorize().is_fixed()));
     let report = std::fs::read_to_string(a.join("report.md")).unwrap();
     assert!(report.contains("| corridor |"), "{report}");
 }

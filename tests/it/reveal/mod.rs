@@ -2,6 +2,7 @@
 //! thinned and full maps on one grid, the metrics by hand, the command on a tiny log.
 
 mod cli;
+mod fit;
 mod grid;
 mod metrics;
 mod program;

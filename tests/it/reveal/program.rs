@@ -25,8 +25,9 @@ fn scans_rules_follow_the_evidence_where_it_leans() {
         (Cell::new(3, 4), Mass::new(0.0, 0.0, 0.3, 0.7)), // a wall cell hit once, weakly
         (Cell::new(1, 1), Mass::new(0.0, 0.27, 0.0, 0.73)), // one pass
         (Cell::new(3, 2), Mass::new(0.0, 0.1, 0.35, 0.55)), // amid floor, but leaning occupied
-        (Cell::new(5, 1), Mass::new(0.6, 0.1, 0.2, 0.1)), // a conflict leaning occupied
     ];
+    let conflict = Cell::new(5, 1); // leaning occupied, amid floor
+    *masses.get_mut(conflict) = Mass::new(0.6, 0.1, 0.2, 0.1);
     for (c, m) in lean {
         *masses.get_mut(c) = m;
     }
