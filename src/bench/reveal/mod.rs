@@ -1,5 +1,5 @@
 //! `gridlore bench reveal`: judging derivations on real logs without ground truth
-//! (SEMANTICS §9). Each log is mapped whole and thinned ([`Thinning`]) on the whole
+//! (SEMANTICS §9). Each log is mapped whole and thinned ([`Thinning`](crate::mapping::Thinning)) on the whole
 //! log's grid; every method derives the thinned map, and the cells the thinned map
 //! left uncertain and the full map observes are the truth.
 //!
