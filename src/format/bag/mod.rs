@@ -257,11 +257,20 @@ fn files_of(path: &Path) -> Result<Vec<PathBuf>, BagError> {
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "mcap" || e == "db3"))
         .collect();
-    files.sort();
+    // rosbag2 splits a recording into `NAME_0.mcap`, `NAME_1.mcap`, ...: by number, so `_10` follows `_9`.
+    files.sort_by_key(|p| split_number(p));
     if files.is_empty() {
         return Err(BagError::NotABag { path: path.to_path_buf() });
     }
     Ok(files)
+}
+
+/// A file's name split into the text before its trailing number and that number (0 without one).
+fn split_number(path: &Path) -> (String, u64, String) {
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let digits = stem.len() - stem.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+    let (text, number) = stem.split_at(stem.len() - digits);
+    (text.to_string(), number.parse().unwrap_or(0), path.to_string_lossy().into_owned())
 }
 
 /// The container of the file at `path`, from its first bytes.
@@ -350,4 +359,17 @@ pub fn find_topic<'a>(
         });
     }
     Ok(topic)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_bag_files_go_by_their_number() {
+        let mut files: Vec<PathBuf> =
+            ["run_10.mcap", "run_2.mcap", "run_0.mcap", "other.db3"].map(PathBuf::from).into();
+        files.sort_by_key(|p| split_number(p));
+        assert_eq!(files, ["other.db3", "run_0.mcap", "run_2.mcap", "run_10.mcap"].map(PathBuf::from));
+    }
 }
