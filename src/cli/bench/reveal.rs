@@ -110,10 +110,7 @@ pub fn programs(rules: &[PathBuf]) -> miette::Result<Vec<RevealMethod>> {
     if rules.is_empty() {
         loaded.push(("office".to_owned(), roots(&[])?));
         for (name, text) in DEFAULT_PROGRAMS {
-            loaded.push((
-                name.to_owned(),
-                vec![check::Root::text(format!("{name}.rules"), text)],
-            ));
+            loaded.push((name.to_owned(), vec![check::Root::text(format!("{name}.rules"), text)]));
         }
     } else {
         for path in rules {
