@@ -249,7 +249,7 @@ fn reveal_examples(
         max_cells: gridlore::ground::limit::default_limit() / gridlore::mapping::BYTES_PER_CELL,
         ..Default::default()
     };
-    let cases = super::bench::reveal::map_logs(logs, &thin.thinning(), &grid, &model, &fusion)?;
+    let cases = super::bench::reveal::map_logs(logs, &thin.thinning(), &grid, &model, &fusion, &Default::default())?;
     let floor = gridlore::bench::reveal::case::larger_mass_precision(&cases);
     Ok((cases.iter().map(|c| c.example()).collect(), floor))
 }

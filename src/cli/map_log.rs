@@ -65,6 +65,13 @@ pub struct BagArgs {
     pub frame: String,
 }
 
+impl Default for BagArgs {
+    /// The flags' defaults, for the commands that read bags without the flags (`fit --reveal`).
+    fn default() -> BagArgs {
+        BagArgs { scan: "/scan".into(), tf: "/tf".into(), tf_static: "/tf_static".into(), frame: "map".into() }
+    }
+}
+
 /// A scan skipped for want of a pose, and the bag's scans all skipped.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[error("`{}`: none of the {messages} scans on `{topic}` has a pose in frame `{frame}`; scan {first}: {reason}", path.display())]

@@ -177,7 +177,7 @@ fn run_reveal(args: &Args) -> miette::Result<()> {
         ..Default::default()
     };
     let (model, fusion) = (gridlore::mapping::SensorModel::default(), gridlore::mapping::FusionOptions::default());
-    let cases = super::reveal::map_logs(&logs, &thinning, &grid, &model, &fusion)?;
+    let cases = super::reveal::map_logs(&logs, &thinning, &grid, &model, &fusion, &Default::default())?;
     let mut folds = Vec::new();
     let mut filters =
         String::from("| Left out | precision floor | larger-mass filter: recall | precision |\n|---|--:|--:|--:|\n");

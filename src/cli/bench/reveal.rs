@@ -10,7 +10,7 @@ use gridlore::bench::data;
 use gridlore::bench::reveal::{self, case::log_name, map_case, LogCase, RevealMethod};
 use gridlore::check;
 use gridlore::format::output::is_same_file;
-use gridlore::mapping::{read_log, Thinning};
+use gridlore::mapping::Thinning;
 use miette::{miette, IntoDiagnostic};
 use std::path::{Path, PathBuf};
 
@@ -26,8 +26,11 @@ pub const DEFAULT_PROGRAMS: [(&str, &str); 2] = [
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// CARMEN logs with corrected poses (default: the three logs of `data/logs`).
+    /// CARMEN logs with corrected poses, or bags with LaserScan and TF messages (default: the three logs of
+    /// `data/logs`).
     logs: Vec<PathBuf>,
+    #[command(flatten)]
+    bag: crate::cli::map_log::BagArgs,
     #[command(flatten)]
     thin: ThinArgs,
     /// A rules program to compare (repeatable; each file is one program). Default: the built-in office rules,
@@ -115,7 +118,7 @@ pub fn programs(rules: &[PathBuf]) -> miette::Result<Vec<RevealMethod>> {
     } else {
         for path in rules {
             let name = path.file_stem().map_or_else(
-                || names(&roots(&[path.clone()]).unwrap_or_default()),
+                || names(&roots(std::slice::from_ref(path)).unwrap_or_default()),
                 |s| s.to_string_lossy().into_owned(),
             );
             loaded.push((name, roots(std::slice::from_ref(path))?));
@@ -137,10 +140,11 @@ pub fn map_logs(
     grid: &gridlore::mapping::LogGrid,
     model: &gridlore::mapping::SensorModel,
     fusion: &gridlore::mapping::FusionOptions,
+    bag: &crate::cli::map_log::BagArgs,
 ) -> miette::Result<Vec<LogCase>> {
     let mut cases = Vec::new();
     for log in logs {
-        let scans = read_log(log)?;
+        let scans = crate::cli::map_log::read_scans(log, bag)?;
         if scans.is_empty() {
             return Err(miette!("`{}` holds no FLASER scan", log.display()));
         }
@@ -174,7 +178,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         .build()
         .into_diagnostic()?;
     let started = std::time::Instant::now();
-    let cases = pool.install(|| map_logs(&logs, &thinning, &grid, &model, &fusion))?;
+    let cases = pool.install(|| map_logs(&logs, &thinning, &grid, &model, &fusion, &args.bag))?;
     let mapped = started.elapsed().as_secs_f64();
     let bar = crate::cli::progress::bar(
         (cases.len() * methods.len()) as u64,
