@@ -205,3 +205,29 @@ fn info_lists_a_bags_topics_and_a_cut_bag_is_an_error_naming_the_byte() {
         assert!(text.contains("isacorruptortruncatedMCAPfile") && text.contains("atbyte"), "{text}");
     }
 }
+
+#[test]
+fn bench_reveal_reads_a_bag_as_the_carmen_log_it_was_made_from() {
+    let d = tempfile::tempdir().expect("tempdir");
+    let log = short_log(d.path(), 12);
+    let reveal = |input: &Path| -> serde_json::Value {
+        let out = ok(&["bench", "reveal", s(input), "--keep", "1/2", "--rules", "rules/scans.rules", "--json"]);
+        let mut v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+        // The logs' names and the seconds differ; every figure must not.
+        strip(&mut v);
+        v
+    };
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.retain(|k, _| !k.contains("seconds") && k != "log" && k != "name" && k != "path");
+                m.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    let want = reveal(&log);
+    assert_eq!(reveal(&fixture("scans.bag")), want);
+    assert_eq!(reveal(&fixture("scans_mcap")), want);
+}
